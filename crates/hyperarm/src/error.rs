@@ -1,0 +1,121 @@
+//! The one error type of the core. Every variant names the field, the value and
+//! the rule or bound it broke, so a message can be shown to a user as it is.
+
+use std::fmt;
+
+/// Result alias of the core.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Everything that can go wrong in the core.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter breaks a rule ("segments must be >= 1, got 0").
+    #[error("{field} must be {rule}, got {value}")]
+    InvalidParameter {
+        /// Dotted name of the parameter, e.g. `segments[2].link_length`.
+        field: String,
+        /// The offending value, as text.
+        value: String,
+        /// The rule it breaks, e.g. `>= 1`.
+        rule: String,
+    },
+    /// An input holds NaN or an infinity.
+    #[error("{field}[{index}] must be finite, got {value}")]
+    NonFinite {
+        /// Name of the input.
+        field: String,
+        /// Flat index of the first bad entry.
+        index: usize,
+        /// The bad entry.
+        value: f64,
+    },
+    /// An input has the wrong number of entries or the wrong shape.
+    #[error("{field}: expected {expected}, got {actual}")]
+    ShapeMismatch {
+        /// Name of the input.
+        field: String,
+        /// What was expected, e.g. `10 values (2N, N = 5)`.
+        expected: String,
+        /// What was given.
+        actual: String,
+    },
+    /// A joint angle lies outside its limit.
+    #[error("{field} = {value} rad is outside the joint limit [{lower}, {upper}] rad")]
+    JointLimit {
+        /// Name of the joint angle, e.g. `theta[2][1]`.
+        field: String,
+        /// The angle (rad).
+        value: f64,
+        /// Lower bound (rad).
+        lower: f64,
+        /// Upper bound (rad).
+        upper: f64,
+    },
+    /// A target that no configuration within the limits reaches.
+    #[error("node {node}: target unreachable: {reason}")]
+    Unreachable {
+        /// Index of the path node (0-based).
+        node: usize,
+        /// Why, with figures.
+        reason: String,
+    },
+    /// An iterative solver stopped before it met its tolerance.
+    #[error("node {node}: not converged after {iterations} iterations: position error {position_error:.3e} m, direction error {direction_error:.3e} rad ({reason})")]
+    NotConverged {
+        /// Index of the path node (0-based).
+        node: usize,
+        /// Iterations spent.
+        iterations: usize,
+        /// Position error left (m).
+        position_error: f64,
+        /// Direction error left (rad).
+        direction_error: f64,
+        /// Why it stopped.
+        reason: String,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid(field: impl Into<String>, value: impl fmt::Display, rule: impl Into<String>) -> Self {
+        Error::InvalidParameter {
+            field: field.into(),
+            value: value.to_string(),
+            rule: rule.into(),
+        }
+    }
+
+    /// Shorthand for [`Error::ShapeMismatch`].
+    pub fn shape(field: impl Into<String>, expected: impl Into<String>, actual: impl Into<String>) -> Self {
+        Error::ShapeMismatch {
+            field: field.into(),
+            expected: expected.into(),
+            actual: actual.into(),
+        }
+    }
+}
+
+/// Checks that every entry of `values` is finite.
+pub fn check_finite(field: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFinite {
+            field: field.to_string(),
+            index,
+            value: values[index],
+        }),
+    }
+}
+
+/// Checks that `values` has `expected` entries and that they are finite.
+pub fn check_vector(field: &str, values: &[f64], expected: usize, what: &str) -> Result<()> {
+    if values.len() != expected {
+        return Err(Error::shape(
+            field,
+            format!("{expected} values ({what})"),
+            format!("{}", values.len()),
+        ));
+    }
+    check_finite(field, values)
+}
