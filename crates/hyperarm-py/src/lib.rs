@@ -1,1 +1,602 @@
-//! placeholder
+//! Python bindings of hyperarm: the module `hyperarm._core`.
+//!
+//! Conversions and error mapping only; every computation is the core's.
+
+mod convert;
+
+use convert::{
+    batch_shape, guard, output, read, read_frame, write_frame, write_jacobian, IntoPyResult,
+};
+use hyperarm::{Arm, Frame, JointLimits, Segment};
+use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
+use rayon::prelude::*;
+
+/// Batches at least this large run on all cores.
+const PARALLEL_FROM: usize = 256;
+
+/// Maps `f` over a batch of inputs of `in_len` values into outputs of
+/// `out_len` values, with the GIL released, in parallel for large batches.
+fn map_batch(
+    py: Python<'_>,
+    data: &[f64],
+    in_len: usize,
+    out_len: usize,
+    f: impl Fn(&[f64], &mut [f64]) + Sync,
+) -> Vec<f64> {
+    let k = data.len().checked_div(in_len).unwrap_or(0);
+    let mut out = vec![0.0; k * out_len];
+    py.detach(|| {
+        if k >= PARALLEL_FROM {
+            out.par_chunks_mut(out_len)
+                .zip(data.par_chunks(in_len))
+                .for_each(|(o, i)| f(i, o));
+        } else {
+            out.chunks_mut(out_len)
+                .zip(data.chunks(in_len))
+                .for_each(|(o, i)| f(i, o));
+        }
+    });
+    out
+}
+
+fn pairs(flat: &[f64]) -> Vec<[f64; 2]> {
+    flat.chunks_exact(2).map(|c| [c[0], c[1]]).collect()
+}
+
+fn with_shape(mut batch: Vec<usize>, core: &[usize]) -> Vec<usize> {
+    batch.extend_from_slice(core);
+    batch
+}
+
+/// The arm model: N segments of n_i subsegments (universal joint + link).
+///
+/// All angles in rad, lengths in m. See the Python class `hyperarm.Arm`.
+#[pyclass(name = "Arm", module = "hyperarm._core", subclass, frozen)]
+pub struct PyArm {
+    arm: Arm,
+}
+
+/// Reads an int or float that may be given once or once per segment.
+fn per_segment<'py, T: FromPyObjectOwned<'py> + Clone>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    n: usize,
+    name: &str,
+) -> PyResult<Vec<T>> {
+    if let Ok(v) = obj.extract::<T>() {
+        return Ok(vec![v; n]);
+    }
+    let list: Vec<T> = obj.extract().map_err(|_| {
+        convert::raise(
+            py,
+            "InvalidParameterError",
+            format!(
+                "{name} must be a number or a sequence of {n} numbers (one per segment), got {obj}"
+            ),
+        )
+    })?;
+    if list.len() != n {
+        return Err(convert::raise(
+            py,
+            "ShapeError",
+            format!(
+                "{name}: expected {n} values (one per segment), got {}",
+                list.len()
+            ),
+        ));
+    }
+    Ok(list)
+}
+
+impl PyArm {
+    fn n(&self) -> usize {
+        self.arm.segment_count()
+    }
+}
+
+#[pymethods]
+impl PyArm {
+    /// Arm(segments=5, subsegments=6, link_length=0.1, joint_limit_deg=15.0,
+    /// joint_limits=None, base=None)
+    ///
+    /// `subsegments` and `link_length` (m) are one value or one per segment.
+    /// `joint_limit_deg` is the symmetric limit of every axis in degrees;
+    /// `joint_limits` (rad, shape (N, 2, 2): per segment `[[lo1, hi1], [lo2,
+    /// hi2]]` for theta_i1 and theta_i2) overrides it. `base` is a 4x4 pose.
+    #[new]
+    #[pyo3(signature = (segments=5, subsegments=None, link_length=None, joint_limit_deg=15.0, joint_limits=None, base=None))]
+    fn new(
+        py: Python<'_>,
+        segments: i64,
+        subsegments: Option<&Bound<'_, PyAny>>,
+        link_length: Option<&Bound<'_, PyAny>>,
+        joint_limit_deg: f64,
+        joint_limits: Option<&Bound<'_, PyAny>>,
+        base: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        if segments < 1 {
+            return Err(convert::raise(
+                py,
+                "InvalidParameterError",
+                format!("segments must be >= 1, got {segments}"),
+            ));
+        }
+        if segments as u64 > hyperarm::MAX_SEGMENTS as u64 {
+            return Err(convert::raise(
+                py,
+                "InvalidParameterError",
+                format!(
+                    "segments must be <= {}, got {segments}",
+                    hyperarm::MAX_SEGMENTS
+                ),
+            ));
+        }
+        let n = segments as usize;
+        let subs: Vec<i64> = match subsegments {
+            None => vec![6; n],
+            Some(o) => per_segment(py, o, n, "subsegments")?,
+        };
+        let lens: Vec<f64> = match link_length {
+            None => vec![0.1; n],
+            Some(o) => per_segment(py, o, n, "link_length")?,
+        };
+        let limits: Vec<JointLimits> = match joint_limits {
+            None => {
+                if !joint_limit_deg.is_finite() || joint_limit_deg < 0.0 {
+                    return Err(convert::raise(
+                        py,
+                        "InvalidParameterError",
+                        format!(
+                            "joint_limit_deg must be finite and >= 0 deg, got {joint_limit_deg}"
+                        ),
+                    ));
+                }
+                vec![JointLimits::symmetric(joint_limit_deg.to_radians()); n]
+            }
+            Some(o) => {
+                let input = read(py, o, "joint_limits")?;
+                if input.shape != [n, 2, 2] {
+                    return Err(convert::raise(
+                        py,
+                        "ShapeError",
+                        format!(
+                            "joint_limits: expected shape ({n}, 2, 2) rad, got {}",
+                            input.describe()
+                        ),
+                    ));
+                }
+                input
+                    .data
+                    .chunks_exact(4)
+                    .map(|c| JointLimits {
+                        lower: [c[0], c[2]],
+                        upper: [c[1], c[3]],
+                    })
+                    .collect()
+            }
+        };
+        let mut segs = Vec::with_capacity(n);
+        for i in 0..n {
+            if subs[i] < 1 || subs[i] as u64 > hyperarm::MAX_SUBSEGMENTS as u64 {
+                let rule = if subs[i] < 1 {
+                    ">= 1".to_string()
+                } else {
+                    format!("<= {}", hyperarm::MAX_SUBSEGMENTS)
+                };
+                let field = if subsegments.is_some_and(|o| o.extract::<i64>().is_ok())
+                    || subsegments.is_none()
+                {
+                    "subsegments".to_string()
+                } else {
+                    format!("subsegments[{i}]")
+                };
+                return Err(convert::raise(
+                    py,
+                    "InvalidParameterError",
+                    format!("{field} must be {rule}, got {}", subs[i]),
+                ));
+            }
+            segs.push(Segment {
+                subsegments: subs[i] as usize,
+                link_length: lens[i],
+                limits: limits[i],
+            });
+        }
+        let base = match base {
+            None => Frame::identity(),
+            Some(b) => read_frame(py, b, "base")?,
+        };
+        let arm = Arm::new(segs, base).py_err(py)?;
+        Ok(PyArm { arm })
+    }
+
+    /// N, the number of segments.
+    #[getter]
+    fn segments(&self) -> usize {
+        self.n()
+    }
+
+    /// n_i per segment (list of N ints).
+    #[getter]
+    fn subsegments(&self) -> Vec<usize> {
+        self.arm.segments().iter().map(|s| s.subsegments).collect()
+    }
+
+    /// L_i per segment (m, list of N floats).
+    #[getter]
+    fn link_lengths(&self) -> Vec<f64> {
+        self.arm.segments().iter().map(|s| s.link_length).collect()
+    }
+
+    /// Joint limits (rad), shape (N, 2, 2): `[[lo1, hi1], [lo2, hi2]]` per segment.
+    #[getter]
+    fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let data = self
+            .arm
+            .segments()
+            .iter()
+            .flat_map(|s| {
+                [
+                    s.limits.lower[0],
+                    s.limits.upper[0],
+                    s.limits.lower[1],
+                    s.limits.upper[1],
+                ]
+            })
+            .collect();
+        output(py, data, vec![self.n(), 2, 2])
+    }
+
+    /// The base pose (4, 4).
+    #[getter]
+    fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        frame_out(py, self.arm.base())
+    }
+
+    /// 2N, the number of equivalent coordinates and of active angles.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.arm.dof()
+    }
+
+    /// 2 * sum(n_i), the number of revolute axes of the real arm.
+    #[getter]
+    fn axis_count(&self) -> usize {
+        self.arm.axis_count()
+    }
+
+    /// Length of the straight arm (m).
+    #[getter]
+    fn reach(&self) -> f64 {
+        self.arm.reach()
+    }
+
+    /// Equivalent-arm forward kinematics (eq. 6): q (2N,) -> (4, 4); (k, 2N) -> (k, 4, 4).
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let m = self.arm.dof();
+            let input = read(py, q, "q")?;
+            let batch = batch_shape(
+                py,
+                &input,
+                "q",
+                &[m],
+                "equivalent coordinates [beta_1, alpha_1, ...], rad",
+            )?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, m, 16, |i, o| {
+                write_frame(o, &arm.fk_unchecked(i))
+            });
+            output(py, out, with_shape(batch, &[4, 4]))
+        })
+    }
+
+    /// Real-arm forward kinematics from the active angles (eq. 1 + full chain):
+    /// theta (N, 2) -> (4, 4); (k, N, 2) -> (k, 4, 4).
+    fn fk_joints<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let n = self.n();
+            let input = read(py, theta, "theta")?;
+            let batch = batch_shape(
+                py,
+                &input,
+                "theta",
+                &[n, 2],
+                "active angles theta_i1, theta_i2, rad",
+            )?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, 2 * n, 16, |i, o| {
+                if let Ok(f) = arm.fk_joints(&pairs(i)) {
+                    write_frame(o, &f)
+                }
+            });
+            output(py, out, with_shape(batch, &[4, 4]))
+        })
+    }
+
+    /// Full-chain forward kinematics from all 2*sum(n_i) axis angles in
+    /// DH-table order: (2Nn,) -> (4, 4); (k, 2Nn) -> (k, 4, 4).
+    fn fk_chain<'py>(
+        &self,
+        py: Python<'py>,
+        angles: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let m = self.arm.axis_count();
+            let input = read(py, angles, "angles")?;
+            let batch = batch_shape(
+                py,
+                &input,
+                "angles",
+                &[m],
+                "one angle per axis in DH-table order, rad",
+            )?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, m, 16, |i, o| {
+                if let Ok(f) = arm.fk_chain(i) {
+                    write_frame(o, &f)
+                }
+            });
+            output(py, out, with_shape(batch, &[4, 4]))
+        })
+    }
+
+    /// The full chain the traditional way, one 4x4 DH product per axis
+    /// (eqs. 2-3): (2Nn,) -> (4, 4). A reference for checks and benchmarks.
+    fn fk_chain_dh<'py>(
+        &self,
+        py: Python<'py>,
+        angles: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let m = self.arm.axis_count();
+            let input = read(py, angles, "angles")?;
+            batch_shape(
+                py,
+                &input,
+                "angles",
+                &[m],
+                "one angle per axis in DH-table order, rad",
+            )?;
+            if input.shape.len() != 1 {
+                return Err(convert::raise(
+                    py,
+                    "ShapeError",
+                    format!("angles: expected shape ({m},), got {}", input.describe()),
+                ));
+            }
+            frame_out(py, &self.arm.fk_chain_dh(&input.data).py_err(py)?)
+        })
+    }
+
+    /// Base and every segment-end frame of the equivalent arm: q (2N,) -> (N+1, 4, 4).
+    fn segment_frames<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let q = read_single(py, q, "q", &[self.arm.dof()], "equivalent coordinates, rad")?;
+            frames_out(py, &self.arm.segment_frames(&q).py_err(py)?)
+        })
+    }
+
+    /// Base and every subsegment (link-end) frame of the real arm:
+    /// theta (N, 2) -> (1 + sum(n_i), 4, 4).
+    fn joint_frames<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
+            frames_out(py, &self.arm.joint_frames(&pairs(&t)).py_err(py)?)
+        })
+    }
+
+    /// Base and every segment-end frame of the real arm: theta (N, 2) -> (N+1, 4, 4).
+    fn real_segment_frames<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
+            frames_out(py, &self.arm.real_segment_frames(&pairs(&t)).py_err(py)?)
+        })
+    }
+
+    /// Jacobian of the equivalent arm (eqs. 7-12): q (2N,) -> (6, 2N); (k, 2N) -> (k, 6, 2N).
+    /// Rows: linear velocity of the end point, then angular velocity (world).
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let m = self.arm.dof();
+            let input = read(py, q, "q")?;
+            let batch = batch_shape(py, &input, "q", &[m], "equivalent coordinates, rad")?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, m, 6 * m, |i, o| {
+                let mut cols = vec![[0.0; 6]; m];
+                arm.jacobian_into(i, &mut cols);
+                write_jacobian(o, &cols)
+            });
+            output(py, out, with_shape(batch, &[6, m]))
+        })
+    }
+
+    /// Jacobian of the real arm's end frame with respect to the active angles:
+    /// theta (N, 2) -> (6, 2N); (k, N, 2) -> (k, 6, 2N). Regular at the straight pose.
+    fn joint_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let n = self.n();
+            let m = 2 * n;
+            let input = read(py, theta, "theta")?;
+            let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, m, 6 * m, |i, o| {
+                let mut cols = vec![[0.0; 6]; m];
+                arm.joint_jacobian_into(&pairs(i), &mut cols);
+                write_jacobian(o, &cols)
+            });
+            output(py, out, with_shape(batch, &[6, m]))
+        })
+    }
+
+    /// The real active angles from equivalent coordinates (eq. 24 + roll
+    /// correction): q (2N,) -> (N, 2); (k, 2N) -> (k, N, 2).
+    fn joint_angles<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let m = self.arm.dof();
+            let input = read(py, q, "q")?;
+            let batch = batch_shape(py, &input, "q", &[m], "equivalent coordinates, rad")?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, m, m, |i, o| {
+                let mut t = vec![[0.0; 2]; m / 2];
+                arm.joint_angles_into(i, &mut t);
+                o.copy_from_slice(t.as_flattened())
+            });
+            output(py, out, with_shape(batch, &[m / 2, 2]))
+        })
+    }
+
+    /// Equivalent coordinates of the real active angles (inverse of
+    /// `joint_angles`; beta_i = 0 locally at a straight segment):
+    /// theta (N, 2) -> (2N,); (k, N, 2) -> (k, 2N).
+    fn equivalent<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let n = self.n();
+            let input = read(py, theta, "theta")?;
+            let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
+            let arm = &self.arm;
+            let out = map_batch(py, &input.data, 2 * n, 2 * n, |i, o| {
+                arm.equivalent_into(&pairs(i), o)
+            });
+            output(py, out, with_shape(batch, &[2 * n]))
+        })
+    }
+
+    /// All 2*sum(n_i) axis angles in DH-table order from the active angles (eq. 1).
+    fn expand<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
+            let a = self.arm.expand(&pairs(&t)).py_err(py)?;
+            let len = a.len();
+            output(py, a, vec![len])
+        })
+    }
+
+    /// Raises `JointLimitError` (naming the joint, value and bounds) when
+    /// theta (N, 2) is outside the limits of eq. 28.
+    fn check_limits(&self, py: Python<'_>, theta: &Bound<'_, PyAny>) -> PyResult<()> {
+        let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
+        self.arm.check_limits(&pairs(&t)).py_err(py)
+    }
+
+    /// The DH table rows as tuples
+    /// `(segment, joint, axis, kind, active, a, alpha, d, theta_offset)`.
+    fn _dh_rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let rows: Vec<Bound<'py, PyTuple>> = self
+            .arm
+            .dh_table()
+            .iter()
+            .map(|r| {
+                let kind = match r.kind {
+                    hyperarm::AxisKind::Pitch => "pitch",
+                    hyperarm::AxisKind::Yaw => "yaw",
+                };
+                (
+                    r.segment,
+                    r.joint,
+                    r.axis,
+                    kind,
+                    r.active,
+                    r.a,
+                    r.alpha,
+                    r.d,
+                    r.theta_offset,
+                )
+                    .into_pyobject(py)
+            })
+            .collect::<PyResult<_>>()?;
+        PyList::new(py, rows)
+    }
+
+    /// The fixed transform from the world to DH frame 0 (4, 4).
+    fn dh_base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        frame_out(py, &self.arm.dh_base())
+    }
+
+    /// The fixed transform from the last DH frame to the end frame (4, 4).
+    fn dh_tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        frame_out(py, &self.arm.dh_tool())
+    }
+}
+
+fn read_single(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    core: &[usize],
+    what: &str,
+) -> PyResult<Vec<f64>> {
+    let input = read(py, obj, name)?;
+    let batch = batch_shape(py, &input, name, core, what)?;
+    if !batch.is_empty() {
+        let want = format!("{core:?}")
+            .replace('[', "(")
+            .replace(']', if core.len() == 1 { ",)" } else { ")" });
+        return Err(convert::raise(
+            py,
+            "ShapeError",
+            format!(
+                "{name}: expected shape {want} (one configuration), got {}",
+                input.describe()
+            ),
+        ));
+    }
+    Ok(input.data)
+}
+
+fn frame_out<'py>(py: Python<'py>, f: &Frame) -> PyResult<Bound<'py, PyAny>> {
+    let mut out = vec![0.0; 16];
+    write_frame(&mut out, f);
+    output(py, out, vec![4, 4])
+}
+
+fn frames_out<'py>(py: Python<'py>, frames: &[Frame]) -> PyResult<Bound<'py, PyAny>> {
+    let mut out = vec![0.0; 16 * frames.len()];
+    for (o, f) in out.chunks_exact_mut(16).zip(frames) {
+        write_frame(o, f);
+    }
+    output(py, out, vec![frames.len(), 4, 4])
+}
+
+/// The compiled core of hyperarm.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyArm>()?;
+    m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
+    m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -83,7 +83,7 @@ fn dh_rotation() -> Matrix3<f64> {
 /// are pitch then yaw, even joints yaw then pitch.
 #[inline]
 fn axis_kind(joint: usize, axis: usize) -> AxisKind {
-    if (joint % 2 == 0) == (axis == 0) {
+    if joint.is_multiple_of(2) == (axis == 0) {
         AxisKind::Pitch
     } else {
         AxisKind::Yaw
@@ -163,7 +163,12 @@ impl Arm {
     }
 
     fn check_angles(&self, angles: &[f64]) -> Result<()> {
-        check_vector("angles", angles, self.axis_count(), "one per axis, 2 * sum of subsegments")
+        check_vector(
+            "angles",
+            angles,
+            self.axis_count(),
+            "one per axis, 2 * sum of subsegments",
+        )
     }
 
     /// Forward kinematics of the full chain the traditional way (eqs. 2-3):

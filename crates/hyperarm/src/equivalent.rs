@@ -123,7 +123,12 @@ impl Arm {
         let mut f = *self.base();
         out.push(f);
         for (seg, qi) in self.segments().iter().zip(q.chunks_exact(2)) {
-            f = f.compose(&segment_transform(seg.subsegments, seg.link_length, qi[0], qi[1]));
+            f = f.compose(&segment_transform(
+                seg.subsegments,
+                seg.link_length,
+                qi[0],
+                qi[1],
+            ));
             out.push(f);
         }
         Ok(out)
@@ -157,7 +162,13 @@ impl Arm {
             let z = f.z_axis();
             let c_beta = -z.cross(&f.translation);
             let r_beta = f.rotation * rot_z_sc(sb, cb);
-            f = f.compose(&segment_transform_sc(seg.subsegments, seg.link_length, sb, cb, &s));
+            f = f.compose(&segment_transform_sc(
+                seg.subsegments,
+                seg.link_length,
+                sb,
+                cb,
+                &s,
+            ));
             // n parallel bend axes u; their moment about the segment end
             let un = r_beta.column(0) * seg.subsegments as f64;
             let c_alpha = r_beta * Vector3::new(0.0, -s.j_cos_sum, -s.j_sin_sum) * seg.link_length

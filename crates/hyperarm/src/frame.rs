@@ -28,7 +28,10 @@ impl Frame {
 
     /// A frame from a rotation and a translation.
     pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
-        Frame { rotation, translation }
+        Frame {
+            rotation,
+            translation,
+        }
     }
 
     /// `self * other`.

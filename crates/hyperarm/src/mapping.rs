@@ -52,7 +52,7 @@ pub fn local_equivalent(theta: [f64; 2]) -> (f64, f64) {
 /// coordinates `(beta', alpha)`.
 #[inline]
 pub fn segment_roll(n: usize, beta: f64, alpha: f64) -> f64 {
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         -beta
     } else {
         let (sb, cb) = beta.sin_cos();
@@ -74,7 +74,12 @@ impl Arm {
     /// [`Arm::joint_angles`] into a buffer, no checks.
     pub fn joint_angles_into(&self, q: &[f64], theta: &mut [[f64; 2]]) {
         let mut tau = 0.0;
-        for ((seg, qi), t) in self.segments().iter().zip(q.chunks_exact(2)).zip(theta.iter_mut()) {
+        for ((seg, qi), t) in self
+            .segments()
+            .iter()
+            .zip(q.chunks_exact(2))
+            .zip(theta.iter_mut())
+        {
             let beta = wrap_angle(qi[0] - tau);
             *t = active_angles(beta, qi[1]);
             tau = segment_roll(seg.subsegments, beta, qi[1]);

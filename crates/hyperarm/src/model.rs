@@ -127,7 +127,11 @@ impl Arm {
                 ));
             }
             if !s.link_length.is_finite() || s.link_length <= 0.0 {
-                return Err(Error::invalid(name("link_length"), s.link_length, "finite and > 0 m"));
+                return Err(Error::invalid(
+                    name("link_length"),
+                    s.link_length,
+                    "finite and > 0 m",
+                ));
             }
             for k in 0..2 {
                 let (lo, hi) = (s.limits.lower[k], s.limits.upper[k]);
@@ -151,16 +155,28 @@ impl Arm {
             axes += 2 * s.subsegments;
         }
         if axes > MAX_AXES {
-            return Err(Error::invalid("axes (2 * sum of subsegments)", axes, format!("<= {MAX_AXES}")));
+            return Err(Error::invalid(
+                "axes (2 * sum of subsegments)",
+                axes,
+                format!("<= {MAX_AXES}"),
+            ));
         }
         validate_base(&base)?;
-        Ok(Arm { segments, base, axes })
+        Ok(Arm {
+            segments,
+            base,
+            axes,
+        })
     }
 
     /// `segments` equal segments, base at the world origin.
     pub fn uniform(segments: usize, segment: Segment) -> Result<Self> {
         if segments > MAX_SEGMENTS {
-            return Err(Error::invalid("segments", segments, format!("<= {MAX_SEGMENTS}")));
+            return Err(Error::invalid(
+                "segments",
+                segments,
+                format!("<= {MAX_SEGMENTS}"),
+            ));
         }
         Arm::new(vec![segment; segments], Frame::identity())
     }
@@ -215,7 +231,12 @@ impl Arm {
 
     /// Checks a vector of equivalent coordinates `q = [beta_1, alpha_1, ...]`.
     pub fn check_q(&self, q: &[f64]) -> Result<()> {
-        crate::error::check_vector("q", q, self.dof(), &format!("2N, N = {}", self.segment_count()))
+        crate::error::check_vector(
+            "q",
+            q,
+            self.dof(),
+            &format!("2N, N = {}", self.segment_count()),
+        )
     }
 
     /// Checks a set of active angles `theta` (N pairs).
@@ -234,12 +255,12 @@ impl Arm {
     /// Checks that `theta` lies within the joint limits of eq. 28.
     pub fn check_limits(&self, theta: &[[f64; 2]]) -> Result<()> {
         for (i, (t, s)) in theta.iter().zip(&self.segments).enumerate() {
-            for k in 0..2 {
+            for (k, &v) in t.iter().enumerate() {
                 let (lo, hi) = (s.limits.lower[k], s.limits.upper[k]);
-                if !(t[k] >= lo && t[k] <= hi) {
+                if !(lo..=hi).contains(&v) {
                     return Err(Error::JointLimit {
                         field: format!("theta[{i}][{k}]"),
-                        value: t[k],
+                        value: v,
                         lower: lo,
                         upper: hi,
                     });
@@ -252,14 +273,23 @@ impl Arm {
 
 fn validate_base(base: &Frame) -> Result<()> {
     let r = &base.rotation;
-    if let Some(v) = r.iter().chain(base.translation.iter()).find(|v| !v.is_finite()) {
+    if let Some(v) = r
+        .iter()
+        .chain(base.translation.iter())
+        .find(|v| !v.is_finite())
+    {
         return Err(Error::invalid("base", v, "finite"));
     }
-    let err = (r.transpose() * r - nalgebra::Matrix3::identity()).abs().max();
+    let err = (r.transpose() * r - nalgebra::Matrix3::identity())
+        .abs()
+        .max();
     if err > 1e-9 || r.determinant() <= 0.0 {
         return Err(Error::invalid(
             "base rotation",
-            format!("a matrix with |R^T R - I| = {err:.1e}, det = {:.6}", r.determinant()),
+            format!(
+                "a matrix with |R^T R - I| = {err:.1e}, det = {:.6}",
+                r.determinant()
+            ),
             "a proper rotation (|R^T R - I| <= 1e-9, det = +1)",
         ));
     }

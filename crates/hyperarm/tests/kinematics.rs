@@ -11,7 +11,10 @@ fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 }
 
 fn reference() -> serde_json::Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/fk_vectors.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/fk_vectors.json"
+    );
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -86,9 +89,17 @@ fn reference_vectors_equivalent() {
     assert!(cases.len() >= 5);
     for case in cases {
         let arm = arm_of(case);
-        let q: Vec<f64> = case["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let q: Vec<f64> = case["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
         let end = arm.fk(&q).unwrap();
-        assert!(max_abs_diff(&end, &rows(&case["end_pose"])) < 1e-12, "{case}");
+        assert!(
+            max_abs_diff(&end, &rows(&case["end_pose"])) < 1e-12,
+            "{case}"
+        );
     }
 }
 
@@ -104,7 +115,9 @@ fn segment_by_products(n: usize, l: f64, beta: f64, alpha: f64) -> Frame {
 
 #[test]
 fn closed_form_sums_match_loops_down_to_zero() {
-    let mut alphas = vec![0.0, 1e-300, 1e-12, 1e-8, 1e-6, 1e-4, 1e-3, 0.01, 0.0249, 0.05, 0.3, 1.0, 2.0, 3.1];
+    let mut alphas = vec![
+        0.0, 1e-300, 1e-12, 1e-8, 1e-6, 1e-4, 1e-3, 0.01, 0.0249, 0.05, 0.3, 1.0, 2.0, 3.1,
+    ];
     alphas.extend(alphas.clone().iter().map(|a| -a));
     for n in [1usize, 2, 3, 5, 6, 7, 10, 31, 64, 256] {
         for &a in &alphas {
@@ -118,11 +131,23 @@ fn closed_form_sums_match_loops_down_to_zero() {
                 js += jf * (jf * a).sin();
             }
             let scale = (n * n) as f64;
-            assert!((s.sin_sum - ss).abs() < 1e-13 * scale, "n={n} a={a} sin {} vs {ss}", s.sin_sum);
+            assert!(
+                (s.sin_sum - ss).abs() < 1e-13 * scale,
+                "n={n} a={a} sin {} vs {ss}",
+                s.sin_sum
+            );
             assert!((s.cos_sum - sc).abs() < 1e-13 * scale, "n={n} a={a} cos");
             let scale3 = scale * n as f64;
-            assert!((s.j_cos_sum - jc).abs() < 1e-13 * scale3, "n={n} a={a} jcos {} vs {jc}", s.j_cos_sum);
-            assert!((s.j_sin_sum - js).abs() < 1e-13 * scale3, "n={n} a={a} jsin {} vs {js}", s.j_sin_sum);
+            assert!(
+                (s.j_cos_sum - jc).abs() < 1e-13 * scale3,
+                "n={n} a={a} jcos {} vs {jc}",
+                s.j_cos_sum
+            );
+            assert!(
+                (s.j_sin_sum - js).abs() < 1e-13 * scale3,
+                "n={n} a={a} jsin {} vs {js}",
+                s.j_sin_sum
+            );
             assert!((s.sin_n - (n as f64 * a).sin()).abs() < 1e-13 * n as f64);
         }
     }
@@ -210,7 +235,10 @@ fn roll_of_real_segment_frame() {
             let rel = e.rotation.transpose() * r.rotation;
             let tau = rel[(1, 0)].atan2(rel[(0, 0)]);
             let want = hyperarm::mapping::segment_roll(n, q[0], q[1]);
-            assert!(hyperarm::frame::wrap_angle(tau - want).abs() < 1e-12, "n={n}");
+            assert!(
+                hyperarm::frame::wrap_angle(tau - want).abs() < 1e-12,
+                "n={n}"
+            );
             assert!((rel[(2, 2)] - 1.0).abs() < 1e-12);
         }
     }
@@ -233,7 +261,10 @@ fn round_trips() {
                 let q = random_q(&mut rng, big_n, 0.36);
                 let q2 = arm.equivalent(&arm.joint_angles(&q).unwrap()).unwrap();
                 for (a, b) in q.iter().zip(&q2) {
-                    assert!(hyperarm::frame::wrap_angle(a - b).abs() < 1e-11, "{q:?} {q2:?}");
+                    assert!(
+                        hyperarm::frame::wrap_angle(a - b).abs() < 1e-11,
+                        "{q:?} {q2:?}"
+                    );
                 }
             }
         }
@@ -245,7 +276,9 @@ fn straight_pose_maps_to_zero_deterministically() {
     let arm = Arm::paper();
     let q = arm.equivalent(&[[0.0, 0.0]; 5]).unwrap();
     assert!(q.iter().all(|&x| x == 0.0));
-    let theta = arm.joint_angles(&[1.0, 0.0, -2.0, 0.0, 0.5, 0.0, 0.0, 0.0, 3.0, 0.0]).unwrap();
+    let theta = arm
+        .joint_angles(&[1.0, 0.0, -2.0, 0.0, 0.5, 0.0, 0.0, 0.0, 3.0, 0.0])
+        .unwrap();
     assert!(theta.iter().flatten().all(|x| x.abs() < 1e-300));
 }
 
@@ -253,7 +286,11 @@ fn pose_error(a: &Frame, b: &Frame) -> [f64; 6] {
     let dp = a.translation - b.translation;
     let dr = a.rotation * b.rotation.transpose();
     // small rotation vector of dR
-    let w = Vector3::new(dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]) * 0.5;
+    let w = Vector3::new(
+        dr[(2, 1)] - dr[(1, 2)],
+        dr[(0, 2)] - dr[(2, 0)],
+        dr[(1, 0)] - dr[(0, 1)],
+    ) * 0.5;
     [dp[0], dp[1], dp[2], w[0], w[1], w[2]]
 }
 
@@ -280,7 +317,11 @@ fn equivalent_jacobian_matches_central_differences() {
                 let d = pose_error(&arm.fk(&qp).unwrap(), &arm.fk(&qm).unwrap());
                 for r in 0..6 {
                     let fd = d[r] / (2.0 * h);
-                    assert!((fd - j[c][r]).abs() < 1e-7, "N={big_n} n={n} col {c} row {r}: {fd} vs {}", j[c][r]);
+                    assert!(
+                        (fd - j[c][r]).abs() < 1e-7,
+                        "N={big_n} n={n} col {c} row {r}: {fd} vs {}",
+                        j[c][r]
+                    );
                 }
             }
         }
@@ -308,7 +349,10 @@ fn joint_jacobian_matches_central_differences_and_chain_rule() {
                 let d = pose_error(&arm.fk_joints(&tp).unwrap(), &arm.fk_joints(&tm).unwrap());
                 for r in 0..6 {
                     let fd = d[r] / (2.0 * h);
-                    assert!((fd - j[c][r]).abs() < 1e-7, "N={big_n} n={n} col {c} row {r}");
+                    assert!(
+                        (fd - j[c][r]).abs() < 1e-7,
+                        "N={big_n} n={n} col {c} row {r}"
+                    );
                 }
             }
             // chain rule: position rows of J_theta equal those of J_q dq/dtheta
@@ -325,9 +369,15 @@ fn joint_jacobian_matches_central_differences_and_chain_rule() {
                     let qm = arm.equivalent(&tm).unwrap();
                     for r in 0..3 {
                         let v: f64 = (0..q.len())
-                            .map(|k| jq[k][r] * hyperarm::frame::wrap_angle(qp[k] - qm[k]) / (2.0 * h))
+                            .map(|k| {
+                                jq[k][r] * hyperarm::frame::wrap_angle(qp[k] - qm[k]) / (2.0 * h)
+                            })
                             .sum();
-                        assert!((v - j[c][r]).abs() < 1e-6, "chain rule col {c} row {r}: {v} vs {}", j[c][r]);
+                        assert!(
+                            (v - j[c][r]).abs() < 1e-6,
+                            "chain rule col {c} row {r}: {v} vs {}",
+                            j[c][r]
+                        );
                     }
                 }
             }
@@ -354,7 +404,10 @@ fn dh_table_shape_and_fk() {
 
 #[test]
 fn base_transform_moves_both_models() {
-    let base = Frame::new(hyperarm::frame::rot_z(0.7) * hyperarm::frame::rot_x(0.2), Vector3::new(1.0, -2.0, 0.5));
+    let base = Frame::new(
+        hyperarm::frame::rot_z(0.7) * hyperarm::frame::rot_x(0.2),
+        Vector3::new(1.0, -2.0, 0.5),
+    );
     let arm = Arm::paper().with_base(base).unwrap();
     let q = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
     let e = arm.fk(&q).unwrap();
@@ -375,21 +428,108 @@ fn expect_err(r: hyperarm::Result<Arm>, fragment: &str) {
 fn model_validation_names_field_value_and_rule() {
     let seg = Segment::paper();
     expect_err(Arm::uniform(0, seg), "segments must be >= 1, got 0");
-    expect_err(Arm::uniform(10_000, seg), "segments must be <= 256, got 10000");
-    expect_err(Arm::uniform(2, Segment { subsegments: 0, ..seg }), "segments[0].subsegments must be >= 1, got 0");
-    expect_err(Arm::uniform(2, Segment { subsegments: 1000, ..seg }), "subsegments must be <= 256, got 1000");
-    expect_err(Arm::uniform(2, Segment { link_length: 0.0, ..seg }), "link_length must be finite and > 0 m, got 0");
-    expect_err(Arm::uniform(2, Segment { link_length: -0.1, ..seg }), "got -0.1");
-    expect_err(Arm::uniform(2, Segment { link_length: f64::NAN, ..seg }), "got NaN");
-    expect_err(Arm::uniform(2, Segment { link_length: f64::INFINITY, ..seg }), "got inf");
-    let inverted = JointLimits { lower: [0.2, -0.2], upper: [0.1, 0.2] };
-    expect_err(Arm::uniform(2, Segment { limits: inverted, ..seg }), "limits.lower[0] must be <= the upper limit 0.1, got 0.2");
-    let nan = JointLimits { lower: [-0.2, f64::NAN], upper: [0.1, 0.2] };
-    expect_err(Arm::uniform(2, Segment { limits: nan, ..seg }), "limits.lower[1] must be finite, got NaN");
-    expect_err(Arm::uniform(2, Segment { limits: JointLimits::symmetric(2.0), ..seg }), "inside (-pi/2, pi/2)");
+    expect_err(
+        Arm::uniform(10_000, seg),
+        "segments must be <= 256, got 10000",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                subsegments: 0,
+                ..seg
+            },
+        ),
+        "segments[0].subsegments must be >= 1, got 0",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                subsegments: 1000,
+                ..seg
+            },
+        ),
+        "subsegments must be <= 256, got 1000",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                link_length: 0.0,
+                ..seg
+            },
+        ),
+        "link_length must be finite and > 0 m, got 0",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                link_length: -0.1,
+                ..seg
+            },
+        ),
+        "got -0.1",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                link_length: f64::NAN,
+                ..seg
+            },
+        ),
+        "got NaN",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                link_length: f64::INFINITY,
+                ..seg
+            },
+        ),
+        "got inf",
+    );
+    let inverted = JointLimits {
+        lower: [0.2, -0.2],
+        upper: [0.1, 0.2],
+    };
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                limits: inverted,
+                ..seg
+            },
+        ),
+        "limits.lower[0] must be <= the upper limit 0.1, got 0.2",
+    );
+    let nan = JointLimits {
+        lower: [-0.2, f64::NAN],
+        upper: [0.1, 0.2],
+    };
+    expect_err(
+        Arm::uniform(2, Segment { limits: nan, ..seg }),
+        "limits.lower[1] must be finite, got NaN",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                limits: JointLimits::symmetric(2.0),
+                ..seg
+            },
+        ),
+        "inside (-pi/2, pi/2)",
+    );
     let mut bad = Frame::identity();
     bad.rotation[(0, 0)] = 2.0;
-    expect_err(Arm::paper().with_base(bad), "base rotation must be a proper rotation");
+    expect_err(
+        Arm::paper().with_base(bad),
+        "base rotation must be a proper rotation",
+    );
     bad = Frame::identity();
     bad.translation[1] = f64::NAN;
     expect_err(Arm::paper().with_base(bad), "base must be finite");
@@ -403,8 +543,20 @@ fn input_validation() {
     let mut q = [0.0; 10];
     q[3] = f64::NAN;
     assert!(matches!(arm.fk(&q), Err(Error::NonFinite { index: 3, .. })));
-    assert!(arm.fk_joints(&[[0.0; 2]; 4]).unwrap_err().to_string().contains("expected (5, 2)"));
-    assert!(arm.fk_chain(&[0.0; 59]).unwrap_err().to_string().contains("expected 60 values"));
-    let e = arm.check_limits(&[[0.0, 0.0], [0.0, 0.3], [0.0; 2], [0.0; 2], [0.0; 2]]).unwrap_err();
-    assert!(e.to_string().starts_with("theta[1][1] = 0.3 rad is outside the joint limit"));
+    assert!(arm
+        .fk_joints(&[[0.0; 2]; 4])
+        .unwrap_err()
+        .to_string()
+        .contains("expected (5, 2)"));
+    assert!(arm
+        .fk_chain(&[0.0; 59])
+        .unwrap_err()
+        .to_string()
+        .contains("expected 60 values"));
+    let e = arm
+        .check_limits(&[[0.0, 0.0], [0.0, 0.3], [0.0; 2], [0.0; 2], [0.0; 2]])
+        .unwrap_err();
+    assert!(e
+        .to_string()
+        .starts_with("theta[1][1] = 0.3 rad is outside the joint limit"));
 }

@@ -1,0 +1,254 @@
+//! Conversions between numpy arrays and the core's slices, and the mapping of
+//! core errors to the Python exception classes of `hyperarm.errors`.
+
+use hyperarm::{Error, Frame};
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyAnyMethods;
+
+/// Raises the `hyperarm.errors` class `class` with `message`.
+pub fn raise(py: Python<'_>, class: &str, message: String) -> PyErr {
+    match py
+        .import("hyperarm.errors")
+        .and_then(|m| m.getattr(class))
+        .and_then(|cls| cls.call1((message.clone(),)))
+    {
+        Ok(exc) => PyErr::from_value(exc),
+        Err(_) => PyRuntimeError::new_err(message),
+    }
+}
+
+/// The Python exception class of each core error variant (one to one).
+pub fn error_class(e: &Error) -> &'static str {
+    match e {
+        Error::InvalidParameter { .. } => "InvalidParameterError",
+        Error::NonFinite { .. } => "NonFiniteError",
+        Error::ShapeMismatch { .. } => "ShapeError",
+        Error::JointLimit { .. } => "JointLimitError",
+        Error::Unreachable { .. } => "UnreachableError",
+        Error::NotConverged { .. } => "NotConvergedError",
+        _ => "HyperarmError",
+    }
+}
+
+/// A core error as the matching Python exception.
+pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
+    raise(py, error_class(&e), e.to_string())
+}
+
+/// Extension: `core_result.py_err(py)?`.
+pub trait IntoPyResult<T> {
+    /// Maps a core error to its Python exception.
+    fn py_err(self, py: Python<'_>) -> PyResult<T>;
+}
+
+impl<T> IntoPyResult<T> for Result<T, Error> {
+    fn py_err(self, py: Python<'_>) -> PyResult<T> {
+        self.map_err(|e| to_py(py, e))
+    }
+}
+
+/// Runs `f`, turning a Rust panic into `hyperarm.errors.InternalError`
+/// (a bug: the message asks for a report) instead of letting it cross into Python.
+pub fn guard<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_string());
+            Err(raise(
+                py,
+                "InternalError",
+                format!("internal error in hyperarm: {what}; please report this as a bug"),
+            ))
+        }
+    }
+}
+
+/// A float64 array read from any array-like, in C order.
+pub struct Input {
+    /// The entries, C order.
+    pub data: Vec<f64>,
+    /// The shape.
+    pub shape: Vec<usize>,
+}
+
+impl Input {
+    /// Number of leading (batch) dimensions when the trailing ones are `core`.
+    pub fn describe(&self) -> String {
+        format!("{:?}", self.shape)
+            .replace('[', "(")
+            .replace(']', if self.shape.len() == 1 { ",)" } else { ")" })
+    }
+}
+
+/// Reads `obj` as a float64 array. Accepts float and integer arrays of any
+/// memory layout (Fortran order, strided, read-only) and nested sequences;
+/// rejects other dtypes with `DTypeError` naming `name`.
+pub fn read(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Input> {
+    if let Ok(arr) = obj.cast::<PyArrayDyn<f64>>() {
+        let ro = arr.readonly();
+        let view = ro.as_array();
+        let shape = view.shape().to_vec();
+        let data = match view.as_slice() {
+            Some(s) => s.to_vec(),
+            None => view.iter().copied().collect(),
+        };
+        return Ok(Input { data, shape });
+    }
+    let np = py.import("numpy")?;
+    // dtype check for arrays of other types
+    if let Ok(dtype) = obj.getattr("dtype") {
+        let kind: String = dtype.getattr("kind")?.extract()?;
+        if !matches!(kind.as_str(), "f" | "i" | "u") {
+            let dname: String = dtype.getattr("name")?.extract()?;
+            return Err(raise(
+                py,
+                "DTypeError",
+                format!("{name}: expected a real (float64) array, got dtype {dname}"),
+            ));
+        }
+    }
+    let converted = np
+        .call_method1("asarray", (obj, np.getattr("float64")?))
+        .map_err(|e| {
+            raise(
+                py,
+                "DTypeError",
+                format!("{name}: expected an array of numbers, could not convert it ({e})"),
+            )
+        })?;
+    let arr = converted.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        raise(
+            py,
+            "DTypeError",
+            format!("{name}: expected an array of numbers"),
+        )
+    })?;
+    let ro = arr.readonly();
+    let view = ro.as_array();
+    Ok(Input {
+        shape: view.shape().to_vec(),
+        data: view.iter().copied().collect(),
+    })
+}
+
+/// Splits `input` into a batch of items of shape `core`: returns the batch
+/// shape (empty for a single item). Raises `ShapeError` naming `name`.
+pub fn batch_shape(
+    py: Python<'_>,
+    input: &Input,
+    name: &str,
+    core: &[usize],
+    what: &str,
+) -> PyResult<Vec<usize>> {
+    let nd = input.shape.len();
+    let ok = nd >= core.len() && nd <= core.len() + 1 && input.shape[nd - core.len()..] == *core;
+    if !ok {
+        let want = format!("{core:?}")
+            .replace('[', "(")
+            .replace(']', if core.len() == 1 { ",)" } else { ")" });
+        let batch = format!("{core:?}").replace('[', "(k, ").replace(']', ")");
+        return Err(raise(
+            py,
+            "ShapeError",
+            format!(
+                "{name}: expected shape {want} or {batch} ({what}), got {}",
+                input.describe()
+            ),
+        ));
+    }
+    if let Some(i) = input.data.iter().position(|v| !v.is_finite()) {
+        return Err(raise(
+            py,
+            "NonFiniteError",
+            format!(
+                "{name}[{}] must be finite, got {}",
+                flat_index(&input.shape, i),
+                input.data[i]
+            ),
+        ));
+    }
+    Ok(input.shape[..nd - core.len()].to_vec())
+}
+
+fn flat_index(shape: &[usize], mut i: usize) -> String {
+    let mut idx = vec![0; shape.len()];
+    for (d, &s) in shape.iter().enumerate().rev() {
+        if s > 0 {
+            idx[d] = i % s;
+            i /= s;
+        }
+    }
+    idx.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join("][")
+}
+
+/// A new numpy array of `shape` from C-order `data`.
+pub fn output<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    shape: Vec<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let arr = ArrayD::from_shape_vec(IxDyn(&shape), data).map_err(|e| {
+        raise(
+            py,
+            "InternalError",
+            format!("internal error in hyperarm: {e}; please report this as a bug"),
+        )
+    })?;
+    Ok(arr.into_pyarray(py).into_any())
+}
+
+/// Writes a frame as 16 row-major entries.
+#[inline]
+pub fn write_frame(out: &mut [f64], f: &Frame) {
+    for (chunk, row) in out.chunks_exact_mut(4).zip(f.to_rows()) {
+        chunk.copy_from_slice(&row);
+    }
+}
+
+/// Writes 2N Jacobian columns as a row-major (6, 2N) block.
+#[inline]
+pub fn write_jacobian(out: &mut [f64], cols: &[[f64; 6]]) {
+    let m = cols.len();
+    for (c, col) in cols.iter().enumerate() {
+        for r in 0..6 {
+            out[r * m + c] = col[r];
+        }
+    }
+}
+
+/// Reads a (4, 4) homogeneous transform.
+pub fn read_frame(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Frame> {
+    let input = read(py, obj, name)?;
+    if input.shape != [4, 4] {
+        return Err(raise(
+            py,
+            "ShapeError",
+            format!("{name}: expected shape (4, 4), got {}", input.describe()),
+        ));
+    }
+    let d = &input.data;
+    let mut rows = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            rows[i][j] = d[4 * i + j];
+        }
+    }
+    if rows[3] != [0.0, 0.0, 0.0, 1.0] {
+        return Err(raise(
+            py,
+            "InvalidParameterError",
+            format!("{name} last row must be [0, 0, 0, 1], got {:?}", rows[3]),
+        ));
+    }
+    Ok(Frame::from_rows(&rows))
+}

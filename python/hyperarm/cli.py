@@ -1,0 +1,126 @@
+"""The ``hyperarm`` command line.
+
+Each sub-command lives in ``hyperarm.commands.<name>`` and exposes
+``register(subparsers)``. Errors are printed as one line
+``hyperarm: error: ...`` on stderr with a documented exit code
+(``--debug`` shows the traceback):
+
+====  ===================================================
+code  meaning
+====  ===================================================
+0     success
+1     internal error (a bug: please report it)
+2     usage or input error (bad option, value, file content)
+3     planning failure (a node not reached, a target out of reach)
+4     I/O error (a file cannot be read or written)
+====  ===================================================
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import traceback
+from typing import Optional, Sequence
+
+from .errors import (
+    HyperarmError,
+    InputFileNotFoundError,
+    InternalError,
+    OutputError,
+    PlanningError,
+)
+
+EXIT_OK = 0
+EXIT_INTERNAL = 1
+EXIT_USAGE = 2
+EXIT_PLANNING = 3
+EXIT_IO = 4
+
+#: Sub-command modules, in the order ``--help`` lists them.
+COMMANDS = ["track", "dh_table", "fk", "urdf", "mjcf", "view", "animate", "bench"]
+
+
+class UsageError(HyperarmError, ValueError):
+    """A command-line usage error."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, no usage dump
+        where = self.prog[len("hyperarm") :].strip()
+        raise UsageError(f"{where}: {message}" if where else message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command."""
+    parser = _Parser(
+        prog="hyperarm",
+        description="Kinematics and trajectory planning of cable-driven segmented "
+        "hyper-redundant arms by kinematic equivalence.",
+    )
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMANDS:
+        try:
+            mod = importlib.import_module(f"hyperarm.commands.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"hyperarm.commands.{name}":
+                continue  # command not part of this build
+            raise
+        mod.register(sub)
+    return parser
+
+
+def exit_code(exc: BaseException) -> int:
+    """The documented exit code of an exception."""
+    if isinstance(exc, InternalError):
+        return EXIT_INTERNAL
+    if isinstance(exc, PlanningError):
+        return EXIT_PLANNING
+    if isinstance(exc, (InputFileNotFoundError, OutputError)):
+        return EXIT_IO
+    if isinstance(exc, HyperarmError):
+        return EXIT_USAGE
+    if isinstance(exc, OSError):
+        return EXIT_IO
+    return EXIT_INTERNAL
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Entry point of the ``hyperarm`` command."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if args.version:
+            from . import __version__
+
+            print(f"hyperarm {__version__}")
+            return EXIT_OK
+        if not getattr(args, "func", None):
+            parser.print_help()
+            return EXIT_USAGE
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        print("hyperarm: error: interrupted", file=sys.stderr)
+        return 130
+    except BaseException as exc:  # noqa: BLE001 - every failure becomes one line
+        if isinstance(exc, SystemExit):
+            return int(exc.code or 0) if isinstance(exc.code, int) else EXIT_USAGE
+        if debug:
+            traceback.print_exc()
+        code = exit_code(exc)
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if code == EXIT_INTERNAL and not isinstance(exc, InternalError):
+            msg = f"internal error ({type(exc).__name__}: {msg}); please report this as a bug"
+        elif isinstance(exc, OSError) and not isinstance(exc, HyperarmError):
+            msg = f"{exc.strerror or msg}: {exc.filename}" if exc.filename else msg
+        print(f"hyperarm: error: {msg}", file=sys.stderr)
+        return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Sub-commands of the ``hyperarm`` command line, one module each."""

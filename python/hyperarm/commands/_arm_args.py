@@ -1,0 +1,31 @@
+"""Options shared by the sub-commands that build an arm."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..arm import Arm
+
+
+def add_arm_options(p: argparse.ArgumentParser) -> None:
+    """Adds --segments, --subsegments, --link-length, --joint-limit-deg."""
+    g = p.add_argument_group("arm (default: the paper's 5 x 6 prototype)")
+    g.add_argument("--segments", type=int, default=None, metavar="N", help="number of segments")
+    g.add_argument(
+        "--subsegments", type=int, default=None, metavar="n", help="subsegments per segment"
+    )
+    g.add_argument("--link-length", type=float, default=None, metavar="L", help="link length (m)")
+    g.add_argument(
+        "--joint-limit-deg", type=float, default=None, metavar="DEG", help="axis limit (deg)"
+    )
+
+
+def arm_from_args(args: argparse.Namespace, base: dict | None = None) -> Arm:
+    """The arm the options describe, over the settings in ``base`` (if any)."""
+    kw = {"segments": 5, "subsegments": 6, "link_length": 0.1, "joint_limit_deg": 15.0}
+    kw.update(base or {})
+    for key in kw:
+        v = getattr(args, key, None)
+        if v is not None:
+            kw[key] = v
+    return Arm(**kw)

@@ -1,0 +1,78 @@
+"""The exception classes of hyperarm.
+
+Every error raised by hyperarm derives from :class:`HyperarmError`. Errors
+about the input also derive from :class:`ValueError` (or
+:class:`FileNotFoundError` for a missing file), so code that already catches
+those keeps working. Each class maps one-to-one to a variant of the Rust core's
+``Error`` enum, or to a check made by the Python layer.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "HyperarmError",
+    "InvalidParameterError",
+    "ShapeError",
+    "DTypeError",
+    "NonFiniteError",
+    "JointLimitError",
+    "ConfigError",
+    "InputFileNotFoundError",
+    "OutputError",
+    "PlanningError",
+    "UnreachableError",
+    "NotConvergedError",
+    "InternalError",
+]
+
+
+class HyperarmError(Exception):
+    """Base class of every hyperarm error."""
+
+
+class InvalidParameterError(HyperarmError, ValueError):
+    """A parameter breaks a rule; the message names the field, the value and the rule."""
+
+
+class ShapeError(HyperarmError, ValueError):
+    """An array has the wrong shape or number of entries."""
+
+
+class DTypeError(HyperarmError, ValueError):
+    """An array is not made of real numbers."""
+
+
+class NonFiniteError(HyperarmError, ValueError):
+    """An input holds NaN or an infinity."""
+
+
+class JointLimitError(HyperarmError, ValueError):
+    """A joint angle lies outside its limit (eq. 28 of the paper)."""
+
+
+class ConfigError(HyperarmError, ValueError):
+    """A task file or CSV file is malformed; the message names the file and the key."""
+
+
+class InputFileNotFoundError(HyperarmError, FileNotFoundError):
+    """An input file does not exist."""
+
+
+class OutputError(HyperarmError, OSError):
+    """An output file or folder cannot be written."""
+
+
+class PlanningError(HyperarmError):
+    """Planning failed: a node was not reached or a target is out of reach."""
+
+
+class UnreachableError(PlanningError):
+    """A target lies beyond what the arm can reach within its limits."""
+
+
+class NotConvergedError(PlanningError):
+    """An iterative solver stopped before meeting its tolerance."""
+
+
+class InternalError(HyperarmError):
+    """A bug in hyperarm; please report it with the message."""
