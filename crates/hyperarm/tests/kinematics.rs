@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, missing_docs)]
 //! Kinematics against the paper's equations, an independent implementation's
 //! reference vectors, and each other.
 

@@ -1,5 +1,5 @@
 //! Shared helpers of the integration tests: a seeded generator and arm builders.
-#![allow(dead_code)]
+#![allow(dead_code, missing_docs)]
 
 use hyperarm::{Arm, JointLimits, Segment};
 
