@@ -12,6 +12,8 @@
 //! - [`equivalent`]: the equivalent arm, eq. 5 in closed form, eq. 6, eqs. 7-12.
 //! - [`mapping`]: equivalent coordinates to real active angles (eqs. 20-24)
 //!   with the roll correction that makes the chain exact.
+//! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
+//!   Jacobian, motor commands, and joint angles from measured cable lengths.
 //!
 //! ```
 //! use hyperarm::Arm;
@@ -23,6 +25,7 @@
 //! assert!((eq.translation - real.translation).norm() < 1e-12);
 //! ```
 
+pub mod cables;
 pub mod chain;
 pub mod equivalent;
 pub mod error;
@@ -30,6 +33,9 @@ pub mod frame;
 pub mod mapping;
 pub mod model;
 
+pub use cables::{
+    CableFit, CableModel, CableRouting, CableSolveOptions, CableState, SegmentRouting,
+};
 pub use chain::{AxisKind, DhRow};
 pub use equivalent::{bend_sums, segment_transform, BendSums};
 pub use error::{Error, Result};
