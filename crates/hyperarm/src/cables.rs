@@ -147,6 +147,7 @@ impl CableRouting {
     }
 
     /// The angle of cable `m` of segment `i` (rad): `offset_i + 2 pi m / k`.
+    /// Panics if `i >= segments.len()`.
     pub fn hole_angle(&self, i: usize, m: usize) -> f64 {
         self.segments[i].offset + TAU * m as f64 / self.cables as f64
     }

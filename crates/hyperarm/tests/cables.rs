@@ -713,3 +713,18 @@ fn validation_names_field_value_and_rule() {
         assert!(CableModel::new(&short, CableRouting::with_cables(&short, k)).is_ok());
     }
 }
+
+#[test]
+fn inverse_recovers_bends_far_beyond_the_limits() {
+    // +-0.8 rad (46 deg) per axis, more than 3 times the paper's limit
+    let model = CableModel::default_for(&Arm::paper()).unwrap();
+    let mut rng = Rng(8);
+    for _ in 0..100 {
+        let theta = random_theta(&mut rng, 5, 0.8);
+        let l = model.cable_lengths(&theta).unwrap();
+        let fit = model.joint_angles_from_cables(&l).unwrap();
+        for (a, b) in fit.theta.iter().zip(&theta) {
+            assert!((a[0] - b[0]).abs() < 1e-10 && (a[1] - b[1]).abs() < 1e-10);
+        }
+    }
+}
