@@ -17,7 +17,8 @@ bash scripts/setup.sh test
 . .venv/bin/activate
 
 echo "== Python: lint"
-ruff check python tests examples
+ruff check .
+ruff format --check .
 
 echo "== Python: tests"
 set +e

@@ -1,6 +1,6 @@
 """Type stubs of the compiled core ``hyperarm._core`` (checked by mypy.stubtest)."""
 
-from typing import Any, Optional, Sequence, Union
+from typing import Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -56,4 +56,3 @@ class Arm:
     def _dh_rows(self) -> list[tuple[int, int, int, str, int, float, float, float, float]]: ...
     def dh_base(self) -> _F64: ...
     def dh_tool(self) -> _F64: ...
-
