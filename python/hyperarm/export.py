@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 import os
 import tempfile
-from typing import Optional, Union
+from typing import List, Optional, Union
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -78,9 +78,9 @@ def _v(xs) -> str:
     return " ".join(_f(x) for x in xs)
 
 
-def joint_names(arm) -> list:
+def joint_names(arm) -> List[str]:
     """The revolute joint names in chain order (the order of :meth:`Arm.expand`)."""
-    names = []
+    names: List[str] = []
     for i, n in enumerate(arm.subsegments, start=1):
         for j in range(1, n + 1):
             kinds = ("pitch", "yaw") if j % 2 == 1 else ("yaw", "pitch")

@@ -41,7 +41,7 @@ from __future__ import annotations
 import math
 import os
 import xml.etree.ElementTree as ET
-from typing import Optional
+from typing import Dict, List, Optional
 
 import numpy as np
 
@@ -208,8 +208,8 @@ class _Reader:
     # ---- structure -----------------------------------------------------
     def read(self) -> dict:
         links, joints = self.parse()
-        parent_joint = {}
-        children = {link: [] for link in links}
+        parent_joint: Dict[str, _Joint] = {}
+        children: Dict[str, List[_Joint]] = {link: [] for link in links}
         for j in joints.values():
             if j.child in parent_joint:
                 raise self.fail(
@@ -339,7 +339,8 @@ class _Reader:
                 f"the first universal joint ({pairs[0][0].name!r}, {pairs[0][1].name!r}) has "
                 "<mimic>: the first joint of the arm is the active joint of segment 1"
             )
-        seg_of, j_of = [], []  # segment (0-based) and joint in the segment (0-based) per pair
+        seg_of: List[int] = []  # segment (0-based) per pair
+        j_of: List[int] = []  # joint in the segment (0-based) per pair
         for act in active:
             if act:
                 seg_of.append(seg_of[-1] + 1 if seg_of else 0)
@@ -382,7 +383,7 @@ class _Reader:
                 f = np.eye(4)
             frames.append(f)
 
-        lengths = []
+        lengths: List[Optional[float]] = []
         for p, (a, b) in enumerate(pairs):
             last = p == len(pairs) - 1
             if last:
@@ -424,9 +425,9 @@ class _Reader:
 
         # eq. 1 and equal links per segment
         subsegments = [0] * nseg
-        link_length = [None] * nseg
+        link_length: List[Optional[float]] = [None] * nseg
         limits = np.zeros((nseg, 2, 2))
-        first_pair = {}
+        first_pair: Dict[int, int] = {}
         for p, (a, b) in enumerate(pairs):
             i = seg_of[p]
             subsegments[i] += 1
@@ -435,14 +436,15 @@ class _Reader:
                 limits[i, 0] = a.limit
                 limits[i, 1] = b.limit
             L = lengths[p]
+            L0 = link_length[i]
             if L is not None:
-                if link_length[i] is None:
+                if L0 is None:
                     link_length[i] = L
-                elif abs(L - link_length[i]) > TOL * max(1.0, link_length[i]):
+                elif abs(L - L0) > TOL * max(1.0, L0):
                     p0 = first_pair[i]
                     raise self.fail(
                         f"segment {i + 1}: the link after joint {b.name!r} is {L!r} m long but "
-                        f"the one after {pairs[p0][1].name!r} is {link_length[i]!r} m: all links "
+                        f"the one after {pairs[p0][1].name!r} is {L0!r} m: all links "
                         "of a segment have the same length"
                     )
             if j_of[p] == 0:
