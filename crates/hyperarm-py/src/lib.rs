@@ -2,6 +2,7 @@
 //!
 //! Conversions and error mapping only; every computation is the core's.
 
+mod cables;
 mod convert;
 
 use convert::{
@@ -17,7 +18,7 @@ const PARALLEL_FROM: usize = 256;
 
 /// Maps `f` over a batch of inputs of `in_len` values into outputs of
 /// `out_len` values, with the GIL released, in parallel for large batches.
-fn map_batch(
+pub(crate) fn map_batch(
     py: Python<'_>,
     data: &[f64],
     in_len: usize,
@@ -40,21 +41,23 @@ fn map_batch(
     out
 }
 
-fn pairs(flat: &[f64]) -> Vec<[f64; 2]> {
+pub(crate) fn pairs(flat: &[f64]) -> Vec<[f64; 2]> {
     flat.chunks_exact(2).map(|c| [c[0], c[1]]).collect()
 }
 
-fn with_shape(mut batch: Vec<usize>, core: &[usize]) -> Vec<usize> {
+pub(crate) fn with_shape(mut batch: Vec<usize>, core: &[usize]) -> Vec<usize> {
     batch.extend_from_slice(core);
     batch
 }
 
-/// The arm model: N segments of n_i subsegments (universal joint + link).
+/// The arm model: N segments of n_i subsegments (universal joint + link),
+/// with its drive-cable routing.
 ///
 /// All angles in rad, lengths in m. See the Python class `hyperarm.Arm`.
 #[pyclass(name = "Arm", module = "hyperarm._core", subclass, frozen)]
 pub struct PyArm {
     arm: Arm,
+    cables: hyperarm::CableModel,
 }
 
 /// Reads an int or float that may be given once or once per segment.
@@ -90,7 +93,7 @@ fn per_segment<'py, T: FromPyObjectOwned<'py> + Clone>(
 }
 
 impl PyArm {
-    fn n(&self) -> usize {
+    pub(crate) fn n(&self) -> usize {
         self.arm.segment_count()
     }
 }
@@ -105,7 +108,8 @@ impl PyArm {
     /// `joint_limits` (rad, shape (N, 2, 2): per segment `[[lo1, hi1], [lo2,
     /// hi2]]` for theta_i1 and theta_i2) overrides it. `base` is a 4x4 pose.
     #[new]
-    #[pyo3(signature = (segments=5, subsegments=None, link_length=None, joint_limit_deg=15.0, joint_limits=None, base=None))]
+    #[pyo3(signature = (segments=5, subsegments=None, link_length=None, joint_limit_deg=15.0, joint_limits=None, base=None, cables=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         segments: i64,
@@ -114,6 +118,7 @@ impl PyArm {
         joint_limit_deg: f64,
         joint_limits: Option<&Bound<'_, PyAny>>,
         base: Option<&Bound<'_, PyAny>>,
+        cables: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         if segments < 1 {
             return Err(convert::raise(
@@ -208,7 +213,8 @@ impl PyArm {
             Some(b) => read_frame(py, b, "base")?,
         };
         let arm = Arm::new(segs, base).py_err(py)?;
-        Ok(PyArm { arm })
+        let cables = cables::routing_from_py(py, &arm, cables)?;
+        Ok(PyArm { arm, cables })
     }
 
     /// N, the number of segments.
@@ -552,7 +558,7 @@ impl PyArm {
     }
 }
 
-fn read_single(
+pub(crate) fn read_single(
     py: Python<'_>,
     obj: &Bound<'_, PyAny>,
     name: &str,
