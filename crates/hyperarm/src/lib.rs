@@ -12,6 +12,9 @@
 //! - [`equivalent`]: the equivalent arm, eq. 5 in closed form, eq. 6, eqs. 7-12.
 //! - [`mapping`]: equivalent coordinates to real active angles (eqs. 20-24)
 //!   with the roll correction that makes the chain exact.
+//! - [`paths`]: the spatial arc of eqs. 25-27, lines and waypoints.
+//! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
+//! - [`timing`]: time scaling of the per-node joint trajectory for a fixed-rate controller.
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured cable lengths.
 //!
@@ -32,6 +35,9 @@ pub mod error;
 pub mod frame;
 pub mod mapping;
 pub mod model;
+pub mod paths;
+pub mod timing;
+pub mod tracking;
 
 pub use cables::{
     CableFit, CableModel, CableRouting, CableSolveOptions, CableState, SegmentRouting,
@@ -41,3 +47,8 @@ pub use equivalent::{bend_sums, segment_transform, BendSums};
 pub use error::{Error, Result};
 pub use frame::Frame;
 pub use model::{Arm, JointLimits, Segment, MAX_AXES, MAX_SEGMENTS, MAX_SUBSEGMENTS};
+pub use paths::{paper_arc, Arc, DirectionRule, Node};
+pub use tracking::{
+    track, ApproachOptions, Failure, Gains, Limits, NodeResult, RateSolver, SolverCoordinates,
+    Task, TrackOptions, TrackResult, Tracker,
+};

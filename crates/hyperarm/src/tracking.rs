@@ -1,0 +1,1317 @@
+//! Trajectory tracking by resolved rates on the equivalent arm (paper section
+//! IV, eqs. 13-19), verified on the real arm's full chain.
+//!
+//! Per Euler step (eq. 19) of length `dt`:
+//! 1. the end frame of the equivalent arm by the closed-form model (eq. 6),
+//! 2. the deviations `dp = p_t - p_e` (eq. 14) and
+//!    `dO = (a_e x a_t) / |a_e x a_t| phi` (eqs. 15-16, [`orientation_deviation`]),
+//! 3. the desired end velocity `K_p [dp; dO]` (eq. 13),
+//! 4. the rates `J^+ K_p [dp; dO]` (eqs. 17-18) by the pseudo-inverse or by
+//!    damped least squares ([`RateSolver`]),
+//! 5. `x += rates dt` and the joint limits ([`Limits`]).
+//!
+//! The solver's coordinates `x` are either the paper's `(beta_i, alpha_i)`
+//! ([`SolverCoordinates::Equivalent`], Jacobian of eqs. 7-12) or the real
+//! arm's active angles `(theta_i1, theta_i2)` ([`SolverCoordinates::Joint`],
+//! the chain-rule Jacobian, regular at the straight pose); both use the
+//! closed-form equivalent forward model. After every node the active angles
+//! are run through the full 2 * sum(n_i)-axis chain ([`Arm::fk_joints`]) and
+//! only that measurement decides whether the node was reached.
+//!
+//! [`Tracker`] holds every buffer a step needs: [`Tracker::step`] does not
+//! allocate, [`Tracker::track`] allocates once per call and per node result.
+
+use crate::error::{check_finite, Error, Result};
+use crate::frame::{wrap_angle, Frame};
+use crate::model::Arm;
+use crate::paths::{unit, Node, MAX_NODES};
+use nalgebra::{Matrix5, Matrix6, SymmetricEigen, Vector3, Vector5, Vector6};
+use std::f64::consts::PI;
+
+/// Largest number of Euler steps per node (`node_time / dt`) and of approach
+/// iterations.
+pub const MAX_ITERATIONS: usize = 10_000_000;
+
+/// Eigenvalues of `J J^T` below this fraction of the largest one are treated
+/// as zero by the pseudo-inverse (singular values below `1e-7` of the largest).
+pub const PINV_TOLERANCE: f64 = 1e-14;
+
+/// Tolerance (rad) of the joint-limit checks of the results: a real active
+/// angle counts as within its limit up to this much beyond it (round-off of
+/// the mapping).
+pub const LIMIT_TOLERANCE: f64 = 1e-12;
+
+/// Which variables the resolved-rate loop integrates (eq. 19).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolverCoordinates {
+    /// The real arm's active angles `theta = (theta_i1, theta_i2)`, N pairs
+    /// stored flat. Forward model: the closed-form equivalent arm of
+    /// `Arm::equivalent(theta)`; Jacobian: [`Arm::joint_jacobian`] (chain
+    /// rule). Regular at the straight pose, so the approach from the straight
+    /// arm converges (NOTES.md section 6). The default.
+    #[default]
+    Joint,
+    /// The paper's equivalent coordinates `q = (beta_i, alpha_i)`; Jacobian
+    /// [`Arm::jacobian`] (eqs. 7-12). Its beta columns vanish at `alpha_i = 0`,
+    /// so it stalls from the straight pose (NOTES.md section 6): start it from
+    /// a bent pose ([`TrackOptions::start`]).
+    Equivalent,
+}
+
+/// Which end-velocity components the rates must produce.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Task {
+    /// 5 rows: the linear velocity and the two angular components
+    /// perpendicular to the end axis `a_e`. The roll about `a_e` is free, as
+    /// the paper tracks the direction only (section IV.A). This leaves the arm
+    /// one more redundant degree of freedom than [`Task::Full`] and is the same
+    /// for the equivalent and the real end frame (which differ by a roll about
+    /// `a_e`, NOTES.md section 4). The default.
+    #[default]
+    Pointing,
+    /// 6 rows, as printed in eqs. 17-18: linear and angular velocity, with
+    /// `dO` of eq. 15 (no component along `a_e`), so the roll rate is
+    /// commanded to zero. At the straight pose the roll row of the Jacobian is
+    /// zero (no axis turns about the arm's own axis): the pseudo-inverse
+    /// truncates it, damped least squares damps it.
+    Full,
+}
+
+/// How the joint rates are resolved from the desired end velocity (eq. 18).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RateSolver {
+    /// `J^+ = J^T (J J^T)^+`, the Moore-Penrose pseudo-inverse of eq. 18, by
+    /// the eigen-decomposition of `J J^T`; eigenvalues below
+    /// [`PINV_TOLERANCE`] times the largest are dropped.
+    PseudoInverse,
+    /// Damped least squares with a constant damping `lambda` (>= 0, in the
+    /// task's units: m for the position rows, rad for the angular rows):
+    /// `J^T (J J^T + lambda^2 I)^-1` by Cholesky (falls back to the
+    /// pseudo-inverse if `J J^T + lambda^2 I` is not positive definite, i.e.
+    /// `lambda = 0` at a singularity).
+    DampedLeastSquares {
+        /// `lambda` (>= 0, finite).
+        damping: f64,
+    },
+    /// Damped least squares with the damping of Maciejewski and Chiaverini:
+    /// `lambda^2 = max_damping^2 (1 - (sigma_min / threshold)^2)` while the
+    /// smallest singular value `sigma_min` of the task Jacobian is below
+    /// `threshold`, else 0 (the exact pseudo-inverse away from singularities).
+    AdaptiveDamping {
+        /// Largest damping, at `sigma_min = 0` (>= 0, finite).
+        max_damping: f64,
+        /// Singular value below which damping starts (> 0, finite).
+        threshold: f64,
+    },
+}
+
+/// Which joint limits the loop enforces at every step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Limits {
+    /// The exact per-axis limits of eq. 28 on the real active angles: in
+    /// [`SolverCoordinates::Joint`] `theta` is clamped into its box; in
+    /// [`SolverCoordinates::Equivalent`] `q` is mapped to `theta`
+    /// ([`Arm::joint_angles`]), clamped, and mapped back. The default.
+    #[default]
+    Exact,
+    /// The paper's box of eq. 29 on the equivalent coordinates only:
+    /// `0 <= alpha_i <= acos(cos(l1) cos(l2))` (21.09 deg for +-15 deg),
+    /// `beta_i` in `(-pi, pi]`. A negative `alpha_i` is reflected
+    /// (`alpha -> -alpha`, `beta_i += pi`, `beta_{i+1} -= pi`: the same arm)
+    /// rather than clamped to 0. This box contains points whose real joints
+    /// exceed eq. 28 (NOTES.md section 5); [`TrackResult::limit_violations`]
+    /// counts the nodes where that happened.
+    Eq29,
+}
+
+/// The proportional gains of eq. 13, `K_p = diag(position I3, direction I3)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gains {
+    /// Gain on the position deviation (1/s, > 0).
+    pub position: f64,
+    /// Gain on the direction deviation (1/s, > 0).
+    pub direction: f64,
+}
+
+impl Gains {
+    /// The same gain on position and direction.
+    pub fn uniform(k: f64) -> Self {
+        Gains {
+            position: k,
+            direction: k,
+        }
+    }
+}
+
+/// The approach from the start pose to the first node: the same loop with its
+/// own gains, step and solver, until the tolerance is met, the loop stalls, or
+/// `max_iterations` steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ApproachOptions {
+    /// Gains (1/s).
+    pub gains: Gains,
+    /// Euler step (s).
+    pub dt: f64,
+    /// Iteration cap, 1..=[`MAX_ITERATIONS`].
+    pub max_iterations: usize,
+    /// Rate solver.
+    pub solver: RateSolver,
+}
+
+impl Default for ApproachOptions {
+    /// `K_p = 5`, `dt = 0.01 s`, at most 20 000 iterations, damped least squares
+    /// with `lambda = 0.01` (NOTES.md section 6: converged from the straight
+    /// pose in ~700 steps).
+    fn default() -> Self {
+        ApproachOptions {
+            gains: Gains::uniform(5.0),
+            dt: 0.01,
+            max_iterations: 20_000,
+            solver: RateSolver::DampedLeastSquares { damping: 0.01 },
+        }
+    }
+}
+
+/// Settings of [`track`]; `TrackOptions::default()` is the paper scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackOptions {
+    /// Solver coordinates (default [`SolverCoordinates::Joint`]).
+    pub coordinates: SolverCoordinates,
+    /// Task rows (default [`Task::Pointing`]).
+    pub task: Task,
+    /// Rate solver of the node-to-node tracking (default: damped least
+    /// squares, `lambda = 1e-4`).
+    pub solver: RateSolver,
+    /// Joint limits (default [`Limits::Exact`]).
+    pub limits: Limits,
+    /// Gains of the node-to-node tracking (default 100 1/s on both).
+    pub gains: Gains,
+    /// Euler step (s, default 1e-3).
+    pub dt: f64,
+    /// Time budget per node (s, >= dt, default 0.1 as in the paper): at most
+    /// `node_time / dt` steps per node (100 by default).
+    pub node_time: f64,
+    /// Stop a node's steps as soon as the model errors are within half the
+    /// tolerances, instead of spending the whole `node_time` (default false:
+    /// the paper's fixed time per node).
+    pub stop_at_tolerance: bool,
+    /// A node is reached when the full-chain position error is at most this
+    /// (m, > 0, default 1e-6 = 0.001 mm, ten times tighter than the paper's
+    /// 0.01 mm).
+    pub tol_pos: f64,
+    /// ... and the full-chain direction error at most this (rad, > 0,
+    /// default 1e-4 deg, ten times tighter than the paper's 0.001 deg).
+    pub tol_dir: f64,
+    /// Start pose as real active angles (N pairs, within eq. 28, finite);
+    /// `None` is the straight arm (default).
+    pub start: Option<Vec<[f64; 2]>>,
+    /// The approach to the first node.
+    pub approach: ApproachOptions,
+    /// Do not let a limit stall the loop (default true). A coordinate that
+    /// sits at its limit and that the rates drive further out is taken out of
+    /// the solve and the task re-solved with the others, so they do the task
+    /// instead of fighting the clamp:
+    /// - `Joint` with `Exact`, `Equivalent` with `Eq29` (the box is in the
+    ///   solver's coordinates): its Jacobian column is removed;
+    /// - `Equivalent` with `Exact` (the box is on `theta(q)`): the gradient
+    ///   `d theta_k / d q` of the saturated real angle becomes a constraint and
+    ///   the task is solved in its null space.
+    ///
+    /// With false the limits are enforced by clamping alone, which stalls
+    /// near the limits (on the paper arc with `a_t = +x`, 85 of 101 nodes miss
+    /// the default tolerance).
+    pub release_saturated: bool,
+}
+
+impl Default for TrackOptions {
+    fn default() -> Self {
+        TrackOptions {
+            coordinates: SolverCoordinates::Joint,
+            task: Task::Pointing,
+            solver: RateSolver::DampedLeastSquares { damping: 1e-4 },
+            limits: Limits::Exact,
+            gains: Gains::uniform(100.0),
+            dt: 1e-3,
+            node_time: 0.1,
+            stop_at_tolerance: false,
+            tol_pos: 1e-6,
+            tol_dir: 1e-4f64.to_radians(),
+            start: None,
+            approach: ApproachOptions::default(),
+            release_saturated: true,
+        }
+    }
+}
+
+fn positive(field: &str, v: f64, unit: &str) -> Result<()> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(Error::invalid(field, v, format!("finite and > 0 {unit}")));
+    }
+    Ok(())
+}
+
+fn check_gains(field: &str, g: &Gains) -> Result<()> {
+    positive(&format!("{field}.position"), g.position, "1/s")?;
+    positive(&format!("{field}.direction"), g.direction, "1/s")
+}
+
+fn check_solver(field: &str, s: &RateSolver) -> Result<()> {
+    match *s {
+        RateSolver::PseudoInverse => Ok(()),
+        RateSolver::DampedLeastSquares { damping } => {
+            if !damping.is_finite() || damping < 0.0 {
+                return Err(Error::invalid(
+                    format!("{field}.damping"),
+                    damping,
+                    "finite and >= 0",
+                ));
+            }
+            Ok(())
+        }
+        RateSolver::AdaptiveDamping {
+            max_damping,
+            threshold,
+        } => {
+            if !max_damping.is_finite() || max_damping < 0.0 {
+                return Err(Error::invalid(
+                    format!("{field}.max_damping"),
+                    max_damping,
+                    "finite and >= 0",
+                ));
+            }
+            positive(&format!("{field}.threshold"), threshold, "")
+        }
+    }
+}
+
+fn check_iterations(field: &str, n: usize) -> Result<()> {
+    if n == 0 || n > MAX_ITERATIONS {
+        return Err(Error::invalid(field, n, format!("in 1..={MAX_ITERATIONS}")));
+    }
+    Ok(())
+}
+
+impl TrackOptions {
+    /// The number of Euler steps per node, `node_time / dt` rounded (to the
+    /// nearest integer when within 1e-9 of it, else up).
+    pub fn steps_per_node(&self) -> usize {
+        let r = self.node_time / self.dt;
+        let s = if (r - r.round()).abs() <= 1e-9 * r.max(1.0) {
+            r.round()
+        } else {
+            r.ceil()
+        };
+        if s.is_finite() && s >= 1.0 {
+            s as usize
+        } else {
+            1
+        }
+    }
+
+    /// Checks every option against `arm`; errors name the field, the value and
+    /// the rule ("dt must be finite and > 0 s, got 0").
+    pub fn validate(&self, arm: &Arm) -> Result<()> {
+        check_gains("gains", &self.gains)?;
+        check_solver("solver", &self.solver)?;
+        positive("dt", self.dt, "s")?;
+        if !self.node_time.is_finite() || self.node_time < self.dt {
+            return Err(Error::invalid(
+                "node_time",
+                self.node_time,
+                format!("finite and >= dt = {} s", self.dt),
+            ));
+        }
+        let r = self.node_time / self.dt;
+        if r.is_nan() || r > MAX_ITERATIONS as f64 {
+            return Err(Error::invalid(
+                "node_time",
+                self.node_time,
+                format!("<= {MAX_ITERATIONS} * dt (at most {MAX_ITERATIONS} steps per node)"),
+            ));
+        }
+        positive("tol_pos", self.tol_pos, "m")?;
+        positive("tol_dir", self.tol_dir, "rad")?;
+        check_gains("approach.gains", &self.approach.gains)?;
+        positive("approach.dt", self.approach.dt, "s")?;
+        check_iterations("approach.max_iterations", self.approach.max_iterations)?;
+        check_solver("approach.solver", &self.approach.solver)?;
+        if let Some(start) = &self.start {
+            arm.check_theta(start).map_err(|e| rename(e, "start"))?;
+            arm.check_limits(start).map_err(|e| rename(e, "start"))?;
+        }
+        Ok(())
+    }
+}
+
+/// Renames the field of an error from `theta` to `name`.
+fn rename(e: Error, name: &str) -> Error {
+    match e {
+        Error::ShapeMismatch {
+            expected, actual, ..
+        } => Error::ShapeMismatch {
+            field: name.to_string(),
+            expected,
+            actual,
+        },
+        Error::NonFinite { index, value, .. } => Error::NonFinite {
+            field: name.to_string(),
+            index,
+            value,
+        },
+        Error::JointLimit {
+            field,
+            value,
+            lower,
+            upper,
+        } => Error::JointLimit {
+            field: field.replacen("theta", name, 1),
+            value,
+            lower,
+            upper,
+        },
+        other => other,
+    }
+}
+
+/// A unit vector perpendicular to the unit vector `a`, chosen
+/// deterministically: `a x e_k / |a x e_k|` with `e_k` the world axis least
+/// aligned with `a` (the first one on ties). For `a = +z` it is `+y`.
+pub fn perpendicular_axis(a: &Vector3<f64>) -> Vector3<f64> {
+    let m = a.map(f64::abs);
+    let k = if m[0] <= m[1] && m[0] <= m[2] {
+        0
+    } else if m[1] <= m[2] {
+        1
+    } else {
+        2
+    };
+    let mut e = Vector3::zeros();
+    e[k] = 1.0;
+    let c = a.cross(&e);
+    let n = c.norm();
+    if n > 0.0 {
+        c / n
+    } else {
+        Vector3::y()
+    }
+}
+
+/// Eqs. 15-16: the direction deviation `dO = (a_e x a_t) / |a_e x a_t| phi`
+/// and the angle `phi` between the unit vectors `a_e` and `a_t`.
+///
+/// `phi = atan2(|a_e x a_t|, a_e . a_t)`, which is accurate near 0 and pi
+/// (eq. 16's `acos` is not). At `phi = 0` the deviation is zero. When the cross
+/// product vanishes with `a_e . a_t < 0` (`phi = pi`, opposite directions),
+/// every axis perpendicular to `a_e` turns `a_e` onto `a_t`:
+/// [`perpendicular_axis`]`(a_e)` is used. Never NaN for finite input.
+pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    let c = a_e.cross(a_t);
+    let s = c.norm();
+    let d = a_e.dot(a_t);
+    let phi = s.atan2(d);
+    if s > 1e-300 && s.is_finite() {
+        (c * (phi / s), phi)
+    } else if d < 0.0 {
+        (perpendicular_axis(a_e) * PI, PI)
+    } else {
+        (Vector3::zeros(), 0.0)
+    }
+}
+
+/// The angle between two unit vectors (rad), `atan2(|a x b|, a . b)`.
+pub fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.cross(b).norm().atan2(a.dot(b))
+}
+
+/// Errors of the equivalent model at the start of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepErrors {
+    /// `|p_t - p_e|` (m).
+    pub pos_err: f64,
+    /// `phi`, the angle between `a_e` and `a_t` (rad).
+    pub dir_err: f64,
+}
+
+/// The result of one node, measured on the full chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeResult {
+    /// The target.
+    pub target: Node,
+    /// Equivalent coordinates `[beta_1, alpha_1, ..., beta_N, alpha_N]` (rad).
+    pub q: Vec<f64>,
+    /// Real active angles `[theta_i1, theta_i2]` per segment (rad).
+    pub theta: Vec<[f64; 2]>,
+    /// End position of the full chain driven by `theta` (m).
+    pub position: Vector3<f64>,
+    /// End z-axis of the full chain (unit).
+    pub direction: Vector3<f64>,
+    /// `|position - p_t|` (m).
+    pub pos_err: f64,
+    /// Angle between `direction` and `a_t` (rad).
+    pub dir_err: f64,
+    /// Euler steps spent on this node.
+    pub iterations: usize,
+    /// Whether `pos_err <= tol_pos` and `dir_err <= tol_dir`.
+    pub reached: bool,
+    /// Whether every real active angle lies within eq. 28 (up to
+    /// [`LIMIT_TOLERANCE`]).
+    pub within_limits: bool,
+}
+
+/// A node that failed, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Node index (0-based).
+    pub node: usize,
+    /// Full-chain position error (m).
+    pub pos_err: f64,
+    /// Full-chain direction error (rad).
+    pub dir_err: f64,
+    /// Why, with figures.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "node {}: position error {:.3e} m, direction error {:.3e} rad: {}",
+            self.node, self.pos_err, self.dir_err, self.reason
+        )
+    }
+}
+
+/// Everything [`track`] measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackResult {
+    /// One entry per node, in path order.
+    pub nodes: Vec<NodeResult>,
+    /// Euler steps of the approach to the first node.
+    pub approach_iterations: usize,
+    /// Whether the approach met the tolerance (by the equivalent model).
+    pub approach_converged: bool,
+    /// Number of nodes where a real active angle is outside eq. 28. Always 0
+    /// with [`Limits::Exact`]; with [`Limits::Eq29`] this is the eq. 29 report.
+    pub limit_violations: usize,
+    /// Whether every real joint of every node is within eq. 28.
+    pub all_within_limits: bool,
+    /// Failed nodes (not reached, out of reach, outside the joint limits).
+    pub failures: Vec<Failure>,
+    /// No failures: every node reached within tolerance on the full chain,
+    /// every real joint within eq. 28.
+    pub ok: bool,
+    /// The time budget per node (s); node i is at `t = i * node_time`.
+    pub node_time: f64,
+    /// Euler steps, approach included.
+    pub total_iterations: usize,
+}
+
+impl TrackResult {
+    /// Largest full-chain position error over the nodes (m).
+    pub fn max_pos_err(&self) -> f64 {
+        self.nodes.iter().map(|n| n.pos_err).fold(0.0, f64::max)
+    }
+    /// Largest full-chain direction error over the nodes (rad).
+    pub fn max_dir_err(&self) -> f64 {
+        self.nodes.iter().map(|n| n.dir_err).fold(0.0, f64::max)
+    }
+    /// Mean full-chain position error (m).
+    pub fn mean_pos_err(&self) -> f64 {
+        self.nodes.iter().map(|n| n.pos_err).sum::<f64>() / self.nodes.len().max(1) as f64
+    }
+    /// Mean full-chain direction error (rad).
+    pub fn mean_dir_err(&self) -> f64 {
+        self.nodes.iter().map(|n| n.dir_err).sum::<f64>() / self.nodes.len().max(1) as f64
+    }
+    /// The real active angles of every node, flattened per node
+    /// (`[theta_1_1, theta_1_2, ..., theta_N_2]`), e.g. for [`crate::timing`].
+    pub fn theta_rows(&self) -> Vec<Vec<f64>> {
+        self.nodes
+            .iter()
+            .map(|n| n.theta.as_flattened().to_vec())
+            .collect()
+    }
+}
+
+/// Solves `(A + damping) y = e` for the task Jacobian columns `tcols` (first
+/// `$m` entries used, columns with `free[k] == false` left out) and writes the
+/// rates `rate_k = tcol_k . y` (0 for fixed columns).
+macro_rules! solve_rates {
+    ($name:ident, $mat:ty, $vec:ty, $m:expr) => {
+        fn $name(
+            tcols: &[[f64; 6]],
+            free: &[bool],
+            e: &[f64; 6],
+            solver: &RateSolver,
+            rate: &mut [f64],
+        ) {
+            let mut a = <$mat>::zeros();
+            for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
+                for r in 0..$m {
+                    for c in 0..=r {
+                        a[(r, c)] += t[r] * t[c];
+                    }
+                }
+            }
+            for r in 0..$m {
+                for c in 0..r {
+                    a[(c, r)] = a[(r, c)];
+                }
+            }
+            let rhs = <$vec>::from_fn(|r, _| e[r]);
+            let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
+                // damping2 = Some((max_damping, threshold)): adaptive damping
+                let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
+                    return <$vec>::zeros();
+                };
+                let mu = &eig.eigenvalues;
+                let mu_max = mu.max().max(0.0);
+                let l2 = match damping2 {
+                    Some((lmax, thr)) => {
+                        let smin = mu.min().max(0.0).sqrt();
+                        if smin < thr {
+                            lmax * lmax * (1.0 - (smin / thr).powi(2))
+                        } else {
+                            0.0
+                        }
+                    }
+                    None => 0.0,
+                };
+                let cut = PINV_TOLERANCE * mu_max;
+                let mut y = <$vec>::zeros();
+                for i in 0..$m {
+                    let d = mu[i] + l2;
+                    if d > cut && d > 0.0 {
+                        let v = eig.eigenvectors.column(i);
+                        y += v * (v.dot(&rhs) / d);
+                    }
+                }
+                y
+            };
+            let y = match *solver {
+                RateSolver::PseudoInverse => eig_solve(a, None),
+                RateSolver::DampedLeastSquares { damping } => {
+                    let mut ad = a;
+                    for r in 0..$m {
+                        ad[(r, r)] += damping * damping;
+                    }
+                    match ad.cholesky() {
+                        Some(ch) => ch.solve(&rhs),
+                        None => eig_solve(a, None),
+                    }
+                }
+                RateSolver::AdaptiveDamping {
+                    max_damping,
+                    threshold,
+                } => eig_solve(a, Some((max_damping, threshold))),
+            };
+            for ((r, t), f) in rate.iter_mut().zip(tcols).zip(free) {
+                *r = if *f {
+                    (0..$m).map(|i| t[i] * y[i]).sum()
+                } else {
+                    0.0
+                };
+            }
+        }
+    };
+}
+
+solve_rates!(solve_rates5, Matrix5<f64>, Vector5<f64>, 5);
+solve_rates!(solve_rates6, Matrix6<f64>, Vector6<f64>, 6);
+
+/// The resolved-rate loop with its buffers, for one arm and one set of
+/// options. Build it once; [`Tracker::step`] then runs without allocating.
+#[derive(Debug, Clone)]
+pub struct Tracker<'a> {
+    arm: &'a Arm,
+    options: TrackOptions,
+    /// Jacobian columns in the solver's coordinates.
+    cols: Vec<[f64; 6]>,
+    /// Task-space columns (5 or 6 rows used).
+    tcols: Vec<[f64; 6]>,
+    theta: Vec<[f64; 2]>,
+    q: Vec<f64>,
+    rate: Vec<f64>,
+    free: Vec<bool>,
+    /// Equivalent coordinates with exact limits: `d theta / d q` (2N x 2N, row
+    /// major), orthonormal rows spanning the gradients of the saturated real
+    /// angles, projected task columns, and scratch for the differences.
+    dtheta: Vec<f64>,
+    basis: Vec<f64>,
+    pcols: Vec<[f64; 6]>,
+    q_probe: Vec<f64>,
+    theta_probe: Vec<[f64; 2]>,
+    theta_now: Vec<[f64; 2]>,
+    saturated: Vec<bool>,
+    constrain: bool,
+    /// Box of the solver's coordinates used to release saturated joints.
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    saturable: bool,
+    /// `alpha_max` of eq. 29 per segment.
+    alpha_max: Vec<f64>,
+    /// Frame of the last evaluation.
+    frame: Frame,
+}
+
+/// The gains, step and solver of one phase (approach or tracking).
+#[derive(Debug, Clone, Copy)]
+struct Phase {
+    gains: Gains,
+    dt: f64,
+    solver: RateSolver,
+}
+
+impl<'a> Tracker<'a> {
+    /// Validates `options` against `arm` and allocates the buffers.
+    pub fn new(arm: &'a Arm, options: TrackOptions) -> Result<Self> {
+        options.validate(arm)?;
+        let n = arm.segment_count();
+        let dof = arm.dof();
+        let mut lower = vec![f64::NEG_INFINITY; dof];
+        let mut upper = vec![f64::INFINITY; dof];
+        let alpha_max: Vec<f64> = arm
+            .segments()
+            .iter()
+            .map(|s| s.limits.alpha_max_eq29())
+            .collect();
+        let saturable = match (options.coordinates, options.limits) {
+            (SolverCoordinates::Joint, Limits::Exact) => {
+                for (i, s) in arm.segments().iter().enumerate() {
+                    for k in 0..2 {
+                        lower[2 * i + k] = s.limits.lower[k];
+                        upper[2 * i + k] = s.limits.upper[k];
+                    }
+                }
+                true
+            }
+            (SolverCoordinates::Equivalent, Limits::Eq29) => {
+                for (i, a) in alpha_max.iter().enumerate() {
+                    upper[2 * i + 1] = *a;
+                }
+                true
+            }
+            _ => false,
+        } && options.release_saturated;
+        let constrain = options.release_saturated
+            && options.coordinates == SolverCoordinates::Equivalent
+            && options.limits == Limits::Exact;
+        Ok(Tracker {
+            arm,
+            options,
+            cols: vec![[0.0; 6]; dof],
+            tcols: vec![[0.0; 6]; dof],
+            theta: vec![[0.0; 2]; n],
+            q: vec![0.0; dof],
+            rate: vec![0.0; dof],
+            free: vec![true; dof],
+            dtheta: vec![0.0; dof * dof],
+            basis: vec![0.0; dof * dof],
+            pcols: vec![[0.0; 6]; dof],
+            q_probe: vec![0.0; dof],
+            theta_probe: vec![[0.0; 2]; n],
+            theta_now: vec![[0.0; 2]; n],
+            saturated: vec![false; dof],
+            constrain,
+            lower,
+            upper,
+            saturable,
+            alpha_max,
+            frame: Frame::identity(),
+        })
+    }
+
+    /// The options.
+    pub fn options(&self) -> &TrackOptions {
+        &self.options
+    }
+
+    /// The arm.
+    pub fn arm(&self) -> &Arm {
+        self.arm
+    }
+
+    /// The start state in the solver's coordinates: [`TrackOptions::start`]
+    /// (or the straight arm), mapped by [`Arm::equivalent`] for
+    /// [`SolverCoordinates::Equivalent`].
+    pub fn initial_state(&self) -> Vec<f64> {
+        let theta = self
+            .options
+            .start
+            .clone()
+            .unwrap_or_else(|| vec![[0.0; 2]; self.arm.segment_count()]);
+        match self.options.coordinates {
+            SolverCoordinates::Joint => theta.as_flattened().to_vec(),
+            SolverCoordinates::Equivalent => {
+                let mut q = vec![0.0; self.arm.dof()];
+                self.arm.equivalent_into(&theta, &mut q);
+                q
+            }
+        }
+    }
+
+    fn check_state(&self, x: &[f64]) -> Result<()> {
+        let what = match self.options.coordinates {
+            SolverCoordinates::Joint => "theta flattened: theta_1_1, theta_1_2, ...",
+            SolverCoordinates::Equivalent => "q: beta_1, alpha_1, ...",
+        };
+        crate::error::check_vector("state", x, self.arm.dof(), what)
+    }
+
+    /// The real active angles of a state.
+    pub fn theta_of(&mut self, x: &[f64]) -> Result<Vec<[f64; 2]>> {
+        self.check_state(x)?;
+        self.load_theta(x);
+        Ok(self.theta.clone())
+    }
+
+    /// The equivalent coordinates of a state.
+    pub fn q_of(&mut self, x: &[f64]) -> Result<Vec<f64>> {
+        self.check_state(x)?;
+        match self.options.coordinates {
+            SolverCoordinates::Joint => {
+                self.load_theta(x);
+                self.arm.equivalent_into(&self.theta, &mut self.q);
+                Ok(self.q.clone())
+            }
+            SolverCoordinates::Equivalent => Ok(x.to_vec()),
+        }
+    }
+
+    /// `self.theta` from a state.
+    fn load_theta(&mut self, x: &[f64]) {
+        match self.options.coordinates {
+            SolverCoordinates::Joint => {
+                for (t, c) in self.theta.iter_mut().zip(x.chunks_exact(2)) {
+                    *t = [c[0], c[1]];
+                }
+            }
+            SolverCoordinates::Equivalent => self.arm.joint_angles_into(x, &mut self.theta),
+        }
+    }
+
+    /// The closed-form equivalent end frame of a state (eq. 6); leaves the
+    /// active angles in `self.theta` for [`SolverCoordinates::Joint`].
+    fn forward(&mut self, x: &[f64]) -> Frame {
+        match self.options.coordinates {
+            SolverCoordinates::Joint => {
+                self.load_theta(x);
+                self.arm.equivalent_into(&self.theta, &mut self.q);
+                self.arm.fk_unchecked(&self.q)
+            }
+            SolverCoordinates::Equivalent => self.arm.fk_unchecked(x),
+        }
+    }
+
+    /// Evaluates the equivalent model at `x` against `target` and keeps the
+    /// frame for [`Tracker::update`].
+    fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
+        self.frame = self.forward(x);
+        StepErrors {
+            pos_err: (target.position - self.frame.translation).norm(),
+            dir_err: angle_between(&self.frame.z_axis(), &target.direction),
+        }
+    }
+
+    /// The model errors of state `x` against `target`, no step.
+    pub fn measure(&mut self, x: &[f64], target: &Node) -> Result<StepErrors> {
+        self.check_state(x)?;
+        Ok(self.evaluate(x, target))
+    }
+
+    /// One Euler step of eq. 19 towards `target` with the tracking gains,
+    /// step and solver: returns the equivalent-model errors at `x` before the
+    /// step and updates `x` in place. `x` is the state in the solver's
+    /// coordinates ([`Tracker::initial_state`]); `target.direction` must be a
+    /// unit vector. No allocation.
+    pub fn step(&mut self, x: &mut [f64], target: &Node) -> Result<StepErrors> {
+        self.check_state(x)?;
+        let phase = self.tracking_phase();
+        let e = self.evaluate(x, target);
+        self.update(x, target, &phase);
+        Ok(e)
+    }
+
+    fn tracking_phase(&self) -> Phase {
+        Phase {
+            gains: self.options.gains,
+            dt: self.options.dt,
+            solver: self.options.solver,
+        }
+    }
+
+    fn approach_phase(&self) -> Phase {
+        let a = &self.options.approach;
+        Phase {
+            gains: a.gains,
+            dt: a.dt,
+            solver: a.solver,
+        }
+    }
+
+    /// Eqs. 13-19 from the frame of the last [`Tracker::evaluate`] at `x`.
+    fn update(&mut self, x: &mut [f64], target: &Node, phase: &Phase) {
+        match self.options.coordinates {
+            // self.theta holds the active angles of x (set by forward)
+            SolverCoordinates::Joint => self.arm.joint_jacobian_into(&self.theta, &mut self.cols),
+            SolverCoordinates::Equivalent => self.arm.jacobian_into(x, &mut self.cols),
+        }
+        let a_e = self.frame.z_axis();
+        let dp = (target.position - self.frame.translation) * phase.gains.position;
+        let (d_o, _) = orientation_deviation(&a_e, &target.direction);
+        let d_o = d_o * phase.gains.direction;
+        let mut e = [dp[0], dp[1], dp[2], d_o[0], d_o[1], d_o[2]];
+        match self.options.task {
+            Task::Full => self.tcols.copy_from_slice(&self.cols),
+            Task::Pointing => {
+                let b1 = perpendicular_axis(&a_e);
+                let b2 = a_e.cross(&b1);
+                for (t, c) in self.tcols.iter_mut().zip(&self.cols) {
+                    let w = Vector3::new(c[3], c[4], c[5]);
+                    *t = [c[0], c[1], c[2], b1.dot(&w), b2.dot(&w), 0.0];
+                }
+                e[3] = b1.dot(&d_o);
+                e[4] = b2.dot(&d_o);
+                e[5] = 0.0;
+            }
+        }
+        self.free.fill(true);
+        let passes = if self.saturable {
+            self.free.len() + 1
+        } else {
+            1
+        };
+        for _ in 0..passes {
+            match self.options.task {
+                Task::Pointing => {
+                    solve_rates5(&self.tcols, &self.free, &e, &phase.solver, &mut self.rate)
+                }
+                Task::Full => {
+                    solve_rates6(&self.tcols, &self.free, &e, &phase.solver, &mut self.rate)
+                }
+            }
+            if !self.saturable {
+                break;
+            }
+            let mut changed = false;
+            let bounds = self.lower.iter().zip(&self.upper);
+            for (((f, &r), &xk), (&lo, &hi)) in self
+                .free
+                .iter_mut()
+                .zip(&self.rate)
+                .zip(x.iter())
+                .zip(bounds)
+            {
+                if *f && ((xk >= hi && r > 0.0) || (xk <= lo && r < 0.0)) {
+                    *f = false;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        if self.constrain {
+            self.constrain_saturated(x, &e, &phase.solver);
+        }
+        for (xk, r) in x.iter_mut().zip(&self.rate) {
+            *xk += r * phase.dt;
+        }
+        self.apply_limits(x);
+    }
+
+    /// Equivalent coordinates with exact limits: the real active angles are
+    /// functions `theta(q)` of the solver's coordinates, so a real angle at its
+    /// limit is the constraint `d theta_k / d q . q_dot = 0` on the rates.
+    /// While the rates drive a real angle at a limit further out, its gradient
+    /// (a row of `d theta / d q`, by central differences) joins the
+    /// constraints and the task is re-solved in their null space:
+    /// `q_dot = (J P)^+ e`, `P = I - U^T U` with U an orthonormal basis of the
+    /// gradients.
+    fn constrain_saturated(&mut self, x: &mut [f64], e: &[f64; 6], solver: &RateSolver) {
+        const AT_LIMIT: f64 = 1e-9;
+        const H: f64 = 1e-7;
+        let arm = self.arm;
+        let dof = x.len();
+        arm.joint_angles_into(x, &mut self.theta_now);
+        let at = |t: &[[f64; 2]], k: usize| -> (bool, bool) {
+            let s = &arm.segments()[k / 2].limits;
+            let v = t[k / 2][k % 2];
+            (
+                v >= s.upper[k % 2] - AT_LIMIT,
+                v <= s.lower[k % 2] + AT_LIMIT,
+            )
+        };
+        if !(0..dof).any(|k| {
+            let (hi, lo) = at(&self.theta_now, k);
+            hi || lo
+        }) {
+            return;
+        }
+        // d theta / d q by central differences, row k = d theta_k / d q
+        for j in 0..dof {
+            self.q_probe.copy_from_slice(x);
+            self.q_probe[j] = x[j] + H;
+            arm.joint_angles_into(&self.q_probe, &mut self.theta_probe);
+            for k in 0..dof {
+                self.dtheta[k * dof + j] = self.theta_probe[k / 2][k % 2];
+            }
+            self.q_probe[j] = x[j] - H;
+            arm.joint_angles_into(&self.q_probe, &mut self.theta_probe);
+            for k in 0..dof {
+                let d = self.dtheta[k * dof + j] - self.theta_probe[k / 2][k % 2];
+                // theta is continuous; a jump of the wrap is not a rate
+                self.dtheta[k * dof + j] = wrap_angle(d) / (2.0 * H);
+            }
+        }
+        self.saturated.fill(false);
+        let mut rank = 0;
+        for _ in 0..dof {
+            let mut added = false;
+            for k in 0..dof {
+                if self.saturated[k] {
+                    continue;
+                }
+                let (hi, lo) = at(&self.theta_now, k);
+                if !(hi || lo) {
+                    continue;
+                }
+                let row = &self.dtheta[k * dof..(k + 1) * dof];
+                let td: f64 = row.iter().zip(&self.rate).map(|(a, b)| a * b).sum();
+                if !((hi && td > 0.0) || (lo && td < 0.0)) {
+                    continue;
+                }
+                self.saturated[k] = true;
+                // Gram-Schmidt against the basis so far
+                let (done, rest) = self.basis.split_at_mut(rank * dof);
+                let u = &mut rest[..dof];
+                u.copy_from_slice(row);
+                let norm0 = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+                for b in done.chunks_exact(dof) {
+                    let d: f64 = b.iter().zip(u.iter()).map(|(a, c)| a * c).sum();
+                    for (uv, bv) in u.iter_mut().zip(b) {
+                        *uv -= d * bv;
+                    }
+                }
+                let norm = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if norm > 1e-9 * norm0 && norm > 0.0 {
+                    for uv in u.iter_mut() {
+                        *uv /= norm;
+                    }
+                    rank += 1;
+                    added = true;
+                }
+            }
+            if !added {
+                break;
+            }
+            // projected columns: J P = J - sum_u (J u) u^T
+            self.pcols.copy_from_slice(&self.tcols);
+            for b in self.basis[..rank * dof].chunks_exact(dof) {
+                let mut ju = [0.0; 6];
+                for (t, bv) in self.tcols.iter().zip(b) {
+                    for r in 0..6 {
+                        ju[r] += t[r] * bv;
+                    }
+                }
+                for (p, bv) in self.pcols.iter_mut().zip(b) {
+                    for r in 0..6 {
+                        p[r] -= ju[r] * bv;
+                    }
+                }
+            }
+            self.free.fill(true);
+            match self.options.task {
+                Task::Pointing => solve_rates5(&self.pcols, &self.free, e, solver, &mut self.rate),
+                Task::Full => solve_rates6(&self.pcols, &self.free, e, solver, &mut self.rate),
+            }
+        }
+    }
+
+    /// Enforces the limits on a state after a step.
+    fn apply_limits(&mut self, x: &mut [f64]) {
+        let arm = self.arm;
+        match (self.options.coordinates, self.options.limits) {
+            (SolverCoordinates::Joint, Limits::Exact) => {
+                for (c, s) in x.chunks_exact_mut(2).zip(arm.segments()) {
+                    let t = s.limits.clamp([c[0], c[1]]);
+                    c.copy_from_slice(&t);
+                }
+            }
+            (SolverCoordinates::Equivalent, Limits::Exact) => {
+                arm.joint_angles_into(x, &mut self.theta);
+                for (t, s) in self.theta.iter_mut().zip(arm.segments()) {
+                    *t = s.limits.clamp(*t);
+                }
+                arm.equivalent_into(&self.theta, x);
+            }
+            (SolverCoordinates::Joint, Limits::Eq29) => {
+                self.load_theta(x);
+                arm.equivalent_into(&self.theta, &mut self.q);
+                for (qi, amax) in self.q.chunks_exact_mut(2).zip(&self.alpha_max) {
+                    qi[1] = qi[1].min(*amax);
+                }
+                arm.joint_angles_into(&self.q, &mut self.theta);
+                x.copy_from_slice(self.theta.as_flattened());
+            }
+            (SolverCoordinates::Equivalent, Limits::Eq29) => {
+                let n = self.alpha_max.len();
+                for i in 0..n {
+                    if x[2 * i + 1] < 0.0 {
+                        // Rz(b) S(-a) = Rz(b + pi) S(a) Rz(-pi)
+                        x[2 * i + 1] = -x[2 * i + 1];
+                        x[2 * i] += PI;
+                        if i + 1 < n {
+                            x[2 * i + 2] -= PI;
+                        }
+                    }
+                    x[2 * i + 1] = x[2 * i + 1].min(self.alpha_max[i]);
+                }
+                for i in 0..n {
+                    x[2 * i] = wrap_angle(x[2 * i]);
+                }
+            }
+        }
+    }
+
+    /// The approach from `x` to `target`: steps until the model errors are
+    /// within the tolerances, the loop stalls (the larger of the two errors,
+    /// relative to its tolerance, fell by less than 1 % over 200 steps), or
+    /// `approach.max_iterations`. Returns the steps taken and whether it met
+    /// the tolerances.
+    pub fn approach(&mut self, x: &mut [f64], target: &Node) -> Result<(usize, bool)> {
+        self.check_state(x)?;
+        Ok(self.approach_unchecked(x, target))
+    }
+
+    fn approach_unchecked(&mut self, x: &mut [f64], target: &Node) -> (usize, bool) {
+        const WINDOW: usize = 200;
+        let phase = self.approach_phase();
+        let (tp, td) = (self.options.tol_pos, self.options.tol_dir);
+        let mut window_start = f64::INFINITY;
+        for k in 0..self.options.approach.max_iterations {
+            let e = self.evaluate(x, target);
+            if e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td {
+                return (k, true);
+            }
+            let m = (e.pos_err / tp).max(e.dir_err / td);
+            if k % WINDOW == 0 {
+                if k > 0 && (m.is_nan() || m >= 0.99 * window_start) {
+                    return (k, false);
+                }
+                window_start = m;
+            }
+            self.update(x, target, &phase);
+            if x.iter().any(|v| !v.is_finite()) {
+                return (k + 1, false);
+            }
+        }
+        let e = self.evaluate(x, target);
+        let n = self.options.approach.max_iterations;
+        (n, e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td)
+    }
+
+    /// Tracks `nodes` (see [`track`]).
+    pub fn track(&mut self, nodes: &[Node]) -> Result<TrackResult> {
+        let nodes = check_nodes(nodes)?;
+        let opts = self.options.clone();
+        let arm = self.arm;
+        let phase = self.tracking_phase();
+        let steps = opts.steps_per_node();
+        let mut x = self.initial_state();
+        let mut last_good = x.clone();
+        let mut failures = Vec::new();
+        let mut results = Vec::with_capacity(nodes.len());
+        let base = arm.base().translation;
+        let reach = arm.reach();
+
+        let (approach_iterations, approach_converged) = self.approach_unchecked(&mut x, &nodes[0]);
+        if x.iter().any(|v| !v.is_finite()) {
+            x.copy_from_slice(&last_good);
+        }
+        let mut total = approach_iterations;
+        let mut approach_note = if approach_converged {
+            None
+        } else {
+            Some(format!(
+                "approach from the start pose did not converge ({approach_iterations} of at most {} steps)",
+                opts.approach.max_iterations
+            ))
+        };
+
+        for (i, target) in nodes.iter().enumerate() {
+            let mut reasons: Vec<String> = approach_note.take().into_iter().collect();
+            let dist = (target.position - base).norm();
+            if dist > reach {
+                reasons.push(format!(
+                    "out of reach: distance from the base {dist:.6} m > arm reach {reach:.6} m"
+                ));
+            }
+            let mut iterations = 0;
+            for _ in 0..steps {
+                let e = self.evaluate(&x, target);
+                if opts.stop_at_tolerance
+                    && e.pos_err <= 0.5 * opts.tol_pos
+                    && e.dir_err <= 0.5 * opts.tol_dir
+                {
+                    break;
+                }
+                self.update(&mut x, target, &phase);
+                iterations += 1;
+            }
+            total += iterations;
+            if x.iter().any(|v| !v.is_finite()) {
+                reasons.push("numerical breakdown (non-finite joint values); state reset to the previous node".into());
+                x.copy_from_slice(&last_good);
+            } else {
+                last_good.copy_from_slice(&x);
+            }
+            // verification on the full chain
+            self.load_theta(&x);
+            let theta = self.theta.clone();
+            let q = match opts.coordinates {
+                SolverCoordinates::Joint => {
+                    arm.equivalent_into(&theta, &mut self.q);
+                    self.q.clone()
+                }
+                SolverCoordinates::Equivalent => x.clone(),
+            };
+            let real = arm.fk_joints(&theta)?;
+            let position = real.translation;
+            let direction = real.z_axis();
+            let pos_err = (position - target.position).norm();
+            let dir_err = angle_between(&direction, &target.direction);
+            let reached = pos_err <= opts.tol_pos && dir_err <= opts.tol_dir;
+            // the worst real active angle beyond eq. 28, and how many are
+            let mut worst: Option<(f64, usize, usize, f64, f64, f64)> = None;
+            let mut beyond = 0;
+            for (si, (t, s)) in theta.iter().zip(arm.segments()).enumerate() {
+                for (k, &v) in t.iter().enumerate() {
+                    let (lo, hi) = (s.limits.lower[k], s.limits.upper[k]);
+                    let excess = (lo - v).max(v - hi);
+                    if excess > LIMIT_TOLERANCE {
+                        beyond += 1;
+                        if worst.is_none_or(|w| excess > w.0) {
+                            worst = Some((excess, si, k, v, lo, hi));
+                        }
+                    }
+                }
+            }
+            let within_limits = worst.is_none();
+            if let Some((_, si, k, v, lo, hi)) = worst {
+                reasons.push(format!(
+                    "real joint theta[{si}][{k}] = {:.4} deg outside its limit [{:.4}, {:.4}] deg of eq. 28 ({beyond} active angles beyond their limits)",
+                    v.to_degrees(),
+                    lo.to_degrees(),
+                    hi.to_degrees()
+                ));
+            }
+            if !reached {
+                let mut why = format!("not reached in {iterations} steps:");
+                if pos_err > opts.tol_pos {
+                    why += &format!(
+                        " position error {pos_err:.3e} m > tol_pos {:.3e} m",
+                        opts.tol_pos
+                    );
+                }
+                if dir_err > opts.tol_dir {
+                    why += &format!(
+                        " direction error {dir_err:.3e} rad > tol_dir {:.3e} rad",
+                        opts.tol_dir
+                    );
+                }
+                let at_limit = self.joints_at_limits(&theta);
+                if at_limit > 0 {
+                    why += &format!(" ({at_limit} active angles at their limits)");
+                }
+                reasons.push(why);
+            }
+            if !reasons.is_empty() {
+                failures.push(Failure {
+                    node: i,
+                    pos_err,
+                    dir_err,
+                    reason: reasons.join("; "),
+                });
+            }
+            results.push(NodeResult {
+                target: *target,
+                q,
+                theta,
+                position,
+                direction,
+                pos_err,
+                dir_err,
+                iterations,
+                reached,
+                within_limits,
+            });
+        }
+        let limit_violations = results.iter().filter(|r| !r.within_limits).count();
+        Ok(TrackResult {
+            nodes: results,
+            approach_iterations,
+            approach_converged,
+            limit_violations,
+            all_within_limits: limit_violations == 0,
+            ok: failures.is_empty(),
+            failures,
+            node_time: opts.node_time,
+            total_iterations: total,
+        })
+    }
+
+    fn joints_at_limits(&self, theta: &[[f64; 2]]) -> usize {
+        theta
+            .iter()
+            .zip(self.arm.segments())
+            .map(|(t, s)| {
+                (0..2)
+                    .filter(|&k| {
+                        t[k] >= s.limits.upper[k] - LIMIT_TOLERANCE
+                            || t[k] <= s.limits.lower[k] + LIMIT_TOLERANCE
+                    })
+                    .count()
+            })
+            .sum()
+    }
+}
+
+/// Checks the nodes (1..=[`MAX_NODES`], finite positions, finite non-zero
+/// directions) and returns them with unit directions.
+fn check_nodes(nodes: &[Node]) -> Result<Vec<Node>> {
+    if nodes.is_empty() {
+        return Err(Error::invalid("nodes (count)", 0, ">= 1"));
+    }
+    if nodes.len() > MAX_NODES {
+        return Err(Error::invalid(
+            "nodes (count)",
+            nodes.len(),
+            format!("<= {MAX_NODES}"),
+        ));
+    }
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            check_finite(&format!("nodes[{i}].position"), n.position.as_slice())?;
+            Ok(Node {
+                position: n.position,
+                direction: unit(&format!("nodes[{i}].direction"), &n.direction)?,
+            })
+        })
+        .collect()
+}
+
+/// Tracks `nodes` with the arm: the approach from the start pose to node 0,
+/// then at every node the Euler steps of eqs. 13-19 for `node_time` (or until
+/// the tolerance, [`TrackOptions::stop_at_tolerance`]), then the full-chain
+/// check of the node.
+///
+/// Returns `Err` only for invalid input (options, nodes). A node that is not
+/// reached, lies out of reach, or has a real joint outside eq. 28 is listed in
+/// [`TrackResult::failures`] and makes [`TrackResult::ok`] false; every loop is
+/// bounded.
+pub fn track(arm: &Arm, nodes: &[Node], options: &TrackOptions) -> Result<TrackResult> {
+    Tracker::new(arm, options.clone())?.track(nodes)
+}
