@@ -132,7 +132,9 @@ pub fn wrap_angle(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
     }
-    let w = angle - TAU * ((angle + PI) / TAU).floor();
+    // rem_euclid is exact, so w lies in [-pi, pi] for every finite angle
+    // (subtracting TAU * floor(...) misses by far more than 2 pi beyond ~1e17)
+    let w = (angle + PI).rem_euclid(TAU) - PI;
     if w <= -PI {
         w + TAU
     } else {
