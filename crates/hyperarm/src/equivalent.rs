@@ -2,7 +2,7 @@
 //! a roll `beta_i` and n_i equal bends `alpha_i` (eq. 4), in closed form.
 
 use crate::error::Result;
-use crate::frame::{rot_z_sc, Frame};
+use crate::frame::{rot_z_sc, wrap_angle, Frame};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -60,7 +60,9 @@ fn dirichlet(n: f64, x: f64, sx: f64, cx: f64, snx: f64, cnx: f64) -> (f64, f64)
 /// `sum j e^{i j alpha} = e^{i (n+1) x} ((n+1) D - i D') / 2`.
 pub fn bend_sums(n: usize, alpha: f64) -> BendSums {
     let nf = n as f64;
-    let x = 0.5 * alpha;
+    // every sum is 2 pi periodic in alpha: wrapping keeps n x finite (and
+    // accurate) for huge alpha
+    let x = 0.5 * wrap_angle(alpha);
     let (sx, cx) = x.sin_cos();
     let (snx, cnx) = (nf * x).sin_cos();
     // sin, cos of (n+1) x from the two pairs above

@@ -31,3 +31,70 @@ fn wrap_angle_stays_in_range_for_huge_angles() {
     assert!((wrap_angle(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
     assert!(wrap_angle(f64::NAN).is_nan());
 }
+
+fn pose_diff(a: &hyperarm::Frame, b: &hyperarm::Frame) -> [f64; 6] {
+    let dp = a.translation - b.translation;
+    let dr = a.rotation * b.rotation.transpose();
+    [
+        dp[0],
+        dp[1],
+        dp[2],
+        0.5 * (dr[(2, 1)] - dr[(1, 2)]),
+        0.5 * (dr[(0, 2)] - dr[(2, 0)]),
+        0.5 * (dr[(1, 0)] - dr[(0, 1)]),
+    ]
+}
+
+/// `fk` and `jacobian` returned NaN for a huge but finite bend (`alpha =
+/// f64::MAX`: `n alpha / 2` overflowed to inf) although `q` passed the
+/// finiteness check. Found by `properties::finite_inputs_give_finite_outputs`.
+/// The sums of eq. 5 are 2 pi periodic in alpha; so must be fk and the Jacobian.
+#[test]
+fn equivalent_arm_is_periodic_in_alpha() {
+    let arm = hyperarm::Arm::paper();
+    let mut q = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
+    let base = arm.fk(&q).unwrap();
+    let jbase = arm.jacobian(&q).unwrap();
+    for turns in [1.0, -1.0, 3.0, 1000.0] {
+        let mut q2 = q;
+        q2[3] += turns * 2.0 * PI;
+        let d = pose_diff(&arm.fk(&q2).unwrap(), &base);
+        assert!(d.iter().all(|v| v.abs() < 1e-9), "{turns} turns: {d:?}");
+        for (a, b) in arm.jacobian(&q2).unwrap().iter().zip(&jbase) {
+            for r in 0..6 {
+                assert!((a[r] - b[r]).abs() < 1e-8, "{turns} turns: {a:?} vs {b:?}");
+            }
+        }
+    }
+    // alpha = 2 pi exactly (as a double): the Jacobian is the straight one's
+    q[1] = 2.0 * PI;
+    let mut q0 = q;
+    q0[1] = 0.0;
+    for (a, b) in arm
+        .jacobian(&q)
+        .unwrap()
+        .iter()
+        .zip(&arm.jacobian(&q0).unwrap())
+    {
+        for r in 0..6 {
+            assert!((a[r] - b[r]).abs() < 1e-9, "{a:?} vs {b:?}");
+        }
+    }
+    for alpha in [f64::MAX, -f64::MAX, 1e300, 1e17] {
+        q[1] = alpha;
+        let f = arm.fk(&q).unwrap();
+        assert!(
+            f.rotation
+                .iter()
+                .chain(f.translation.iter())
+                .all(|v| v.is_finite()),
+            "alpha = {alpha:e}: {f:?}"
+        );
+        for col in arm.jacobian(&q).unwrap() {
+            assert!(
+                col.iter().all(|v| v.is_finite() && v.abs() < 100.0),
+                "{col:?}"
+            );
+        }
+    }
+}
