@@ -52,9 +52,18 @@ pub enum SolverCoordinates {
     #[default]
     Joint,
     /// The paper's equivalent coordinates `q = (beta_i, alpha_i)`; Jacobian
-    /// [`Arm::jacobian`] (eqs. 7-12). Its beta columns vanish at `alpha_i = 0`,
-    /// so it stalls from the straight pose (NOTES.md section 6): start it from
-    /// a bent pose ([`TrackOptions::start`]).
+    /// [`Arm::jacobian`] (eqs. 7-12). At the straight pose its beta columns
+    /// vanish and every bend turns about the same axis (NOTES.md section 6):
+    /// the first steps can only move the end in one plane. With the exact
+    /// limits enforced as constraints ([`TrackOptions::release_saturated`])
+    /// it still reaches the paper arc from the straight pose (the beta
+    /// columns revive as the arm bends), but a target that needs the other
+    /// plane first (e.g. `p_t = (1, 0, 1.5)` m, `a_t = -z`) stalls there (a
+    /// restart of the approach from a bent pose, [`ApproachOptions::restarts`],
+    /// recovers), and near the limits it converges more slowly than
+    /// [`SolverCoordinates::Joint`]: from 30 seeded random starts, 26 met the
+    /// default tolerance on the first 5 arc nodes (Joint: 30; 99 of 100
+    /// within the paper's 0.01 mm / 0.001 deg).
     Equivalent,
 }
 
@@ -156,18 +165,32 @@ pub struct ApproachOptions {
     pub max_iterations: usize,
     /// Rate solver.
     pub solver: RateSolver,
+    /// Restarts when the approach from the start pose fails (0..=1000): first
+    /// from the straight arm (if the start was another pose), then from
+    /// seeded pseudo-random poses within the limits of eq. 28. Resolved rates
+    /// with joint limits can stall in a local minimum with several joints at
+    /// their limits; a restart finds another configuration for node 0. The
+    /// approach path itself is not part of the result: the arm can move from
+    /// its start pose to node 0's configuration along any path inside the
+    /// (convex) joint box, e.g. by [`crate::timing::resample`]. No restart
+    /// when node 0 is beyond the arm's reach.
+    pub restarts: usize,
 }
+
+/// Largest [`ApproachOptions::restarts`].
+pub const MAX_RESTARTS: usize = 1000;
 
 impl Default for ApproachOptions {
     /// `K_p = 5`, `dt = 0.01 s`, at most 20 000 iterations, damped least squares
     /// with `lambda = 0.01` (NOTES.md section 6: converged from the straight
-    /// pose in ~700 steps).
+    /// pose in ~700 steps), up to 4 restarts.
     fn default() -> Self {
         ApproachOptions {
             gains: Gains::uniform(5.0),
             dt: 0.01,
             max_iterations: 20_000,
             solver: RateSolver::DampedLeastSquares { damping: 0.01 },
+            restarts: 4,
         }
     }
 }
@@ -335,6 +358,13 @@ impl TrackOptions {
         positive("approach.dt", self.approach.dt, "s")?;
         check_iterations("approach.max_iterations", self.approach.max_iterations)?;
         check_solver("approach.solver", &self.approach.solver)?;
+        if self.approach.restarts > MAX_RESTARTS {
+            return Err(Error::invalid(
+                "approach.restarts",
+                self.approach.restarts,
+                format!("<= {MAX_RESTARTS}"),
+            ));
+        }
         if let Some(start) = &self.start {
             arm.check_theta(start).map_err(|e| rename(e, "start"))?;
             arm.check_limits(start).map_err(|e| rename(e, "start"))?;
@@ -486,9 +516,14 @@ impl std::fmt::Display for Failure {
 pub struct TrackResult {
     /// One entry per node, in path order.
     pub nodes: Vec<NodeResult>,
-    /// Euler steps of the approach to the first node.
+    /// Euler steps of the approach to the first node, restarts included.
     pub approach_iterations: usize,
-    /// Whether the approach met the tolerance (by the equivalent model).
+    /// Restarts of the approach ([`ApproachOptions::restarts`]); 0 when the
+    /// approach from the start pose converged.
+    pub approach_restarts: usize,
+    /// Whether the approach met the tolerance (by the equivalent model). If it
+    /// did not, node 0 still gets its own `node_time`; only a miss of node 0
+    /// is a failure (its reason then names the approach).
     pub approach_converged: bool,
     /// Number of nodes where a real active angle is outside eq. 28. Always 0
     /// with [`Limits::Exact`]; with [`Limits::Eq29`] this is the eq. 29 report.
@@ -1111,6 +1146,69 @@ impl<'a> Tracker<'a> {
         (n, e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td)
     }
 
+    /// The approach with restarts ([`ApproachOptions::restarts`]): leaves in
+    /// `x` the first converged state, else the one closest to the target (by
+    /// the larger error relative to its tolerance). Returns the steps in all,
+    /// whether it converged and the restarts used.
+    fn approach_with_restarts(&mut self, x: &mut [f64], target: &Node) -> (usize, bool, usize) {
+        let (tp, td) = (self.options.tol_pos, self.options.tol_dir);
+        let start = x.to_vec();
+        let mut best = x.to_vec();
+        let mut best_m = f64::INFINITY;
+        let mut total = 0;
+        let in_reach = (target.position - self.arm.base().translation).norm() <= self.arm.reach();
+        let straight = self
+            .options
+            .start
+            .as_ref()
+            .is_none_or(|s| s.iter().flatten().all(|v| *v == 0.0));
+        let mut rng = 0x0005_EED0_FA11_u64;
+        let attempts = if in_reach {
+            self.options.approach.restarts + 1
+        } else {
+            1
+        };
+        for attempt in 0..attempts {
+            if attempt == 0 {
+                x.copy_from_slice(&start);
+            } else {
+                for (t, s) in self.theta.iter_mut().zip(self.arm.segments()) {
+                    for (k, v) in t.iter_mut().enumerate() {
+                        *v = if attempt == 1 && !straight {
+                            0.0
+                        } else {
+                            let u = splitmix(&mut rng);
+                            s.limits.lower[k] + (s.limits.upper[k] - s.limits.lower[k]) * u
+                        };
+                    }
+                }
+                match self.options.coordinates {
+                    SolverCoordinates::Joint => x.copy_from_slice(self.theta.as_flattened()),
+                    SolverCoordinates::Equivalent => self.arm.equivalent_into(&self.theta, x),
+                }
+            }
+            let (n, converged) = self.approach_unchecked(x, target);
+            total += n;
+            if converged && x.iter().all(|v| v.is_finite()) {
+                return (total, true, attempt);
+            }
+            if x.iter().all(|v| v.is_finite()) {
+                let e = self.evaluate(x, target);
+                let m = (e.pos_err / tp).max(e.dir_err / td);
+                if m < best_m {
+                    best_m = m;
+                    best.copy_from_slice(x);
+                }
+            }
+        }
+        if best_m.is_finite() {
+            x.copy_from_slice(&best);
+        } else {
+            x.copy_from_slice(&start);
+        }
+        (total, false, attempts - 1)
+    }
+
     /// Tracks `nodes` (see [`track`]).
     pub fn track(&mut self, nodes: &[Node]) -> Result<TrackResult> {
         let nodes = check_nodes(nodes)?;
@@ -1125,22 +1223,21 @@ impl<'a> Tracker<'a> {
         let base = arm.base().translation;
         let reach = arm.reach();
 
-        let (approach_iterations, approach_converged) = self.approach_unchecked(&mut x, &nodes[0]);
-        if x.iter().any(|v| !v.is_finite()) {
-            x.copy_from_slice(&last_good);
-        }
+        let (approach_iterations, approach_converged, approach_restarts) =
+            self.approach_with_restarts(&mut x, &nodes[0]);
+        last_good.copy_from_slice(&x);
         let mut total = approach_iterations;
         let mut approach_note = if approach_converged {
             None
         } else {
             Some(format!(
-                "approach from the start pose did not converge ({approach_iterations} of at most {} steps)",
-                opts.approach.max_iterations
+                "approach did not converge ({approach_iterations} steps, {approach_restarts} restarts)"
             ))
         };
 
         for (i, target) in nodes.iter().enumerate() {
-            let mut reasons: Vec<String> = approach_note.take().into_iter().collect();
+            let mut reasons: Vec<String> = Vec::new();
+            let approach_failed = approach_note.take();
             let dist = (target.position - base).norm();
             if dist > reach {
                 reasons.push(format!(
@@ -1207,6 +1304,8 @@ impl<'a> Tracker<'a> {
                 ));
             }
             if !reached {
+                // the approach only matters if node 0 is missed in the end
+                reasons.extend(approach_failed);
                 let mut why = format!("not reached in {iterations} steps:");
                 if pos_err > opts.tol_pos {
                     why += &format!(
@@ -1252,6 +1351,7 @@ impl<'a> Tracker<'a> {
             nodes: results,
             approach_iterations,
             approach_converged,
+            approach_restarts,
             limit_violations,
             all_within_limits: limit_violations == 0,
             ok: failures.is_empty(),
@@ -1275,6 +1375,15 @@ impl<'a> Tracker<'a> {
             })
             .sum()
     }
+}
+
+/// SplitMix64, uniform in [0, 1): the seeded restarts of the approach.
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// Checks the nodes (1..=[`MAX_NODES`], finite positions, finite non-zero
