@@ -72,6 +72,12 @@ pub const DEFAULT_HOLE_RADIUS_PER_LINK: f64 = 0.2;
 /// Default disk offsets `h1 = h2` as a fraction of the arm's shortest link:
 /// 0.1, i.e. 10 mm either side of the joint centre for 0.1 m links.
 pub const DEFAULT_DISK_OFFSET_PER_LINK: f64 = 0.1;
+/// Largest hole radius and drum radius a routing may have (m). Larger values
+/// are surely a unit mistake, and far larger ones overflow the lengths.
+pub const MAX_RADIUS: f64 = 1e3;
+/// Smallest drum radius a routing may have (m): motor angles are
+/// displacements divided by it.
+pub const MIN_DRUM_RADIUS: f64 = 1e-6;
 /// Default largest cable-length residual (m) [`CableModel::joint_angles_from_cables`]
 /// accepts: 1 nm.
 pub const DEFAULT_CABLE_TOLERANCE: f64 = 1e-9;
@@ -156,7 +162,8 @@ impl CableRouting {
     /// name the field, the value and the rule:
     /// - `routing.cables`: `3 <= k <= MAX_CABLES`;
     /// - `routing.segments`: one entry per arm segment;
-    /// - `routing.segments[i].hole_radius`, `.drum_radius`: finite and > 0;
+    /// - `routing.segments[i].hole_radius`: finite, > 0 and <= [`MAX_RADIUS`];
+    ///   `.drum_radius`: in [`MIN_DRUM_RADIUS`]..=[`MAX_RADIUS`];
     ///   `.offset`: finite; `.h1`, `.h2`: finite and >= 0, `h1 + h2 > 0` (a
     ///   piece of zero length at the straight pose has no derivative);
     /// - `h1_i + h2_i < L_i` (the two disks on a link of segment i would
@@ -194,6 +201,13 @@ impl CableRouting {
                     name("hole_radius"),
                     s.hole_radius,
                     "finite and > 0 m",
+                ));
+            }
+            if s.hole_radius > MAX_RADIUS {
+                return Err(Error::invalid(
+                    name("hole_radius"),
+                    s.hole_radius,
+                    format!("<= {MAX_RADIUS} m"),
                 ));
             }
             if !s.offset.is_finite() {
@@ -235,6 +249,13 @@ impl CableRouting {
                     name("drum_radius"),
                     s.drum_radius,
                     "finite and > 0 m",
+                ));
+            }
+            if !(MIN_DRUM_RADIUS..=MAX_RADIUS).contains(&s.drum_radius) {
+                return Err(Error::invalid(
+                    name("drum_radius"),
+                    s.drum_radius,
+                    format!("in [{MIN_DRUM_RADIUS:e}, {MAX_RADIUS}] m"),
                 ));
             }
         }

@@ -98,3 +98,46 @@ fn equivalent_arm_is_periodic_in_alpha() {
         }
     }
 }
+
+/// A routing with a hole radius of 1.8e198 m (or a drum radius of 2e-308 m)
+/// passed validation and gave infinite cable lengths (motor angles): the
+/// squared piece length overflowed. Found by
+/// `properties::cables_arbitrary_routing_never_panics`. Such radii are now
+/// refused with the bound.
+#[test]
+fn cable_routing_refuses_absurd_radii() {
+    use hyperarm::cables::{CableModel, CableRouting};
+    let arm = hyperarm::Arm::paper();
+    let mut r = CableRouting::default_for(&arm);
+    r.segments[0].hole_radius = 1.8283354839856254e198;
+    let e = CableModel::new(&arm, r).unwrap_err().to_string();
+    assert!(
+        e.contains("routing.segments[0].hole_radius must be <= 1000 m"),
+        "{e}"
+    );
+    let mut r = CableRouting::default_for(&arm);
+    r.segments[3].drum_radius = 2.170958624074834e-308;
+    let e = CableModel::new(&arm, r).unwrap_err().to_string();
+    assert!(
+        e.contains("routing.segments[3].drum_radius must be in [1e-6, 1000] m"),
+        "{e}"
+    );
+    // the largest accepted radii give finite lengths and motor angles
+    let mut r = CableRouting::default_for(&arm);
+    for s in r.segments.iter_mut() {
+        s.drum_radius = 1e-6;
+    }
+    r.segments[0].hole_radius = 1e3;
+    let m = CableModel::new(&arm, r).unwrap();
+    let theta = vec![[0.2, -0.2]; 5];
+    assert!(m
+        .cable_lengths(&theta)
+        .unwrap()
+        .iter()
+        .all(|v| v.is_finite()));
+    assert!(m
+        .motor_angles(&theta)
+        .unwrap()
+        .iter()
+        .all(|v| v.is_finite()));
+}
