@@ -20,6 +20,26 @@
 //!
 //! [`Tracker`] holds every buffer a step needs: [`Tracker::step`] does not
 //! allocate, [`Tracker::track`] allocates once per call and per node result.
+//!
+//! # The paper scenario
+//! [`Arm::paper`], [`crate::paths::paper_arc`] (eq. 27, 101 nodes,
+//! `a_t = +x`) and `TrackOptions::default()`: joint coordinates, 5-row task,
+//! damped least squares (`lambda = 1e-4`), exact limits, `K_p = 100 1/s`,
+//! `dt = 1 ms`, 0.1 s (100 steps) per node, after an approach from the
+//! straight arm (`K_p = 5`, `dt = 10 ms`, 284 steps). Measured on the full
+//! chain: every node reached, largest position error 1.4e-4 mm, largest
+//! direction error 3.3e-7 deg (the paper: < 0.01 mm, < 0.001 deg), every real
+//! joint within +-15 deg (several at exactly 15 deg). The same loop with the
+//! paper's (beta, alpha) box of eq. 29 instead tracks as closely but leaves a
+//! real joint beyond 15 deg (up to 18.6 deg) at all 101 nodes.
+//!
+//! ```
+//! use hyperarm::{paper_arc, track, Arm, TrackOptions};
+//! let arm = Arm::paper();
+//! let nodes = &paper_arc()[..2];
+//! let r = track(&arm, nodes, &TrackOptions::default()).unwrap();
+//! assert!(r.ok && r.max_pos_err() < 1e-5);
+//! ```
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{wrap_angle, Frame};
