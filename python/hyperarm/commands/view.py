@@ -1,0 +1,143 @@
+"""``hyperarm view``: write a self-contained interactive 3D HTML viewer of a trajectory."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import sys
+from typing import Optional
+
+from ..errors import ConfigError, InputFileNotFoundError
+from ._arm_args import add_arm_options
+
+DEFAULT_TRAJECTORY = "hyperarm-out"
+
+
+def add_trajectory_options(p: argparse.ArgumentParser, out_default: str, out_help: str) -> None:
+    """Adds --trajectory, --out, --obstacles and the arm options."""
+    p.add_argument(
+        "--trajectory",
+        default=DEFAULT_TRAJECTORY,
+        metavar="DIR_OR_CSV",
+        help="trajectory.csv written by 'hyperarm track', or its folder "
+        f"(default: {DEFAULT_TRAJECTORY}/)",
+    )
+    p.add_argument(
+        "--out",
+        default=None,
+        metavar="FILE",
+        help=f"{out_help} (default: {out_default} next to trajectory.csv)",
+    )
+    p.add_argument(
+        "--obstacles",
+        default=None,
+        metavar="JSON",
+        help="obstacles to draw: a JSON list of {'shape': 'sphere'|'capsule'|'box', ...} "
+        "(default: those in summary.json, if any)",
+    )
+    add_arm_options(p)
+
+
+def _read_obstacles(path: str) -> list:
+    p = pathlib.Path(path)
+    if not p.is_file():
+        raise InputFileNotFoundError(f"obstacles file not found: {p}")
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise ConfigError(f"{p}: not valid JSON ({e})") from e
+    if isinstance(data, dict) and "obstacles" in data:
+        data = data["obstacles"]
+    if not isinstance(data, list):
+        raise ConfigError(f"{p}: expected a JSON list of obstacles (or {{'obstacles': [...]}})")
+    from ..plots import obstacle_lines
+
+    try:
+        obstacle_lines(data)
+    except ConfigError as e:
+        raise ConfigError(f"{p}: {e}") from e
+    return data
+
+
+def _summary_obstacles(summary: Optional[dict], where: pathlib.Path) -> Optional[list]:
+    from ..plots import obstacle_lines
+
+    if not isinstance(summary, dict):
+        return None
+    found = summary.get("obstacles")
+    if found is None and isinstance(summary.get("settings"), dict):
+        found = summary["settings"].get("obstacles")
+    if not found:
+        return None
+    try:
+        obstacle_lines(found)
+    except (ConfigError, TypeError, ValueError) as e:
+        print(f"hyperarm: warning: {where}: obstacles not drawn ({e})", file=sys.stderr)
+        return None
+    return found
+
+
+def load(args: argparse.Namespace, out_name: str):
+    """Reads the trajectory and builds the arm; returns (trajectory, arm, obstacles, out)."""
+    from ..plots import arm_from_summary, read_trajectory
+
+    traj = read_trajectory(args.trajectory)
+    summary_path = traj.path.parent / "summary.json"
+    overrides = {
+        k: getattr(args, k, None)
+        for k in ("segments", "subsegments", "link_length", "joint_limit_deg")
+    }
+    arm = arm_from_summary(traj.summary, overrides, where=str(summary_path))
+    if arm.segments != traj.segments:
+        src = "summary.json and the options" if traj.summary else "the arm options"
+        raise ConfigError(
+            f"{traj.path}: the theta columns describe {traj.segments} segments but the arm "
+            f"({src}) has {arm.segments}; pass --segments {traj.segments} (and the other "
+            "arm options)"
+        )
+    if args.obstacles is not None:
+        obstacles = _read_obstacles(args.obstacles)
+    else:
+        obstacles = _summary_obstacles(traj.summary, summary_path)
+    out = pathlib.Path(args.out) if args.out else traj.path.parent / out_name
+    return traj, arm, obstacles, out
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "view",
+        help="write an interactive 3D HTML viewer of a trajectory",
+        description="Write one self-contained HTML file (no network needed to open it) that "
+        "shows the real arm in 3D at every node of a trajectory written by 'hyperarm track', "
+        "with the target path, a slider and a play button. Drag to rotate, wheel to zoom. "
+        "The arm comes from summary.json next to trajectory.csv; arm options override it. "
+        "See docs/visualisation.md.",
+    )
+    add_trajectory_options(p, "view.html", "output HTML file")
+    p.add_argument("--title", default=None, help="page title (default: from the file name)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..viewer import write_html
+
+    traj, arm, obstacles, out = load(args, "view.html")
+    title = args.title or f"hyperarm: {traj.path}"
+    write_html(
+        arm,
+        traj.theta,
+        traj.target,
+        out,
+        title=title,
+        obstacles=obstacles,
+        pos_err=traj.pos_err,
+        dir_err=traj.dir_err,
+        t=traj.t,
+        node_ids=traj.node,
+    )
+    print(
+        f"wrote {out}: {len(traj.node)} nodes of {arm!r}, {out.stat().st_size // 1024} kB",
+        file=sys.stderr,
+    )
+    return 0

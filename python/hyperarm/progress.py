@@ -1,0 +1,113 @@
+"""A tiny progress bar on standard error, with no dependency.
+
+>>> from hyperarm.progress import progress
+>>> with progress(3, "frames") as bar:
+...     for _ in range(3):
+...         bar.update()
+
+The bar is drawn only when the stream (standard error by default) is a
+terminal, so logs, pipes and test output stay clean. It redraws at most ten
+times a second and ends with one final line, ``label [####] 3/3 100% 0.4s``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Optional, TextIO
+
+__all__ = ["Progress", "progress"]
+
+
+class Progress:
+    """A progress bar over ``total`` steps; use it through :func:`progress`."""
+
+    width = 30
+
+    def __init__(
+        self,
+        total: int,
+        label: str = "",
+        stream: Optional[TextIO] = None,
+        enabled: Optional[bool] = None,
+    ) -> None:
+        self.total = max(int(total), 0)
+        self.label = label
+        self.count = 0
+        self.info = ""
+        self.stream = sys.stderr if stream is None else stream
+        if enabled is None:
+            isatty = getattr(self.stream, "isatty", None)
+            enabled = bool(isatty and isatty())
+        self.enabled = enabled
+        self._start = time.monotonic()
+        self._last = -1.0
+        self._closed = False
+
+    def update(self, n: int = 1, info: str = "") -> None:
+        """Advances the bar by ``n`` steps; ``info`` is shown after the counts."""
+        self.count = min(self.count + n, self.total) if self.total else self.count + n
+        if info:
+            self.info = info
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if now - self._last >= 0.1 or self.count >= self.total:
+            self._last = now
+            self._draw(now)
+
+    def _line(self, now: float) -> str:
+        elapsed = now - self._start
+        if self.total:
+            frac = self.count / self.total
+            filled = int(round(frac * self.width))
+            bar = "#" * filled + "-" * (self.width - filled)
+            text = f"{self.label} [{bar}] {self.count}/{self.total} {100 * frac:3.0f}%"
+        else:
+            text = f"{self.label} {self.count}"
+        text += f" {elapsed:.1f}s"
+        if self.info:
+            text += f" {self.info}"
+        return text
+
+    def _draw(self, now: float) -> None:
+        try:
+            self.stream.write("\r" + self._line(now) + "\x1b[K")
+            self.stream.flush()
+        except (OSError, ValueError):  # closed or broken stream: stop drawing
+            self.enabled = False
+
+    def close(self) -> None:
+        """Draws the final state and ends the line (once)."""
+        if self._closed:
+            return
+        self._closed = True
+        if self.enabled:
+            self._draw(time.monotonic())
+            try:
+                self.stream.write("\n")
+                self.stream.flush()
+            except (OSError, ValueError):
+                pass
+
+    def __enter__(self) -> Progress:
+        if self.enabled:
+            self._draw(time.monotonic())
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def progress(
+    total: int,
+    label: str = "",
+    stream: Optional[TextIO] = None,
+    enabled: Optional[bool] = None,
+) -> Progress:
+    """A progress bar over ``total`` steps, as a context manager.
+
+    ``stream`` defaults to ``sys.stderr``; ``enabled`` defaults to whether the
+    stream is a terminal. ``bar.update(n=1, info="")`` advances it.
+    """
+    return Progress(total, label, stream=stream, enabled=enabled)
