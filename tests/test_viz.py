@@ -69,13 +69,14 @@ def write_trajectory(folder, arm, thetas, targets, summary=True, dt=0.1):
         (folder / "summary.json").write_text(
             json.dumps(
                 {
+                    "ok": True,
                     "arm": {
                         "segments": n,
                         "subsegments": arm.subsegments,
                         "link_length": arm.link_lengths,
-                        "joint_limit_deg": 15.0,
+                        "joint_limits": arm.joint_limits.tolist(),
+                        "base": arm.base.tolist(),
                     },
-                    "ok": True,
                 }
             )
         )
@@ -382,6 +383,20 @@ def test_read_trajectory_round_trip(paper, tmp_path):
     assert tr.q.shape == (len(thetas), 10) and tr.pos_err.shape == (len(thetas),)
     assert tr.summary["arm"]["segments"] == 5
     assert repr(plots.arm_from_summary(tr.summary)) == repr(arm)
+    # the arm settings: under "arm" or at the top level; options on top; the paper's arm
+    # where nothing is said
+    base = np.eye(4)
+    base[:3, 3] = [0.1, 0.2, 0.3]
+    flat = {"segments": 2, "subsegments": [2, 3], "link_length": 0.2, "base": base.tolist()}
+    a = plots.arm_from_summary(flat, {"link_length": 0.05, "segments": None})
+    assert a.subsegments == [2, 3] and a.link_lengths == [0.05, 0.05]
+    assert np.allclose(plots.arm_points(a, np.zeros((2, 2)))[0, 0], [0.1, 0.2, 0.3])
+    assert repr(plots.arm_from_summary(None)) == repr(arm)
+    wider = plots.arm_from_summary(tr.summary, {"joint_limit_deg": 20.0})
+    assert np.allclose(np.abs(wider.joint_limits), np.radians(20))
+    assert plots.arm_from_summary(tr.summary, {"segments": 3}).segments == 3
+    with pytest.raises(ha.ConfigError, match="summary.json: arm settings: segments"):
+        plots.arm_from_summary({"arm": {"segments": 0}}, where="summary.json")
 
 
 def test_view_and_animate_commands(paper, tmp_path, capsys):

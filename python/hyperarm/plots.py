@@ -631,8 +631,12 @@ def _trajectory_csv(path: PathLike) -> pathlib.Path:
     p = pathlib.Path(path)
     if p.is_dir():
         p = p / "trajectory.csv"
+    if not p.exists():
+        raise InputFileNotFoundError(
+            f"trajectory file not found: {p} (expected trajectory.csv or its folder)"
+        )
     if not p.is_file():
-        raise InputFileNotFoundError(f"trajectory file not found: {p}")
+        raise InputFileNotFoundError(f"trajectory file not found: {p} (not a file)")
     return p
 
 
@@ -783,7 +787,15 @@ def arm_from_summary(summary: Optional[dict], overrides: Optional[dict] = None, 
     if "joint_limits" in settings:
         kw.pop("joint_limit_deg")
     kw.update(settings)
-    kw.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    given = {k: v for k, v in (overrides or {}).items() if v is not None}
+    if "segments" in given or "joint_limit_deg" in given:  # per-segment limits no longer fit
+        kw.pop("joint_limits", None)
+        kw.setdefault("joint_limit_deg", 15.0)
+    for key in ("subsegments", "link_length"):  # [6, 6, 6] -> 6: fits any --segments
+        v = kw.get(key)
+        if isinstance(v, list) and v and all(x == v[0] for x in v):
+            kw[key] = v[0]
+    kw.update(given)
     try:
         return Arm(**kw)
     except (HyperarmError, TypeError) as e:

@@ -254,7 +254,8 @@ _JS = r"""
 
   var view = {};
   function resetView() {
-    view.yaw = -0.9; view.pitch = 0.45; view.zoom = 1; view.pan = [0, 0];
+    // the view of configurations.png (matplotlib azim = -58 deg, elev = 22 deg)
+    view.yaw = -0.56; view.pitch = 0.38; view.zoom = 1; view.pan = [0, 0];
   }
   resetView();
 
@@ -271,9 +272,9 @@ _JS = r"""
     var cy = Math.cos(view.yaw), sy = Math.sin(view.yaw);
     var cp = Math.cos(view.pitch), sp = Math.sin(view.pitch);
     var right = cy * x - sy * y;
-    var fwd = sy * x + cy * y;          // away from the viewer before pitch
-    var up = cp * z - sp * fwd;
-    var depth = sp * z + cp * fwd;
+    var fwd = sy * x + cy * y;          // away from the viewer before the elevation
+    var up = cp * z + sp * fwd;         // camera raised by view.pitch, looking down
+    var depth = cp * fwd - sp * z;
     var s = 0.8 * Math.min(W, H) / size * view.zoom;
     if (persp.checked) {
       var dist = 2.2 * size;
