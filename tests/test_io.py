@@ -1,0 +1,207 @@
+"""Atomic output helpers (hyperarm._io): nothing lost, nothing half-written."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+import hyperarm as ha
+from hyperarm import _io
+from hyperarm.cli import EXIT_IO, exit_code
+
+IS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
+
+
+def _leftovers(folder):
+    return [n for n in os.listdir(folder) if n.startswith(".tmp")]
+
+
+def test_write_text_and_bytes(tmp_path):
+    p = tmp_path / "a.txt"
+    _io.write_text_atomic(p, "x\ny\r\nz\u00e9")
+    assert p.read_bytes() == "x\ny\r\nz\u00e9".encode()  # no newline translation
+    _io.write_text_atomic(str(p), "second")
+    assert p.read_text() == "second"
+    b = tmp_path / "b.bin"
+    for data in (b"\x00\x01", bytearray(b"\x02"), memoryview(b"\x03\x04")):
+        _io.write_bytes_atomic(b, data)
+        assert b.read_bytes() == bytes(data)
+    _io.write_bytes_atomic(b, b"")
+    assert b.read_bytes() == b""
+    assert _leftovers(tmp_path) == []
+
+
+def test_same_input_same_bytes(tmp_path):
+    _io.write_text_atomic(tmp_path / "1", "same\n")
+    _io.write_text_atomic(tmp_path / "2", "same\n")
+    assert (tmp_path / "1").read_bytes() == (tmp_path / "2").read_bytes()
+
+
+def test_new_file_permissions_follow_umask(tmp_path):
+    old = os.umask(0o027)
+    try:
+        _io.write_text_atomic(tmp_path / "m", "x")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "m").stat().st_mode & 0o777 == 0o640
+
+
+def test_missing_folder_is_an_output_error(tmp_path):
+    target = tmp_path / "nope" / "f.txt"
+    with pytest.raises(ha.OutputError) as e:
+        _io.write_text_atomic(target, "x")
+    assert str(target) in str(e.value) and "does not exist" in str(e.value)
+    assert exit_code(e.value) == EXIT_IO == 4
+    assert isinstance(e.value, OSError) and isinstance(e.value, ha.HyperarmError)
+
+
+def test_target_is_a_folder(tmp_path):
+    (tmp_path / "d").mkdir()
+    with pytest.raises(ha.OutputError, match="is a folder"):
+        _io.write_text_atomic(tmp_path / "d", "x")
+    assert _leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("where", ["fsync", "replace", "write"])
+def test_failure_keeps_the_old_file_and_removes_the_temporary(tmp_path, monkeypatch, where):
+    p = tmp_path / "keep.txt"
+    p.write_text("old complete content")
+
+    def boom(*a, **k):
+        raise OSError(28, "No space left on device")
+
+    if where == "fsync":
+        monkeypatch.setattr(_io.os, "fsync", boom)
+    elif where == "replace":
+        monkeypatch.setattr(_io.os, "replace", boom)
+    else:
+        real_fdopen = os.fdopen
+
+        class Failing:
+            def __init__(self, fh):
+                self.fh = fh
+
+            def __enter__(self):
+                return self
+
+            def __exit__(self, *exc):
+                self.fh.close()
+
+            def write(self, data):
+                self.fh.write(data[: len(data) // 2])  # half written, then the disk fills
+                raise OSError(28, "No space left on device")
+
+        monkeypatch.setattr(_io.os, "fdopen", lambda fd, mode: Failing(real_fdopen(fd, mode)))
+    with pytest.raises(ha.OutputError) as e:
+        _io.write_text_atomic(p, "new content that is never seen half-written")
+    assert str(p) in str(e.value) and "No space left on device" in str(e.value)
+    monkeypatch.undo()
+    assert p.read_text() == "old complete content"
+    assert _leftovers(tmp_path) == []
+
+
+def test_interrupt_removes_the_temporary(tmp_path, monkeypatch):
+    p = tmp_path / "keep.txt"
+    p.write_text("old")
+
+    def interrupt(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(_io.os, "fsync", interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        _io.write_text_atomic(p, "new")
+    monkeypatch.undo()
+    assert p.read_text() == "old"
+    assert _leftovers(tmp_path) == []
+
+
+def test_rejects_wrong_types(tmp_path):
+    with pytest.raises(TypeError):
+        _io.write_text_atomic(tmp_path / "x", b"bytes")  # type: ignore[arg-type]
+    with pytest.raises(TypeError):
+        _io.write_bytes_atomic(tmp_path / "x", "text")  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------- output folder
+
+
+def test_prepare_creates_nested_folder_with_marker(tmp_path):
+    out = tmp_path / "a" / "b" / "run"
+    got = _io.prepare_output_dir(out, force=False)
+    assert got == out and out.is_dir()
+    assert (out / _io.MARKER).read_text() == _io.MARKER_TEXT
+    assert os.listdir(out) == [_io.MARKER]
+
+
+def test_prepare_accepts_empty_and_own_folders(tmp_path):
+    out = tmp_path / "empty"
+    out.mkdir()
+    _io.prepare_output_dir(out)
+    (out / "summary.json").write_text("{}")
+    # a folder hyperarm wrote before: used again, its files left for the run to replace
+    _io.prepare_output_dir(str(out), force=False)
+    assert (out / "summary.json").read_text() == "{}"
+    # unless the caller wants every earlier run kept
+    with pytest.raises(ha.OutputError, match="holds the output of an earlier run; use --force"):
+        _io.prepare_output_dir(out, force=False, allow_previous=False)
+    _io.prepare_output_dir(out, force=True, allow_previous=False)
+
+
+def test_prepare_refuses_a_foreign_folder_unless_forced(tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "thesis.tex").write_text("precious")
+    with pytest.raises(ha.OutputError) as e:
+        _io.prepare_output_dir(out, force=False)
+    msg = str(e.value)
+    assert str(out) in msg and "not written by hyperarm" in msg and "--force" in msg
+    assert exit_code(e.value) == 4
+    assert not (out / _io.MARKER).exists()
+    _io.prepare_output_dir(out, force=True)
+    assert (out / "thesis.tex").read_text() == "precious"  # --force never deletes
+    assert (out / _io.MARKER).exists()
+    _io.prepare_output_dir(out, force=False)  # now it is hyperarm's
+
+
+def test_prepare_ignores_leftover_temporaries(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / ".tmp-hyperarm-0123456789ab").write_text("from a killed run")
+    _io.prepare_output_dir(out)
+
+
+def test_prepare_path_is_a_file(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(ha.OutputError, match="exists and is not a folder"):
+        _io.prepare_output_dir(f)
+    with pytest.raises(ha.OutputError) as e:
+        _io.prepare_output_dir(f / "sub")
+    assert str(f / "sub") in str(e.value) and "cannot create output folder" in str(e.value)
+
+
+def test_prepare_unwritable_folder(tmp_path):
+    if os.path.isdir("/proc/self"):
+        with pytest.raises(ha.OutputError) as e:
+            _io.prepare_output_dir("/proc/self/hyperarm-out")
+        assert "/proc/self/hyperarm-out" in str(e.value)
+    if not IS_ROOT:  # root writes anywhere, so only a non-root run can test the mode
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o500)
+        try:
+            with pytest.raises(ha.OutputError, match="is not writable"):
+                _io.prepare_output_dir(ro)
+        finally:
+            ro.chmod(0o700)
+
+
+def test_prepare_unwritable_by_a_failing_write(tmp_path, monkeypatch):
+    def denied(*a, **k):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(_io.os, "open", denied)
+    with pytest.raises(ha.OutputError) as e:
+        _io.prepare_output_dir(tmp_path / "x")
+    assert f"output folder {tmp_path / 'x'} is not writable: Permission denied" in str(e.value)
