@@ -4,6 +4,7 @@
 
 mod cables;
 mod convert;
+mod tracking;
 
 use convert::{
     batch_shape, guard, output, read, read_frame, write_frame, write_jacobian, IntoPyResult,
@@ -601,6 +602,7 @@ fn frames_out<'py>(py: Python<'py>, frames: &[Frame]) -> PyResult<Bound<'py, PyA
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyArm>()?;
+    tracking::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

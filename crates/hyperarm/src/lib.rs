@@ -42,6 +42,9 @@ pub mod tracking;
 pub use cables::{
     CableFit, CableModel, CableRouting, CableSolveOptions, CableState, SegmentRouting,
 };
+/// The linear-algebra crate of the public API (vectors, matrices).
+pub use nalgebra;
+
 pub use chain::{AxisKind, DhRow};
 pub use equivalent::{bend_sums, segment_transform, BendSums};
 pub use error::{Error, Result};

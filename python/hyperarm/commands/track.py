@@ -1,0 +1,291 @@
+"""``hyperarm track``: the paper's simulation by default, any path on request.
+
+With no arguments: the 5 x 6 arm (L = 0.1 m, +-15 deg) tracks the arc of
+eq. 27 (101 nodes, 0.1 s per node, a_t = +x) and the outputs go to
+``hyperarm-out/``. Options override a task file given with ``--config``,
+which overrides the defaults.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import numpy as np
+
+from ..errors import NotConvergedError, ShapeError
+from ._arm_args import add_arm_options
+
+
+def _vec(text: str) -> list[float]:
+    try:
+        v = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected x,y,z numbers, got {text!r}") from None
+    if len(v) != 3:
+        raise argparse.ArgumentTypeError(f"expected 3 comma-separated numbers, got {text!r}")
+    return v
+
+
+def _pair(text: str) -> list[float]:
+    try:
+        v = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected START,END numbers, got {text!r}") from None
+    if len(v) != 2:
+        raise argparse.ArgumentTypeError(f"expected START,END, got {text!r}")
+    return v
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "track",
+        help="track a path (default: the paper's simulation) and write the outputs",
+        description="Resolved-rate tracking by kinematic equivalence (eqs. 13-19), checked on "
+        "the full chain. With no options it runs the paper's simulation (section V).",
+    )
+    p.add_argument("--config", metavar="TOML", help="task file (see examples/)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default hyperarm-out)")
+    p.add_argument(
+        "--force", action="store_true", help="write into an existing folder that holds other files"
+    )
+    add_arm_options(p)
+    g = p.add_argument_group("path (default: the arc of eq. 27, a_t = +x)")
+    g.add_argument("--path", choices=["paper-arc", "arc", "line", "waypoints"], default=None)
+    g.add_argument("--centre", type=_vec, metavar="X,Y,Z", help="arc centre O_c (m)")
+    g.add_argument("--normal", type=_vec, metavar="X,Y,Z", help="arc normal n_c")
+    g.add_argument("--radius", type=_vec, metavar="X,Y,Z", help="arc radius vector R_0 (m)")
+    g.add_argument("--eta-deg", type=_pair, metavar="START,END", help="central angle range (deg)")
+    g.add_argument("--start", type=_vec, metavar="X,Y,Z", help="line start (m)")
+    g.add_argument("--end", type=_vec, metavar="X,Y,Z", help="line end (m)")
+    g.add_argument("--waypoints", metavar="CSV", help="waypoint file: x,y,z[,ax,ay,az] (m)")
+    g.add_argument("--nodes", type=int, help="number of nodes (paper: 101)")
+    g.add_argument(
+        "--direction",
+        metavar="tangent|X,Y,Z",
+        help="target direction a_t: the path tangent or a fixed vector",
+    )
+    s = p.add_argument_group("solver (default: the paper scenario, see docs/tracking.md)")
+    s.add_argument("--coordinates", choices=["joint", "equivalent"])
+    s.add_argument("--task", choices=["pointing", "full"], dest="task_rows")
+    s.add_argument("--solver", choices=["dls", "pinv", "adaptive"])
+    s.add_argument("--damping", type=float, help="DLS damping lambda")
+    s.add_argument("--gain", type=float, help="K_p (1/s)")
+    s.add_argument("--dt", type=float, help="Euler step (s)")
+    s.add_argument("--node-time", type=float, help="time per node (s, paper: 0.1)")
+    s.add_argument(
+        "--stop-at-tolerance",
+        action="store_true",
+        default=None,
+        help="stop a node's steps once within tolerance",
+    )
+    s.add_argument("--tol-pos", type=float, help="position tolerance (m)")
+    s.add_argument("--tol-dir-deg", type=float, help="direction tolerance (deg)")
+    s.add_argument(
+        "--limits",
+        choices=["exact", "eq29"],
+        help="exact per-axis limits (eq. 28) or the paper's (beta, alpha) box (eq. 29)",
+    )
+    s.add_argument("--start-pose", metavar="T11,T12,...", help="start active angles (rad)")
+    o = p.add_argument_group("outputs")
+    o.add_argument("--rate", type=float, help="also write samples.csv at this rate (Hz)")
+    o.add_argument(
+        "--profile",
+        choices=["linear", "trapezoidal", "quintic"],
+        help="time scaling between nodes for --rate (default quintic)",
+    )
+    o.add_argument("--no-plots", action="store_true", help="skip the PNG pictures")
+    o.add_argument("--animate", action="store_true", help="also write arm.gif")
+    o.add_argument("--html", action="store_true", help="also write view.html")
+    o.add_argument("--quiet", action="store_true", help="no table on the terminal")
+    p.set_defaults(func=run)
+
+
+def _task_from_args(args):
+    from .. import config
+
+    task = config.load_task(args.config) if args.config else config.Task(source="command line")
+    a = task.arm
+    for key in ("segments", "subsegments", "link_length", "joint_limit_deg"):
+        v = getattr(args, key)
+        if v is not None:
+            a[key] = v
+            if key == "joint_limit_deg":
+                a.pop("joint_limits", None)
+    pth = task.path
+    cli_path = {
+        "centre": args.centre,
+        "normal": args.normal,
+        "radius": args.radius,
+        "start": args.start,
+        "end": args.end,
+        "nodes": args.nodes,
+    }
+    if args.path is not None and args.path != pth.get("kind"):
+        pth.clear()
+        pth["kind"] = args.path
+    elif args.waypoints and pth.get("kind") != "waypoints":
+        pth.clear()
+        pth["kind"] = "waypoints"
+    if args.waypoints:
+        pth["file"] = args.waypoints
+    if args.eta_deg:
+        pth.pop("eta_start", None)
+        pth.pop("eta_end", None)
+        pth["eta_start_deg"], pth["eta_end_deg"] = args.eta_deg
+    for k, v in cli_path.items():
+        if v is not None:
+            pth[k] = v
+    if args.direction is not None:
+        pth["direction"] = "tangent" if args.direction == "tangent" else _vec(args.direction)
+    s = task.solver
+    for cli, key in (
+        ("coordinates", "coordinates"),
+        ("task_rows", "task"),
+        ("solver", "method"),
+        ("damping", "damping"),
+        ("gain", "gain"),
+        ("dt", "dt"),
+        ("node_time", "node_time"),
+        ("stop_at_tolerance", "stop_at_tolerance"),
+        ("tol_pos", "tol_pos"),
+        ("tol_dir_deg", "tol_dir_deg"),
+        ("limits", "limits"),
+    ):
+        v = getattr(args, cli)
+        if v is not None:
+            s[key] = v
+            if key == "tol_dir_deg":
+                s.pop("tol_dir", None)
+    if args.start_pose:
+        try:
+            s["start"] = np.array([float(x) for x in args.start_pose.split(",")]).reshape(-1, 2)
+        except ValueError as e:
+            raise ShapeError(
+                f"--start-pose: expected 2N comma-separated angles (rad), got {args.start_pose!r}"
+            ) from e
+    out = task.output
+    for cli, key in (("out", "dir"), ("rate", "rate"), ("profile", "profile")):
+        v = getattr(args, cli)
+        if v is not None:
+            out[key] = v
+    if args.no_plots:
+        out["plots"] = False
+    if args.animate:
+        out["animate"] = True
+    if args.html:
+        out["html"] = True
+    config._check_values(task)
+    return task
+
+
+def _table(result, every: int) -> str:
+    lines = [
+        f"{'node':>5} {'t (s)':>7} {'pos err (mm)':>13} {'dir err (deg)':>14} {'steps':>6} "
+        f"{'max |theta| (deg)':>18}"
+    ]
+    k = len(result.pos_err)
+    for i in sorted(set(range(0, k, every)) | {k - 1}):
+        lines.append(
+            f"{i:>5} {result.t[i]:>7.2f} {result.pos_err[i] * 1e3:>13.3e} "
+            f"{math.degrees(result.dir_err[i]):>14.3e} {result.iterations[i]:>6d} "
+            f"{math.degrees(np.max(np.abs(result.theta[i]))):>18.3f}"
+        )
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    from .. import config
+    from ..outputs import write_outputs
+    from ..tracking import track
+
+    task = _task_from_args(args)
+    arm = config.build_arm(task)
+    path = config.build_path(task)
+    options = config.solver_options(task)
+    out = task.output
+    folder = out.get("dir", "hyperarm-out")
+    if not args.quiet:
+        print(
+            f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
+            f"target direction: {path.direction_rule}"
+        )
+    result = track(arm, path, **options)
+    for hook in task.extra.get("_post_track", []):
+        hook(result)
+    extra = []
+    if out.get("rate"):
+        rate, profile = float(out["rate"]), out.get("profile", "quintic")
+        t, th, td = result.resample(rate, profile)
+        n = arm.segments
+        cols = ["t"] + [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
+        cols += [f"theta_dot_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
+        data = np.column_stack([t, th.reshape(len(t), -1), td.reshape(len(t), -1)])
+        result.extra.setdefault("tables", {})["samples.csv"] = (cols, data)
+        result.extra["samples"] = {"rate_hz": rate, "profile": profile, "count": len(t)}
+    if out.get("html"):
+        from ..viewer import write_html
+
+        extra.append(
+            (
+                "view.html",
+                lambda p: write_html(
+                    arm,
+                    result.theta,
+                    path.positions,
+                    p,
+                    title="hyperarm track",
+                    obstacles=result.extra.get("obstacles"),
+                ),
+            )
+        )
+    if out.get("animate"):
+        from ..animate import animate
+
+        extra.append(
+            (
+                "arm.gif",
+                lambda p: animate(
+                    arm, result.theta, path.positions, p, obstacles=result.extra.get("obstacles")
+                ),
+            )
+        )
+    plots = out.get("plots", True)
+    from ..progress import progress
+
+    n_files = 5 + (3 if plots else 0) + len(extra) + len(result.extra.get("tables", {}))
+    with progress(n_files, "writing outputs") as bar:
+        names = write_outputs(
+            result,
+            folder,
+            plots=plots,
+            cables=out.get("cables", True),
+            force=args.force,
+            extra=extra,
+            progress=bar,
+        )
+    if not args.quiet:
+        print(_table(result, max(1, len(path) // 10)))
+        print(
+            f"max position error {result.max_pos_err * 1e3:.3e} mm, max direction error "
+            f"{math.degrees(result.max_dir_err):.3e} deg (full chain), approach "
+            f"{result.approach_iterations} steps, {result.steps_per_node} steps per node, "
+            f"every joint within limits: {result.all_within_limits}"
+            + (
+                f" (eq. 29 let a joint leave its limit at {result.limit_violations} nodes)"
+                if result.limit_violations
+                else ""
+            )
+        )
+        print(f"wrote {', '.join(names)} to {folder}/")
+    if not result.ok:
+        for f in result.failures[:10]:
+            print(f"hyperarm: failed: {f}", file=sys.stderr)
+        first = result.failures[0] if result.failures else None
+        raise NotConvergedError(
+            f"{len(result.failures)} of {len(path)} nodes failed; first: {first}"
+            if first
+            else "tracking failed"
+        )
+    return 0

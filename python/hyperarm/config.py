@@ -1,0 +1,374 @@
+"""Task files: a TOML description of the arm, the path, the solver and the
+outputs of a tracking run (``hyperarm track --config task.toml``).
+
+Every table and key is checked: an unknown key, a wrong type or a bad value
+is a :class:`~hyperarm.ConfigError` that names the file, the key and the
+problem ("path.nodes must be >= 2, got 0"). Relative file names inside a
+task file are relative to the task file. See ``examples/*.toml``.
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import sys
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from .errors import ConfigError, HyperarmError, InputFileNotFoundError
+
+__all__ = ["Task", "load_task", "parse_task", "SCHEMA"]
+
+_NUM = (int, float)
+_VEC = "vector3"
+_LIST_OR_NUM = "number or list of numbers"
+
+#: Allowed keys per table, with their types.
+SCHEMA: dict[str, dict[str, Any]] = {
+    "arm": {
+        "segments": int,
+        "subsegments": "int or list of ints",
+        "link_length": _LIST_OR_NUM,
+        "joint_limit_deg": _NUM,
+        "joint_limits": list,
+        "base": list,
+        "cables": dict,
+    },
+    "arm.cables": {
+        "count": int,
+        "hole_radius": _LIST_OR_NUM,
+        "offset": _LIST_OR_NUM,
+        "h1": _LIST_OR_NUM,
+        "h2": _LIST_OR_NUM,
+        "drum_radius": _LIST_OR_NUM,
+    },
+    "path": {
+        "kind": str,
+        "centre": _VEC,
+        "normal": _VEC,
+        "radius": _VEC,
+        "eta_start_deg": _NUM,
+        "eta_end_deg": _NUM,
+        "eta_start": _NUM,
+        "eta_end": _NUM,
+        "start": _VEC,
+        "end": _VEC,
+        "file": str,
+        "nodes": int,
+        "direction": '"tangent" or vector3',
+    },
+    "solver": {
+        "coordinates": str,
+        "task": str,
+        "method": str,
+        "damping": _NUM,
+        "max_damping": _NUM,
+        "threshold": _NUM,
+        "limits": str,
+        "gain": _NUM,
+        "gain_position": _NUM,
+        "gain_direction": _NUM,
+        "dt": _NUM,
+        "node_time": _NUM,
+        "stop_at_tolerance": bool,
+        "tol_pos": _NUM,
+        "tol_dir": _NUM,
+        "tol_dir_deg": _NUM,
+        "release_saturated": bool,
+        "start": list,
+        "approach": dict,
+    },
+    "solver.approach": {
+        "gain": _NUM,
+        "dt": _NUM,
+        "max_iterations": int,
+        "damping": _NUM,
+        "restarts": int,
+    },
+    "output": {
+        "dir": str,
+        "plots": bool,
+        "cables": bool,
+        "rate": _NUM,
+        "profile": str,
+        "animate": bool,
+        "html": bool,
+    },
+}
+
+PATH_KINDS = ("paper-arc", "arc", "line", "waypoints")
+
+
+@dataclass
+class Task:
+    """A parsed task file: keyword arguments for :class:`~hyperarm.Arm`, the
+    path specification, :func:`~hyperarm.track` options and output settings."""
+
+    source: str = "<defaults>"
+    arm: dict[str, Any] = field(default_factory=dict)
+    path: dict[str, Any] = field(default_factory=dict)
+    solver: dict[str, Any] = field(default_factory=dict)
+    output: dict[str, Any] = field(default_factory=dict)
+    base_dir: pathlib.Path = field(default_factory=pathlib.Path.cwd)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def _err(src: str, key: str, problem: str) -> ConfigError:
+    return ConfigError(f"{src}: {key} {problem}")
+
+
+def _type_ok(value: Any, kind: Any) -> bool:
+    if kind is bool:
+        return isinstance(value, bool)
+    if kind is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if kind == _NUM:
+        return isinstance(value, _NUM) and not isinstance(value, bool)
+    if kind == _VEC:
+        return (
+            isinstance(value, list)
+            and len(value) == 3
+            and all(isinstance(v, _NUM) and not isinstance(v, bool) for v in value)
+        )
+    if kind == _LIST_OR_NUM:
+        return _type_ok(value, _NUM) or (
+            isinstance(value, list) and all(_type_ok(v, _NUM) for v in value)
+        )
+    if kind == "int or list of ints":
+        return _type_ok(value, int) or (
+            isinstance(value, list) and all(_type_ok(v, int) for v in value)
+        )
+    if kind == '"tangent" or vector3':
+        return value == "tangent" or _type_ok(value, _VEC)
+    return isinstance(value, kind)
+
+
+def _kind_name(kind: Any) -> str:
+    if isinstance(kind, str):
+        return "a 3-vector of numbers" if kind == _VEC else f"a {kind}"
+    if kind == _NUM:
+        return "a number"
+    return {
+        bool: "true or false",
+        int: "an integer",
+        str: "a string",
+        list: "a list",
+        dict: "a table",
+    }[kind]
+
+
+def _check_table(src: str, name: str, table: Any, extra_tables: dict[str, Any]) -> dict:
+    if not isinstance(table, dict):
+        raise _err(src, name, "must be a table")
+    schema = SCHEMA[name]
+    for key, value in table.items():
+        full = f"{name}.{key}"
+        if key not in schema:
+            raise _err(src, full, f"is not a known key; expected one of {sorted(schema)}")
+        if not _type_ok(value, schema[key]):
+            raise _err(src, full, f"must be {_kind_name(schema[key])}, got {value!r}")
+        if isinstance(value, float) and not math.isfinite(value):
+            raise _err(src, full, f"must be finite, got {value}")
+    return table
+
+
+#: Extra top-level tables other modules may register: name -> validator(src, value).
+EXTRA_TABLES: dict[str, Any] = {}
+
+
+def parse_task(
+    text: str, source: str = "<string>", base_dir: Optional[pathlib.Path] = None
+) -> Task:
+    """Parses the text of a task file; see :func:`load_task`."""
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{source}: malformed TOML: {e}") from e
+    task = Task(source=source, base_dir=base_dir or pathlib.Path.cwd())
+    for top, value in raw.items():
+        if top in EXTRA_TABLES:
+            task.extra[top] = EXTRA_TABLES[top](source, value)
+            continue
+        if top not in ("arm", "path", "solver", "output"):
+            raise _err(
+                source,
+                top,
+                f"is not a known table; expected one of "
+                f"{sorted(['arm', 'path', 'solver', 'output', *EXTRA_TABLES])}",
+            )
+        table = dict(_check_table(source, top, value, EXTRA_TABLES))
+        if top == "arm" and "cables" in table:
+            table["cables"] = dict(_check_table(source, "arm.cables", table["cables"], {}))
+        if top == "solver" and "approach" in table:
+            table["approach"] = dict(_check_table(source, "solver.approach", table["approach"], {}))
+        setattr(task, top, table)
+    _check_values(task)
+    return task
+
+
+def _check_values(task: Task) -> None:
+    src = task.source
+    p = task.path
+    kind = p.get("kind", "paper-arc" if not p else None)
+    if kind is None:
+        raise _err(src, "path.kind", f"is required when [path] is given; one of {list(PATH_KINDS)}")
+    if kind not in PATH_KINDS:
+        raise _err(src, "path.kind", f"must be one of {list(PATH_KINDS)}, got {kind!r}")
+    p["kind"] = kind
+    need = {"arc": ["centre", "normal", "radius"], "line": ["start", "end"], "waypoints": ["file"]}
+    allowed = {
+        "paper-arc": {"kind", "direction", "nodes"},
+        "arc": {
+            "kind",
+            "centre",
+            "normal",
+            "radius",
+            "eta_start_deg",
+            "eta_end_deg",
+            "eta_start",
+            "eta_end",
+            "nodes",
+            "direction",
+        },
+        "line": {"kind", "start", "end", "nodes", "direction"},
+        "waypoints": {"kind", "file", "direction"},
+    }[kind]
+    for key in need.get(kind, []):
+        if key not in p:
+            raise _err(src, f"path.{key}", f"is required for path.kind = {kind!r}")
+    for key in p:
+        if key not in allowed:
+            raise _err(src, f"path.{key}", f"does not apply to path.kind = {kind!r}")
+    for a, b in (("eta_start", "eta_start_deg"), ("eta_end", "eta_end_deg")):
+        if a in p and b in p:
+            raise _err(src, f"path.{a}", f"and path.{b} are both given; keep one")
+    if "nodes" in p and p["nodes"] < 2:
+        raise _err(src, "path.nodes", f"must be >= 2, got {p['nodes']}")
+    s = task.solver
+    if "tol_dir" in s and "tol_dir_deg" in s:
+        raise _err(src, "solver.tol_dir", "and solver.tol_dir_deg are both given; keep one")
+    for key, choices in (
+        ("coordinates", ("joint", "equivalent")),
+        ("task", ("pointing", "full")),
+        ("method", ("dls", "pinv", "adaptive")),
+        ("limits", ("exact", "eq29")),
+    ):
+        if key in s and s[key] not in choices:
+            raise _err(src, f"solver.{key}", f"must be one of {list(choices)}, got {s[key]!r}")
+    for key in (
+        "dt",
+        "node_time",
+        "tol_pos",
+        "tol_dir",
+        "tol_dir_deg",
+        "gain",
+        "gain_position",
+        "gain_direction",
+    ):
+        if key in s and not s[key] > 0:
+            raise _err(src, f"solver.{key}", f"must be > 0, got {s[key]}")
+    for key in ("damping", "max_damping"):
+        if key in s and s[key] < 0:
+            raise _err(src, f"solver.{key}", f"must be >= 0, got {s[key]}")
+    o = task.output
+    if "profile" in o and o["profile"] not in ("linear", "trapezoidal", "quintic"):
+        raise _err(
+            src,
+            "output.profile",
+            f"must be one of ['linear', 'trapezoidal', 'quintic'], got {o['profile']!r}",
+        )
+    if "rate" in o and not o["rate"] > 0:
+        raise _err(src, "output.rate", f"must be > 0 Hz, got {o['rate']}")
+    a = task.arm
+    if "joint_limit_deg" in a and "joint_limits" in a:
+        raise _err(src, "arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")
+
+
+def load_task(path) -> Task:
+    """Reads and checks a task file."""
+    p = pathlib.Path(path)
+    if not p.is_file():
+        raise InputFileNotFoundError(f"{p}: task file not found")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{p}: cannot read the task file ({e})") from e
+    return parse_task(text, source=str(p), base_dir=p.parent)
+
+
+def build_arm(task: Task):
+    """The :class:`~hyperarm.Arm` of a task (errors name the file and the key)."""
+    from .arm import Arm
+
+    try:
+        return Arm(**task.arm)
+    except HyperarmError as e:
+        raise ConfigError(f"{task.source}: arm: {e}") from e
+
+
+def build_path(task: Task):
+    """The :class:`~hyperarm.paths.Path` of a task."""
+    from . import paths
+
+    p = dict(task.path)
+    kind = p.pop("kind", "paper-arc")
+    direction = p.pop("direction", None)
+    try:
+        if kind == "paper-arc":
+            base = paths.paper_arc() if "nodes" not in p else None
+            if base is not None and direction is None:
+                return base
+            a = paths.PAPER_ARC
+            return paths.arc(
+                a["centre"],
+                a["normal"],
+                a["radius"],
+                a["eta_start"],
+                a["eta_end"],
+                p.get("nodes", a["nodes"]),
+                direction=paths.PAPER_DIRECTION if direction is None else direction,
+            )
+        if kind == "arc":
+            start = p["eta_start"] if "eta_start" in p else math.radians(p.get("eta_start_deg", 0))
+            end = p["eta_end"] if "eta_end" in p else math.radians(p.get("eta_end_deg", 90))
+            return paths.arc(
+                p["centre"],
+                p["normal"],
+                p["radius"],
+                start,
+                end,
+                p.get("nodes", 101),
+                direction=direction or "tangent",
+            )
+        if kind == "line":
+            return paths.line(
+                p["start"], p["end"], p.get("nodes", 21), direction=direction or "tangent"
+            )
+        f = pathlib.Path(p["file"])
+        if not f.is_absolute():
+            f = task.base_dir / f
+        return paths.read_waypoints(f, direction=direction or "tangent")
+    except (ConfigError, InputFileNotFoundError):
+        raise
+    except HyperarmError as e:
+        raise ConfigError(f"{task.source}: path: {e}") from e
+
+
+def solver_options(task: Task) -> dict[str, Any]:
+    """The :func:`~hyperarm.track` options of a task's [solver] table."""
+    s = dict(task.solver)
+    out: dict[str, Any] = {}
+    approach = s.pop("approach", {})
+    if "method" in s:
+        out["solver"] = s.pop("method")
+    if "tol_dir_deg" in s:
+        out["tol_dir"] = math.radians(s.pop("tol_dir_deg"))
+    out.update(s)
+    for k, v in approach.items():
+        out[f"approach_{k}"] = v
+    return out

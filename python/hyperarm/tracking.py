@@ -1,0 +1,340 @@
+"""Trajectory tracking by kinematic equivalence (paper section IV, eqs. 13-19).
+
+:func:`track` runs the resolved-rate loop in the Rust core and returns a
+:class:`TrackResult` whose errors are measured on the real arm's full chain.
+``hyperarm.track(hyperarm.Arm.paper(), hyperarm.paths.paper_arc())`` is the
+paper's simulation (section V) without files or plots.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from .arm import Arm
+from .errors import InvalidParameterError
+from .paths import Path, paper_arc
+
+__all__ = ["track", "TrackResult", "Failure", "DEFAULTS", "TRAJECTORY_COLUMNS"]
+
+#: Defaults of :func:`track` (the paper scenario; see docs/tracking.md).
+DEFAULTS: dict[str, Any] = {
+    "coordinates": "joint",
+    "task": "pointing",
+    "solver": "dls",
+    "damping": 1e-4,
+    "limits": "exact",
+    "gain": 100.0,
+    "dt": 1e-3,
+    "node_time": 0.1,
+    "stop_at_tolerance": False,
+    "tol_pos": 1e-6,
+    "tol_dir": math.radians(1e-4),
+    "release_saturated": True,
+    "approach_gain": 5.0,
+    "approach_dt": 0.01,
+    "approach_max_iterations": 20000,
+    "approach_damping": 0.01,
+    "approach_restarts": 4,
+}
+
+#: The first columns of trajectory.csv, in order.
+TRAJECTORY_COLUMNS = (
+    "node,t,px_target,py_target,pz_target,ax_target,ay_target,az_target,"
+    "px,py,pz,ax,ay,az,pos_err,dir_err"
+).split(",")
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A node that was not reached, with its full-chain errors and the reason."""
+
+    node: int
+    pos_err: float
+    dir_err: float
+    reason: str
+
+    def __str__(self) -> str:
+        return (
+            f"node {self.node}: position error {self.pos_err:.3e} m, "
+            f"direction error {self.dir_err:.3e} rad: {self.reason}"
+        )
+
+
+@dataclass
+class TrackResult:
+    """What :func:`track` measured, per node (k nodes, N segments).
+
+    ``theta`` (k, N, 2) real active angles (rad), ``q`` (k, 2N) equivalent
+    coordinates, ``position`` / ``direction`` (k, 3) of the full chain driven by
+    ``theta``, ``pos_err`` (m) and ``dir_err`` (rad) against the targets,
+    ``iterations`` per node, ``ok`` when every node was reached within the
+    tolerances with every real joint within its limits.
+    """
+
+    arm: Arm
+    path: Path
+    options: dict[str, Any]
+    theta: np.ndarray
+    q: np.ndarray
+    position: np.ndarray
+    direction: np.ndarray
+    pos_err: np.ndarray
+    dir_err: np.ndarray
+    iterations: np.ndarray
+    reached: np.ndarray
+    within_limits: np.ndarray
+    approach_iterations: int
+    approach_restarts: int
+    approach_converged: bool
+    limit_violations: int
+    all_within_limits: bool
+    failures: list[Failure]
+    ok: bool
+    node_time: float
+    total_iterations: int
+    steps_per_node: int
+    run_time: float = 0.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def t(self) -> np.ndarray:
+        """Time of each node (s): node i at ``i * node_time``."""
+        return np.arange(len(self.pos_err)) * self.node_time
+
+    @property
+    def max_pos_err(self) -> float:
+        return float(np.max(self.pos_err))
+
+    @property
+    def max_dir_err(self) -> float:
+        return float(np.max(self.dir_err))
+
+    def __repr__(self) -> str:
+        return (
+            f"TrackResult(nodes={len(self.pos_err)}, ok={self.ok}, "
+            f"max_pos_err={self.max_pos_err:.3e} m, max_dir_err={self.max_dir_err:.3e} rad, "
+            f"failures={len(self.failures)})"
+        )
+
+    # ---- tables -----------------------------------------------------------
+    def trajectory_table(self) -> tuple[list[str], np.ndarray]:
+        """The rows of trajectory.csv: (column names, values (k, columns))."""
+        n = self.arm.segments
+        cols = list(TRAJECTORY_COLUMNS)
+        cols += [f"{s}_{i + 1}" for i in range(n) for s in ("beta", "alpha")]
+        cols += [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
+        k = len(self.pos_err)
+        data = np.column_stack(
+            [
+                np.arange(k),
+                self.t,
+                self.path.positions,
+                self.path.directions,
+                self.position,
+                self.direction,
+                self.pos_err,
+                self.dir_err,
+                self.q,
+                self.theta.reshape(k, 2 * n),
+            ]
+        )
+        return cols, data
+
+    def joints_table(self) -> tuple[list[str], np.ndarray]:
+        """The rows of joints.csv: every axis angle in DH-table order (eq. 1)."""
+        from .export import joint_names
+
+        angles = np.array([self.arm.expand(t) for t in self.theta])
+        return ["node", *joint_names(self.arm)], np.column_stack([np.arange(len(angles)), angles])
+
+    def cables(self) -> dict[str, np.ndarray]:
+        """Cable space per node: ``lengths``, ``displacements``, ``velocities``
+        (central differences of theta over ``node_time``), ``motor_angles``,
+        ``motor_speeds``, each (k, N, cables)."""
+        th = self.theta
+        rates = np.gradient(th, self.node_time, axis=0) if len(th) > 1 else np.zeros_like(th)
+        lengths = self.arm.cable_lengths(th)
+        rest = self.arm.cable_rest_lengths()
+        vel = np.array([self.arm.cable_velocities(t, r) for t, r in zip(th, rates)])
+        drum = np.asarray(self.arm.cable_routing["drum_radius"])[None, :, None]
+        disp = lengths - rest[None]
+        return {
+            "lengths": lengths,
+            "displacements": disp,
+            "velocities": vel,
+            "motor_angles": disp / drum,
+            "motor_speeds": vel / drum,
+        }
+
+    def cables_table(self) -> tuple[list[str], np.ndarray]:
+        """The rows of cables.csv: per cable (segment i, cable m) its length,
+        change from rest, velocity, motor angle and motor speed."""
+        c = self.cables()
+        n, m = c["lengths"].shape[1:]
+        cols = ["node", "t"]
+        blocks = [np.arange(len(self.t))[:, None], self.t[:, None]]
+        for key, prefix in (
+            ("lengths", "length"),
+            ("displacements", "change"),
+            ("velocities", "velocity"),
+            ("motor_angles", "motor_angle"),
+            ("motor_speeds", "motor_speed"),
+        ):
+            cols += [f"{prefix}_{i + 1}_{j + 1}" for i in range(n) for j in range(m)]
+            blocks.append(c[key].reshape(len(self.t), n * m))
+        return cols, np.hstack(blocks)
+
+    def resample(self, rate: float, profile: str = "quintic", accel_fraction: float = 0.25):
+        """The active angles sampled at ``rate`` Hz with a time-scaling profile
+        between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``):
+        (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
+        k, n = len(self.theta), self.arm.segments
+        t, v, r = _core.resample(
+            self.theta.reshape(k, 2 * n), self.node_time, rate, profile, accel_fraction
+        )
+        return t, v.reshape(-1, n, 2), r.reshape(-1, n, 2)
+
+    def summary(self) -> dict[str, Any]:
+        """Settings and figures of the run (JSON-friendly, SI units)."""
+        lim = self.arm.joint_limits
+        return {
+            "ok": bool(self.ok),
+            "arm": {
+                "segments": self.arm.segments,
+                "subsegments": self.arm.subsegments,
+                "link_length": self.arm.link_lengths,
+                "joint_limits": lim.tolist(),
+                "base": self.arm.base.tolist(),
+            },
+            "path": self.path.describe(),
+            "options": {
+                k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.options.items()
+            },
+            "nodes": int(len(self.pos_err)),
+            "max_pos_err": self.max_pos_err,
+            "mean_pos_err": float(np.mean(self.pos_err)),
+            "max_dir_err": self.max_dir_err,
+            "mean_dir_err": float(np.mean(self.dir_err)),
+            "tolerance": {"pos": self.options["tol_pos"], "dir": self.options["tol_dir"]},
+            "nodes_reached": int(np.sum(self.reached)),
+            "iterations": {
+                "approach": int(self.approach_iterations),
+                "approach_restarts": int(self.approach_restarts),
+                "approach_converged": bool(self.approach_converged),
+                "per_node": int(self.steps_per_node),
+                "total": int(self.total_iterations),
+            },
+            "all_within_limits": bool(self.all_within_limits),
+            "limit_violations": int(self.limit_violations),
+            "max_abs_theta": float(np.max(np.abs(self.theta))),
+            "failures": [f.__dict__ for f in self.failures],
+            "measured_by": "full-chain forward kinematics of the theta columns",
+            "run_time_s": self.run_time,
+            **self.extra,
+        }
+
+    # ---- files ------------------------------------------------------------
+    def to_csv(self, folder, cables: bool = True) -> list[str]:
+        """Writes trajectory.csv, joints.csv (and cables.csv) into ``folder``;
+        returns the file names. Files are complete or absent: see :func:`write_outputs`."""
+        from .outputs import write_outputs
+
+        return write_outputs(self, folder, plots=False, cables=cables, force=True)
+
+    def plot(self, folder) -> list[str]:
+        """Writes errors.png, configurations.png and cables.png into ``folder``."""
+        from .outputs import write_plots
+
+        return write_plots(self, folder)
+
+    def write(self, folder, plots: bool = True, force: bool = False) -> list[str]:
+        """Writes every output of ``hyperarm track`` into ``folder``."""
+        from .outputs import write_outputs
+
+        return write_outputs(self, folder, plots=plots, cables=True, force=force)
+
+
+def track(arm: Optional[Arm] = None, path: Optional[Path] = None, **options: Any) -> TrackResult:
+    """Tracks ``path`` with ``arm`` by resolved rates (eqs. 13-19) in the Rust core.
+
+    Defaults (:data:`DEFAULTS`) are the paper scenario: the paper's arm and arc
+    with a_t = +x, active-joint coordinates with the chain-rule Jacobian,
+    damped least squares (lambda = 1e-4), the exact joint limits of eq. 28,
+    K_p = 100 1/s, dt = 1 ms, 0.1 s per node, after an approach from the
+    straight arm. Options:
+
+    - ``coordinates``: ``"joint"`` (theta) or ``"equivalent"`` (the paper's beta, alpha)
+    - ``task``: ``"pointing"`` (position + direction, 5 rows) or ``"full"`` (6 rows, eq. 17)
+    - ``solver``: ``"dls"`` (``damping`` lambda), ``"pinv"`` (eq. 18), ``"adaptive"``
+      (``max_damping``, ``threshold``)
+    - ``limits``: ``"exact"`` (eq. 28 on the real joints) or ``"eq29"`` (the paper's box)
+    - ``gain`` (or ``gain_position``, ``gain_direction``) K_p in 1/s; ``dt`` (s);
+      ``node_time`` (s per node); ``stop_at_tolerance``
+    - ``tol_pos`` (m), ``tol_dir`` (rad): when a node counts as reached (full chain)
+    - ``start``: start pose theta (N, 2), default the straight arm
+    - ``approach_gain``, ``approach_dt``, ``approach_max_iterations``,
+      ``approach_damping``, ``approach_restarts``: the approach to the first node
+    - ``release_saturated``: take joints at their limits out of the solve (default True)
+
+    Bad options raise :class:`~hyperarm.InvalidParameterError` naming the
+    option, the value and the rule. A node that is missed is not an
+    exception: it is listed in ``result.failures`` and ``result.ok`` is False.
+    """
+    arm = Arm.paper() if arm is None else arm
+    path = paper_arc() if path is None else path
+    if not isinstance(path, Path):
+        raise InvalidParameterError(
+            f"path must be a hyperarm.paths.Path (arc, line, waypoints), got {type(path).__name__}"
+        )
+    unknown = sorted(set(options) - set(_core.TRACK_OPTIONS))
+    if unknown:
+        raise InvalidParameterError(
+            f"{unknown[0]} is not a tracking option; expected one of {sorted(_core.TRACK_OPTIONS)}"
+        )
+    merged = {**DEFAULTS, **{k: v for k, v in options.items() if v is not None}}
+    if merged.get("solver") != "adaptive":
+        merged.pop("max_damping", None)
+        merged.pop("threshold", None)
+    t0 = time.perf_counter()
+    r = _core.track(arm, path.positions, path.directions, merged)
+    run_time = time.perf_counter() - t0
+    failures = [Failure(int(n), float(p), float(d), str(why)) for n, p, d, why in r["failures"]]
+    record = {k: v for k, v in merged.items() if k != "start"}
+    if "start" in options and options["start"] is not None:
+        record["start"] = np.asarray(options["start"], dtype=float).tolist()
+    return TrackResult(
+        arm=arm,
+        path=path,
+        options=record,
+        theta=r["theta"],
+        q=r["q"],
+        position=r["position"],
+        direction=r["direction"],
+        pos_err=r["pos_err"],
+        dir_err=r["dir_err"],
+        iterations=np.asarray(r["iterations"], dtype=np.int64),
+        reached=np.asarray(r["reached"], dtype=bool),
+        within_limits=np.asarray(r["within_limits"], dtype=bool),
+        approach_iterations=r["approach_iterations"],
+        approach_restarts=r["approach_restarts"],
+        approach_converged=r["approach_converged"],
+        limit_violations=r["limit_violations"],
+        all_within_limits=r["all_within_limits"],
+        failures=failures,
+        ok=r["ok"],
+        node_time=r["node_time"],
+        total_iterations=r["total_iterations"],
+        steps_per_node=r["steps_per_node"],
+        run_time=run_time,
+    )
+
+
+def _dumps(obj: Any) -> str:
+    return json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n"
