@@ -353,7 +353,9 @@ def build_path(task: Task):
         if not f.is_absolute():
             f = task.base_dir / f
         return paths.read_waypoints(f, direction=direction or "tangent")
-    except (ConfigError, InputFileNotFoundError):
+    except InputFileNotFoundError as e:
+        raise InputFileNotFoundError(f"{task.source}: path.file: {e}") from e
+    except ConfigError:
         raise
     except HyperarmError as e:
         raise ConfigError(f"{task.source}: path: {e}") from e

@@ -237,7 +237,11 @@ class TrackResult:
             "failures": [f.__dict__ for f in self.failures],
             "measured_by": "full-chain forward kinematics of the theta columns",
             "run_time_s": self.run_time,
-            **self.extra,
+            **{
+                k: v
+                for k, v in self.extra.items()
+                if k not in ("tables",) and not k.startswith("_")
+            },
         }
 
     # ---- files ------------------------------------------------------------

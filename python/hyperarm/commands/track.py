@@ -139,6 +139,8 @@ def _task_from_args(args):
             pth[k] = v
     if args.direction is not None:
         pth["direction"] = "tangent" if args.direction == "tangent" else _vec(args.direction)
+    if pth and "kind" not in pth:
+        pth["kind"] = "paper-arc"
     s = task.solver
     for cli, key in (
         ("coordinates", "coordinates"),

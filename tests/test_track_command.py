@@ -1,0 +1,298 @@
+"""The main job, ``hyperarm track``: outputs, formats, exit codes, task files."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+import hyperarm as ha
+from hyperarm.cli import main
+from hyperarm.tracking import TRAJECTORY_COLUMNS
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+
+
+def _read(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "out"
+    assert main(["track", "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_paper_run_writes_every_output(paper_run):
+    names = {p.name for p in paper_run.iterdir()}
+    for name in (
+        "trajectory.csv",
+        "joints.csv",
+        "cables.csv",
+        "summary.json",
+        "errors.png",
+        "configurations.png",
+        "cables.png",
+    ):
+        assert name in names
+    assert not [n for n in names if n.startswith(".staging")]
+
+
+def test_trajectory_csv_columns_and_full_chain_values(paper_run):
+    cols, data = _read(paper_run / "trajectory.csv")
+    n = 5
+    want = TRAJECTORY_COLUMNS + [f"{s}_{i}" for i in range(1, n + 1) for s in ("beta", "alpha")]
+    want += [f"theta_{i}_{k}" for i in range(1, n + 1) for k in (1, 2)]
+    assert cols == want
+    assert data.shape == (101, len(want))
+    c = {name: data[:, i] for i, name in enumerate(cols)}
+    np.testing.assert_array_equal(c["node"], np.arange(101))
+    np.testing.assert_allclose(c["t"], np.arange(101) * 0.1)
+    theta = np.stack([[c[f"theta_{i}_1"], c[f"theta_{i}_2"]] for i in range(1, 6)]).transpose(
+        2, 0, 1
+    )
+    t = ha.Arm.paper().fk_joints(theta)
+    np.testing.assert_allclose(
+        np.column_stack([c["px"], c["py"], c["pz"]]), t[:, :3, 3], atol=1e-15
+    )
+    np.testing.assert_allclose(
+        np.column_stack([c["ax"], c["ay"], c["az"]]), t[:, :3, 2], atol=1e-15
+    )
+    target = np.column_stack([c["px_target"], c["py_target"], c["pz_target"]])
+    np.testing.assert_allclose(
+        c["pos_err"], np.linalg.norm(t[:, :3, 3] - target, axis=1), atol=1e-15
+    )
+    assert np.max(c["pos_err"]) < 1e-5 and np.max(np.degrees(c["dir_err"])) < 1e-3
+
+
+def test_joints_and_cables_csv(paper_run):
+    cols, data = _read(paper_run / "joints.csv")
+    assert cols[0] == "node" and len(cols) == 61 and data.shape == (101, 61)
+    arm = ha.Arm.paper()
+    _, traj = _read(paper_run / "trajectory.csv")
+    theta = traj[:, -10:].reshape(101, 5, 2)
+    np.testing.assert_array_equal(data[:, 1:], np.array([arm.expand(t) for t in theta]))
+    cols, data = _read(paper_run / "cables.csv")
+    assert cols[:2] == ["node", "t"] and "length_1_1" in cols and "motor_speed_5_3" in cols
+    lengths = data[:, 2:17].reshape(101, 5, 3)
+    np.testing.assert_allclose(lengths, arm.cable_lengths(theta), atol=1e-15)
+
+
+def test_summary(paper_run):
+    s = json.loads((paper_run / "summary.json").read_text())
+    assert s["ok"] is True and s["nodes"] == 101 and s["all_within_limits"] is True
+    assert s["max_pos_err"] < 1e-5 and s["max_dir_err"] < math.radians(1e-3)
+    assert s["path"]["direction"].startswith("fixed [1.0, 0.0, 0.0]")
+    assert s["arm"]["segments"] == 5 and s["options"]["node_time"] == 0.1
+    assert s["iterations"]["per_node"] == 100 and "run_time_s" in s
+
+
+def test_same_input_same_output(paper_run, tmp_path):
+    out = tmp_path / "again"
+    assert main(["track", "--out", str(out), "--quiet"]) == 0
+    for name in (
+        "trajectory.csv",
+        "joints.csv",
+        "cables.csv",
+        "errors.png",
+        "configurations.png",
+        "cables.png",
+    ):
+        assert (out / name).read_bytes() == (paper_run / name).read_bytes(), name
+    a = json.loads((out / "summary.json").read_text())
+    b = json.loads((paper_run / "summary.json").read_text())
+    a.pop("run_time_s"), b.pop("run_time_s")
+    assert a == b
+
+
+def test_rerun_and_foreign_folder(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert (
+        main(
+            [
+                "track",
+                "--out",
+                str(out),
+                "--quiet",
+                "--no-plots",
+                "--nodes",
+                "5",
+                "--node-time",
+                "1",
+            ]
+        )
+        == 0
+    )
+    assert (
+        main(
+            [
+                "track",
+                "--out",
+                str(out),
+                "--quiet",
+                "--no-plots",
+                "--nodes",
+                "5",
+                "--node-time",
+                "1",
+            ]
+        )
+        == 0
+    )
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep me")
+    capsys.readouterr()
+    assert main(["track", "--out", str(foreign), "--quiet", "--no-plots", "--nodes", "5"]) == 4
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("hyperarm: error:") and "--force" in err[0]
+    assert (foreign / "notes.txt").read_text() == "keep me"
+    assert (
+        main(
+            [
+                "track",
+                "--out",
+                str(foreign),
+                "--quiet",
+                "--no-plots",
+                "--force",
+                "--nodes",
+                "5",
+                "--node-time",
+                "1",
+            ]
+        )
+        == 0
+    )
+    assert (foreign / "notes.txt").exists() and (foreign / "trajectory.csv").exists()
+
+
+def test_planning_failure_exits_3(tmp_path, capsys):
+    code = main(
+        [
+            "track",
+            "--out",
+            str(tmp_path / "o"),
+            "--quiet",
+            "--no-plots",
+            "--path",
+            "line",
+            "--start",
+            "0,0,3.5",
+            "--end",
+            "0.5,0,3.5",
+            "--nodes",
+            "3",
+        ]
+    )
+    assert code == 3
+    err = capsys.readouterr().err
+    assert "hyperarm: error: 3 of 3 nodes failed; first: node 0" in err
+    assert (tmp_path / "o" / "summary.json").exists()
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["ok"] is False
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["--dt", "0"], "dt must be > 0, got 0"),
+        (["--nodes", "0"], "path.nodes must be >= 2, got 0"),
+        (["--path", "arc"], "path.centre is required"),
+        (["--centre", "1,2"], "expected 3 comma-separated numbers"),
+        (["--coordinates", "polar"], "invalid choice"),
+        (["--segments", "0"], "segments must be >= 1, got 0"),
+        (["--config", "/nonexistent/task.toml"], "task file not found"),
+        (["--start-pose", "0.1,0.2,0.3"], "start"),
+    ],
+)
+def test_usage_errors_exit_2(tmp_path, capsys, argv, fragment):
+    code = main(["track", "--out", str(tmp_path / "o"), "--quiet", "--no-plots", *argv])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code in (2, 4) and len(err) == 1 and err[0].startswith("hyperarm: error:")
+    assert fragment in err[0]
+    if "not found" not in fragment:
+        assert code == 2
+
+
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        (
+            "[path]\nnodes = 0\nkind = 'arc'\ncentre=[0,0,1]\nnormal=[0,0,1]\nradius=[1,0,0]",
+            "path.nodes must be >= 2, got 0",
+        ),
+        ("[arm]\nsegmentz = 5\n", "arm.segmentz is not a known key"),
+        ("[solver]\ndt = 'fast'\n", "solver.dt must be a number, got 'fast'"),
+        ("[solver]\ndt = -1.0\n", "solver.dt must be > 0, got -1.0"),
+        ("[arm\nsegments = 5\n", "malformed TOML"),
+        ("[robot]\nx = 1\n", "robot is not a known table"),
+        ("[path]\nkind = 'spiral'\n", "path.kind must be one of"),
+        ("[path]\nkind = 'line'\nstart = [0,0,1]\n", "path.end is required"),
+        (
+            "[path]\nkind = 'line'\nstart=[0,0,1]\nend=[1,0,1]\ncentre=[0,0,0]\n",
+            "path.centre does not apply",
+        ),
+        ("[solver]\nmethod = 'magic'\n", "solver.method must be one of"),
+        ("[solver.approach]\nrestarts = 1.5\n", "solver.approach.restarts must be an integer"),
+        ("[arm]\nlink_length = -0.1\n", "arm: segments[0].link_length must be finite and > 0"),
+        ("[output]\nprofile = 'cubic'\n", "output.profile must be one of"),
+        ("[path]\nkind = 'waypoints'\nfile = 'missing.csv'\n", "waypoint file not found"),
+    ],
+)
+def test_task_file_errors(tmp_path, capsys, text, fragment):
+    f = tmp_path / "task.toml"
+    f.write_text(text)
+    code = main(["track", "--config", str(f), "--out", str(tmp_path / "o"), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code in (2, 4) and len(err) == 1, err
+    assert str(f) in err[0] and fragment in err[0], err[0]
+
+
+def test_command_line_overrides_task_file(tmp_path):
+    f = tmp_path / "task.toml"
+    f.write_text("[path]\nkind = 'paper-arc'\nnodes = 51\n[solver]\nnode_time = 0.05\n")
+    out = tmp_path / "o"
+    assert (
+        main(
+            [
+                "track",
+                "--config",
+                str(f),
+                "--node-time",
+                "0.1",
+                "--out",
+                str(out),
+                "--quiet",
+                "--no-plots",
+            ]
+        )
+        == 0
+    )
+    s = json.loads((out / "summary.json").read_text())
+    assert s["nodes"] == 51 and s["options"]["node_time"] == 0.1
+
+
+@pytest.mark.parametrize("example", sorted(p.name for p in EXAMPLES.glob("*.toml")))
+def test_examples_run(example, tmp_path):
+    assert (
+        main(
+            [
+                "track",
+                "--config",
+                str(EXAMPLES / example),
+                "--out",
+                str(tmp_path / "o"),
+                "--quiet",
+                "--no-plots",
+            ]
+        )
+        == 0
+    )
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["ok"] is True
