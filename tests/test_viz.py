@@ -111,6 +111,16 @@ def test_progress_draws_only_when_enabled():
             bar.update()
     text = out.getvalue()
     assert "frames [" in text and "3/3 100%" in text and text.endswith("\n")
+    nest = Tty()  # a bar inside another shares its line and hands it back
+    with progress(2, "outputs", stream=nest) as outer:
+        outer.update()
+        with progress(4, "frames", stream=nest) as inner:
+            inner.update(4)
+        outer.update()
+    lines = nest.getvalue().split("\r")
+    assert any(ln.startswith("outputs 1/2 | frames [") and "4/4" in ln for ln in lines)
+    assert lines[-1].startswith("outputs [") and "2/2 100%" in lines[-1]
+    assert nest.getvalue().count("\n") == 1 and nest.getvalue().endswith("\n")
     quiet = io.StringIO()  # not a terminal: nothing at all
     with progress(3, "frames", stream=quiet) as bar:
         bar.update(3)
@@ -349,6 +359,48 @@ def test_viewer_renders_in_headless_chromium(paper, tmp_path):
     orange = np.all(np.abs(rgb - [0xFF, 0x7F, 0x0E]) < 30, axis=-1).sum()
     assert blue > 50 and orange > 50, (blue, orange)
     print(f"viewer screenshot: {shot}")
+
+
+INTERACT = """<script>
+(function () {
+  var c = document.getElementById('view'), r = c.getBoundingClientRect();
+  var x = r.left + r.width / 2, y = r.top + r.height / 2, before = document.body.dataset.rendered;
+  function ptr(type, dx, shift) {
+    c.dispatchEvent(new PointerEvent(type, {clientX: x + dx, clientY: y + dx, pointerId: 1,
+      bubbles: true, shiftKey: !!shift}));
+  }
+  ptr('pointerdown', 0); ptr('pointermove', 40); ptr('pointermove', 80); ptr('pointerup', 80);
+  ptr('pointerdown', 0, true); ptr('pointermove', 30, true); ptr('pointerup', 30, true);
+  c.dispatchEvent(new WheelEvent('wheel', {deltaY: -300, bubbles: true, cancelable: true}));
+  c.dispatchEvent(new MouseEvent('dblclick', {bubbles: true}));
+  document.dispatchEvent(new KeyboardEvent('keydown', {key: 'ArrowRight', bubbles: true}));
+  var s = document.getElementById('slider');
+  s.value = '7'; s.dispatchEvent(new Event('input', {bubbles: true}));
+  var p = document.getElementById('persp');
+  p.checked = false; p.dispatchEvent(new Event('change', {bubbles: true}));
+  document.getElementById('play').click(); document.getElementById('play').click();
+  document.body.dataset.interacted = String(Number(document.body.dataset.rendered) - before);
+})();
+</script></body>"""
+
+
+def test_viewer_controls_work_in_headless_chromium(paper, tmp_path):
+    """Drag, shift-drag, wheel, double-click, arrow key, slider, projection and play
+    buttons: each redraws, none throws."""
+    exe = _chromium()
+    arm, thetas, targets, pe, de = paper
+    text = viewer.html_document(arm, thetas, targets, pos_err=pe)
+    page = tmp_path / "interact.html"
+    page.write_text(text.replace("</body>", INTERACT, 1))
+    dom, console = _run_chromium(
+        exe, tmp_path, page.as_uri(), "--virtual-time-budget=500", "--dump-dom"
+    )
+    st = _dom_state(dom)
+    assert console == [], console
+    assert not st["errors_attr"] and st["errors_text"] == "", st
+    done = re.search(r'data-interacted="(\d+)"', dom)
+    assert done and int(done.group(1)) >= 8, done and done.group(0)
+    assert st["node"] == 7, st
 
 
 def test_chromium_check_sees_script_errors(paper, tmp_path):

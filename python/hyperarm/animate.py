@@ -19,6 +19,7 @@ from typing import Optional, Sequence, Union
 
 import numpy as np
 
+from ._io import write_bytes_atomic
 from .errors import ConfigError, OutputError, ShapeError
 from .plots import (
     _draw_obstacles,
@@ -122,9 +123,10 @@ def animate(
     base = np.asarray(arm.base)[:3, 3]
     ids = extras.get("node_ids", np.arange(nodes))
 
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
-    os.close(fd)
-    try:
+    # the writer needs a file name: render into a private folder, then write the bytes
+    # atomically next to the target
+    with tempfile.TemporaryDirectory(prefix="hyperarm-animate-") as work:
+        tmp = os.path.join(work, "frames" + path.suffix.lower())
         with _style():
             import mpl_toolkits.mplot3d  # noqa: F401  (registers the 3d projection)
             from matplotlib.ticker import MaxNLocator
@@ -184,18 +186,10 @@ def animate(
                     caption.set_text(text)
                     writer.grab_frame()
                     bar.update()
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-        tmp = None
-    except OSError as e:
-        raise OutputError(f"cannot write {path}: {e.strerror or e}") from e
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
+        try:
+            with open(tmp, "rb") as fh:
+                data = fh.read()
+        except OSError as e:
+            raise OutputError(f"cannot write {path}: {e.strerror or e}") from e
+    write_bytes_atomic(path, data)
     return path
-
-
-def _umask() -> int:
-    m = os.umask(0)
-    os.umask(m)
-    return m

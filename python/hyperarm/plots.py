@@ -38,12 +38,12 @@ import math
 import os
 import pathlib
 import re
-import tempfile
 from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 
-from .errors import ConfigError, InputFileNotFoundError, OutputError, ShapeError
+from ._io import write_bytes_atomic
+from .errors import ConfigError, InputFileNotFoundError, ShapeError
 
 __all__ = [
     "ERRORS_SIZE",
@@ -79,27 +79,9 @@ def cables_size(segments: int) -> tuple:
 
 
 def _write_bytes_atomic(path: PathLike, data: bytes) -> pathlib.Path:
-    """Writes data to path through a temporary file in the same folder and a rename."""
-    path = pathlib.Path(path)
-    folder = path.absolute().parent
-    if not folder.is_dir():
-        raise OutputError(f"cannot write {path}: folder {folder} does not exist")
-    tmp = None
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-        tmp = None
-    except OSError as e:
-        raise OutputError(f"cannot write {path}: {e.strerror or e}") from e
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    """Writes data to path atomically (:func:`hyperarm._io.write_bytes_atomic`)."""
+    write_bytes_atomic(path, data)
+    return pathlib.Path(path)
 
 
 @contextlib.contextmanager

@@ -8,6 +8,10 @@
 The bar is drawn only when the stream (standard error by default) is a
 terminal, so logs, pipes and test output stay clean. It redraws at most ten
 times a second and ends with one final line, ``label [####] 3/3 100% 0.4s``.
+
+Bars nest: a bar opened while another is drawing shares its line
+(``writing outputs 6/9 | animate arm.gif [###---] 12/60 ...``) and, when it
+closes, hands the line back to the outer bar.
 """
 
 from __future__ import annotations
@@ -17,6 +21,8 @@ import time
 from typing import Optional, TextIO
 
 __all__ = ["Progress", "progress"]
+
+_ACTIVE: list = []  # the bars being drawn, outermost first
 
 
 class Progress:
@@ -68,6 +74,10 @@ class Progress:
         text += f" {elapsed:.1f}s"
         if self.info:
             text += f" {self.info}"
+        outer = _ACTIVE[: _ACTIVE.index(self)] if self in _ACTIVE else []
+        outer = [b for b in outer if b.stream is self.stream]
+        if outer:
+            text = " | ".join(f"{b.label} {b.count}/{b.total}" for b in outer) + " | " + text
         return text
 
     def _draw(self, now: float) -> None:
@@ -84,14 +94,26 @@ class Progress:
         self._closed = True
         if self.enabled:
             self._draw(time.monotonic())
-            try:
-                self.stream.write("\n")
-                self.stream.flush()
-            except (OSError, ValueError):
-                pass
+        outer = None
+        if self in _ACTIVE:
+            i = _ACTIVE.index(self)
+            del _ACTIVE[i]
+            if i > 0 and _ACTIVE[i - 1].stream is self.stream:
+                outer = _ACTIVE[i - 1]
+        if not self.enabled:
+            return
+        if outer is not None and outer.enabled:
+            outer._draw(time.monotonic())  # the outer bar takes its line back
+            return
+        try:
+            self.stream.write("\n")
+            self.stream.flush()
+        except (OSError, ValueError):
+            pass
 
     def __enter__(self) -> Progress:
         if self.enabled:
+            _ACTIVE.append(self)
             self._draw(time.monotonic())
         return self
 

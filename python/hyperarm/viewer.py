@@ -244,13 +244,17 @@ _JS = r"""
   }
   grow(D.points); grow(D.targets); grow(D.base);
   D.obstacles.forEach(grow);
-  var center = [0, 1, 2].map(function (k) { return (lo[k] + hi[k]) / 2; });
-  var size = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-3);
-
+  function extent() {
+    return Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-3);
+  }
   // grid spacing: 1, 2 or 5 times a power of ten, about size / 8
-  var raw = size / 8, p10 = Math.pow(10, Math.floor(Math.log10(raw)));
+  var raw = extent() / 8, p10 = Math.pow(10, Math.floor(Math.log10(raw)));
   var step = [1, 2, 5, 10].map(function (f) { return f * p10; })
     .filter(function (s) { return s >= raw; })[0];
+  var b0 = D.base;  // the x/y/z axes drawn at the base, one grid step long, fit in the view
+  grow([b0[0] + step, b0[1], b0[2], b0[0], b0[1] + step, b0[2], b0[0], b0[1], b0[2] + step]);
+  var center = [0, 1, 2].map(function (k) { return (lo[k] + hi[k]) / 2; });
+  var size = extent();
 
   var view = {};
   function resetView() {
@@ -275,9 +279,9 @@ _JS = r"""
     var fwd = sy * x + cy * y;          // away from the viewer before the elevation
     var up = cp * z + sp * fwd;         // camera raised by view.pitch, looking down
     var depth = cp * fwd - sp * z;
-    var s = 0.8 * Math.min(W, H) / size * view.zoom;
-    if (persp.checked) {
-      var dist = 2.2 * size;
+    var s = 0.7 * Math.min(W, H) / size * view.zoom;
+    if (persp.checked) {  // the camera 3 sizes from the centre
+      var dist = 3 * size;
       s *= dist / Math.max(dist + depth, 0.05 * size);
     }
     return [W / 2 + view.pan[0] + s * right, H / 2 + view.pan[1] - s * up, depth];
@@ -440,7 +444,7 @@ _JS = r"""
   var drag = null;
   canvas.addEventListener('pointerdown', function (e) {
     drag = {x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button === 1 || e.button === 2};
-    if (canvas.setPointerCapture) { canvas.setPointerCapture(e.pointerId); }
+    try { canvas.setPointerCapture(e.pointerId); } catch (err) { /* not an active pointer */ }
     canvas.style.cursor = 'grabbing';
   });
   canvas.addEventListener('pointermove', function (e) {
