@@ -6,11 +6,26 @@ cable-driven segmented hyper-redundant manipulators by kinematic equivalence.
 >>> T = arm.fk([0.0] * 10)             # straight arm: end at z = 3 m
 >>> float(T[2, 3])
 3.0
+>>> r = ha.track(arm, ha.paths.paper_arc())   # the paper's simulation (section V)
+>>> bool(r.ok), r.theta.shape
+(True, (101, 5, 2))
 """
 
+from . import paths
 from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DH_DTYPE, Arm
 from .errors import *  # noqa: F403
 from .errors import __all__ as _errors_all
+from .tracking import TrackResult, track
 
-__all__ = ["Arm", "DH_DTYPE", "MAX_SEGMENTS", "MAX_SUBSEGMENTS", "__version__", *_errors_all]
+__all__ = [
+    "Arm",
+    "DH_DTYPE",
+    "MAX_SEGMENTS",
+    "MAX_SUBSEGMENTS",
+    "TrackResult",
+    "__version__",
+    "paths",
+    "track",
+    *_errors_all,
+]

@@ -72,3 +72,30 @@ class Arm:
     def joint_angles_from_cables(
         self, lengths: _ArrayLike, tolerance: float = 1e-9, return_residual: bool = False
     ) -> Any: ...
+
+TRACK_OPTIONS: list[str]
+
+def path_arc(
+    centre: _ArrayLike,
+    normal: _ArrayLike,
+    radius: _ArrayLike,
+    eta_start: float,
+    eta_end: float,
+    nodes: int,
+    direction: Any,
+) -> tuple[_F64, _F64]: ...
+def path_line(
+    start: _ArrayLike, end: _ArrayLike, nodes: int, direction: Any
+) -> tuple[_F64, _F64]: ...
+def path_waypoints(positions: _ArrayLike, direction: Any) -> tuple[_F64, _F64]: ...
+def path_paper_arc() -> tuple[_F64, _F64]: ...
+def track(
+    arm: Arm, positions: _ArrayLike, directions: _ArrayLike, options: dict[str, Any]
+) -> dict[str, Any]: ...
+def resample(
+    rows: _ArrayLike,
+    node_time: float,
+    rate: float,
+    profile: str = "linear",
+    accel_fraction: float = 0.25,
+) -> tuple[_F64, _F64, _F64]: ...
