@@ -4,7 +4,7 @@ cable-driven segmented hyper-redundant manipulators by kinematic equivalence.
 >>> import hyperarm as ha
 >>> arm = ha.Arm.paper()               # 5 segments x 6 subsegments, 0.1 m, +-15 deg
 >>> T = arm.fk([0.0] * 10)             # straight arm: end at z = 3 m
->>> float(T[2, 3])
+>>> round(float(T[2, 3]), 12)
 3.0
 >>> r = ha.track(arm, ha.paths.paper_arc())   # the paper's simulation (section V)
 >>> bool(r.ok), r.theta.shape
