@@ -118,7 +118,7 @@ def paper_arc() -> Path:
     """The paper's path: the arc of eq. 27 with 101 nodes and a_t = +x
     (:data:`PAPER_DIRECTION`, the choice hyperarm makes where the paper is silent)."""
     a = PAPER_ARC
-    return arc(
+    p = arc(
         a["centre"],
         a["normal"],
         a["radius"],
@@ -127,6 +127,8 @@ def paper_arc() -> Path:
         a["nodes"],
         direction=PAPER_DIRECTION,
     )
+    note = " (hyperarm's choice: the paper does not state a_t)"
+    return Path(p.positions, p.directions, p.kind, p.direction_rule + note, p.params)
 
 
 def line(
