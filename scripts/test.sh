@@ -16,6 +16,10 @@ bash scripts/setup.sh test
 # shellcheck disable=SC1091
 . .venv/bin/activate
 
+echo "== Browser for the viewer test (Debian's chromium)"
+bash scripts/install-chromium.sh
+export HYPERARM_REQUIRE_CHROMIUM=1
+
 echo "== Python: lint"
 ruff check .
 ruff format --check .

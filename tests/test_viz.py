@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import pathlib
 import re
 import shutil
@@ -288,7 +289,10 @@ def _chromium():
     if r.returncode == 0 and shutil.which("chromium"):
         return shutil.which("chromium")
     tail = (r.stderr or r.stdout).strip().splitlines()[-1:] or ["no output"]
-    pytest.skip(f"chromium is not on PATH and scripts/install-chromium.sh failed: {tail[0]}")
+    why = f"chromium is not on PATH and scripts/install-chromium.sh failed: {tail[0]}"
+    if os.environ.get("HYPERARM_REQUIRE_CHROMIUM"):
+        pytest.fail(why)  # the test script installs it: a missing browser is a failure there
+    pytest.skip(why)
 
 
 def _run_chromium(exe, tmp_path, url, *extra):
