@@ -13,12 +13,20 @@ const ROUTING_KEYS: [&str; 6] = ["count", "hole_radius", "offset", "h1", "h2", "
 /// Builds the cable model from the `cables=` argument of `Arm(...)`: None
 /// for the defaults, or a dict with any of `count` (k), `hole_radius`,
 /// `offset` (rad), `h1`, `h2`, `drum_radius` (m), each a number or one per segment.
-pub fn routing_from_py(py: Python<'_>, arm: &Arm, obj: Option<&Bound<'_, PyAny>>) -> PyResult<CableModel> {
+pub fn routing_from_py(
+    py: Python<'_>,
+    arm: &Arm,
+    obj: Option<&Bound<'_, PyAny>>,
+) -> PyResult<CableModel> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return CableModel::default_for(arm).py_err(py);
     };
     let dict = obj.cast::<PyDict>().map_err(|_| {
-        convert::raise(py, "InvalidParameterError", format!("cables must be a dict with keys {ROUTING_KEYS:?}, got {obj}"))
+        convert::raise(
+            py,
+            "InvalidParameterError",
+            format!("cables must be a dict with keys {ROUTING_KEYS:?}, got {obj}"),
+        )
     })?;
     for key in dict.keys() {
         let k: String = key.extract()?;
@@ -35,16 +43,27 @@ pub fn routing_from_py(py: Python<'_>, arm: &Arm, obj: Option<&Bound<'_, PyAny>>
         None => CableRouting::default_for(arm),
         Some(c) => {
             let k: i64 = c.extract().map_err(|_| {
-                convert::raise(py, "InvalidParameterError", format!("cables.count must be an integer >= 3, got {c}"))
+                convert::raise(
+                    py,
+                    "InvalidParameterError",
+                    format!("cables.count must be an integer >= 3, got {c}"),
+                )
             })?;
             if k < 3 {
-                return Err(convert::raise(py, "InvalidParameterError", format!("cables.count must be >= 3, got {k}")));
+                return Err(convert::raise(
+                    py,
+                    "InvalidParameterError",
+                    format!("cables.count must be >= 3, got {k}"),
+                ));
             }
             if k as u64 > hyperarm::cables::MAX_CABLES as u64 {
                 return Err(convert::raise(
                     py,
                     "InvalidParameterError",
-                    format!("cables.count must be <= {}, got {k}", hyperarm::cables::MAX_CABLES),
+                    format!(
+                        "cables.count must be <= {}, got {k}",
+                        hyperarm::cables::MAX_CABLES
+                    ),
                 ));
             }
             CableRouting::with_cables(arm, k as usize)
@@ -66,7 +85,10 @@ pub fn routing_from_py(py: Python<'_>, arm: &Arm, obj: Option<&Bound<'_, PyAny>>
                     return Err(convert::raise(
                         py,
                         "ShapeError",
-                        format!("cables.{key}: expected {n} values (one per segment), got {}", list.len()),
+                        format!(
+                            "cables.{key}: expected {n} values (one per segment), got {}",
+                            list.len()
+                        ),
                     ));
                 }
                 list
@@ -100,11 +122,20 @@ impl PyArm {
         let r = self.cables.routing();
         let d = PyDict::new(py);
         d.set_item("count", r.cables)?;
-        d.set_item("hole_radius", r.segments.iter().map(|s| s.hole_radius).collect::<Vec<_>>())?;
-        d.set_item("offset", r.segments.iter().map(|s| s.offset).collect::<Vec<_>>())?;
+        d.set_item(
+            "hole_radius",
+            r.segments.iter().map(|s| s.hole_radius).collect::<Vec<_>>(),
+        )?;
+        d.set_item(
+            "offset",
+            r.segments.iter().map(|s| s.offset).collect::<Vec<_>>(),
+        )?;
         d.set_item("h1", r.segments.iter().map(|s| s.h1).collect::<Vec<_>>())?;
         d.set_item("h2", r.segments.iter().map(|s| s.h2).collect::<Vec<_>>())?;
-        d.set_item("drum_radius", r.segments.iter().map(|s| s.drum_radius).collect::<Vec<_>>())?;
+        d.set_item(
+            "drum_radius",
+            r.segments.iter().map(|s| s.drum_radius).collect::<Vec<_>>(),
+        )?;
         Ok(d)
     }
 
@@ -112,29 +143,45 @@ impl PyArm {
     fn cable_hole_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (n, k) = (self.n(), self.cables.cables_per_segment());
         let r = self.cables.routing();
-        let data = (0..n).flat_map(|i| (0..k).map(move |m| r.hole_angle(i, m))).collect();
+        let data = (0..n)
+            .flat_map(|i| (0..k).map(move |m| r.hole_angle(i, m)))
+            .collect();
         output(py, data, vec![n, k])
     }
 
     /// Cable lengths at the straight pose (m), shape (N, k).
     fn cable_rest_lengths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        output(py, self.cables.rest_lengths().to_vec(), vec![self.n(), self.cables.cables_per_segment()])
+        output(
+            py,
+            self.cables.rest_lengths().to_vec(),
+            vec![self.n(), self.cables.cables_per_segment()],
+        )
     }
 
     /// Drive-cable lengths (m): theta (N, 2) -> (N, k); (m, N, 2) -> (m, N, k).
-    fn cable_lengths<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn cable_lengths<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let (n, k) = (self.n(), self.cables.cables_per_segment());
             let input = read(py, theta, "theta")?;
             let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
             let model = &self.cables;
-            let out = map_batch(py, &input.data, 2 * n, n * k, |i, o| model.cable_lengths_into(&pairs(i), o));
+            let out = map_batch(py, &input.data, 2 * n, n * k, |i, o| {
+                model.cable_lengths_into(&pairs(i), o)
+            });
             output(py, out, with_shape(batch, &[n, k]))
         })
     }
 
     /// Length changes from the straight pose (m): theta (N, 2) -> (N, k).
-    fn cable_displacements<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn cable_displacements<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
             let d = self.cables.cable_displacements(&pairs(&t)).py_err(py)?;
@@ -144,7 +191,11 @@ impl PyArm {
 
     /// d(cable length)/d(theta), analytic: theta (N, 2) -> (N*k, 2N), rows
     /// cable `i*k + m`, columns `[theta_i1, theta_i2]` per segment.
-    fn cable_jacobian<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn cable_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
             let j = self.cables.cable_jacobian(&pairs(&t)).py_err(py)?;
@@ -161,15 +212,28 @@ impl PyArm {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let td = read_single(py, theta_dot, "theta_dot", &[self.n(), 2], "active joint rates, rad/s")?;
-            let v = self.cables.cable_velocities(&pairs(&t), &pairs(&td)).py_err(py)?;
+            let td = read_single(
+                py,
+                theta_dot,
+                "theta_dot",
+                &[self.n(), 2],
+                "active joint rates, rad/s",
+            )?;
+            let v = self
+                .cables
+                .cable_velocities(&pairs(&t), &pairs(&td))
+                .py_err(py)?;
             output(py, v, vec![self.n(), self.cables.cables_per_segment()])
         })
     }
 
     /// Motor angles (rad): cable displacement / drum radius, theta (N, 2) -> (N, k).
     /// Positive when the cable is paid out.
-    fn motor_angles<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn motor_angles<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
             let a = self.cables.motor_angles(&pairs(&t)).py_err(py)?;
@@ -186,8 +250,17 @@ impl PyArm {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let td = read_single(py, theta_dot, "theta_dot", &[self.n(), 2], "active joint rates, rad/s")?;
-            let v = self.cables.motor_speeds(&pairs(&t), &pairs(&td)).py_err(py)?;
+            let td = read_single(
+                py,
+                theta_dot,
+                "theta_dot",
+                &[self.n(), 2],
+                "active joint rates, rad/s",
+            )?;
+            let v = self
+                .cables
+                .motor_speeds(&pairs(&t), &pairs(&td))
+                .py_err(py)?;
             output(py, v, vec![self.n(), self.cables.cables_per_segment()])
         })
     }
@@ -207,9 +280,14 @@ impl PyArm {
         guard(py, || {
             let (n, k) = (self.n(), self.cables.cables_per_segment());
             let l = read_single(py, lengths, "lengths", &[n, k], "cable lengths, m")?;
-            let options = CableSolveOptions { tolerance, ..CableSolveOptions::default() };
+            let options = CableSolveOptions {
+                tolerance,
+                ..CableSolveOptions::default()
+            };
             let model = &self.cables;
-            let fit = py.detach(|| model.joint_angles_from_cables_with(&l, &options)).py_err(py)?;
+            let fit = py
+                .detach(|| model.joint_angles_from_cables_with(&l, &options))
+                .py_err(py)?;
             let theta = output(py, fit.theta.as_flattened().to_vec(), vec![n, 2])?;
             if return_residual {
                 Ok((theta, fit.residual).into_pyobject(py)?.into_any())
