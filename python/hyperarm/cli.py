@@ -81,7 +81,7 @@ def exit_code(exc: BaseException) -> int:
         return EXIT_PLANNING
     if isinstance(exc, (InputFileNotFoundError, OutputError)):
         return EXIT_IO
-    if isinstance(exc, HyperarmError):
+    if isinstance(exc, (HyperarmError, argparse.ArgumentError, argparse.ArgumentTypeError)):
         return EXIT_USAGE
     if isinstance(exc, OSError):
         return EXIT_IO
