@@ -7,9 +7,12 @@ leading dimension k.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from . import _core
+from .errors import InvalidParameterError, JointLimitError
 
 __all__ = ["Arm", "DH_DTYPE"]
 
@@ -52,6 +55,47 @@ class Arm(_core.Arm):
 
     __slots__ = ()
 
+    def __new__(
+        cls,
+        segments=5,
+        subsegments=None,
+        link_length=None,
+        joint_limit_deg=15.0,
+        joint_limits=None,
+        base=None,
+        cables=None,
+    ):
+        # wrong Python types become InvalidParameterError naming the argument,
+        # not the binding's TypeError / OverflowError
+        if isinstance(segments, bool) or not isinstance(segments, numbers.Integral):
+            raise InvalidParameterError(f"segments must be an integer, got {segments!r}")
+        if segments < 1:
+            raise InvalidParameterError(f"segments must be >= 1, got {segments}")
+        if segments > _core.MAX_SEGMENTS:
+            raise InvalidParameterError(f"segments must be <= {_core.MAX_SEGMENTS}, got {segments}")
+        _real("joint_limit_deg", joint_limit_deg)
+        try:
+            return super().__new__(
+                cls,
+                int(segments),
+                subsegments,
+                link_length,
+                float(joint_limit_deg),
+                joint_limits,
+                base,
+                cables,
+            )
+        except (TypeError, OverflowError) as e:
+            raise InvalidParameterError(f"Arm: {e}") from e
+
+    def joint_angles_from_cables(self, lengths, tolerance=1e-9, return_residual=False):
+        """The active angles (N, 2) whose cable lengths fit ``lengths`` (m, (N, k)) in
+        the least-squares sense; with ``return_residual=True`` also the largest
+        cable-length residual (m). Raises ``InvalidParameterError`` when no
+        configuration fits within ``tolerance`` (m)."""
+        _real("tolerance", tolerance)
+        return super().joint_angles_from_cables(lengths, float(tolerance), bool(return_residual))
+
     @classmethod
     def paper(cls) -> Arm:
         """The paper's prototype: 5 segments x 6 subsegments, L = 0.1 m, +-15 deg."""
@@ -93,8 +137,17 @@ class Arm(_core.Arm):
         return to_mjcf(self, path, name=name)
 
     def within_limits(self, theta) -> bool:
-        """Whether the active angles theta (N, 2) lie within the joint limits."""
+        """Whether the active angles theta (N, 2), or all of a batch (k, N, 2),
+        lie within the joint limits. Bad input raises the same errors as the
+        other methods (ShapeError, NonFiniteError, DTypeError)."""
+        self.equivalent(theta)  # validates shape, dtype and finiteness
         t = np.asarray(theta, dtype=np.float64)
+        if t.ndim == 2:
+            try:
+                self.check_limits(t)
+            except JointLimitError:
+                return False
+            return True
         lim = self.joint_limits
         return bool(np.all(t >= lim[:, :, 0]) and np.all(t <= lim[:, :, 1]))
 
@@ -104,3 +157,8 @@ class Arm(_core.Arm):
         s = subs[0] if len(set(subs)) == 1 else subs
         ln = lens[0] if len(set(lens)) == 1 else lens
         return f"Arm(segments={self.segments}, subsegments={s}, link_length={ln})"
+
+
+def _real(name: str, value) -> None:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidParameterError(f"{name} must be a number, got {value!r}")
