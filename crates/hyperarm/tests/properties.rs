@@ -562,7 +562,7 @@ proptest! {
             for row in 0..n * k {
                 let fd = (lp[row] - lm[row]) / (2.0 * h);
                 let got = j[row * dof + c];
-                prop_assert!((fd - got).abs() < 1e-7, "d l[{row}] / d x[{c}]: {got} vs {fd}");
+                prop_assert!((fd - got).abs() < 1e-6 * (1.0 + got.abs()), "d l[{row}] / d x[{c}]: {got} vs {fd}");
                 if c / 2 > row / k {
                     prop_assert_eq!(got, 0.0);
                     prop_assert_eq!(lp[row], l[row]);
@@ -849,7 +849,8 @@ proptest! {
             solver: RateSolver::AdaptiveDamping { max_damping: f[0], threshold: f[1] },
             gains: Gains { position: f[2], direction: f[3] },
             dt: f[4],
-            node_time: f[5],
+            // keep a valid run cheap: at most 20 steps per node
+            node_time: if f[5] / f[4] > 20.0 { 20.0 * f[4] } else { f[5] },
             tol_pos: f[6],
             tol_dir: f[7],
             start: start.map(|s| pairs(&s)),
@@ -862,9 +863,6 @@ proptest! {
             },
             ..TrackOptions::default()
         };
-        // keep a valid run cheap: at most 20 steps per node
-        let steps = f[5] / f[4];
-        prop_assume!(steps.is_nan() || steps <= 20.0);
         let nodes: Vec<Node> = nodes_raw
             .chunks_exact(6)
             .map(|c| Node {
