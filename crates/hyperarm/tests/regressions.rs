@@ -141,3 +141,63 @@ fn cable_routing_refuses_absurd_radii() {
         .iter()
         .all(|v| v.is_finite()));
 }
+
+/// Found by the `tracking` fuzz target: a direction gain of 1.8e308 passes
+/// validation, the Euler step overflows, and the state is reset to the start,
+/// here the straight arm (no `start` given), which the limits of this arm
+/// exclude, so node 0 ends outside the limits. Reported, not fixed here (see
+/// docs/errors.md); what must hold: such a node is never reported as fine.
+#[test]
+fn tracking_breakdown_is_reported_not_silent() {
+    use hyperarm::paths::Node;
+    use hyperarm::tracking::{track, ApproachOptions, Gains, Limits, RateSolver, TrackOptions};
+    use hyperarm::{Arm, Frame, JointLimits, Segment};
+    use nalgebra::Vector3;
+    let arm = Arm::new(
+        vec![Segment {
+            subsegments: 1,
+            link_length: 0.9864705882352942,
+            limits: JointLimits {
+                lower: [-0.9962316182200406, 1.4647058781619897],
+                upper: [1.4647058823529413, 1.4647058823529413],
+            },
+        }],
+        Frame::identity(),
+    )
+    .unwrap();
+    let opts = TrackOptions {
+        solver: RateSolver::PseudoInverse,
+        limits: Limits::Exact,
+        gains: Gains {
+            position: 1.0000000696163625,
+            direction: f64::MAX,
+        },
+        dt: PI,
+        node_time: 12.0 * PI,
+        tol_pos: PI,
+        tol_dir: 5e-324,
+        approach: ApproachOptions {
+            gains: Gains::uniform(19.757843138360847),
+            dt: PI,
+            max_iterations: 103,
+            solver: RateSolver::PseudoInverse,
+            restarts: 0,
+        },
+        ..TrackOptions::default()
+    };
+    let nodes = [Node {
+        position: Vector3::new(1.252237370242215, 1.2725882957556205, 1.2439866869430274),
+        direction: Vector3::new(-1.0, -1.0, -1.0).normalize(),
+    }];
+    let r = track(&arm, &nodes, &opts).unwrap();
+    assert!(!r.ok);
+    for (i, n) in r.nodes.iter().enumerate() {
+        assert!(n.pos_err.is_finite() && !n.dir_err.is_nan());
+        assert!(n.theta.as_flattened().iter().all(|v| v.is_finite()));
+        if !n.within_limits {
+            let f = r.failures.iter().find(|f| f.node == i).unwrap();
+            assert!(f.reason.contains("outside its limit"), "{}", f.reason);
+            assert!(!r.all_within_limits && r.limit_violations > 0);
+        }
+    }
+}
