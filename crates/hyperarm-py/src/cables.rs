@@ -2,7 +2,7 @@
 //! commands and joint angles from cable lengths, as methods of `Arm`.
 
 use crate::convert::{self, batch_shape, guard, output, read, IntoPyResult};
-use crate::{map_batch, pairs, read_single, with_shape, PyArm};
+use crate::{map_batch, pairs, per_segment, read_single, with_shape, PyArm};
 use hyperarm::cables::{CableModel, CableRouting, CableSolveOptions};
 use hyperarm::Arm;
 use pyo3::prelude::*;
@@ -71,28 +71,7 @@ pub fn routing_from_py(
     };
     for key in &ROUTING_KEYS[1..] {
         if let Some(v) = dict.get_item(key)? {
-            let values: Vec<f64> = if let Ok(x) = v.extract::<f64>() {
-                vec![x; n]
-            } else {
-                let list: Vec<f64> = v.extract().map_err(|_| {
-                    convert::raise(
-                        py,
-                        "InvalidParameterError",
-                        format!("cables.{key} must be a number or {n} numbers (one per segment), got {v}"),
-                    )
-                })?;
-                if list.len() != n {
-                    return Err(convert::raise(
-                        py,
-                        "ShapeError",
-                        format!(
-                            "cables.{key}: expected {n} values (one per segment), got {}",
-                            list.len()
-                        ),
-                    ));
-                }
-                list
-            };
+            let values: Vec<f64> = per_segment(py, &v, n, &format!("cables.{key}"))?;
             for (seg, x) in routing.segments.iter_mut().zip(values) {
                 match *key {
                     "hole_radius" => seg.hole_radius = x,
@@ -182,11 +161,7 @@ impl PyArm {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let d = self.cables.cable_displacements(&pairs(&t)).py_err(py)?;
-            output(py, d, vec![self.n(), self.cables.cables_per_segment()])
-        })
+        self.per_cable(py, theta, None, |m, t, _| m.cable_displacements(t))
     }
 
     /// d(cable length)/d(theta), analytic: theta (N, 2) -> (N*k, 2N), rows
@@ -210,20 +185,8 @@ impl PyArm {
         theta: &Bound<'py, PyAny>,
         theta_dot: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let td = read_single(
-                py,
-                theta_dot,
-                "theta_dot",
-                &[self.n(), 2],
-                "active joint rates, rad/s",
-            )?;
-            let v = self
-                .cables
-                .cable_velocities(&pairs(&t), &pairs(&td))
-                .py_err(py)?;
-            output(py, v, vec![self.n(), self.cables.cables_per_segment()])
+        self.per_cable(py, theta, Some(theta_dot), |m, t, td| {
+            m.cable_velocities(t, td)
         })
     }
 
@@ -234,11 +197,7 @@ impl PyArm {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let a = self.cables.motor_angles(&pairs(&t)).py_err(py)?;
-            output(py, a, vec![self.n(), self.cables.cables_per_segment()])
-        })
+        self.per_cable(py, theta, None, |m, t, _| m.motor_angles(t))
     }
 
     /// Motor speeds (rad/s): (theta (N, 2), theta_dot (N, 2)) -> (N, k).
@@ -248,21 +207,7 @@ impl PyArm {
         theta: &Bound<'py, PyAny>,
         theta_dot: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let td = read_single(
-                py,
-                theta_dot,
-                "theta_dot",
-                &[self.n(), 2],
-                "active joint rates, rad/s",
-            )?;
-            let v = self
-                .cables
-                .motor_speeds(&pairs(&t), &pairs(&td))
-                .py_err(py)?;
-            output(py, v, vec![self.n(), self.cables.cables_per_segment()])
-        })
+        self.per_cable(py, theta, Some(theta_dot), |m, t, td| m.motor_speeds(t, td))
     }
 
     /// The active angles (N, 2) whose cable lengths fit `lengths` (m, (N, k))
@@ -294,6 +239,41 @@ impl PyArm {
             } else {
                 Ok(theta)
             }
+        })
+    }
+}
+
+impl PyArm {
+    /// One (N, k) cable quantity of one configuration theta (N, 2), with the
+    /// joint rates theta_dot (N, 2) when the quantity needs them.
+    fn per_cable<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        theta_dot: Option<&Bound<'py, PyAny>>,
+        f: impl FnOnce(&CableModel, &[[f64; 2]], &[[f64; 2]]) -> hyperarm::Result<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(py, || {
+            let n = self.n();
+            let t = pairs(&read_single(
+                py,
+                theta,
+                "theta",
+                &[n, 2],
+                "active angles, rad",
+            )?);
+            let td = match theta_dot {
+                Some(o) => pairs(&read_single(
+                    py,
+                    o,
+                    "theta_dot",
+                    &[n, 2],
+                    "active joint rates, rad/s",
+                )?),
+                None => Vec::new(),
+            };
+            let v = f(&self.cables, &t, &td).py_err(py)?;
+            output(py, v, vec![n, self.cables.cables_per_segment()])
         })
     }
 }

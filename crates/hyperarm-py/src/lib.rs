@@ -62,7 +62,7 @@ pub struct PyArm {
 }
 
 /// Reads an int or float that may be given once or once per segment.
-fn per_segment<'py, T: FromPyObjectOwned<'py> + Clone>(
+pub(crate) fn per_segment<'py, T: FromPyObjectOwned<'py> + Clone>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
     n: usize,
