@@ -1,11 +1,6 @@
-//! # hyperarm
+#![doc = include_str!("../README.md")]
 //!
-//! Kinematics and trajectory planning of hybrid active and passive
-//! cable-driven segmented hyper-redundant manipulators by *kinematic
-//! equivalence* (Hu, Yang, Xu, Mu, Peng, Liang): every segment of n universal
-//! joints, of which only the first is driven, is replaced by a roll `beta` and
-//! n equal bends `alpha`, so an arm of N segments is planned with 2N variables
-//! in closed form and mapped back exactly to the real joints.
+//! ## Modules
 //!
 //! - [`model`]: the arm (segments, subsegments, link lengths, limits, base).
 //! - [`chain`]: the real arm as a full chain of revolute axes (eqs. 1-3).
@@ -17,16 +12,6 @@
 //! - [`timing`]: time scaling of the per-node joint trajectory for a fixed-rate controller.
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured cable lengths.
-//!
-//! ```
-//! use hyperarm::Arm;
-//! let arm = Arm::paper();                     // 5 x 6, L = 0.1 m, +-15 deg
-//! let q = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
-//! let eq = arm.fk(&q).unwrap();               // 2N = 10 closed-form products
-//! let theta = arm.joint_angles(&q).unwrap();  // the real active angles
-//! let real = arm.fk_joints(&theta).unwrap();  // the 60-axis chain
-//! assert!((eq.translation - real.translation).norm() < 1e-12);
-//! ```
 
 pub mod cables;
 pub mod chain;
