@@ -1,11 +1,16 @@
-"""``hyperarm mjcf``: write the real arm as a MuJoCo MJCF model."""
+"""``hyperarm mjcf``: write the real arm as a MuJoCo MJCF model.
+
+The arm comes from the ``[arm]`` table of a task file (``--config``) if one
+is given, else the paper's prototype; the arm options on the command line
+override both (as for ``hyperarm urdf``).
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from ._arm_args import add_arm_options, arm_from_args
+from .urdf import add_export_options, export_arm
 
 
 def register(sub) -> None:
@@ -15,18 +20,15 @@ def register(sub) -> None:
         description="Write the real arm as a MuJoCo MJCF model: one hinge per universal-joint "
         "axis (s{i}_j{j}_pitch / s{i}_j{j}_yaw) with its range, the coupling of eq. 1 as joint "
         "equality constraints, simple geoms and the site 'end_effector'. Masses and inertias "
-        "are placeholders. See docs/export.md.",
+        "are placeholders. The arm is the paper's prototype, or the [arm] table of --config; "
+        "arm options override both. See docs/export.md.",
     )
-    add_arm_options(p)
-    p.add_argument("--name", default="hyperarm", help="model name (default: hyperarm)")
-    p.add_argument(
-        "--out", default=None, metavar="FILE", help="output file (default: standard output)"
-    )
+    add_export_options(p, "model")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    arm = arm_from_args(args)
+    arm = export_arm(args)
     text = arm.to_mjcf(args.out, name=args.name)
     if args.out is None:
         sys.stdout.write(text)
