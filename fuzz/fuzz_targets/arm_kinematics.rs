@@ -108,7 +108,12 @@ fuzz_target!(|data: &[u8]| {
     );
     let dz = (real.z_axis() - f.z_axis()).norm();
     assert!(dz <= 1e-9, "end axis differs by {dz:e} at {x:?}");
-    // round trip q -> theta -> q keeps the equivalent pose
+    // round trip q -> theta -> q keeps the equivalent pose, away from the
+    // gimbal theta_i2 = +-pi/2 (outside every valid limit), where theta_i1
+    // and with it the roll of the real frame cannot be recovered
+    if theta.iter().any(|t| t[1].abs() > 1.5) {
+        return;
+    }
     let q3 = arm.equivalent(&theta).unwrap();
     let f3 = arm.fk(&q3).unwrap();
     let d3 = (f3.translation - f.translation).norm();

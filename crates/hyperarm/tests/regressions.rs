@@ -201,3 +201,58 @@ fn tracking_breakdown_is_reported_not_silent() {
         }
     }
 }
+
+/// Found by the `arm_kinematics` fuzz target: for q with `alpha_3 = -pi/2,
+/// beta_3 = pi` the mapped segment has `theta_32 = pi/2` exactly (a universal
+/// joint folded to 90 deg, outside every valid limit), where `theta_31`, and
+/// with it the roll of the real frame, cannot be recovered from the pose, so
+/// `equivalent(joint_angles(q))` moved the end by 0.37 m. Not a bug of the
+/// mapping but its singularity (docs/errors.md); the same q with the bend
+/// just short of it round-trips.
+#[test]
+fn round_trip_near_the_gimbal_of_a_universal_joint() {
+    use hyperarm::{Arm, Frame, JointLimits, Segment};
+    let seg = |n: usize, l: f64| Segment {
+        subsegments: n,
+        link_length: l,
+        limits: JointLimits::symmetric(0.2),
+    };
+    let arm = Arm::new(
+        vec![
+            seg(9, 0.1),
+            seg(8, 0.1),
+            seg(9, 0.68),
+            seg(7, 0.68),
+            seg(2, 0.91),
+        ],
+        Frame::identity(),
+    )
+    .unwrap();
+    let mut q = [
+        2.605e-319,
+        -2.2745153434282437,
+        PI,
+        2.0 * PI,
+        PI,
+        -std::f64::consts::FRAC_PI_2,
+        -0.36078431372549025,
+        -2.2750909547961995,
+        -0.36078431372549025,
+        -0.36078431372549025,
+    ];
+    let theta = arm.joint_angles(&q).unwrap();
+    assert_eq!(theta[2][1], std::f64::consts::FRAC_PI_2); // the gimbal
+                                                          // the mapping itself is exact there
+    let f = arm.fk(&q).unwrap();
+    let real = arm.fk_joints(&theta).unwrap();
+    assert!((f.translation - real.translation).norm() < 1e-12);
+    // just short of it the round trip holds
+    q[5] = -1.5;
+    let theta = arm.joint_angles(&q).unwrap();
+    assert!(theta.iter().all(|t| t[1].abs() < 1.52), "{theta:?}");
+    let q2 = arm.equivalent(&theta).unwrap();
+    let f2 = arm.fk(&q2).unwrap();
+    let f = arm.fk(&q).unwrap();
+    assert!((f.translation - f2.translation).norm() < 1e-11);
+    assert!((f.z_axis() - f2.z_axis()).norm() < 1e-11);
+}
