@@ -8,7 +8,7 @@
 //! a segment the angles of its first, active joint.
 
 use crate::error::{check_vector, Result};
-use crate::frame::{rot_x_sc, rot_y_sc, Frame};
+use crate::frame::{sin_cos, Frame};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -208,30 +208,65 @@ impl Arm {
     }
 
     /// Walks the chain; calls `visit(segment, joint, frame)` at every link end.
+    ///
+    /// One sin/cos pair per axis; every axis turns two columns of the running
+    /// rotation (12 products, no 3x3 matrix product), every link adds its
+    /// z column.
     fn walk_chain(&self, angles: &[f64], mut visit: impl FnMut(usize, usize, &Frame)) {
+        let mut r = Cols::of(&self.base().rotation);
         let mut f = *self.base();
         let mut k = 0;
         for (i, seg) in self.segments().iter().enumerate() {
             for j in 0..seg.subsegments {
-                let (s0, c0) = angles[k].sin_cos();
-                let (s1, c1) = angles[k + 1].sin_cos();
+                let (s0, c0) = sin_cos(angles[k]);
+                let (s1, c1) = sin_cos(angles[k + 1]);
                 k += 2;
-                let r = if j % 2 == 0 {
-                    rot_y_sc(s0, c0) * rot_x_sc(s1, c1)
+                if j % 2 == 0 {
+                    r.turn_y(s0, c0);
+                    r.turn_x(s1, c1);
                 } else {
-                    rot_x_sc(s0, c0) * rot_y_sc(s1, c1)
-                };
-                f.rotation *= r;
-                f.translation += f.rotation.column(2) * seg.link_length;
+                    r.turn_x(s0, c0);
+                    r.turn_y(s1, c1);
+                }
+                f.translation += r.0[2] * seg.link_length;
+                f.rotation = r.matrix();
                 visit(i, j, &f);
             }
         }
     }
 
+    /// The end frame of the full chain from the N active pairs without
+    /// expanding them: eq. 1 shares the two angles of a segment among its n
+    /// joints, so one sin/cos pair per angle and per segment, then 2n
+    /// elementary column turns (12 products each) and n link steps, in chain
+    /// order (2 * sum(n_i) axes, no 3x3 matrix product). The fastest full-chain
+    /// forward kinematics short of the equivalence itself.
+    pub fn fk_joints_unchecked(&self, theta: &[[f64; 2]]) -> Frame {
+        let mut r = Cols::of(&self.base().rotation);
+        let mut p = self.base().translation;
+        for (seg, t) in self.segments().iter().zip(theta) {
+            let (s1, c1) = sin_cos(t[0]);
+            let (s2, c2) = sin_cos(t[1]);
+            let l = seg.link_length;
+            for j in 0..seg.subsegments {
+                if j % 2 == 0 {
+                    r.turn_y(s1, c1);
+                    r.turn_x(s2, c2);
+                } else {
+                    r.turn_x(s2, c2);
+                    r.turn_y(s1, c1);
+                }
+                p += r.0[2] * l;
+            }
+        }
+        Frame::new(r.matrix(), p)
+    }
+
     /// Forward kinematics of the real arm from its N active pairs (eq. 1 then
     /// the full chain): the end frame.
     pub fn fk_joints(&self, theta: &[[f64; 2]]) -> Result<Frame> {
-        self.fk_chain(&self.expand(theta)?)
+        self.check_theta(theta)?;
+        Ok(self.fk_joints_unchecked(theta))
     }
 
     /// Every subsegment frame of the real arm from its N active pairs
@@ -271,36 +306,181 @@ impl Arm {
     }
 
     /// [`Arm::joint_jacobian`] into a buffer of 2N columns, no checks.
+    ///
+    /// O(N) transcendental calls and O(sum n_i) cheap steps: with
+    /// `sin(alpha) (cos beta', sin beta') = (s2, s1 c2)`, `cos(alpha) = c1 c2`
+    /// (eqs. 22-23, no inverse trigonometric call needed), every pair of
+    /// joints turns `Rz(beta') Rx(2 alpha) Rz(-beta')`, so in the frame
+    /// `G = R_{i-1} Rz(beta')` the frame before joint 2m is `Rx(2m alpha)
+    /// Rz(-beta')` and every link end is the equivalent one,
+    /// `L sum_k Rx(k alpha) e_z`. The 2n axes of a segment are then two fixed
+    /// vectors turned about x by multiples of alpha (one complex product per
+    /// joint) and their moments 2-D cross products; the sums go to the world
+    /// once per segment.
     pub fn joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) {
-        let mut f = *self.base();
+        let mut r = Cols::of(&self.base().rotation);
+        let mut p = self.base().translation;
         for (i, (seg, t)) in self.segments().iter().zip(theta).enumerate() {
+            let (s1, c1) = sin_cos(t[0]);
+            let (s2, c2) = sin_cos(t[1]);
+            let (wx, wy) = (s2, s1 * c2);
+            let sa2 = wx * wx + wy * wy;
+            let sa = if sa2 > 1e-300 {
+                sa2.sqrt()
+            } else {
+                wx.hypot(wy)
+            };
+            let ca = c1 * c2;
+            let (cb, sb) = if sa > 1e-300 {
+                let inv = 1.0 / sa;
+                (wx * inv, wy * inv)
+            } else if sa > 0.0 {
+                // 1 / sa would overflow
+                (wx / sa, wy / sa)
+            } else {
+                (1.0, 0.0)
+            };
+            // the two axis directions in Rz(-beta') coordinates: pitch
+            // Rz(-b) e_y, yaw Rz(-b) Ry(t1) e_x
+            let up = Vector3::new(sb, cb, 0.0);
+            let uy = Vector3::new(cb * c1, -sb * c1, -s1);
+            let l = seg.link_length;
+            // e = e^{i j alpha}; (cy, cz) = link-end point before joint j
+            let (mut ec, mut es) = (1.0, 0.0);
+            let (mut cy, mut cz) = (0.0, 0.0);
+            let mut w = [Vector3::zeros(); 2];
+            let mut mo = [Vector3::zeros(); 2];
+            let mut dyaw = uy;
+            for j in 0..seg.subsegments {
+                let (nc, ns) = (ec * ca - es * sa, es * ca + ec * sa);
+                let dpitch = if j % 2 == 0 {
+                    dyaw = rot_x_vec(ec, es, &uy);
+                    rot_x_vec(ec, es, &up)
+                } else {
+                    rot_x_vec(nc, ns, &up)
+                };
+                w[0] += dpitch;
+                mo[0] += cross_yz(&dpitch, cy, cz);
+                w[1] += dyaw;
+                mo[1] += cross_yz(&dyaw, cy, cz);
+                cy -= l * ns;
+                cz += l * nc;
+                (ec, es) = (nc, ns);
+            }
+            // G = R Rz(beta')
+            let [r0, r1, r2] = r.0;
+            let g0 = r0 * cb + r1 * sb;
+            let g1 = r1 * cb - r0 * sb;
+            let g = |v: &Vector3<f64>| g0 * v[0] + g1 * v[1] + r2 * v[2];
+            for k in 0..2 {
+                let wk = g(&w[k]);
+                let mk = -wk.cross(&p) - g(&mo[k]);
+                cols[2 * i + k] = [mk[0], mk[1], mk[2], wk[0], wk[1], wk[2]];
+            }
+            // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with
+            // m = n (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
+            p += g1 * cy + r2 * cz;
+            let odd = seg.subsegments % 2 == 1;
+            if odd {
+                // e^{i (n-1) alpha} = e^{i n alpha} e^{-i alpha}
+                (ec, es) = (ec * ca + es * sa, es * ca - ec * sa);
+            }
+            let h1 = g1 * ec + r2 * es;
+            let h2 = r2 * ec - g1 * es;
+            r = Cols([g0 * cb - h1 * sb, g0 * sb + h1 * cb, h2]);
+            if odd {
+                r.turn_y(s1, c1);
+                r.turn_x(s2, c2);
+            }
+        }
+        let pe = p;
+        for col in cols.iter_mut() {
+            let v = Vector3::new(col[3], col[4], col[5]).cross(&pe);
+            col[0] += v[0];
+            col[1] += v[1];
+            col[2] += v[2];
+        }
+    }
+}
+
+/// A rotation as its three columns, for turning columns in place.
+#[derive(Clone, Copy)]
+struct Cols([Vector3<f64>; 3]);
+
+impl Cols {
+    #[inline(always)]
+    fn of(m: &Matrix3<f64>) -> Self {
+        Cols([
+            m.column(0).into_owned(),
+            m.column(1).into_owned(),
+            m.column(2).into_owned(),
+        ])
+    }
+
+    #[inline(always)]
+    fn matrix(&self) -> Matrix3<f64> {
+        Matrix3::from_columns(&self.0)
+    }
+
+    /// `R <- R Rot(y, angle)` from its sine and cosine.
+    #[inline(always)]
+    fn turn_y(&mut self, s: f64, c: f64) {
+        let (r0, r2) = (self.0[0], self.0[2]);
+        self.0[0] = r0 * c - r2 * s;
+        self.0[2] = r0 * s + r2 * c;
+    }
+
+    /// `R <- R Rot(x, angle)` from its sine and cosine.
+    #[inline(always)]
+    fn turn_x(&mut self, s: f64, c: f64) {
+        let (r1, r2) = (self.0[1], self.0[2]);
+        self.0[1] = r1 * c + r2 * s;
+        self.0[2] = r2 * c - r1 * s;
+    }
+}
+
+/// `Rot(x, angle) v` from the cosine and sine of the angle.
+#[inline(always)]
+fn rot_x_vec(c: f64, s: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(v[0], c * v[1] - s * v[2], s * v[1] + c * v[2])
+}
+
+/// `a x (0, cy, cz)`.
+#[inline(always)]
+fn cross_yz(a: &Vector3<f64>, cy: f64, cz: f64) -> Vector3<f64> {
+    Vector3::new(a[1] * cz - a[2] * cy, -a[0] * cz, a[0] * cy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::{rot_x_sc, rot_y_sc};
+    use crate::model::{JointLimits, Segment};
+
+    /// The joint Jacobian the long way: every axis of every joint by 3x3
+    /// products, its column `[a x (p_E - c); a]` summed per active angle.
+    fn joint_jacobian_walk(arm: &Arm, theta: &[[f64; 2]]) -> Vec<[f64; 6]> {
+        let mut cols = vec![[0.0; 6]; arm.dof()];
+        let mut f = *arm.base();
+        for (i, (seg, t)) in arm.segments().iter().zip(theta).enumerate() {
             let (s1, c1) = t[0].sin_cos();
             let (s2, c2) = t[1].sin_cos();
             let ry = rot_y_sc(s1, c1);
             let rx = rot_x_sc(s2, c2);
-            // per active angle: sum of axis directions w and of -w x c
             let mut w = [Vector3::zeros(); 2];
             let mut m = [Vector3::zeros(); 2];
             for j in 0..seg.subsegments {
                 let c = f.translation;
-                if j % 2 == 0 {
-                    let a = f.rotation.column(1).into_owned();
-                    w[0] += a;
-                    m[0] -= a.cross(&c);
-                    f.rotation *= ry;
-                    let a = f.rotation.column(0).into_owned();
-                    w[1] += a;
-                    m[1] -= a.cross(&c);
-                    f.rotation *= rx;
+                let order: [(usize, usize, Matrix3<f64>); 2] = if j % 2 == 0 {
+                    [(0, 1, ry), (1, 0, rx)]
                 } else {
-                    let a = f.rotation.column(0).into_owned();
-                    w[1] += a;
-                    m[1] -= a.cross(&c);
-                    f.rotation *= rx;
-                    let a = f.rotation.column(1).into_owned();
-                    w[0] += a;
-                    m[0] -= a.cross(&c);
-                    f.rotation *= ry;
+                    [(1, 0, rx), (0, 1, ry)]
+                };
+                for (k, column, rot) in order {
+                    let a = f.rotation.column(column).into_owned();
+                    w[k] += a;
+                    m[k] -= a.cross(&c);
+                    f.rotation *= rot;
                 }
                 f.translation += f.rotation.column(2) * seg.link_length;
             }
@@ -311,9 +491,77 @@ impl Arm {
         let pe = f.translation;
         for col in cols.iter_mut() {
             let v = Vector3::new(col[3], col[4], col[5]).cross(&pe);
-            col[0] += v[0];
-            col[1] += v[1];
-            col[2] += v[2];
+            for r in 0..3 {
+                col[r] += v[r];
+            }
+        }
+        cols
+    }
+
+    fn arm(segments: usize, n: usize) -> Arm {
+        let segs = (0..segments)
+            .map(|i| Segment {
+                subsegments: n + i % 2,
+                link_length: 0.1 + 0.01 * i as f64,
+                limits: JointLimits::symmetric(1.2),
+            })
+            .collect();
+        let base = Frame::new(
+            crate::frame::rot_z(0.3) * crate::frame::rot_x(-0.7),
+            Vector3::new(0.1, -0.2, 0.3),
+        );
+        Arm::new(segs, base).expect("valid arm")
+    }
+
+    #[test]
+    fn fast_paths_match_the_long_way() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for segments in [1, 2, 5] {
+            for n in 1..=10 {
+                let arm = arm(segments, n);
+                for trial in 0..20 {
+                    let mut theta: Vec<[f64; 2]> = (0..segments)
+                        .map(|_| [1.2 * (2.0 * next() - 1.0), 1.2 * (2.0 * next() - 1.0)])
+                        .collect();
+                    if trial == 0 {
+                        theta.iter_mut().for_each(|t| *t = [0.0, 0.0]);
+                    }
+                    if trial == 1 {
+                        theta[0] = [1e-170, -1e-170];
+                    }
+                    if trial == 2 {
+                        theta[0] = [0.0, 1e-9];
+                    }
+                    if trial == 3 {
+                        theta[0] = [2.4e-310, 0.0];
+                    }
+                    let fast = arm.joint_jacobian(&theta).expect("valid");
+                    let slow = joint_jacobian_walk(&arm, &theta);
+                    for (a, b) in fast.iter().zip(&slow) {
+                        for r in 0..6 {
+                            assert!(
+                                (a[r] - b[r]).abs() < 1e-12,
+                                "{segments}x{n}: {a:?} vs {b:?}"
+                            );
+                        }
+                    }
+                    let angles = arm.expand(&theta).expect("valid");
+                    let dh = arm.fk_chain_dh(&angles).expect("valid");
+                    for f in [
+                        arm.fk_joints(&theta).expect("valid"),
+                        arm.fk_chain(&angles).expect("valid"),
+                    ] {
+                        assert!((f.translation - dh.translation).norm() < 1e-12);
+                        assert!((f.rotation - dh.rotation).abs().max() < 1e-12);
+                    }
+                }
+            }
         }
     }
 }

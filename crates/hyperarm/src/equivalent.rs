@@ -2,7 +2,7 @@
 //! a roll `beta_i` and n_i equal bends `alpha_i` (eq. 4), in closed form.
 
 use crate::error::Result;
-use crate::frame::{rot_z_sc, wrap_angle, Frame};
+use crate::frame::{sin_cos, wrap_angle, Frame};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -47,33 +47,82 @@ fn dirichlet(n: f64, x: f64, sx: f64, cx: f64, snx: f64, cnx: f64) -> (f64, f64)
         let dd = x * (2.0 * c2 + x2 * (4.0 * c4 + x2 * (6.0 * c6 + x2 * 8.0 * c8)));
         (d, dd)
     } else {
-        let d = snx / sx;
-        let dd = (n * cnx * sx - snx * cx) / (sx * sx);
+        // one division: D' = (n cos(nx) - D cos x) / sin x
+        let inv = 1.0 / sx;
+        let d = snx * inv;
+        let dd = (n * cnx - d * cx) * inv;
         (d, dd)
     }
 }
+
+/// Up to this many bends per segment `sin, cos (n alpha / 2)` come from the
+/// one sin/cos pair of `alpha / 2` by binary powering; beyond it from a
+/// second sin/cos pair.
+const POWER_UP_TO: usize = 32;
 
 /// The sums of eq. 5 for a segment of `n` bends of `alpha` (closed form).
 ///
 /// With `x = alpha / 2` and `D = sin(n x) / sin(x)`:
 /// `sum sin(j alpha) = D sin((n+1) x)`, `sum cos(j alpha) = D cos((n+1) x)`, and
 /// `sum j e^{i j alpha} = e^{i (n+1) x} ((n+1) D - i D') / 2`.
+///
+/// One sin/cos pair (of `x`) per call for n up to 32: `e^{i n x}` is its n-th
+/// power (at most 2 log2(n) complex products); two pairs beyond.
 pub fn bend_sums(n: usize, alpha: f64) -> BendSums {
+    sums::<true>(n, alpha)
+}
+
+/// [`bend_sums`]; the `j`-weighted sums (Jacobian only) are left at 0 when
+/// `DERIV` is false.
+#[inline(always)]
+fn sums<const DERIV: bool>(n: usize, alpha: f64) -> BendSums {
     let nf = n as f64;
     // every sum is 2 pi periodic in alpha: wrapping keeps n x finite (and
     // accurate) for huge alpha
     let x = 0.5 * wrap_angle(alpha);
-    let (sx, cx) = x.sin_cos();
-    let (snx, cnx) = (nf * x).sin_cos();
+    let (sx, cx) = sin_cos(x);
+    let (snx, cnx) = if n <= POWER_UP_TO {
+        // e^{i n x} by binary powering of e^{i x}: at most 2 log2(n) complex
+        // products, error growing like n ulp (a three-term Chebyshev
+        // recurrence would be cheaper but its error grows like n^2 ulp)
+        let (mut rs, mut rc) = (0.0, 1.0);
+        let (mut bs, mut bc) = (sx, cx);
+        let mut k = n;
+        loop {
+            if k & 1 == 1 {
+                let t = rc * bc - rs * bs;
+                rs = rs * bc + rc * bs;
+                rc = t;
+            }
+            k >>= 1;
+            if k == 0 {
+                break;
+            }
+            let t = (bc - bs) * (bc + bs);
+            bs = 2.0 * bs * bc;
+            bc = t;
+        }
+        (rs, rc)
+    } else {
+        sin_cos(nf * x)
+    };
+    let (d, dd) = dirichlet(nf, x, sx, cx, snx, cnx);
     // sin, cos of (n+1) x from the two pairs above
     let s1 = snx * cx + cnx * sx;
     let c1 = cnx * cx - snx * sx;
-    let (d, dd) = dirichlet(nf, x, sx, cx, snx, cnx);
+    let (j_cos_sum, j_sin_sum) = if DERIV {
+        (
+            0.5 * ((nf + 1.0) * d * c1 + dd * s1),
+            0.5 * ((nf + 1.0) * d * s1 - dd * c1),
+        )
+    } else {
+        (0.0, 0.0)
+    };
     BendSums {
         sin_sum: d * s1,
         cos_sum: d * c1,
-        j_cos_sum: 0.5 * ((nf + 1.0) * d * c1 + dd * s1),
-        j_sin_sum: 0.5 * ((nf + 1.0) * d * s1 - dd * c1),
+        j_cos_sum,
+        j_sin_sum,
         sin_n: 2.0 * snx * cnx,
         cos_n: (cnx - snx) * (cnx + snx),
     }
@@ -86,12 +135,12 @@ pub fn bend_sums(n: usize, alpha: f64) -> BendSums {
 /// product it defines gives `-c(beta) s(n alpha)`, which is what is computed.
 #[inline]
 pub fn segment_transform(n: usize, link_length: f64, beta: f64, alpha: f64) -> Frame {
-    let (sb, cb) = beta.sin_cos();
-    segment_transform_sc(n, link_length, sb, cb, &bend_sums(n, alpha))
+    let (sb, cb) = sin_cos(beta);
+    segment_transform_sc(link_length, sb, cb, &sums::<false>(n, alpha))
 }
 
 #[inline]
-fn segment_transform_sc(_n: usize, l: f64, sb: f64, cb: f64, s: &BendSums) -> Frame {
+fn segment_transform_sc(l: f64, sb: f64, cb: f64, s: &BendSums) -> Frame {
     let (sn, cn) = (s.sin_n, s.cos_n);
     Frame {
         rotation: Matrix3::new(cb, -sb * cn, sb * sn, sb, cb * cn, -cb * sn, 0.0, sn, cn),
@@ -99,11 +148,49 @@ fn segment_transform_sc(_n: usize, l: f64, sb: f64, cb: f64, s: &BendSums) -> Fr
     }
 }
 
+/// `f <- f * T_i` for the segment of eq. 5 without forming `T_i`: the
+/// rotation `Rot(z, beta) Rot(x, n alpha)` applied as two column rotations
+/// (24 products instead of 27 for the matrix product and 9 for `T_i`), the
+/// translation `L Rz(beta) (0, -sum sin, sum cos)` as 6 products.
+///
+/// Returns `f.rotation * Rot(z, beta)` (its columns 0 and 1; column 2 is the
+/// one of `f` before the call), which the Jacobian needs.
+#[inline(always)]
+fn apply_segment(f: &mut Frame, l: f64, sb: f64, cb: f64, s: &BendSums) -> [Vector3<f64>; 2] {
+    let r = &mut f.rotation;
+    let (f0, f1, f2) = (
+        r.column(0).into_owned(),
+        r.column(1).into_owned(),
+        r.column(2).into_owned(),
+    );
+    // G = R Rz(beta)
+    let g0 = f0 * cb + f1 * sb;
+    let g1 = f1 * cb - f0 * sb;
+    f.translation += (f2 * s.cos_sum - g1 * s.sin_sum) * l;
+    // R' = G Rx(n alpha)
+    let (sn, cn) = (s.sin_n, s.cos_n);
+    r.set_column(0, &g0);
+    r.set_column(1, &(g1 * cn + f2 * sn));
+    r.set_column(2, &(f2 * cn - g1 * sn));
+    [g0, g1]
+}
+
 impl Arm {
+    /// [`Arm::check_q`] without building its message unless `q` is bad (the
+    /// message is formatted, so the check would allocate on every call).
+    #[inline]
+    pub(crate) fn check_q_fast(&self, q: &[f64]) -> Result<()> {
+        if q.len() == self.dof() && q.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            self.check_q(q)
+        }
+    }
+
     /// Forward kinematics of the equivalent arm, eq. 6: `T_E = base T_1 ... T_N`
     /// from `q = [beta_1, alpha_1, ..., beta_N, alpha_N]` (rad). 2N products.
     pub fn fk(&self, q: &[f64]) -> Result<Frame> {
-        self.check_q(q)?;
+        self.check_q_fast(q)?;
         Ok(self.fk_unchecked(q))
     }
 
@@ -112,25 +199,23 @@ impl Arm {
     pub fn fk_unchecked(&self, q: &[f64]) -> Frame {
         let mut f = *self.base();
         for (seg, qi) in self.segments().iter().zip(q.chunks_exact(2)) {
-            let t = segment_transform(seg.subsegments, seg.link_length, qi[0], qi[1]);
-            f = f.compose(&t);
+            let (sb, cb) = sin_cos(qi[0]);
+            let s = sums::<false>(seg.subsegments, qi[1]);
+            apply_segment(&mut f, seg.link_length, sb, cb, &s);
         }
         f
     }
 
     /// The base and every segment-end frame of the equivalent arm (N + 1 frames).
     pub fn segment_frames(&self, q: &[f64]) -> Result<Vec<Frame>> {
-        self.check_q(q)?;
+        self.check_q_fast(q)?;
         let mut out = Vec::with_capacity(self.segment_count() + 1);
         let mut f = *self.base();
         out.push(f);
         for (seg, qi) in self.segments().iter().zip(q.chunks_exact(2)) {
-            f = f.compose(&segment_transform(
-                seg.subsegments,
-                seg.link_length,
-                qi[0],
-                qi[1],
-            ));
+            let (sb, cb) = sin_cos(qi[0]);
+            let s = sums::<false>(seg.subsegments, qi[1]);
+            apply_segment(&mut f, seg.link_length, sb, cb, &s);
             out.push(f);
         }
         Ok(out)
@@ -144,7 +229,7 @@ impl Arm {
     /// bend axes are parallel (`u = R_{i-1} Rot(z, beta_i) x`), so the bend
     /// column is `[n u x (p_E - p_i) + L R' (0, -sum j cos, -sum j sin); n u]`.
     pub fn jacobian(&self, q: &[f64]) -> Result<Vec<[f64; 6]>> {
-        self.check_q(q)?;
+        self.check_q_fast(q)?;
         let mut cols = vec![[0.0; 6]; self.dof()];
         self.jacobian_into(q, &mut cols);
         Ok(cols)
@@ -158,23 +243,17 @@ impl Arm {
     pub fn jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) {
         let mut f = *self.base();
         for (i, (seg, qi)) in self.segments().iter().zip(q.chunks_exact(2)).enumerate() {
-            let (sb, cb) = qi[0].sin_cos();
-            let s = bend_sums(seg.subsegments, qi[1]);
+            let (sb, cb) = sin_cos(qi[0]);
+            let s = sums::<true>(seg.subsegments, qi[1]);
             // roll axis: z of frame i-1 through its origin
-            let z = f.z_axis();
+            let z = f.rotation.column(2).into_owned();
             let c_beta = -z.cross(&f.translation);
-            let r_beta = f.rotation * rot_z_sc(sb, cb);
-            f = f.compose(&segment_transform_sc(
-                seg.subsegments,
-                seg.link_length,
-                sb,
-                cb,
-                &s,
-            ));
-            // n parallel bend axes u; their moment about the segment end
-            let un = r_beta.column(0) * seg.subsegments as f64;
-            let c_alpha = r_beta * Vector3::new(0.0, -s.j_cos_sum, -s.j_sin_sum) * seg.link_length
-                - un.cross(&f.translation);
+            let [u, v] = apply_segment(&mut f, seg.link_length, sb, cb, &s);
+            // n parallel bend axes u (the x-axis of R_{i-1} Rz(beta)); their
+            // moment about the segment end
+            let un = u * seg.subsegments as f64;
+            let c_alpha =
+                (v * -s.j_cos_sum - z * s.j_sin_sum) * seg.link_length - un.cross(&f.translation);
             cols[2 * i] = [c_beta[0], c_beta[1], c_beta[2], z[0], z[1], z[2]];
             cols[2 * i + 1] = [c_alpha[0], c_alpha[1], c_alpha[2], un[0], un[1], un[2]];
         }

@@ -16,7 +16,7 @@
 //! the raw `beta_i` instead misses by metres from segment 2 on.
 
 use crate::error::Result;
-use crate::frame::wrap_angle;
+use crate::frame::{atan2, sin_cos, wrap_angle};
 use crate::model::Arm;
 
 /// Eq. 24: the active angles of one segment from its local equivalent
@@ -24,12 +24,31 @@ use crate::model::Arm;
 /// `theta_2 = asin(c(beta') s(alpha))` (evaluated by atan2 for full precision).
 #[inline]
 pub fn active_angles(beta: f64, alpha: f64) -> [f64; 2] {
-    let (sb, cb) = beta.sin_cos();
-    let (sa, ca) = alpha.sin_cos();
-    let t1 = (sb * sa).atan2(ca);
+    let (sb, cb) = sin_cos(beta);
+    let (sa, ca) = sin_cos(alpha);
+    active_angles_sc(sb, cb, sa, ca)
+}
+
+/// [`active_angles`] from the sines and cosines of `beta` and `alpha`.
+#[inline(always)]
+fn active_angles_sc(sb: f64, cb: f64, sa: f64, ca: f64) -> [f64; 2] {
+    let t1 = atan2(sb * sa, ca);
     // cos(theta_2) = sqrt(1 - c(beta)^2 s(alpha)^2) = hypot(c(alpha), s(beta) s(alpha))
-    let t2 = (cb * sa).atan2(ca.hypot(sb * sa));
+    let t2 = atan2(cb * sa, hypot1(ca, sb * sa));
     [t1, t2]
+}
+
+/// `hypot(a, b)` for `|a|, |b| <= 1` (sines and cosines): the plain square
+/// root of the sum of squares, which neither overflows nor loses accuracy
+/// unless both are below 1e-150, where `f64::hypot` takes over.
+#[inline(always)]
+fn hypot1(a: f64, b: f64) -> f64 {
+    let s = a * a + b * b;
+    if s > 1e-300 {
+        s.sqrt()
+    } else {
+        a.hypot(b)
+    }
 }
 
 /// Eqs. 22-23 inverted: the local equivalent coordinates `(beta', alpha)` of a
@@ -38,13 +57,35 @@ pub fn active_angles(beta: f64, alpha: f64) -> [f64; 2] {
 /// At `alpha = 0` (straight segment) `beta'` is undefined; `0` is returned.
 #[inline]
 pub fn local_equivalent(theta: [f64; 2]) -> (f64, f64) {
-    let (s1, c1) = theta[0].sin_cos();
-    let (s2, c2) = theta[1].sin_cos();
-    let (wx, wy) = (s2, s1 * c2);
-    let sa = wx.hypot(wy);
-    let alpha = sa.atan2(c1 * c2);
-    let beta = if sa == 0.0 { 0.0 } else { wy.atan2(wx) };
+    let (beta, alpha, _) = local_equivalent_roll::<false>(1, theta);
     (beta, alpha)
+}
+
+/// [`local_equivalent`] and, when `ROLL`, the [`segment_roll`] of a segment
+/// of `n` joints from the same sines and cosines (no further transcendental
+/// call: for odd n, `tau = atan2(-sin beta', cos alpha cos beta')` is
+/// `atan2(-wy, cos alpha wx)` with `(wx, wy) = sin alpha (cos beta', sin beta')`).
+#[inline(always)]
+fn local_equivalent_roll<const ROLL: bool>(n: usize, theta: [f64; 2]) -> (f64, f64, f64) {
+    let (s1, c1) = sin_cos(theta[0]);
+    let (s2, c2) = sin_cos(theta[1]);
+    let (wx, wy) = (s2, s1 * c2);
+    let sa = hypot1(wx, wy);
+    let ca = c1 * c2;
+    let alpha = atan2(sa, ca);
+    let beta = if sa == 0.0 { 0.0 } else { atan2(wy, wx) };
+    let tau = if !ROLL {
+        0.0
+    } else if n.is_multiple_of(2) {
+        -beta
+    } else if sa == 0.0 {
+        // beta' = 0: atan2(-0, cos alpha)
+        atan2(-0.0, ca)
+    } else {
+        // scaling both arguments by 1 / sin(alpha) > 0 keeps the angle
+        atan2(-wy, ca * wx)
+    };
+    (beta, alpha, tau)
 }
 
 /// The roll `tau` of the real segment end frame relative to the equivalent one
@@ -55,8 +96,9 @@ pub fn segment_roll(n: usize, beta: f64, alpha: f64) -> f64 {
     if n.is_multiple_of(2) {
         -beta
     } else {
-        let (sb, cb) = beta.sin_cos();
-        (-sb).atan2(alpha.cos() * cb)
+        let (sb, cb) = sin_cos(beta);
+        let (_, ca) = sin_cos(alpha);
+        atan2(-sb, ca * cb)
     }
 }
 
@@ -81,8 +123,15 @@ impl Arm {
             .zip(theta.iter_mut())
         {
             let beta = wrap_angle(qi[0] - tau);
-            *t = active_angles(beta, qi[1]);
-            tau = segment_roll(seg.subsegments, beta, qi[1]);
+            let (sb, cb) = sin_cos(beta);
+            let (sa, ca) = sin_cos(qi[1]);
+            *t = active_angles_sc(sb, cb, sa, ca);
+            // segment_roll from the same sines and cosines
+            tau = if seg.subsegments.is_multiple_of(2) {
+                -beta
+            } else {
+                atan2(-sb, ca * cb)
+            };
         }
     }
 
@@ -100,10 +149,10 @@ impl Arm {
     pub fn equivalent_into(&self, theta: &[[f64; 2]], q: &mut [f64]) {
         let mut tau = 0.0;
         for ((seg, t), qi) in self.segments().iter().zip(theta).zip(q.chunks_exact_mut(2)) {
-            let (beta, alpha) = local_equivalent(*t);
+            let (beta, alpha, roll) = local_equivalent_roll::<true>(seg.subsegments, *t);
             qi[0] = wrap_angle(beta + tau);
             qi[1] = alpha;
-            tau = segment_roll(seg.subsegments, beta, alpha);
+            tau = roll;
         }
     }
 }
