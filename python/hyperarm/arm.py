@@ -89,10 +89,12 @@ class Arm(_core.Arm):
             raise InvalidParameterError(f"Arm: {e}") from e
 
     def joint_angles_from_cables(self, lengths, tolerance=1e-9, return_residual=False):
-        """The active angles (N, 2) whose cable lengths fit ``lengths`` (m, (N, k)) in
-        the least-squares sense; with ``return_residual=True`` also the largest
-        cable-length residual (m). Raises ``InvalidParameterError`` when no
-        configuration fits within ``tolerance`` (m)."""
+        """The active angles theta (N, 2) in rad whose cable lengths fit ``lengths``
+        (m, (N, k), as :meth:`cable_lengths` returns) in the least-squares sense;
+        with ``return_residual=True`` the pair ``(theta, residual)``, the largest
+        cable-length residual in m. Raises ``InvalidParameterError`` when no
+        configuration fits within ``tolerance`` (m; raise it for measured, noisy
+        lengths)."""
         _real("tolerance", tolerance)
         return super().joint_angles_from_cables(lengths, float(tolerance), bool(return_residual))
 

@@ -110,10 +110,12 @@ class TrackResult:
 
     @property
     def max_pos_err(self) -> float:
+        """Largest full-chain position error over the nodes (m)."""
         return float(np.max(self.pos_err))
 
     @property
     def max_dir_err(self) -> float:
+        """Largest full-chain direction error over the nodes (rad)."""
         return float(np.max(self.dir_err))
 
     def __repr__(self) -> str:

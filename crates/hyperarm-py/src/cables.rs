@@ -137,7 +137,8 @@ impl PyArm {
         )
     }
 
-    /// Drive-cable lengths (m): theta (N, 2) -> (N, k); (m, N, 2) -> (m, N, k).
+    /// Drive-cable lengths (m): theta (N, 2) in rad -> (N, k), row i the k
+    /// cables of segment i; (m, N, 2) -> (m, N, k).
     fn cable_lengths<'py>(
         &self,
         py: Python<'py>,
@@ -155,7 +156,8 @@ impl PyArm {
         })
     }
 
-    /// Length changes from the straight pose (m): theta (N, 2) -> (N, k).
+    /// Length changes from the straight pose (m), positive when a cable is paid
+    /// out: theta (N, 2) in rad -> (N, k).
     fn cable_displacements<'py>(
         &self,
         py: Python<'py>,
@@ -164,8 +166,8 @@ impl PyArm {
         self.per_cable(py, theta, None, |m, t, _| m.cable_displacements(t))
     }
 
-    /// d(cable length)/d(theta), analytic: theta (N, 2) -> (N*k, 2N), rows
-    /// cable `i*k + m`, columns `[theta_i1, theta_i2]` per segment.
+    /// d(cable length)/d(theta) in m/rad, analytic: theta (N, 2) in rad ->
+    /// (N*k, 2N), rows cable `i*k + m`, columns `[theta_i1, theta_i2]` per segment.
     fn cable_jacobian<'py>(
         &self,
         py: Python<'py>,
@@ -178,7 +180,8 @@ impl PyArm {
         })
     }
 
-    /// Cable velocities (m/s) from joint velocities: (theta (N, 2), theta_dot (N, 2)) -> (N, k).
+    /// Cable velocities (m/s) from joint velocities: (theta (N, 2) in rad,
+    /// theta_dot (N, 2) in rad/s) -> (N, k).
     fn cable_velocities<'py>(
         &self,
         py: Python<'py>,
@@ -190,7 +193,8 @@ impl PyArm {
         })
     }
 
-    /// Motor angles (rad): cable displacement / drum radius, theta (N, 2) -> (N, k).
+    /// Motor angles (rad): cable displacement / drum radius, theta (N, 2) in
+    /// rad -> (N, k).
     /// Positive when the cable is paid out.
     fn motor_angles<'py>(
         &self,
@@ -200,7 +204,8 @@ impl PyArm {
         self.per_cable(py, theta, None, |m, t, _| m.motor_angles(t))
     }
 
-    /// Motor speeds (rad/s): (theta (N, 2), theta_dot (N, 2)) -> (N, k).
+    /// Motor speeds (rad/s), cable velocity / drum radius: (theta (N, 2) in
+    /// rad, theta_dot (N, 2) in rad/s) -> (N, k).
     fn motor_speeds<'py>(
         &self,
         py: Python<'py>,

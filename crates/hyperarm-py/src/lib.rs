@@ -255,7 +255,8 @@ impl PyArm {
         output(py, data, vec![self.n(), 2, 2])
     }
 
-    /// The base pose (4, 4).
+    /// The pose of the base in the world, a (4, 4) homogeneous transform
+    /// (translation in m).
     #[getter]
     fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         frame_out(py, self.arm.base())
@@ -279,7 +280,9 @@ impl PyArm {
         self.arm.reach()
     }
 
-    /// Equivalent-arm forward kinematics (eq. 6): q (2N,) -> (4, 4); (k, 2N) -> (k, 4, 4).
+    /// Equivalent-arm forward kinematics (eq. 6): q = [beta_1, alpha_1, ...]
+    /// (2N,) in rad -> the end pose (4, 4), a homogeneous transform in the
+    /// world (translation in m); (k, 2N) -> (k, 4, 4).
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let m = self.arm.dof();
@@ -300,7 +303,8 @@ impl PyArm {
     }
 
     /// Real-arm forward kinematics from the active angles (eq. 1 + full chain):
-    /// theta (N, 2) -> (4, 4); (k, N, 2) -> (k, 4, 4).
+    /// theta (N, 2) in rad -> the end pose (4, 4) (translation in m);
+    /// (k, N, 2) -> (k, 4, 4).
     fn fk_joints<'py>(
         &self,
         py: Python<'py>,
@@ -326,8 +330,9 @@ impl PyArm {
         })
     }
 
-    /// Full-chain forward kinematics from all 2*sum(n_i) axis angles in
-    /// DH-table order: (2Nn,) -> (4, 4); (k, 2Nn) -> (k, 4, 4).
+    /// Full-chain forward kinematics from all 2*sum(n_i) axis angles (rad) in
+    /// DH-table order: (2*sum(n_i),) -> the end pose (4, 4) (translation in m);
+    /// (k, 2*sum(n_i)) -> (k, 4, 4).
     fn fk_chain<'py>(
         &self,
         py: Python<'py>,
@@ -354,7 +359,8 @@ impl PyArm {
     }
 
     /// The full chain the traditional way, one 4x4 DH product per axis
-    /// (eqs. 2-3): (2Nn,) -> (4, 4). A reference for checks and benchmarks.
+    /// (eqs. 2-3): angles (2*sum(n_i),) in rad -> (4, 4). A reference for
+    /// checks and benchmarks.
     fn fk_chain_dh<'py>(
         &self,
         py: Python<'py>,
@@ -381,7 +387,8 @@ impl PyArm {
         })
     }
 
-    /// Base and every segment-end frame of the equivalent arm: q (2N,) -> (N+1, 4, 4).
+    /// Base and every segment-end frame of the equivalent arm: q (2N,) in rad
+    /// -> (N+1, 4, 4) poses (translation in m).
     fn segment_frames<'py>(
         &self,
         py: Python<'py>,
@@ -394,7 +401,7 @@ impl PyArm {
     }
 
     /// Base and every subsegment (link-end) frame of the real arm:
-    /// theta (N, 2) -> (1 + sum(n_i), 4, 4).
+    /// theta (N, 2) in rad -> (1 + sum(n_i), 4, 4) poses (translation in m).
     fn joint_frames<'py>(
         &self,
         py: Python<'py>,
@@ -406,7 +413,8 @@ impl PyArm {
         })
     }
 
-    /// Base and every segment-end frame of the real arm: theta (N, 2) -> (N+1, 4, 4).
+    /// Base and every segment-end frame of the real arm: theta (N, 2) in rad
+    /// -> (N+1, 4, 4) poses (translation in m).
     fn real_segment_frames<'py>(
         &self,
         py: Python<'py>,
@@ -418,8 +426,10 @@ impl PyArm {
         })
     }
 
-    /// Jacobian of the equivalent arm (eqs. 7-12): q (2N,) -> (6, 2N); (k, 2N) -> (k, 6, 2N).
-    /// Rows: linear velocity of the end point, then angular velocity (world).
+    /// Jacobian of the equivalent arm (eqs. 7-12): q (2N,) in rad -> (6, 2N);
+    /// (k, 2N) -> (k, 6, 2N). Columns d/d beta_i, d/d alpha_i; rows the linear
+    /// velocity of the end point (m/s per rad/s), then the angular velocity
+    /// (rad/s per rad/s), in the world frame.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let m = self.arm.dof();
@@ -436,7 +446,9 @@ impl PyArm {
     }
 
     /// Jacobian of the real arm's end frame with respect to the active angles:
-    /// theta (N, 2) -> (6, 2N); (k, N, 2) -> (k, 6, 2N). Regular at the straight pose.
+    /// theta (N, 2) in rad -> (6, 2N); (k, N, 2) -> (k, 6, 2N). Columns
+    /// d/d theta_i1, d/d theta_i2; rows linear (m/s per rad/s) then angular
+    /// velocity, world frame. Regular at the straight pose.
     fn joint_jacobian<'py>(
         &self,
         py: Python<'py>,
@@ -458,7 +470,8 @@ impl PyArm {
     }
 
     /// The real active angles from equivalent coordinates (eq. 24 + roll
-    /// correction): q (2N,) -> (N, 2); (k, 2N) -> (k, N, 2).
+    /// correction): q (2N,) in rad -> theta (N, 2) in rad, row i
+    /// `[theta_i1, theta_i2]`; (k, 2N) -> (k, N, 2).
     fn joint_angles<'py>(
         &self,
         py: Python<'py>,
@@ -480,7 +493,7 @@ impl PyArm {
 
     /// Equivalent coordinates of the real active angles (inverse of
     /// `joint_angles`; beta_i = 0 locally at a straight segment):
-    /// theta (N, 2) -> (2N,); (k, N, 2) -> (k, 2N).
+    /// theta (N, 2) in rad -> q (2N,) in rad; (k, N, 2) -> (k, 2N).
     fn equivalent<'py>(
         &self,
         py: Python<'py>,
@@ -498,7 +511,8 @@ impl PyArm {
         })
     }
 
-    /// All 2*sum(n_i) axis angles in DH-table order from the active angles (eq. 1).
+    /// All axis angles in DH-table order from the active angles (eq. 1):
+    /// theta (N, 2) in rad -> (2*sum(n_i),) in rad.
     fn expand<'py>(
         &self,
         py: Python<'py>,
@@ -548,12 +562,13 @@ impl PyArm {
         PyList::new(py, rows)
     }
 
-    /// The fixed transform from the world to DH frame 0 (4, 4).
+    /// The fixed transform from the world to DH frame 0, (4, 4) homogeneous.
     fn dh_base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         frame_out(py, &self.arm.dh_base())
     }
 
-    /// The fixed transform from the last DH frame to the end frame (4, 4).
+    /// The fixed transform from the last DH frame to the end frame, (4, 4)
+    /// homogeneous.
     fn dh_tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         frame_out(py, &self.arm.dh_tool())
     }
