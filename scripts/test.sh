@@ -10,7 +10,7 @@ echo "== Rust: format, lints, tests"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test -p hyperarm --locked
-for ex in crates/hyperarm/examples/*.rs; do cargo run -q -p hyperarm --example "$(basename "$ex" .rs)" --locked; done
+for ex in crates/hyperarm/examples/*.rs; do cargo run -q -p hyperarm --profile test --example "$(basename "$ex" .rs)" --locked; done
 
 echo "== Python: install with the test extras"
 bash scripts/setup.sh test
