@@ -51,8 +51,9 @@ def test_mapped_real_arm_equals_equivalent_arm(segments, subsegments, rng):
         eq = arm.segment_frames(q)
         real = arm.real_segment_frames(theta)
         np.testing.assert_allclose(real[:, :3, 3], eq[:, :3, 3], atol=1e-12, rtol=0)
-        cosang = np.clip(np.einsum("ij,ij->i", real[:, :3, 2], eq[:, :3, 2]), -1, 1)
-        assert np.all(np.arccos(cosang) < 1e-7)  # arccos of 1 - 1e-16 resolves ~1.5e-8
+        a, b = real[:, :3, 2], eq[:, :3, 2]
+        angle = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+        assert np.all(angle < 1e-10), angle.max()
         np.testing.assert_allclose(real[:, :3, 2], eq[:, :3, 2], atol=1e-12, rtol=0)
 
 
