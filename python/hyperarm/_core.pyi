@@ -89,9 +89,22 @@ def path_line(
 ) -> tuple[_F64, _F64]: ...
 def path_waypoints(positions: _ArrayLike, direction: Any) -> tuple[_F64, _F64]: ...
 def path_paper_arc() -> tuple[_F64, _F64]: ...
+OBJECTIVE_KEYS: list[str]
+AVOIDANCE_KEYS: list[str]
+
 def track(
-    arm: Arm, positions: _ArrayLike, directions: _ArrayLike, options: dict[str, Any]
+    arm: Arm,
+    positions: _ArrayLike,
+    directions: _ArrayLike,
+    options: dict[str, Any],
+    objectives: Optional[dict[str, Any]] = None,
+    obstacles: Optional[Sequence[dict[str, Any]]] = None,
+    avoidance: Optional[dict[str, Any]] = None,
 ) -> dict[str, Any]: ...
+def link_clearances(
+    arm: Arm, theta: _ArrayLike, obstacles: Sequence[dict[str, Any]], link_radius: float = 0.0
+) -> tuple[_F64, _F64, _F64, _F64]: ...
+def manipulability(arm: Arm, theta: _ArrayLike) -> tuple[float, _F64]: ...
 def resample(
     rows: _ArrayLike,
     node_time: float,

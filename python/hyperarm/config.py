@@ -181,6 +181,16 @@ def _check_table(src: str, name: str, table: Any, extra_tables: dict[str, Any]) 
 EXTRA_TABLES: dict[str, Any] = {}
 
 
+def _register_redundancy_tables() -> None:
+    # [objectives], [[obstacle]], [avoidance]: docs/redundancy.md
+    from .redundancy import TABLES
+
+    EXTRA_TABLES.update(TABLES)
+
+
+_register_redundancy_tables()
+
+
 def parse_task(
     text: str, source: str = "<string>", base_dir: Optional[pathlib.Path] = None
 ) -> Task:
@@ -373,4 +383,19 @@ def solver_options(task: Task) -> dict[str, Any]:
     out.update(s)
     for k, v in approach.items():
         out[f"approach_{k}"] = v
+    return out
+
+
+def redundancy_options(task: Task) -> dict[str, Any]:
+    """The ``objectives``, ``obstacles`` and ``avoidance`` arguments of
+    :func:`~hyperarm.track` from a task's ``[objectives]``, ``[[obstacle]]``
+    and ``[avoidance]`` tables (only those given)."""
+    out: dict[str, Any] = {}
+    for table, key in (
+        ("objectives", "objectives"),
+        ("obstacle", "obstacles"),
+        ("avoidance", "avoidance"),
+    ):
+        if table in task.extra:
+            out[key] = task.extra[table]
     return out

@@ -20,6 +20,7 @@ from . import _core
 from .arm import Arm
 from .errors import InvalidParameterError
 from .paths import Path, paper_arc
+from .redundancy import AVOIDANCE_DEFAULTS, OBJECTIVES
 
 __all__ = ["track", "TrackResult", "Failure", "DEFAULTS", "TRAJECTORY_COLUMNS"]
 
@@ -50,15 +51,31 @@ TRAJECTORY_COLUMNS = (
     "px,py,pz,ax,ay,az,pos_err,dir_err"
 ).split(",")
 
+#: Columns trajectory.csv appends after the theta columns when secondary
+#: objectives are on (the value of every objective, docs/redundancy.md) ...
+OBJECTIVE_COLUMNS = [
+    "objective_joint_limits",
+    "objective_posture",
+    "objective_manipulability",
+    "objective_motion",
+]
+#: ... and, after those, when obstacles are given.
+CLEARANCE_COLUMNS = ["min_clearance"]
+
 
 @dataclass(frozen=True)
 class Failure:
-    """A node that was not reached, with its full-chain errors and the reason."""
+    """A node that was not reached, with its full-chain errors and the reason;
+    for a contact with an obstacle (or a node the obstacles kept the arm from
+    reaching) also the link, the obstacle and their distance (m)."""
 
     node: int
     pos_err: float
     dir_err: float
     reason: str
+    link: Optional[int] = None
+    obstacle: Optional[int] = None
+    distance: Optional[float] = None
 
     def __str__(self) -> str:
         return (
@@ -76,6 +93,14 @@ class TrackResult:
     ``theta``, ``pos_err`` (m) and ``dir_err`` (rad) against the targets,
     ``iterations`` per node, ``ok`` when every node was reached within the
     tolerances with every real joint within its limits.
+
+    Secondary objectives and obstacles (docs/redundancy.md): ``objectives``
+    holds the value of every objective per node (k,) -- computed whether or
+    not it was optimised -- and ``objective_weights`` the weights asked for;
+    with obstacles, ``min_clearance`` (k,) is the smallest distance between a
+    link and an obstacle per node (m, full chain), ``clearance_link`` and
+    ``clearance_obstacle`` (k,) the pair, and ``extra["obstacles"]`` the
+    obstacles (drawn by the pictures and the viewer).
     """
 
     arm: Arm
@@ -102,6 +127,18 @@ class TrackResult:
     steps_per_node: int
     run_time: float = 0.0
     extra: dict[str, Any] = field(default_factory=dict)
+    objectives: dict[str, np.ndarray] = field(default_factory=dict)
+    objective_weights: dict[str, Any] = field(default_factory=dict)
+    obstacles: list[dict[str, Any]] = field(default_factory=list)
+    avoidance: dict[str, float] = field(default_factory=dict)
+    min_clearance: Optional[np.ndarray] = None
+    clearance_link: Optional[np.ndarray] = None
+    clearance_obstacle: Optional[np.ndarray] = None
+
+    @property
+    def objectives_on(self) -> bool:
+        """Whether any secondary objective had a weight > 0."""
+        return any(float(v) > 0 for k, v in self.objective_weights.items() if k in _OBJECTIVE_NAMES)
 
     @property
     def t(self) -> np.ndarray:
@@ -133,21 +170,25 @@ class TrackResult:
         cols += [f"{s}_{i + 1}" for i in range(n) for s in ("beta", "alpha")]
         cols += [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
         k = len(self.pos_err)
-        data = np.column_stack(
-            [
-                np.arange(k),
-                self.t,
-                self.path.positions,
-                self.path.directions,
-                self.position,
-                self.direction,
-                self.pos_err,
-                self.dir_err,
-                self.q,
-                self.theta.reshape(k, 2 * n),
-            ]
-        )
-        return cols, data
+        blocks = [
+            np.arange(k),
+            self.t,
+            self.path.positions,
+            self.path.directions,
+            self.position,
+            self.direction,
+            self.pos_err,
+            self.dir_err,
+            self.q,
+            self.theta.reshape(k, 2 * n),
+        ]
+        if self.objectives_on:
+            cols += OBJECTIVE_COLUMNS
+            blocks += [self.objectives[c[len("objective_") :]] for c in OBJECTIVE_COLUMNS]
+        if self.min_clearance is not None:
+            cols += CLEARANCE_COLUMNS
+            blocks.append(self.min_clearance)
+        return cols, np.column_stack(blocks)
 
     def joints_table(self) -> tuple[list[str], np.ndarray]:
         """The rows of joints.csv: every axis angle in DH-table order (eq. 1)."""
@@ -237,6 +278,7 @@ class TrackResult:
             "limit_violations": int(self.limit_violations),
             "max_abs_theta": float(np.max(np.abs(self.theta))),
             "failures": [f.__dict__ for f in self.failures],
+            **self._redundancy_summary(),
             "measured_by": "full-chain forward kinematics of the theta columns",
             "run_time_s": self.run_time,
             **{
@@ -245,6 +287,41 @@ class TrackResult:
                 if k not in ("tables",) and not k.startswith("_")
             },
         }
+
+    def _redundancy_summary(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if self.objectives_on:
+            out["objectives"] = {
+                "weights": _jsonable(self.objective_weights),
+                "values": {
+                    name: {
+                        "mean": float(np.mean(v)),
+                        "min": float(np.min(v)),
+                        "max": float(np.max(v)),
+                        "first": float(v[0]),
+                        "last": float(v[-1]),
+                    }
+                    for name, v in self.objectives.items()
+                },
+                "task_error": {
+                    "max_pos_err": self.max_pos_err,
+                    "max_dir_err": self.max_dir_err,
+                },
+            }
+        if self.min_clearance is not None:
+            i = int(np.argmin(self.min_clearance))
+            req = float(self.avoidance.get("clearance", 0.0))
+            out["avoidance"] = {
+                **{k: float(v) for k, v in self.avoidance.items()},
+                "obstacles": len(self.obstacles),
+                "min_clearance": float(self.min_clearance[i]),
+                "min_clearance_node": i,
+                "min_clearance_link": int(self.clearance_link[i]),
+                "min_clearance_obstacle": int(self.clearance_obstacle[i]),
+                "nodes_below_clearance": int(np.sum(self.min_clearance < req)),
+                "measured_by": "full-chain joint centres of the theta columns, links as capsules",
+            }
+        return out
 
     # ---- files ------------------------------------------------------------
     def to_csv(self, folder, cables: bool = True) -> list[str]:
@@ -267,7 +344,15 @@ class TrackResult:
         return write_outputs(self, folder, plots=plots, cables=True, force=force)
 
 
-def track(arm: Optional[Arm] = None, path: Optional[Path] = None, **options: Any) -> TrackResult:
+def track(
+    arm: Optional[Arm] = None,
+    path: Optional[Path] = None,
+    *,
+    objectives: Optional[dict[str, Any]] = None,
+    obstacles: Optional[list[dict[str, Any]]] = None,
+    avoidance: Optional[dict[str, Any]] = None,
+    **options: Any,
+) -> TrackResult:
     """Tracks ``path`` with ``arm`` by resolved rates (eqs. 13-19) in the Rust core.
 
     Defaults (:data:`DEFAULTS`) are the paper scenario: the paper's arm and arc
@@ -289,6 +374,17 @@ def track(arm: Optional[Arm] = None, path: Optional[Path] = None, **options: Any
       ``approach_damping``, ``approach_restarts``: the approach to the first node
     - ``release_saturated``: take joints at their limits out of the solve (default True)
 
+    Beyond the paper (docs/redundancy.md; joint coordinates only):
+
+    - ``objectives``: weights (>= 0) of secondary objectives optimised in the
+      null space of the task, ``{"joint_limits": w, "posture": w,
+      "posture_theta": theta (N, 2), "manipulability": w, "motion": w}``
+    - ``obstacles``: a list of ``{"shape": "sphere", "center", "radius"}``,
+      ``{"shape": "capsule", "a", "b", "radius"}``, ``{"shape": "box", "min",
+      "max"}`` (m); the links are kept ``avoidance["clearance"]`` away
+    - ``avoidance``: ``link_radius``, ``clearance``, ``margin`` (m),
+      ``activation`` (m), ``gain`` (1/s)
+
     Bad options raise :class:`~hyperarm.InvalidParameterError` naming the
     option, the value and the rule. A node that is missed is not an
     exception: it is listed in ``result.failures`` and ``result.ok`` is False.
@@ -308,10 +404,34 @@ def track(arm: Optional[Arm] = None, path: Optional[Path] = None, **options: Any
     if merged.get("solver") != "adaptive":
         merged.pop("max_damping", None)
         merged.pop("threshold", None)
+    obstacles = [dict(o) for o in obstacles] if obstacles else []
+    if objectives is not None and not isinstance(objectives, dict):
+        raise InvalidParameterError(f"objectives must be a dict, got {objectives!r}")
+    if avoidance is not None and not isinstance(avoidance, dict):
+        raise InvalidParameterError(f"avoidance must be a dict, got {avoidance!r}")
     t0 = time.perf_counter()
-    r = _core.track(arm, path.positions, path.directions, merged)
+    r = _core.track(
+        arm,
+        path.positions,
+        path.directions,
+        merged,
+        objectives or None,
+        obstacles or None,
+        avoidance or None,
+    )
     run_time = time.perf_counter() - t0
-    failures = [Failure(int(n), float(p), float(d), str(why)) for n, p, d, why in r["failures"]]
+    failures = [
+        Failure(
+            int(f[0]),
+            float(f[1]),
+            float(f[2]),
+            str(f[3]),
+            None if f[4] is None else int(f[4]),
+            None if f[5] is None else int(f[5]),
+            None if f[6] is None else float(f[6]),
+        )
+        for f in r["failures"]
+    ]
     record = {k: v for k, v in merged.items() if k != "start"}
     if "start" in options and options["start"] is not None:
         record["start"] = np.asarray(options["start"], dtype=float).tolist()
@@ -339,7 +459,36 @@ def track(arm: Optional[Arm] = None, path: Optional[Path] = None, **options: Any
         total_iterations=r["total_iterations"],
         steps_per_node=r["steps_per_node"],
         run_time=run_time,
+        extra={"obstacles": _jsonable(obstacles)} if obstacles else {},
+        objectives={k: np.asarray(v) for k, v in r["objectives"].items()},
+        objective_weights=dict(objectives or {}),
+        obstacles=obstacles,
+        avoidance={**_AVOIDANCE_DEFAULTS, **(avoidance or {})} if obstacles else {},
+        min_clearance=r["min_clearance"],
+        clearance_link=None
+        if r["clearance_link"] is None
+        else np.asarray(r["clearance_link"], dtype=np.int64),
+        clearance_obstacle=None
+        if r["clearance_obstacle"] is None
+        else np.asarray(r["clearance_obstacle"], dtype=np.int64),
     )
+
+
+_OBJECTIVE_NAMES = OBJECTIVES
+_AVOIDANCE_DEFAULTS = AVOIDANCE_DEFAULTS
+
+
+def _jsonable(obj: Any) -> Any:
+    """Numpy arrays and scalars inside dicts and lists as plain lists and floats."""
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
 
 
 def _dumps(obj: Any) -> str:

@@ -5,9 +5,13 @@
 use crate::convert::{self, guard, output, read, IntoPyResult};
 use crate::{pairs, read_single, PyArm};
 use hyperarm::nalgebra::Vector3;
+use hyperarm::objectives::Objectives;
+use hyperarm::obstacles::{Avoidance, Obstacle};
 use hyperarm::paths::{self, DirectionRule, Node};
 use hyperarm::timing::{self, Profile};
-use hyperarm::tracking::{self, Gains, Limits, RateSolver, SolverCoordinates, Task, TrackOptions};
+use hyperarm::tracking::{
+    self, Gains, Limits, RateSolver, Redundancy, SolverCoordinates, Task, TrackOptions,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
@@ -320,15 +324,281 @@ fn options_from_py(py: Python<'_>, arm: &PyArm, d: &Bound<'_, PyDict>) -> PyResu
     Ok(o)
 }
 
+/// Keys of the `objectives` dict of `track`.
+const OBJECTIVE_KEYS: [&str; 5] = [
+    "joint_limits",
+    "posture",
+    "posture_theta",
+    "manipulability",
+    "motion",
+];
+
+/// Keys of the `avoidance` dict of `track`.
+const AVOIDANCE_KEYS: [&str; 5] = ["link_radius", "clearance", "margin", "activation", "gain"];
+
+fn invalid(py: Python<'_>, message: String) -> PyErr {
+    convert::raise(py, "InvalidParameterError", message)
+}
+
+fn check_keys(py: Python<'_>, d: &Bound<'_, PyDict>, what: &str, allowed: &[&str]) -> PyResult<()> {
+    for key in d.keys() {
+        let k: String = key
+            .extract()
+            .map_err(|_| invalid(py, format!("{what}: keys must be strings, got {key}")))?;
+        if !allowed.contains(&k.as_str()) {
+            return Err(invalid(
+                py,
+                format!("{what}.{k} is not a known key; expected one of {allowed:?}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn number(py: Python<'_>, d: &Bound<'_, PyDict>, what: &str, key: &str) -> PyResult<Option<f64>> {
+    extract::<f64>(py, d, key, "a number").map_err(|_| {
+        let v = d
+            .get_item(key)
+            .ok()
+            .flatten()
+            .map_or("?".to_string(), |v| v.to_string());
+        invalid(py, format!("{what}.{key} must be a number, got {v}"))
+    })
+}
+
+fn objectives_from_py(
+    py: Python<'_>,
+    arm: &PyArm,
+    d: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Objectives> {
+    let mut o = Objectives::default();
+    let Some(d) = d else {
+        return Ok(o);
+    };
+    check_keys(py, d, "objectives", &OBJECTIVE_KEYS)?;
+    let w = |k: &str| number(py, d, "objectives", k);
+    o.joint_limits = w("joint_limits")?.unwrap_or(0.0);
+    o.manipulability = w("manipulability")?.unwrap_or(0.0);
+    o.motion = w("motion")?.unwrap_or(0.0);
+    let posture = w("posture")?;
+    let theta = match d.get_item("posture_theta")?.filter(|v| !v.is_none()) {
+        Some(t) => Some(pairs(&read_single(
+            py,
+            &t,
+            "objectives.posture_theta",
+            &[arm.n(), 2],
+            "active angles, rad",
+        )?)),
+        None => None,
+    };
+    if theta.is_some() && posture.is_none() {
+        return Err(invalid(
+            py,
+            "objectives.posture_theta is given without objectives.posture (its weight)".into(),
+        ));
+    }
+    if let Some(wp) = posture {
+        o.posture = Some((wp, theta.unwrap_or_else(|| vec![[0.0; 2]; arm.n()])));
+    }
+    Ok(o)
+}
+
+fn obstacle_from_py(py: Python<'_>, i: usize, obj: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
+    let name = format!("obstacles[{i}]");
+    let d = obj.cast::<PyDict>().map_err(|_| {
+        invalid(
+            py,
+            format!("{name} must be a dict with a \"shape\" key, got {obj}"),
+        )
+    })?;
+    let shape: String = match d.get_item("shape")? {
+        Some(v) => v
+            .extract()
+            .map_err(|_| invalid(py, format!("{name}.shape must be a string, got {v}")))?,
+        None => {
+            return Err(invalid(
+                py,
+                format!("{name}.shape is required: \"sphere\", \"capsule\" or \"box\""),
+            ))
+        }
+    };
+    let keys: &[&str] = match shape.as_str() {
+        "sphere" => &["shape", "center", "radius"],
+        "capsule" => &["shape", "a", "b", "radius"],
+        "box" => &["shape", "min", "max"],
+        _ => {
+            return Err(invalid(
+                py,
+                format!(
+                    "{name}.shape must be one of [\"sphere\", \"capsule\", \"box\"], got {shape:?}"
+                ),
+            ))
+        }
+    };
+    check_keys(py, d, &name, keys)?;
+    let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+        d.get_item(k)?
+            .ok_or_else(|| invalid(py, format!("{name}.{k} is required for shape = {shape:?}")))
+    };
+    let v3 = |k: &str| -> PyResult<Vector3<f64>> {
+        let v = read_single(py, &get(k)?, &format!("{name}.{k}"), &[3], "a 3-vector, m")?;
+        Ok(Vector3::new(v[0], v[1], v[2]))
+    };
+    let radius = || -> PyResult<f64> {
+        let r = get("radius")?;
+        r.extract::<f64>()
+            .map_err(|_| invalid(py, format!("{name}.radius must be a number, got {r}")))
+    };
+    let o = match shape.as_str() {
+        "sphere" => Obstacle::Sphere {
+            center: v3("center")?,
+            radius: radius()?,
+        },
+        "capsule" => Obstacle::Capsule {
+            a: v3("a")?,
+            b: v3("b")?,
+            radius: radius()?,
+        },
+        _ => Obstacle::Box {
+            min: v3("min")?,
+            max: v3("max")?,
+        },
+    };
+    o.validate(&name).py_err(py)?;
+    Ok(o)
+}
+
+fn obstacles_from_py(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Obstacle>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(Vec::new());
+    };
+    if obj.cast::<PyDict>().is_ok() || obj.cast::<PyString>().is_ok() {
+        return Err(invalid(
+            py,
+            format!("obstacles must be a list of dicts, got {obj}"),
+        ));
+    }
+    let items = obj
+        .try_iter()
+        .map_err(|_| invalid(py, format!("obstacles must be a list of dicts, got {obj}")))?;
+    let mut out = Vec::new();
+    for (i, item) in items.enumerate() {
+        out.push(obstacle_from_py(py, i, &item?)?);
+    }
+    Ok(out)
+}
+
+fn avoidance_from_py(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<Avoidance> {
+    let mut a = Avoidance::default();
+    let Some(d) = d else {
+        return Ok(a);
+    };
+    check_keys(py, d, "avoidance", &AVOIDANCE_KEYS)?;
+    let w = |k: &str| number(py, d, "avoidance", k);
+    if let Some(v) = w("link_radius")? {
+        a.link_radius = v;
+    }
+    if let Some(v) = w("clearance")? {
+        a.clearance = v;
+    }
+    if let Some(v) = w("margin")? {
+        a.margin = v;
+    }
+    if let Some(v) = w("activation")? {
+        a.activation = v;
+    }
+    if let Some(v) = w("gain")? {
+        a.gain = v;
+    }
+    a.validate().py_err(py)?;
+    Ok(a)
+}
+
+fn theta_arg(py: Python<'_>, arm: &PyArm, obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
+    Ok(pairs(&read_single(
+        py,
+        obj,
+        "theta",
+        &[arm.n(), 2],
+        "active angles, rad",
+    )?))
+}
+
+/// The clearance of every link (capsules of `link_radius`) to every obstacle
+/// at the active angles `theta` (N, 2): (distances (links, obstacles) m,
+/// gradients (links, obstacles, N, 2) m/rad, closest points (links,
+/// obstacles, 3) m, normals (links, obstacles, 3)).
+#[pyfunction]
+#[pyo3(signature = (arm, theta, obstacles, link_radius=0.0))]
+#[allow(clippy::type_complexity)]
+fn link_clearances<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    theta: &Bound<'py, PyAny>,
+    obstacles: &Bound<'py, PyAny>,
+    link_radius: f64,
+) -> PyResult<(
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+)> {
+    guard(py, || {
+        let a = arm.get();
+        let t = theta_arg(py, a, theta)?;
+        let obs = obstacles_from_py(py, Some(obstacles))?;
+        let c = a.arm.link_clearances(&t, &obs, link_radius).py_err(py)?;
+        let links = a.arm.axis_count() / 2;
+        let (n, m) = (a.n(), obs.len());
+        let d = c.iter().map(|x| x.contact.distance).collect();
+        let g = c.iter().flat_map(|x| x.gradient.clone()).collect();
+        let p = c
+            .iter()
+            .flat_map(|x| x.contact.point.iter().copied().collect::<Vec<_>>())
+            .collect();
+        let nn = c
+            .iter()
+            .flat_map(|x| x.contact.normal.iter().copied().collect::<Vec<_>>())
+            .collect();
+        Ok((
+            output(py, d, vec![links, m])?,
+            output(py, g, vec![links, m, n, 2])?,
+            output(py, p, vec![links, m, 3])?,
+            output(py, nn, vec![links, m, 3])?,
+        ))
+    })
+}
+
+/// The manipulability `w` of the pointing task at `theta` (N, 2) and its
+/// analytic gradient `d w / d theta` (N, 2).
+#[pyfunction]
+fn manipulability<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    theta: &Bound<'py, PyAny>,
+) -> PyResult<(f64, Bound<'py, PyAny>)> {
+    guard(py, || {
+        let a = arm.get();
+        let t = theta_arg(py, a, theta)?;
+        let (w, g) = a.arm.manipulability(&t).py_err(py)?;
+        Ok((w, output(py, g, vec![a.n(), 2])?))
+    })
+}
+
 /// Runs the tracking loop in the core (GIL released) and returns its result
 /// as a dict of arrays.
 #[pyfunction]
+#[pyo3(signature = (arm, positions, directions, options, objectives=None, obstacles=None, avoidance=None))]
+#[allow(clippy::too_many_arguments)]
 fn track<'py>(
     py: Python<'py>,
     arm: &Bound<'py, PyArm>,
     positions: &Bound<'py, PyAny>,
     directions: &Bound<'py, PyAny>,
     options: &Bound<'py, PyDict>,
+    objectives: Option<&Bound<'py, PyDict>>,
+    obstacles: Option<&Bound<'py, PyAny>>,
+    avoidance: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(py, || {
         let a = arm.get();
@@ -364,9 +634,14 @@ fn track<'py>(
             .collect::<Result<_, _>>()
             .py_err(py)?;
         let opts = options_from_py(py, a, options)?;
+        let red = Redundancy {
+            objectives: objectives_from_py(py, a, objectives)?,
+            obstacles: obstacles_from_py(py, obstacles)?,
+            avoidance: avoidance_from_py(py, avoidance)?,
+        };
         let arm_model = &a.arm;
         let r = py
-            .detach(|| tracking::track(arm_model, &nodes, &opts))
+            .detach(|| tracking::track_with(arm_model, &nodes, &opts, &red))
             .py_err(py)?;
         let k = r.nodes.len();
         let n = arm_model.segment_count();
@@ -414,9 +689,62 @@ fn track<'py>(
         out.set_item("approach_converged", r.approach_converged)?;
         out.set_item("limit_violations", r.limit_violations)?;
         out.set_item("all_within_limits", r.all_within_limits)?;
+        let obj = PyDict::new(py);
+        obj.set_item(
+            "joint_limits",
+            output(py, col(&|x| vec![x.objectives.joint_limits]), vec![k])?,
+        )?;
+        obj.set_item(
+            "posture",
+            output(py, col(&|x| vec![x.objectives.posture]), vec![k])?,
+        )?;
+        obj.set_item(
+            "manipulability",
+            output(py, col(&|x| vec![x.objectives.manipulability]), vec![k])?,
+        )?;
+        obj.set_item(
+            "motion",
+            output(py, col(&|x| vec![x.objectives.motion]), vec![k])?,
+        )?;
+        out.set_item("objectives", obj)?;
+        if red.obstacles.is_empty() {
+            out.set_item("min_clearance", py.None())?;
+            out.set_item("clearance_link", py.None())?;
+            out.set_item("clearance_obstacle", py.None())?;
+        } else {
+            let c = |f: &dyn Fn(&hyperarm::Clearance) -> f64| -> Vec<f64> {
+                r.nodes
+                    .iter()
+                    .map(|x| x.clearance.as_ref().map_or(f64::NAN, f))
+                    .collect()
+            };
+            out.set_item("min_clearance", output(py, c(&|x| x.distance), vec![k])?)?;
+            out.set_item(
+                "clearance_link",
+                r.nodes
+                    .iter()
+                    .map(|x| x.clearance.map_or(0, |c| c.link))
+                    .collect::<Vec<_>>(),
+            )?;
+            out.set_item(
+                "clearance_obstacle",
+                r.nodes
+                    .iter()
+                    .map(|x| x.clearance.map_or(0, |c| c.obstacle))
+                    .collect::<Vec<_>>(),
+            )?;
+        }
         let failures = PyList::empty(py);
         for f in &r.failures {
-            failures.append((f.node, f.pos_err, f.dir_err, f.reason.clone()))?;
+            failures.append((
+                f.node,
+                f.pos_err,
+                f.dir_err,
+                f.reason.clone(),
+                f.contact.map(|c| c.link),
+                f.contact.map(|c| c.obstacle),
+                f.contact.map(|c| c.distance),
+            ))?;
         }
         out.set_item("failures", failures)?;
         out.set_item("ok", r.ok)?;
@@ -476,6 +804,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(path_paper_arc, m)?)?;
     m.add_function(wrap_pyfunction!(track, m)?)?;
     m.add_function(wrap_pyfunction!(resample, m)?)?;
+    m.add_function(wrap_pyfunction!(link_clearances, m)?)?;
+    m.add_function(wrap_pyfunction!(manipulability, m)?)?;
+    m.add("OBJECTIVE_KEYS", OBJECTIVE_KEYS.to_vec())?;
+    m.add("AVOIDANCE_KEYS", AVOIDANCE_KEYS.to_vec())?;
     m.add("TRACK_OPTIONS", OPTION_KEYS.to_vec())?;
     Ok(())
 }

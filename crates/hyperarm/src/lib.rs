@@ -9,6 +9,8 @@
 //!   with the roll correction that makes the chain exact.
 //! - [`paths`]: the spatial arc of eqs. 25-27, lines and waypoints.
 //! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
+//! - [`objectives`], [`obstacles`]: beyond the paper, secondary objectives in
+//!   the null space of the task and obstacle avoidance ([`tracking::track_with`]).
 //! - [`timing`]: time scaling of the per-node joint trajectory for a fixed-rate controller.
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured cable lengths.
@@ -20,6 +22,8 @@ pub mod error;
 pub mod frame;
 pub mod mapping;
 pub mod model;
+pub mod objectives;
+pub mod obstacles;
 pub mod paths;
 pub mod timing;
 pub mod tracking;
@@ -35,8 +39,10 @@ pub use equivalent::{bend_sums, segment_transform, BendSums};
 pub use error::{Error, Result};
 pub use frame::Frame;
 pub use model::{Arm, JointLimits, Segment, MAX_AXES, MAX_SEGMENTS, MAX_SUBSEGMENTS};
+pub use objectives::{ObjectiveValues, Objectives};
+pub use obstacles::{Avoidance, Clearance, Contact, LinkClearance, Obstacle};
 pub use paths::{paper_arc, Arc, DirectionRule, Node};
 pub use tracking::{
-    track, ApproachOptions, Failure, Gains, Limits, NodeResult, RateSolver, SolverCoordinates,
-    Task, TrackOptions, TrackResult, Tracker,
+    track, track_with, ApproachOptions, Failure, Gains, Limits, NodeResult, RateSolver, Redundancy,
+    SolverCoordinates, Task, TrackOptions, TrackResult, Tracker,
 };

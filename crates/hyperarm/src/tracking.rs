@@ -44,6 +44,8 @@
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{wrap_angle, Frame};
 use crate::model::Arm;
+use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
+use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
 use crate::paths::{unit, Node, MAX_NODES};
 use nalgebra::{Matrix5, Matrix6, SymmetricEigen, Vector3, Vector5, Vector6};
 use std::f64::consts::PI;
@@ -506,6 +508,12 @@ pub struct NodeResult {
     /// Whether every real active angle lies within eq. 28 (up to
     /// [`LIMIT_TOLERANCE`]).
     pub within_limits: bool,
+    /// Every secondary objective's value at this node (computed whether or
+    /// not the objective is on; see [`ObjectiveValues`]).
+    pub objectives: ObjectiveValues,
+    /// The closest link-obstacle pair, by the full chain (`None` without
+    /// obstacles).
+    pub clearance: Option<Clearance>,
 }
 
 /// A node that failed, and why.
@@ -519,6 +527,10 @@ pub struct Failure {
     pub dir_err: f64,
     /// Why, with figures.
     pub reason: String,
+    /// The link-obstacle pair that failed the node: closer than the
+    /// clearance, or the closest pair while obstacle constraints kept the
+    /// node from being reached (`None` otherwise).
+    pub contact: Option<Clearance>,
 }
 
 impl std::fmt::Display for Failure {
@@ -559,6 +571,9 @@ pub struct TrackResult {
     pub node_time: f64,
     /// Euler steps, approach included.
     pub total_iterations: usize,
+    /// The closest link-obstacle pair over all nodes (`None` without
+    /// obstacles).
+    pub min_clearance: Option<Clearance>,
 }
 
 impl TrackResult {
@@ -707,6 +722,12 @@ pub struct Tracker<'a> {
     alpha_max: Vec<f64>,
     /// Frame of the last evaluation.
     frame: Frame,
+    /// Secondary objectives and obstacles, with their buffers (`None`: the
+    /// paper's loop).
+    red: Option<Box<RedState>>,
+    /// Factor of the objectives' null-space rates (1 in [`Tracker::step`];
+    /// [`Tracker::track`] sets it per step, see [`OBJECTIVE_FRACTION`]).
+    null_scale: f64,
 }
 
 /// The gains, step and solver of one phase (approach or tracking).
@@ -773,7 +794,41 @@ impl<'a> Tracker<'a> {
             saturable,
             alpha_max,
             frame: Frame::identity(),
+            red: None,
+            null_scale: 1.0,
         })
+    }
+
+    /// [`Tracker::new`] with secondary objectives and obstacles
+    /// ([`Redundancy`]); with an inactive `redundancy` (no weight, no obstacle)
+    /// the same as [`Tracker::new`].
+    pub fn with_redundancy(
+        arm: &'a Arm,
+        options: TrackOptions,
+        redundancy: Redundancy,
+    ) -> Result<Self> {
+        let mut t = Tracker::new(arm, options)?;
+        redundancy.validate(arm, &t.options)?;
+        if redundancy.is_active() {
+            t.red = Some(Box::new(RedState::new(arm, redundancy)));
+        }
+        Ok(t)
+    }
+
+    /// The secondary objectives and obstacles (`None` for the paper's loop).
+    pub fn redundancy(&self) -> Option<&Redundancy> {
+        self.red.as_ref().map(|r| &r.spec)
+    }
+
+    /// Sets the configuration the `motion` objective pulls towards (a state
+    /// in the solver's coordinates); [`Tracker::track`] sets it to the start
+    /// pose for the approach and to each node's start for its steps.
+    pub fn set_motion_reference(&mut self, x: &[f64]) -> Result<()> {
+        self.check_state(x)?;
+        if let Some(r) = self.red.as_mut() {
+            r.reference.copy_from_slice(x);
+        }
+        Ok(())
     }
 
     /// The options.
@@ -906,6 +961,24 @@ impl<'a> Tracker<'a> {
 
     /// Eqs. 13-19 from the frame of the last [`Tracker::evaluate`] at `x`.
     fn update(&mut self, x: &mut [f64], target: &Node, phase: &Phase) {
+        // the paper's loop unless an objective acts in this step or there
+        // are obstacles
+        if self
+            .red
+            .as_ref()
+            .is_some_and(|r| !r.spec.obstacles.is_empty() || self.null_scale != 0.0)
+        {
+            self.update_redundant(x, target, phase);
+            return;
+        }
+        let e = self.task_rows(x, target, phase);
+        self.free.fill(true);
+        self.update_plain(x, e, phase);
+    }
+
+    /// The Jacobian in the solver's coordinates, the task columns and the
+    /// desired task velocity `K_p [dp; dO]` (eqs. 13-16), in the task's rows.
+    fn task_rows(&mut self, x: &[f64], target: &Node, phase: &Phase) -> [f64; 6] {
         match self.options.coordinates {
             // self.theta holds the active angles of x (set by forward)
             SolverCoordinates::Joint => self.arm.joint_jacobian_into(&self.theta, &mut self.cols),
@@ -930,7 +1003,12 @@ impl<'a> Tracker<'a> {
                 e[5] = 0.0;
             }
         }
-        self.free.fill(true);
+        e
+    }
+
+    /// The rest of [`Tracker::update`] without secondary objectives or
+    /// obstacles: the paper's loop.
+    fn update_plain(&mut self, x: &mut [f64], e: [f64; 6], phase: &Phase) {
         let passes = if self.saturable {
             self.free.len() + 1
         } else {
@@ -1242,7 +1320,17 @@ impl<'a> Tracker<'a> {
         let mut results = Vec::with_capacity(nodes.len());
         let base = arm.base().translation;
         let reach = arm.reach();
+        let start_theta = self.theta_of(&x)?;
+        let mut previous = start_theta;
+        let spec = self.red.as_ref().map(|r| r.spec.clone());
+        let mut manip = Manipulability::new(arm);
+        let mut geom = LinkGeometry::new(arm);
+        if let Some(r) = self.red.as_mut() {
+            r.reference.copy_from_slice(&x);
+        }
 
+        // the approach is the paper's (objectives off, obstacle constraints on)
+        self.null_scale = 0.0;
         let (approach_iterations, approach_converged, approach_restarts) =
             self.approach_with_restarts(&mut x, &nodes[0]);
         last_good.copy_from_slice(&x);
@@ -1264,8 +1352,15 @@ impl<'a> Tracker<'a> {
                     "out of reach: distance from the base {dist:.6} m > arm reach {reach:.6} m"
                 ));
             }
+            if let Some(r) = self.red.as_mut() {
+                r.reference.copy_from_slice(&x);
+                r.blocked_steps = 0;
+                r.blocked_closest = None;
+            }
             let mut iterations = 0;
-            for _ in 0..steps {
+            let objective_steps = (OBJECTIVE_FRACTION * steps as f64).ceil() as usize;
+            for k in 0..steps {
+                self.null_scale = if k < objective_steps { 1.0 } else { 0.0 };
                 let e = self.evaluate(&x, target);
                 if opts.stop_at_tolerance
                     && e.pos_err <= 0.5 * opts.tol_pos
@@ -1276,6 +1371,7 @@ impl<'a> Tracker<'a> {
                 self.update(&mut x, target, &phase);
                 iterations += 1;
             }
+            self.null_scale = 1.0;
             total += iterations;
             if x.iter().any(|v| !v.is_finite()) {
                 reasons.push("numerical breakdown (non-finite joint values); state reset to the previous node".into());
@@ -1323,6 +1419,43 @@ impl<'a> Tracker<'a> {
                     hi.to_degrees()
                 ));
             }
+            // objectives and clearance, on the full chain
+            let flat = theta.as_flattened();
+            let preferred = spec
+                .as_ref()
+                .and_then(|s| s.objectives.posture.as_ref())
+                .map(|(_, p)| p.as_flattened());
+            let objective_values = ObjectiveValues {
+                joint_limits: objectives::joint_limit_value(arm, flat),
+                posture: match preferred {
+                    Some(p) => objectives::rms_difference(flat, p),
+                    None => objectives::rms_difference(flat, &vec![0.0; flat.len()]),
+                },
+                manipulability: manip.evaluate(arm, &theta, None),
+                motion: objectives::distance(flat, previous.as_flattened()),
+            };
+            previous.copy_from_slice(&theta);
+            let mut contact = None;
+            let clearance = match &spec {
+                Some(s) if !s.obstacles.is_empty() => {
+                    geom.update(arm, &theta);
+                    geom.closest(&s.obstacles, s.avoidance.link_radius)
+                }
+                _ => None,
+            };
+            if let (Some(c), Some(s)) = (clearance, &spec) {
+                if c.distance < s.avoidance.clearance {
+                    reasons.push(format!(
+                        "contact: link {} is {:.4e} m from obstacle {} ({}), below the clearance {} m",
+                        c.link,
+                        c.distance,
+                        c.obstacle,
+                        s.obstacles[c.obstacle].kind(),
+                        s.avoidance.clearance
+                    ));
+                    contact = Some(c);
+                }
+            }
             if !reached {
                 // the approach only matters if node 0 is missed in the end
                 reasons.extend(approach_failed);
@@ -1343,6 +1476,20 @@ impl<'a> Tracker<'a> {
                 if at_limit > 0 {
                     why += &format!(" ({at_limit} active angles at their limits)");
                 }
+                if let (Some(r), Some(s)) = (self.red.as_ref(), &spec) {
+                    if let (true, Some(c)) = (r.blocked_steps > 0, r.blocked_closest) {
+                        why += &format!(
+                            " (held back by obstacles: clearance constraints active in {} of {iterations} steps, {} at the last; closest: link {} at {:.4e} m from obstacle {} ({}))",
+                            r.blocked_steps,
+                            r.last_active,
+                            c.link,
+                            c.distance,
+                            c.obstacle,
+                            s.obstacles[c.obstacle].kind()
+                        );
+                        contact = contact.or(Some(c));
+                    }
+                }
                 reasons.push(why);
             }
             if !reasons.is_empty() {
@@ -1351,6 +1498,7 @@ impl<'a> Tracker<'a> {
                     pos_err,
                     dir_err,
                     reason: reasons.join("; "),
+                    contact,
                 });
             }
             results.push(NodeResult {
@@ -1364,9 +1512,15 @@ impl<'a> Tracker<'a> {
                 iterations,
                 reached,
                 within_limits,
+                objectives: objective_values,
+                clearance,
             });
         }
         let limit_violations = results.iter().filter(|r| !r.within_limits).count();
+        let min_clearance = results
+            .iter()
+            .filter_map(|r| r.clearance)
+            .min_by(|a, b| a.distance.total_cmp(&b.distance));
         Ok(TrackResult {
             nodes: results,
             approach_iterations,
@@ -1378,6 +1532,7 @@ impl<'a> Tracker<'a> {
             failures,
             node_time: opts.node_time,
             total_iterations: total,
+            min_clearance,
         })
     }
 
@@ -1394,6 +1549,491 @@ impl<'a> Tracker<'a> {
                     .count()
             })
             .sum()
+    }
+}
+
+/// Largest Euclidean norm (rad) of the null-space motion of the secondary
+/// objectives in one Euler step: `|theta_dot_0| dt` is scaled down to this.
+/// It keeps a steep gradient (`ln w` near a singularity, large weights) from
+/// throwing the arm about; the task and the limits are not affected.
+pub const MAX_NULL_STEP: f64 = 0.01;
+
+/// With obstacles, the largest change (rad) of any active angle in one Euler
+/// step: larger rates are scaled down (all together, so their direction is
+/// kept). The paper's loop has no such cap.
+pub const MAX_JOINT_STEP: f64 = 0.05;
+
+/// The objectives act during the first `OBJECTIVE_FRACTION` of each node's
+/// Euler steps in [`Tracker::track`]; the rest of the node's steps track the
+/// task alone, so that the task error the null-space motion leaves (second
+/// order in the step, from the curvature of the kinematics) decays before
+/// the node is measured. The approach to node 0 runs without them.
+pub const OBJECTIVE_FRACTION: f64 = 0.5;
+
+/// Secondary objectives and obstacles of a tracking run (not in the paper;
+/// see [`crate::objectives`], [`crate::obstacles`] and the module docs of
+/// [`crate::tracking`]). `Redundancy::default()` is the paper's loop.
+///
+/// Needs [`SolverCoordinates::Joint`] (the objectives and the distances are
+/// functions of the real active angles).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Redundancy {
+    /// Weights of the secondary objectives (all 0 by default).
+    pub objectives: Objectives,
+    /// Obstacles (none by default).
+    pub obstacles: Vec<Obstacle>,
+    /// Link radius, clearance and constraint settings.
+    pub avoidance: Avoidance,
+}
+
+impl Redundancy {
+    /// Whether any objective has a weight > 0 or any obstacle is given.
+    pub fn is_active(&self) -> bool {
+        self.objectives.is_active() || !self.obstacles.is_empty()
+    }
+
+    /// Checks every setting against `arm` and `options`.
+    pub fn validate(&self, arm: &Arm, options: &TrackOptions) -> Result<()> {
+        self.objectives.validate(arm)?;
+        validate_obstacles(&self.obstacles)?;
+        self.avoidance.validate()?;
+        if self.is_active() && options.coordinates != SolverCoordinates::Joint {
+            return Err(Error::invalid(
+                "coordinates",
+                "equivalent",
+                "joint when secondary objectives or obstacles are given",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The buffers of the secondary objectives and the obstacle constraints.
+#[derive(Debug, Clone)]
+struct RedState {
+    spec: Redundancy,
+    objectives_on: bool,
+    geom: LinkGeometry,
+    manip: Manipulability,
+    /// Null-space rates of the objectives, scratch for gradients.
+    z: Vec<f64>,
+    grad: Vec<f64>,
+    /// The `motion` objective's reference (flat theta).
+    reference: Vec<f64>,
+    /// Candidate constraints: rows (dof each), bounds, pairs; `ncand` used.
+    cand_g: Vec<f64>,
+    cand_b: Vec<f64>,
+    cand: Vec<Clearance>,
+    ncand: usize,
+    /// Active constraints (indices into the candidates).
+    active: Vec<usize>,
+    /// Orthonormal rows spanning the active constraints and the coordinates
+    /// of the constrained rates along them.
+    basis: Vec<f64>,
+    coef: Vec<f64>,
+    rate_c: Vec<f64>,
+    row: Vec<f64>,
+    /// Rates of the joints taken out of the solve (saturated).
+    fixed: Vec<f64>,
+    /// The closest pair and the number of active constraints of the last step.
+    closest: Option<Clearance>,
+    last_active: usize,
+    /// Steps with an active constraint since the last reset, and the closest
+    /// pair in them.
+    blocked_steps: usize,
+    blocked_closest: Option<Clearance>,
+}
+
+impl RedState {
+    fn new(arm: &Arm, spec: Redundancy) -> Self {
+        let dof = arm.dof();
+        let pairs = (arm.axis_count() / 2) * spec.obstacles.len();
+        RedState {
+            objectives_on: spec.objectives.is_active(),
+            geom: LinkGeometry::new(arm),
+            manip: Manipulability::new(arm),
+            z: vec![0.0; dof],
+            grad: vec![0.0; dof],
+            reference: vec![0.0; dof],
+            cand_g: vec![0.0; pairs * dof],
+            cand_b: vec![0.0; pairs],
+            cand: vec![
+                Clearance {
+                    distance: 0.0,
+                    link: 0,
+                    obstacle: 0
+                };
+                pairs
+            ],
+            ncand: 0,
+            active: Vec::with_capacity(dof),
+            basis: vec![0.0; dof * dof],
+            coef: vec![0.0; dof],
+            rate_c: vec![0.0; dof],
+            row: vec![0.0; dof],
+            fixed: vec![0.0; dof],
+            closest: None,
+            last_active: 0,
+            blocked_steps: 0,
+            blocked_closest: None,
+            spec,
+        }
+    }
+
+    /// `z = -sum weight grad h` of the objectives at `theta`, scaled to at most
+    /// [`MAX_NULL_STEP`] per step.
+    fn objective_rates(&mut self, arm: &Arm, theta: &[[f64; 2]], dt: f64, scale: f64) {
+        self.z.fill(0.0);
+        if !self.objectives_on || scale == 0.0 {
+            return;
+        }
+        let flat = theta.as_flattened();
+        let o = &self.spec.objectives;
+        if o.joint_limits > 0.0 {
+            objectives::joint_limit_gradient(arm, flat, &mut self.grad);
+            for (z, g) in self.z.iter_mut().zip(&self.grad) {
+                *z -= o.joint_limits * g;
+            }
+        }
+        if let Some((w, post)) = &o.posture {
+            if *w > 0.0 {
+                for ((z, t), p) in self.z.iter_mut().zip(flat).zip(post.as_flattened()) {
+                    *z -= w * (t - p);
+                }
+            }
+        }
+        if o.manipulability > 0.0 {
+            self.manip.evaluate(arm, theta, Some(&mut self.grad));
+            for (z, g) in self.z.iter_mut().zip(&self.grad) {
+                *z += o.manipulability * g;
+            }
+        }
+        if o.motion > 0.0 {
+            for ((z, t), r) in self.z.iter_mut().zip(flat).zip(&self.reference) {
+                *z -= o.motion * (t - r);
+            }
+        }
+        for z in &mut self.z {
+            *z *= scale;
+        }
+        let n = self.z.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !n.is_finite() {
+            self.z.fill(0.0);
+        } else if n * dt > MAX_NULL_STEP {
+            let k = MAX_NULL_STEP / (n * dt);
+            for z in &mut self.z {
+                *z *= k;
+            }
+        }
+    }
+
+    /// The clearances at `theta`; the pairs closer than `clearance +
+    /// activation` become candidate constraints
+    /// `grad(d) . theta_dot >= -gain (d - clearance - margin)`.
+    fn collect_constraints(&mut self, arm: &Arm, theta: &[[f64; 2]]) {
+        self.ncand = 0;
+        self.closest = None;
+        if self.spec.obstacles.is_empty() {
+            return;
+        }
+        let dof = self.z.len();
+        let av = self.spec.avoidance;
+        self.geom.update(arm, theta);
+        for k in 0..self.geom.links() {
+            for (j, o) in self.spec.obstacles.iter().enumerate() {
+                let c = self.geom.contact(k, o, av.link_radius);
+                let pair = Clearance {
+                    distance: c.distance,
+                    link: k,
+                    obstacle: j,
+                };
+                if self.closest.is_none_or(|b| c.distance < b.distance) {
+                    self.closest = Some(pair);
+                }
+                let hold = av.clearance + av.margin;
+                if c.distance < hold + av.activation {
+                    let n = self.ncand;
+                    self.geom.gradient(
+                        k,
+                        &c.point,
+                        &c.normal,
+                        &mut self.cand_g[n * dof..(n + 1) * dof],
+                    );
+                    self.cand_b[n] = -av.gain * (c.distance - hold);
+                    self.cand[n] = pair;
+                    self.ncand += 1;
+                }
+            }
+        }
+    }
+}
+
+/// `z -= (J_f)^+ J_f z` for the task columns `tcols` (first `$m` rows,
+/// columns with `free[k] == false` left out, their `z` set to 0): the exact
+/// projection of `z` onto the null space of the task, by the
+/// eigen-decomposition of `J_f J_f^T` (eigenvalues below
+/// [`PINV_TOLERANCE`] times the largest dropped).
+macro_rules! project_out {
+    ($name:ident, $mat:ty, $vec:ty, $m:expr) => {
+        fn $name(tcols: &[[f64; 6]], free: &[bool], z: &mut [f64]) {
+            let mut a = <$mat>::zeros();
+            let mut v = <$vec>::zeros();
+            for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
+                if !*f {
+                    *zk = 0.0;
+                    continue;
+                }
+                for r in 0..$m {
+                    v[r] += t[r] * *zk;
+                    for c in 0..=r {
+                        a[(r, c)] += t[r] * t[c];
+                    }
+                }
+            }
+            for r in 0..$m {
+                for c in 0..r {
+                    a[(c, r)] = a[(r, c)];
+                }
+            }
+            let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
+                return;
+            };
+            let mu = &eig.eigenvalues;
+            let cut = PINV_TOLERANCE * mu.max().max(0.0);
+            let mut y = <$vec>::zeros();
+            for i in 0..$m {
+                if mu[i] > cut && mu[i] > 0.0 {
+                    let e = eig.eigenvectors.column(i);
+                    y += e * (e.dot(&v) / mu[i]);
+                }
+            }
+            for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
+                if *f {
+                    *zk -= (0..$m).map(|i| t[i] * y[i]).sum::<f64>();
+                }
+            }
+        }
+    };
+}
+
+project_out!(project_out5, Matrix5<f64>, Vector5<f64>, 5);
+project_out!(project_out6, Matrix6<f64>, Vector6<f64>, 6);
+
+impl Tracker<'_> {
+    /// One step with secondary objectives and obstacle constraints, by
+    /// priority: (1) the active clearance constraints, (2) the task in their
+    /// null space, (3) the objectives in the null space of both; joints at a
+    /// limit that the rates drive further out are taken out of all three
+    /// (as in the paper's loop), and the clamp of eq. 28 follows the step.
+    fn update_redundant(&mut self, x: &mut [f64], target: &Node, phase: &Phase) {
+        let e = self.task_rows(x, target, phase);
+        let Some(mut red) = self.red.take() else {
+            return;
+        };
+        let dof = x.len();
+        red.objective_rates(self.arm, &self.theta, phase.dt, self.null_scale);
+        red.collect_constraints(self.arm, &self.theta);
+        self.free.fill(true);
+        red.fixed.fill(0.0);
+        red.active.clear();
+        let passes = 2 * dof + 2;
+        for _ in 0..passes {
+            self.solve_prioritised(&e, &phase.solver, &mut red);
+            let mut changed = false;
+            if self.saturable {
+                // saturation in the null space: a joint whose rate would take
+                // it beyond its limit within this step is given the rate that
+                // reaches the limit (0 at the limit) and the rest re-solved
+                let bounds = self.lower.iter().zip(&self.upper);
+                for ((((f, fx), &r), &xk), (&lo, &hi)) in self
+                    .free
+                    .iter_mut()
+                    .zip(red.fixed.iter_mut())
+                    .zip(&self.rate)
+                    .zip(x.iter())
+                    .zip(bounds)
+                {
+                    let (rlo, rhi) = ((lo - xk) / phase.dt, (hi - xk) / phase.dt);
+                    if *f && (r > rhi || r < rlo) {
+                        *f = false;
+                        *fx = if r > rhi { rhi.max(0.0) } else { rlo.min(0.0) };
+                        changed = true;
+                    }
+                }
+            }
+            if !changed && red.active.len() < dof {
+                let mut worst: Option<usize> = None;
+                let mut worst_v = 0.0;
+                for c in 0..red.ncand {
+                    if red.active.contains(&c) {
+                        continue;
+                    }
+                    let g = &red.cand_g[c * dof..(c + 1) * dof];
+                    let gd: f64 = g.iter().zip(&self.rate).map(|(a, b)| a * b).sum();
+                    let b = red.cand_b[c];
+                    let v = b - gd;
+                    if v > 1e-12 * (1.0 + b.abs()) && v > worst_v {
+                        worst_v = v;
+                        worst = Some(c);
+                    }
+                }
+                if let Some(c) = worst {
+                    red.active.push(c);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        red.last_active = red.active.len();
+        if red.last_active > 0 {
+            red.blocked_steps += 1;
+            if let Some(c) = red.closest {
+                if red.blocked_closest.is_none_or(|b| c.distance < b.distance) {
+                    red.blocked_closest = Some(c);
+                }
+            }
+        }
+        // with obstacles: no joint moves more than MAX_JOINT_STEP in one step
+        // (the task solved in the null space of the constraints can be
+        // near-singular, where the damped least squares rates become large),
+        // and no point of the arm more than half the activation distance, so
+        // that no link crosses the band where the constraints act in one step
+        let mut k = 1.0;
+        if !red.spec.obstacles.is_empty() {
+            let top = self.rate.iter().fold(0.0f64, |m, r| m.max(r.abs())) * phase.dt;
+            if top > MAX_JOINT_STEP {
+                k = MAX_JOINT_STEP / top;
+            }
+            let reach = red.geom.max_point_speed(&self.rate) * phase.dt * k;
+            let band = 0.5 * red.spec.avoidance.activation;
+            if reach > band {
+                k *= band / reach;
+            }
+        }
+        self.red = Some(red);
+        for (xk, r) in x.iter_mut().zip(&self.rate) {
+            *xk += k * r * phase.dt;
+        }
+        self.apply_limits(x);
+    }
+
+    /// The prioritised rates for the current free set and active constraints
+    /// into `self.rate`.
+    fn solve_prioritised(&mut self, e: &[f64; 6], solver: &RateSolver, red: &mut RedState) {
+        let dof = self.rate.len();
+        // (1) orthonormal basis of the active rows (free columns), and the
+        // least-norm rates that meet them: g_i . rate_c = b_i
+        let mut rank = 0;
+        for &c in &red.active {
+            let g = &red.cand_g[c * dof..(c + 1) * dof];
+            // what the saturated joints already do
+            let mut rhs = red.cand_b[c];
+            for ((r, &gk), (&f, &fx)) in red
+                .row
+                .iter_mut()
+                .zip(g)
+                .zip(self.free.iter().zip(&red.fixed))
+            {
+                *r = if f { gk } else { 0.0 };
+                if !f {
+                    rhs -= gk * fx;
+                }
+            }
+            let norm0 = red.row.iter().map(|v| v * v).sum::<f64>().sqrt();
+            for j in 0..rank {
+                let u = &red.basis[j * dof..(j + 1) * dof];
+                let d: f64 = u.iter().zip(&red.row).map(|(a, b)| a * b).sum();
+                for (r, uv) in red.row.iter_mut().zip(u) {
+                    *r -= d * uv;
+                }
+                rhs -= d * red.coef[j];
+            }
+            let norm = red.row.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if norm > 1e-9 * norm0 && norm > 0.0 {
+                let u = &mut red.basis[rank * dof..(rank + 1) * dof];
+                for (uv, r) in u.iter_mut().zip(&red.row) {
+                    *uv = r / norm;
+                }
+                red.coef[rank] = rhs / norm;
+                rank += 1;
+            }
+        }
+        red.rate_c.fill(0.0);
+        for j in 0..rank {
+            let u = &red.basis[j * dof..(j + 1) * dof];
+            for (r, uv) in red.rate_c.iter_mut().zip(u) {
+                *r += red.coef[j] * uv;
+            }
+        }
+        // (2) the task in the null space of the constraints: columns of J P
+        // with P = I - U^T U, and what the constrained rates already do
+        self.pcols.copy_from_slice(&self.tcols);
+        let mut e2 = *e;
+        for ((t, &f), &fx) in self.tcols.iter().zip(&self.free).zip(&red.fixed) {
+            if !f && fx != 0.0 {
+                for r in 0..6 {
+                    e2[r] -= t[r] * fx;
+                }
+            }
+        }
+        if rank > 0 {
+            for b in red.basis[..rank * dof].chunks_exact(dof) {
+                let mut ju = [0.0; 6];
+                for (t, bv) in self.tcols.iter().zip(b) {
+                    for r in 0..6 {
+                        ju[r] += t[r] * bv;
+                    }
+                }
+                for (p, bv) in self.pcols.iter_mut().zip(b) {
+                    for r in 0..6 {
+                        p[r] -= ju[r] * bv;
+                    }
+                }
+            }
+            for (t, rc) in self.tcols.iter().zip(&red.rate_c) {
+                for r in 0..6 {
+                    e2[r] -= t[r] * rc;
+                }
+            }
+        }
+        match self.options.task {
+            Task::Pointing => solve_rates5(&self.pcols, &self.free, &e2, solver, &mut self.rate),
+            Task::Full => solve_rates6(&self.pcols, &self.free, &e2, solver, &mut self.rate),
+        }
+        // (3) the objectives in the null space of both
+        if red.objectives_on && self.null_scale != 0.0 {
+            red.row.copy_from_slice(&red.z);
+            for b in red.basis[..rank * dof].chunks_exact(dof) {
+                let d: f64 = b
+                    .iter()
+                    .zip(&red.row)
+                    .zip(&self.free)
+                    .map(|((u, z), f)| if *f { u * z } else { 0.0 })
+                    .sum();
+                for (z, u) in red.row.iter_mut().zip(b) {
+                    *z -= d * u;
+                }
+            }
+            match self.options.task {
+                Task::Pointing => project_out5(&self.pcols, &self.free, &mut red.row),
+                Task::Full => project_out6(&self.pcols, &self.free, &mut red.row),
+            }
+            for (r, z) in self.rate.iter_mut().zip(&red.row) {
+                *r += z;
+            }
+        }
+        if rank > 0 {
+            for (r, c) in self.rate.iter_mut().zip(&red.rate_c) {
+                *r += c;
+            }
+        }
+        for ((r, &f), &fx) in self.rate.iter_mut().zip(&self.free).zip(&red.fixed) {
+            if !f {
+                *r = fx;
+            }
+        }
     }
 }
 
@@ -1443,4 +2083,18 @@ fn check_nodes(nodes: &[Node]) -> Result<Vec<Node>> {
 /// bounded.
 pub fn track(arm: &Arm, nodes: &[Node], options: &TrackOptions) -> Result<TrackResult> {
     Tracker::new(arm, options.clone())?.track(nodes)
+}
+
+/// [`track`] with secondary objectives and obstacles ([`Redundancy`]): the
+/// same loop, with the rates solved by priority (clearance constraints, the
+/// task, the objectives); a node whose closest link is nearer an obstacle
+/// than [`Avoidance::clearance`] fails, as does a node the constraints keep
+/// the arm from reaching. With `Redundancy::default()` it is [`track`].
+pub fn track_with(
+    arm: &Arm,
+    nodes: &[Node],
+    options: &TrackOptions,
+    redundancy: &Redundancy,
+) -> Result<TrackResult> {
+    Tracker::with_redundancy(arm, options.clone(), redundancy.clone())?.track(nodes)
 }

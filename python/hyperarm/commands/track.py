@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from ..errors import NotConvergedError, ShapeError
+from ..errors import ConfigError, HyperarmError, NotConvergedError, PlanningError, ShapeError
 from ._arm_args import add_arm_options
 
 
@@ -206,6 +206,7 @@ def run(args: argparse.Namespace) -> int:
     arm = config.build_arm(task)
     path = config.build_path(task)
     options = config.solver_options(task)
+    redundancy = config.redundancy_options(task)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
     if not args.quiet:
@@ -213,7 +214,14 @@ def run(args: argparse.Namespace) -> int:
             f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
             f"target direction: {path.direction_rule}"
         )
-    result = track(arm, path, **options)
+    try:
+        result = track(arm, path, **redundancy, **options)
+    except HyperarmError as e:
+        # a bad [objectives] / [[obstacle]] / [avoidance] value the core found
+        # (e.g. a preferred posture of the wrong size): name the file
+        if redundancy and not isinstance(e, PlanningError) and task.source != "command line":
+            raise ConfigError(f"{task.source}: {e}") from e
+        raise
     for hook in task.extra.get("_post_track", []):
         hook(result)
     extra = []
@@ -280,6 +288,18 @@ def run(args: argparse.Namespace) -> int:
                 else ""
             )
         )
+        if result.objectives_on:
+            vals = ", ".join(
+                f"{name} {float(np.mean(v)):.4g}" for name, v in result.objectives.items()
+            )
+            print(f"secondary objectives (mean over the nodes): {vals}")
+        if result.min_clearance is not None:
+            i = int(np.argmin(result.min_clearance))
+            print(
+                f"minimum clearance {result.min_clearance[i] * 1e3:.3f} mm at node {i} "
+                f"(link {result.clearance_link[i]}, obstacle {result.clearance_obstacle[i]}), "
+                f"requested {result.avoidance.get('clearance', 0.0) * 1e3:.3f} mm"
+            )
         print(f"wrote {', '.join(names)} to {folder}/")
     if not result.ok:
         for f in result.failures[:10]:

@@ -1,0 +1,382 @@
+//! Secondary objectives (not in the paper): what the redundancy of the arm
+//! (2N active angles for a 5-row task) can optimise while the task is
+//! tracked, and their gradients with respect to the active angles `theta`.
+//!
+//! Each objective is a cost `h(theta)`; the tracker descends it in the null
+//! space of the task ([`crate::tracking`]) with `theta_dot_0 = -weight grad h`:
+//!
+//! | objective | cost `h` | `grad h` | reported value |
+//! |---|---|---|---|
+//! | `joint_limits` | `1/2 sum ((theta_k - m_k) / r_k)^2` | `(theta_k - m_k) / r_k^2` | `mean ((theta_k - m_k) / r_k)^2`, 0 (all centred) .. 1 (all at a limit) |
+//! | `posture` | `1/2 sum (theta_k - theta*_k)^2` | `theta - theta*` | rms of `theta - theta*` (rad) |
+//! | `manipulability` | `-ln w` | `-grad ln w`, analytic | `w` |
+//! | `motion` | `1/2 sum (theta_k - theta_ref_k)^2` | `theta - theta_ref` | `|theta_i - theta_{i-1}|` (rad) |
+//!
+//! with `m_k`, `r_k` the middle and half-width of the joint box of eq. 28,
+//! `theta*` the preferred posture and `theta_ref` the configuration at the
+//! start of the node (the previous node's result).
+//!
+//! # Manipulability
+//! `w = sqrt(det(A A^T + u u^T))` with `A = [J_v; P J_w]` the position rows
+//! and the angular rows projected across the end axis `a`
+//! (`P = I - a a^T`, the rows of the 5-row pointing task in any basis) of the
+//! real arm's Jacobian with respect to `theta`, and `u = [0; a]`, which fills
+//! the one direction `A` cannot reach, so that `w` is the product of the 5
+//! singular values of the pointing Jacobian (Yoshikawa's measure of the task).
+//!
+//! Its gradient is analytic: `d ln w / d theta_m = sum_k y_k . dA_k/dtheta_m`
+//! with `y_k = G^-1 A_k` and `G = A A^T + u u^T` (the `u` term drops out since
+//! `G^-1 u = u` and `u . du = 0`). The derivatives of the Jacobian columns
+//! follow from the axes of the full chain (axis i: direction `z_i`, centre
+//! `c_i`, `r_i = p_e - c_i`, driven by `theta_{s(i)}`, eq. 1):
+//! - `d z_i / d q_j = z_j x z_i` for axes j before i, else 0;
+//! - `d (z_i x r_i) / d q_j = (z_j x z_i) x r_i + z_i x (z_j x r_i)` for j
+//!   before i, and `z_i x (z_j x r_j)` for j = i and after;
+//! - `d a / d theta_m = w_m x a` with `w_m` the angular column m.
+//!
+//! Summed over the axes driven by each active angle with prefix sums of `z_j`
+//! and suffix sums of `z_j x r_j`, one gradient costs O(axes * 2N).
+
+use crate::error::{Error, Result};
+use crate::model::Arm;
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+/// Weights of the secondary objectives (each >= 0, finite; 0 is off).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Objectives {
+    /// Keep the joints away from their limits (rad^2/s: the null-space rate is
+    /// `-weight (theta - m) / r^2`).
+    pub joint_limits: f64,
+    /// Stay close to a preferred posture: `(weight (1/s), theta*)` with
+    /// `theta*` N pairs of active angles (rad).
+    pub posture: Option<(f64, Vec<[f64; 2]>)>,
+    /// Maximise the manipulability `w` of the pointing task (rad^2/s: the
+    /// null-space rate is `weight grad ln w`).
+    pub manipulability: f64,
+    /// Minimise the joint motion between nodes (1/s: the null-space rate is
+    /// `-weight (theta - theta_ref)`).
+    pub motion: f64,
+}
+
+impl Objectives {
+    /// Whether any weight is > 0.
+    pub fn is_active(&self) -> bool {
+        self.joint_limits > 0.0
+            || self.manipulability > 0.0
+            || self.motion > 0.0
+            || self.posture.as_ref().is_some_and(|(w, _)| *w > 0.0)
+    }
+
+    /// Checks the weights and the preferred posture against `arm`; errors
+    /// name the field (`"objectives.motion must be finite and >= 0, got -1"`).
+    pub fn validate(&self, arm: &Arm) -> Result<()> {
+        let mut weights = vec![
+            ("objectives.joint_limits", self.joint_limits),
+            ("objectives.manipulability", self.manipulability),
+            ("objectives.motion", self.motion),
+        ];
+        if let Some((w, theta)) = &self.posture {
+            weights.push(("objectives.posture", *w));
+            arm.check_theta(theta).map_err(|e| match e {
+                Error::ShapeMismatch {
+                    expected, actual, ..
+                } => Error::ShapeMismatch {
+                    field: "objectives.posture_theta".into(),
+                    expected,
+                    actual,
+                },
+                Error::NonFinite { index, value, .. } => Error::NonFinite {
+                    field: "objectives.posture_theta".into(),
+                    index,
+                    value,
+                },
+                other => other,
+            })?;
+        }
+        for (name, w) in weights {
+            if !w.is_finite() || w < 0.0 {
+                return Err(Error::invalid(name, w, "finite and >= 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The value of every objective at one configuration (see the module table).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObjectiveValues {
+    /// Mean squared normalised offset from the middle of the joint box
+    /// (0: every joint centred, 1: every joint at a limit).
+    pub joint_limits: f64,
+    /// Rms deviation from the preferred posture (rad; from the straight arm
+    /// when no posture is given).
+    pub posture: f64,
+    /// Manipulability `w` of the pointing task.
+    pub manipulability: f64,
+    /// Joint motion from the previous node `|theta_i - theta_{i-1}|` (rad;
+    /// node 0: from the start pose).
+    pub motion: f64,
+}
+
+/// Middle and half-width of the joint box of axis k.
+#[inline]
+fn mid_half(arm: &Arm, k: usize) -> (f64, f64) {
+    let l = &arm.segments()[k / 2].limits;
+    let (lo, hi) = (l.lower[k % 2], l.upper[k % 2]);
+    (0.5 * (lo + hi), 0.5 * (hi - lo))
+}
+
+/// The reported joint-limit value: `mean ((theta_k - m_k) / r_k)^2` over the
+/// axes with a box of non-zero width.
+pub fn joint_limit_value(arm: &Arm, theta: &[f64]) -> f64 {
+    let (mut s, mut n) = (0.0, 0);
+    for (k, &t) in theta.iter().enumerate() {
+        let (m, r) = mid_half(arm, k);
+        if r > 0.0 {
+            s += ((t - m) / r).powi(2);
+            n += 1;
+        }
+    }
+    if n > 0 {
+        s / n as f64
+    } else {
+        0.0
+    }
+}
+
+/// `grad h` of the joint-limit cost `1/2 sum ((theta_k - m_k) / r_k)^2`
+/// (0 for axes with a box of zero width), into `out`.
+pub fn joint_limit_gradient(arm: &Arm, theta: &[f64], out: &mut [f64]) {
+    for (k, (o, &t)) in out.iter_mut().zip(theta).enumerate() {
+        let (m, r) = mid_half(arm, k);
+        *o = if r > 0.0 { (t - m) / (r * r) } else { 0.0 };
+    }
+}
+
+/// Rms of `a - b`.
+pub fn rms_difference(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().max(1) as f64;
+    (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+/// Euclidean norm of `a - b`.
+pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Buffers of the manipulability and its gradient for one arm; after
+/// [`Manipulability::new`], [`Manipulability::evaluate`] does not allocate.
+#[derive(Debug, Clone)]
+pub struct Manipulability {
+    dof: usize,
+    /// Per axis: direction, centre, active index.
+    z: Vec<Vector3<f64>>,
+    c: Vec<Vector3<f64>>,
+    s: Vec<usize>,
+    /// Suffix sums `sum_{j >= i, s(j) = m} z_j x r_j`, index `i * dof + m`.
+    suffix: Vec<Vector3<f64>>,
+    /// Running prefix sums of `z_j` per active angle.
+    prefix: Vec<Vector3<f64>>,
+    /// Columns of A (6 rows) and `y = G^-1 A`.
+    a: Vec<Vector6<f64>>,
+    y: Vec<Vector6<f64>>,
+    /// Angular columns `w_m` (unprojected).
+    w: Vec<Vector3<f64>>,
+}
+
+impl Manipulability {
+    /// Buffers for `arm`.
+    pub fn new(arm: &Arm) -> Self {
+        let axes = arm.axis_count();
+        let dof = arm.dof();
+        Manipulability {
+            dof,
+            z: vec![Vector3::zeros(); axes],
+            c: vec![Vector3::zeros(); axes],
+            s: vec![0; axes],
+            suffix: vec![Vector3::zeros(); axes * dof],
+            prefix: vec![Vector3::zeros(); dof],
+            a: vec![Vector6::zeros(); dof],
+            y: vec![Vector6::zeros(); dof],
+            w: vec![Vector3::zeros(); dof],
+        }
+    }
+
+    /// The axes of the full chain at `theta` (not checked); returns the end
+    /// position and end axis.
+    fn walk(&mut self, arm: &Arm, theta: &[[f64; 2]]) -> (Vector3<f64>, Vector3<f64>) {
+        let mut f = *arm.base();
+        let mut n = 0;
+        for (i, (seg, t)) in arm.segments().iter().zip(theta).enumerate() {
+            let (s1, c1) = t[0].sin_cos();
+            let (s2, c2) = t[1].sin_cos();
+            let ry = crate::frame::rot_y_sc(s1, c1);
+            let rx = crate::frame::rot_x_sc(s2, c2);
+            for j in 0..seg.subsegments {
+                let c = f.translation;
+                let (first, second) = if j % 2 == 0 {
+                    ((1, 2 * i, ry), (0, 2 * i + 1, rx))
+                } else {
+                    ((0, 2 * i + 1, rx), (1, 2 * i, ry))
+                };
+                for (col, m, r) in [first, second] {
+                    self.z[n] = f.rotation.column(col).into_owned();
+                    self.c[n] = c;
+                    self.s[n] = m;
+                    n += 1;
+                    f.rotation *= r;
+                }
+                f.translation += f.rotation.column(2) * seg.link_length;
+            }
+        }
+        (f.translation, f.rotation.column(2).into_owned())
+    }
+
+    /// The manipulability `w` at `theta` (N pairs, not checked), and, with
+    /// `grad`, the gradient of `ln w` (2N values) computed with `G`
+    /// regularised by `1e-12 trace(G)` so that it stays finite at a
+    /// singularity (`w = 0`, e.g. the straight arm).
+    pub fn evaluate(&mut self, arm: &Arm, theta: &[[f64; 2]], grad: Option<&mut [f64]>) -> f64 {
+        let dof = self.dof;
+        let (pe, a) = self.walk(arm, theta);
+        let axes = self.z.len();
+        // columns of the Jacobian
+        for m in 0..dof {
+            self.a[m] = Vector6::zeros();
+            self.w[m] = Vector3::zeros();
+        }
+        for i in 0..axes {
+            let m = self.s[i];
+            let v = self.z[i].cross(&(pe - self.c[i]));
+            self.w[m] += self.z[i];
+            for r in 0..3 {
+                self.a[m][r] += v[r];
+            }
+        }
+        for m in 0..dof {
+            let wp = self.w[m] - a * a.dot(&self.w[m]);
+            for r in 0..3 {
+                self.a[m][3 + r] = wp[r];
+            }
+        }
+        let mut g = Matrix6::zeros();
+        for col in &self.a {
+            g += col * col.transpose();
+        }
+        let u = Vector6::new(0.0, 0.0, 0.0, a[0], a[1], a[2]);
+        g += u * u.transpose();
+        let det = g.determinant();
+        let value = det.max(0.0).sqrt();
+        let Some(grad) = grad else {
+            return value;
+        };
+        let mut gr = g;
+        let eps = 1e-12 * g.trace();
+        for r in 0..6 {
+            gr[(r, r)] += eps;
+        }
+        let Some(ch) = gr.cholesky() else {
+            grad.fill(0.0);
+            return value;
+        };
+        for m in 0..dof {
+            self.y[m] = ch.solve(&self.a[m]);
+        }
+        // suffix sums of z_j x r_j per active angle: row i = row i+1 + axis i
+        for i in (0..axes).rev() {
+            let zr = self.z[i].cross(&(pe - self.c[i]));
+            if i + 1 < axes {
+                let (row, below) = self.suffix[i * dof..].split_at_mut(dof);
+                row.copy_from_slice(&below[..dof]);
+            } else {
+                self.suffix[i * dof..].fill(Vector3::zeros());
+            }
+            self.suffix[i * dof + self.s[i]] += zr;
+        }
+        grad.fill(0.0);
+        self.prefix.fill(Vector3::zeros());
+        for i in 0..axes {
+            let k = self.s[i];
+            let zi = self.z[i];
+            let ri = pe - self.c[i];
+            let yk = self.y[k];
+            let yv = Vector3::new(yk[0], yk[1], yk[2]);
+            let yw = Vector3::new(yk[3], yk[4], yk[5]);
+            let pyw = yw - a * a.dot(&yw);
+            for (m, gm) in grad.iter_mut().enumerate() {
+                let zm = self.prefix[m];
+                let sm = self.suffix[i * dof + m];
+                let zz = zm.cross(&zi);
+                let dv = zz.cross(&ri) + zi.cross(&(zm.cross(&ri))) + zi.cross(&sm);
+                *gm += yv.dot(&dv) + pyw.dot(&zz);
+            }
+            self.prefix[self.s[i]] += zi;
+        }
+        // the change of the projector: dP = -(da a^T + a da^T), da = w_m x a
+        for (m, gm) in grad.iter_mut().enumerate() {
+            let da = self.w[m].cross(&a);
+            for k in 0..dof {
+                let yk = self.y[k];
+                let yw = Vector3::new(yk[3], yk[4], yk[5]);
+                let wk = self.w[k];
+                let dpw = -(da * a.dot(&wk) + a * da.dot(&wk));
+                *gm += yw.dot(&dpw);
+            }
+        }
+        value
+    }
+}
+
+impl Arm {
+    /// The manipulability `w` of the pointing task at the active angles
+    /// `theta` and its gradient `d w / d theta` (2N values, analytic; see
+    /// [`crate::objectives`]).
+    pub fn manipulability(&self, theta: &[[f64; 2]]) -> Result<(f64, Vec<f64>)> {
+        self.check_theta(theta)?;
+        let mut m = Manipulability::new(self);
+        let mut g = vec![0.0; self.dof()];
+        let w = m.evaluate(self, theta, Some(&mut g));
+        for v in &mut g {
+            *v *= w;
+        }
+        Ok((w, g))
+    }
+
+    /// Every objective's value at `theta` (see [`ObjectiveValues`]), with
+    /// `posture` the preferred posture (`None`: the straight arm) and
+    /// `previous` the configuration the motion is measured from (`None`: 0).
+    pub fn objective_values(
+        &self,
+        theta: &[[f64; 2]],
+        posture: Option<&[[f64; 2]]>,
+        previous: Option<&[[f64; 2]]>,
+    ) -> Result<ObjectiveValues> {
+        self.check_theta(theta)?;
+        let flat = theta.as_flattened();
+        let zeros = vec![0.0; flat.len()];
+        let post = posture.map_or(&zeros[..], |p| p.as_flattened());
+        let prev = previous.map_or(&zeros[..], |p| p.as_flattened());
+        if post.len() != flat.len() || prev.len() != flat.len() {
+            return Err(Error::shape(
+                "posture/previous",
+                format!("({}, 2)", theta.len()),
+                format!("{} / {} values", post.len(), prev.len()),
+            ));
+        }
+        let mut m = Manipulability::new(self);
+        Ok(ObjectiveValues {
+            joint_limits: joint_limit_value(self, flat),
+            posture: rms_difference(flat, post),
+            manipulability: m.evaluate(self, theta, None),
+            motion: if previous.is_some() {
+                distance(flat, prev)
+            } else {
+                0.0
+            },
+        })
+    }
+}
