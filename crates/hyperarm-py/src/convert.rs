@@ -3,7 +3,7 @@
 
 use hyperarm::{Error, Frame};
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods};
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods, ToPyArray};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyAnyMethods;
@@ -92,6 +92,15 @@ impl Input {
 /// rejects other dtypes with `DTypeError` naming `name`.
 pub fn read(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Input> {
     if let Ok(arr) = obj.cast::<PyArrayDyn<f64>>() {
+        // C-contiguous: one copy, without the borrow tracking of readonly()
+        if arr.is_c_contiguous() {
+            if let Ok(data) = arr.to_vec() {
+                return Ok(Input {
+                    data,
+                    shape: arr.shape().to_vec(),
+                });
+            }
+        }
         let ro = arr.readonly();
         let view = ro.as_array();
         let shape = view.shape().to_vec();
@@ -204,8 +213,17 @@ pub fn output<'py>(
             format!("internal error in hyperarm: {e}; please report this as a bug"),
         )
     })?;
-    Ok(arr.into_pyarray(py).into_any())
+    if arr.len() <= SMALL_OUTPUT {
+        // one numpy allocation and a copy, instead of a numpy array over a
+        // Python-owned container of the Rust vector
+        Ok(arr.to_pyarray(py).into_any())
+    } else {
+        Ok(arr.into_pyarray(py).into_any())
+    }
 }
+
+/// Outputs up to this many entries are copied into a fresh numpy array.
+const SMALL_OUTPUT: usize = 4096;
 
 /// Writes a frame as 16 row-major entries.
 #[inline]

@@ -2,6 +2,7 @@
 //!
 //! Conversions and error mapping only; every computation is the core's.
 
+mod bench;
 mod cables;
 mod convert;
 mod tracking;
@@ -17,6 +18,14 @@ use rayon::prelude::*;
 /// Batches at least this large run on all cores.
 const PARALLEL_FROM: usize = 256;
 
+/// Batches at least this large release the GIL (below, releasing and taking
+/// it back costs more than the computation).
+const DETACH_FROM: usize = 16;
+
+/// Configurations per parallel task: large enough to amortise the scheduling,
+/// small enough to balance two to many cores.
+const CHUNK: usize = 128;
+
 /// Maps `f` over a batch of inputs of `in_len` values into outputs of
 /// `out_len` values, with the GIL released, in parallel for large batches.
 pub(crate) fn map_batch(
@@ -26,20 +35,47 @@ pub(crate) fn map_batch(
     out_len: usize,
     f: impl Fn(&[f64], &mut [f64]) + Sync,
 ) -> Vec<f64> {
+    map_batch_with(py, data, in_len, out_len, || (), |_, i, o| f(i, o))
+}
+
+/// [`map_batch`] with a scratch value made by `init` once per chunk of
+/// configurations (not once per configuration) and passed to `f`.
+pub(crate) fn map_batch_with<S>(
+    py: Python<'_>,
+    data: &[f64],
+    in_len: usize,
+    out_len: usize,
+    init: impl Fn() -> S + Sync,
+    f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
+) -> Vec<f64> {
     let k = data.len().checked_div(in_len).unwrap_or(0);
     let mut out = vec![0.0; k * out_len];
-    py.detach(|| {
-        if k >= PARALLEL_FROM {
-            out.par_chunks_mut(out_len)
-                .zip(data.par_chunks(in_len))
-                .for_each(|(o, i)| f(i, o));
-        } else {
-            out.chunks_mut(out_len)
-                .zip(data.chunks(in_len))
-                .for_each(|(o, i)| f(i, o));
+    if out_len == 0 || in_len == 0 {
+        return out;
+    }
+    let run = |out: &mut [f64], data: &[f64]| {
+        let mut scratch = init();
+        for (o, i) in out.chunks_exact_mut(out_len).zip(data.chunks_exact(in_len)) {
+            f(&mut scratch, i, o);
         }
-    });
+    };
+    if k >= PARALLEL_FROM {
+        py.detach(|| {
+            out.par_chunks_mut(out_len * CHUNK)
+                .zip(data.par_chunks(in_len * CHUNK))
+                .for_each(|(o, i)| run(o, i));
+        });
+    } else if k >= DETACH_FROM {
+        py.detach(|| run(&mut out, data));
+    } else {
+        run(&mut out, data);
+    }
     out
+}
+
+/// A flat slice of pairs as pairs, without copying.
+pub(crate) fn as_pairs(flat: &[f64]) -> &[[f64; 2]] {
+    flat.as_chunks::<2>().0
 }
 
 pub(crate) fn pairs(flat: &[f64]) -> Vec<[f64; 2]> {
@@ -322,7 +358,7 @@ impl PyArm {
             )?;
             let arm = &self.arm;
             let out = map_batch(py, &input.data, 2 * n, 16, |i, o| {
-                if let Ok(f) = arm.fk_joints(&pairs(i)) {
+                if let Ok(f) = arm.fk_joints(as_pairs(i)) {
                     write_frame(o, &f)
                 }
             });
@@ -436,11 +472,17 @@ impl PyArm {
             let input = read(py, q, "q")?;
             let batch = batch_shape(py, &input, "q", &[m], "equivalent coordinates, rad")?;
             let arm = &self.arm;
-            let out = map_batch(py, &input.data, m, 6 * m, |i, o| {
-                let mut cols = vec![[0.0; 6]; m];
-                arm.jacobian_into(i, &mut cols);
-                write_jacobian(o, &cols)
-            });
+            let out = map_batch_with(
+                py,
+                &input.data,
+                m,
+                6 * m,
+                || vec![[0.0; 6]; m],
+                |cols, i, o| {
+                    arm.jacobian_into(i, cols);
+                    write_jacobian(o, cols)
+                },
+            );
             output(py, out, with_shape(batch, &[6, m]))
         })
     }
@@ -460,11 +502,17 @@ impl PyArm {
             let input = read(py, theta, "theta")?;
             let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
             let arm = &self.arm;
-            let out = map_batch(py, &input.data, m, 6 * m, |i, o| {
-                let mut cols = vec![[0.0; 6]; m];
-                arm.joint_jacobian_into(&pairs(i), &mut cols);
-                write_jacobian(o, &cols)
-            });
+            let out = map_batch_with(
+                py,
+                &input.data,
+                m,
+                6 * m,
+                || vec![[0.0; 6]; m],
+                |cols, i, o| {
+                    arm.joint_jacobian_into(as_pairs(i), cols);
+                    write_jacobian(o, cols)
+                },
+            );
             output(py, out, with_shape(batch, &[6, m]))
         })
     }
@@ -483,9 +531,7 @@ impl PyArm {
             let batch = batch_shape(py, &input, "q", &[m], "equivalent coordinates, rad")?;
             let arm = &self.arm;
             let out = map_batch(py, &input.data, m, m, |i, o| {
-                let mut t = vec![[0.0; 2]; m / 2];
-                arm.joint_angles_into(i, &mut t);
-                o.copy_from_slice(t.as_flattened())
+                arm.joint_angles_into(i, o.as_chunks_mut::<2>().0)
             });
             output(py, out, with_shape(batch, &[m / 2, 2]))
         })
@@ -505,7 +551,7 @@ impl PyArm {
             let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
             let arm = &self.arm;
             let out = map_batch(py, &input.data, 2 * n, 2 * n, |i, o| {
-                arm.equivalent_into(&pairs(i), o)
+                arm.equivalent_into(as_pairs(i), o)
             });
             output(py, out, with_shape(batch, &[2 * n]))
         })
@@ -618,6 +664,7 @@ fn frames_out<'py>(py: Python<'py>, frames: &[Frame]) -> PyResult<Bound<'py, PyA
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyArm>()?;
     tracking::register(m)?;
+    bench::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -49,27 +49,34 @@ pub struct DhRow {
 impl DhRow {
     /// The DH transform of eq. 3 for joint angle `theta`.
     pub fn transform(&self, theta: f64) -> Matrix4<f64> {
-        let (st, ct) = (theta + self.theta_offset).sin_cos();
-        let (sa, ca) = self.alpha.sin_cos();
-        Matrix4::new(
-            ct,
-            -st * ca,
-            st * sa,
-            self.a * ct,
-            st,
-            ct * ca,
-            -ct * sa,
-            self.a * st,
-            0.0,
-            sa,
-            ca,
-            self.d,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        )
+        let (st, ct) = sin_cos(theta + self.theta_offset);
+        let (sa, ca) = sin_cos(self.alpha);
+        dh_matrix(st, ct, sa, ca, self.a, self.d)
     }
+}
+
+/// The DH matrix of eq. 3 from the sines and cosines of the joint angle and
+/// the twist.
+#[inline(always)]
+fn dh_matrix(st: f64, ct: f64, sa: f64, ca: f64, a: f64, d: f64) -> Matrix4<f64> {
+    Matrix4::new(
+        ct,
+        -st * ca,
+        st * sa,
+        a * ct,
+        st,
+        ct * ca,
+        -ct * sa,
+        a * st,
+        0.0,
+        sa,
+        ca,
+        d,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
 }
 
 /// The constant rotation from a joint's frame to the DH frame of its first
@@ -176,9 +183,40 @@ impl Arm {
     /// [`Arm::fk_chain`] for the fast path.
     pub fn fk_chain_dh(&self, angles: &[f64]) -> Result<Frame> {
         self.check_angles(angles)?;
+        // the rows of dh_table() without building it: a is the link length
+        // after the second axis of a joint, the twist depends on the kinds of
+        // this axis and the next (sines and cosines of the three twists
+        // computed once)
+        let twist = |kind: AxisKind, next: AxisKind| match (kind, next) {
+            (AxisKind::Pitch, AxisKind::Yaw) => -FRAC_PI_2,
+            (AxisKind::Yaw, AxisKind::Pitch) => FRAC_PI_2,
+            _ => 0.0,
+        };
+        let sc = [sin_cos(-FRAC_PI_2), sin_cos(0.0), sin_cos(FRAC_PI_2)];
+        let twist_sc = |t: f64| sc[(t / FRAC_PI_2 + 1.0) as usize];
         let mut t = self.dh_base().to_matrix();
-        for (row, &a) in self.dh_table().iter().zip(angles) {
-            t *= row.transform(a);
+        let mut k = 0;
+        let segments = self.segments();
+        for (i, seg) in segments.iter().enumerate() {
+            for j in 0..seg.subsegments {
+                for axis in 0..2 {
+                    let kind = axis_kind(j, axis);
+                    let next = if axis == 0 {
+                        axis_kind(j, 1)
+                    } else if j + 1 < seg.subsegments {
+                        axis_kind(j + 1, 0)
+                    } else if i + 1 < segments.len() {
+                        axis_kind(0, 0)
+                    } else {
+                        AxisKind::Pitch
+                    };
+                    let a = if axis == 1 { seg.link_length } else { 0.0 };
+                    let (sa, ca) = twist_sc(twist(kind, next));
+                    let (st, ct) = sin_cos(angles[k]);
+                    k += 1;
+                    t *= dh_matrix(st, ct, sa, ca, a, 0.0);
+                }
+            }
         }
         t *= self.dh_tool().to_matrix();
         let m = t;
@@ -345,27 +383,40 @@ impl Arm {
             let up = Vector3::new(sb, cb, 0.0);
             let uy = Vector3::new(cb * c1, -sb * c1, -s1);
             let l = seg.link_length;
-            // e = e^{i j alpha}; (cy, cz) = link-end point before joint j
+            // by pairs of joints 2m, 2m+1: e = e^{i 2m alpha}, (cy, cz) the
+            // link-end point before joint 2m, dp = Rx(2m alpha) up the pitch
+            // axis of joint 2m, which is also that of joint 2m - 1
+            let n = seg.subsegments;
             let (mut ec, mut es) = (1.0, 0.0);
             let (mut cy, mut cz) = (0.0, 0.0);
+            let mut dp = up;
             let mut w = [Vector3::zeros(); 2];
             let mut mo = [Vector3::zeros(); 2];
-            let mut dyaw = uy;
-            for j in 0..seg.subsegments {
-                let (nc, ns) = (ec * ca - es * sa, es * ca + ec * sa);
-                let dpitch = if j % 2 == 0 {
-                    dyaw = rot_x_vec(ec, es, &uy);
-                    rot_x_vec(ec, es, &up)
-                } else {
-                    rot_x_vec(nc, ns, &up)
-                };
-                w[0] += dpitch;
-                mo[0] += cross_yz(&dpitch, cy, cz);
-                w[1] += dyaw;
-                mo[1] += cross_yz(&dyaw, cy, cz);
-                cy -= l * ns;
-                cz += l * nc;
-                (ec, es) = (nc, ns);
+            for _ in 0..n / 2 {
+                // the yaw axis of both joints
+                let dy = rot_x_vec(ec, es, &uy);
+                let (e1c, e1s) = (ec * ca - es * sa, es * ca + ec * sa);
+                let (cy1, cz1) = (cy - l * e1s, cz + l * e1c);
+                let (e2c, e2s) = (e1c * ca - e1s * sa, e1s * ca + e1c * sa);
+                let dp2 = rot_x_vec(e2c, e2s, &up);
+                w[0] += dp + dp2;
+                mo[0] += cross_yz(&dp, cy, cz) + cross_yz(&dp2, cy1, cz1);
+                w[1] += dy * 2.0;
+                mo[1] += cross_yz(&dy, cy + cy1, cz + cz1);
+                (cy, cz) = (cy1 - l * e2s, cz1 + l * e2c);
+                (ec, es) = (e2c, e2s);
+                dp = dp2;
+            }
+            let odd = n % 2 == 1;
+            if odd {
+                // the last joint 2m = n - 1 (e stays e^{i (n-1) alpha})
+                let dy = rot_x_vec(ec, es, &uy);
+                w[0] += dp;
+                mo[0] += cross_yz(&dp, cy, cz);
+                w[1] += dy;
+                mo[1] += cross_yz(&dy, cy, cz);
+                cy -= l * (es * ca + ec * sa);
+                cz += l * (ec * ca - es * sa);
             }
             // G = R Rz(beta')
             let [r0, r1, r2] = r.0;
@@ -380,11 +431,6 @@ impl Arm {
             // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with
             // m = n (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
             p += g1 * cy + r2 * cz;
-            let odd = seg.subsegments % 2 == 1;
-            if odd {
-                // e^{i (n-1) alpha} = e^{i n alpha} e^{-i alpha}
-                (ec, es) = (ec * ca + es * sa, es * ca - ec * sa);
-            }
             let h1 = g1 * ec + r2 * es;
             let h2 = r2 * ec - g1 * es;
             r = Cols([g0 * cb - h1 * sb, g0 * sb + h1 * cb, h2]);
