@@ -72,8 +72,12 @@ pub struct Contact {
     pub t: f64,
     /// The closest point on the segment (m).
     pub point: Vector3<f64>,
-    /// Unit gradient of the obstacle's signed distance at `point`: the
-    /// direction in which moving `point` increases the distance fastest.
+    /// The gradient of the distance with respect to the closest point: with
+    /// `x = p0 + t (p1 - p0)`, `d distance / d p0 = (1 - t) normal` and
+    /// `d distance / d p1 = t normal`. The unit gradient of the obstacle's
+    /// signed distance at `point`, except for a segment inside a box whose
+    /// deepest point lies where two face distances cross: there the
+    /// combination of the two faces' normals (shorter than 1).
     pub normal: Vector3<f64>,
 }
 
@@ -415,6 +419,31 @@ fn segment_box(
                 point: x,
                 normal: n,
             };
+        }
+    }
+    if best.distance < 0.0 && best.t > 0.0 && best.t < 1.0 {
+        // inside, at a crossing of two face distances (a kink in t): the
+        // distance changes with the ends of the segment as the combination of
+        // the two faces' normals whose slopes along the segment cancel
+        let tie = 1e-12 * (1.0 + best.distance.abs());
+        let (mut up, mut down) = (None::<(f64, usize)>, None::<(f64, usize)>);
+        for (i, (v0, slope)) in lines.iter().enumerate() {
+            if (v0 + slope * best.t - best.distance).abs() <= tie {
+                if *slope > 0.0 && up.is_none_or(|(s, _)| *slope > s) {
+                    up = Some((*slope, i));
+                } else if *slope < 0.0 && down.is_none_or(|(s, _)| *slope < s) {
+                    down = Some((*slope, i));
+                }
+            }
+        }
+        if let (Some((si, i)), Some((sj, j))) = (up, down) {
+            let face = |i: usize| {
+                let mut n = Vector3::zeros();
+                n[i / 2] = if i.is_multiple_of(2) { -1.0 } else { 1.0 };
+                n
+            };
+            let (wi, wj) = (-sj / (si - sj), si / (si - sj));
+            best.normal = face(i) * wi + face(j) * wj;
         }
     }
     best

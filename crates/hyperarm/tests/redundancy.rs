@@ -1,0 +1,389 @@
+//! Tracking with secondary objectives and obstacles (issue 8): the task is
+//! still met at every node, each objective improves on the paper's loop, the
+//! joint limits stay hard, the clearance holds at every node (checked from the
+//! exported angles through the full chain with a distance computed here), the
+//! plain loop collides where the aware one does not, and a path through an
+//! obstacle fails clearly. A step allocates nothing.
+#![allow(unsafe_code, clippy::unwrap_used, missing_docs)]
+
+use hyperarm::nalgebra::Vector3;
+use hyperarm::objectives::Objectives;
+use hyperarm::paths::{line, DirectionRule, Node};
+use hyperarm::{
+    paper_arc, track, track_with, Arm, Avoidance, Obstacle, Redundancy, TrackOptions, TrackResult,
+    Tracker,
+};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards every call to the system allocator unchanged; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Every 5th node of the paper's arc (21 nodes, 5 deg apart).
+fn arc21() -> Vec<Node> {
+    paper_arc().into_iter().step_by(5).collect()
+}
+
+fn mean(r: &TrackResult, f: impl Fn(&hyperarm::NodeResult) -> f64) -> f64 {
+    r.nodes.iter().map(f).sum::<f64>() / r.nodes.len() as f64
+}
+
+fn with_objectives(o: Objectives) -> Redundancy {
+    Redundancy {
+        objectives: o,
+        ..Default::default()
+    }
+}
+
+/// The task is met at every node and every joint is within eq. 28 exactly.
+fn check_task_and_limits(arm: &Arm, r: &TrackResult, opts: &TrackOptions, what: &str) {
+    assert!(r.ok, "{what}: {:?}", r.failures);
+    for (i, n) in r.nodes.iter().enumerate() {
+        let f = arm.fk_joints(&n.theta).unwrap();
+        let pos = (f.translation - n.target.position).norm();
+        let dir = hyperarm::tracking::angle_between(&f.z_axis(), &n.target.direction);
+        assert!(
+            pos <= opts.tol_pos && dir <= opts.tol_dir,
+            "{what} node {i}: {pos} {dir}"
+        );
+        for (t, s) in n.theta.iter().zip(arm.segments()) {
+            for (k, v) in t.iter().enumerate() {
+                assert!(
+                    *v >= s.limits.lower[k] && *v <= s.limits.upper[k],
+                    "{what} node {i}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn no_objective_no_obstacle_is_the_paper_loop() {
+    let arm = Arm::paper();
+    let nodes = &paper_arc()[..6];
+    let opts = TrackOptions::default();
+    let plain = track(&arm, nodes, &opts).unwrap();
+    let same = track_with(&arm, nodes, &opts, &Redundancy::default()).unwrap();
+    assert_eq!(plain, same);
+    // zero weights are off too
+    let zero = with_objectives(Objectives {
+        posture: Some((0.0, vec![[0.1; 2]; 5])),
+        ..Default::default()
+    });
+    assert_eq!(plain, track_with(&arm, nodes, &opts, &zero).unwrap());
+    assert!(plain.min_clearance.is_none() && plain.nodes[0].clearance.is_none());
+}
+
+#[test]
+fn each_objective_improves_on_the_paper_loop_and_keeps_the_task() {
+    let arm = Arm::paper();
+    let nodes = arc21();
+    let opts = TrackOptions::default();
+    let plain = track(&arm, &nodes, &opts).unwrap();
+    check_task_and_limits(&arm, &plain, &opts, "plain");
+    let run = |o: Objectives, what: &str| {
+        let r = track_with(&arm, &nodes, &opts, &with_objectives(o)).unwrap();
+        check_task_and_limits(&arm, &r, &opts, what);
+        r
+    };
+    // joint limits: further from the limits on average
+    let r = run(
+        Objectives {
+            joint_limits: 1.0,
+            ..Default::default()
+        },
+        "joint_limits",
+    );
+    let (a, b) = (
+        mean(&plain, |n| n.objectives.joint_limits),
+        mean(&r, |n| n.objectives.joint_limits),
+    );
+    assert!(b < a, "joint limits {b} vs plain {a}");
+    // posture: closer to a preferred posture
+    let preferred = vec![[-0.1, 0.0], [0.0, 0.0], [0.2, 0.0], [0.2, 0.0], [0.0, 0.0]];
+    let post = |r: &TrackResult| {
+        mean(r, |n| {
+            hyperarm::objectives::rms_difference(n.theta.as_flattened(), preferred.as_flattened())
+        })
+    };
+    let r = run(
+        Objectives {
+            posture: Some((2.0, preferred.clone())),
+            ..Default::default()
+        },
+        "posture",
+    );
+    assert!(
+        post(&r) < post(&plain),
+        "posture {} vs plain {}",
+        post(&r),
+        post(&plain)
+    );
+    assert!((r.nodes[3].objectives.posture - post(&r)).abs() < 0.05);
+    // manipulability: larger
+    let r = run(
+        Objectives {
+            manipulability: 0.5,
+            ..Default::default()
+        },
+        "manipulability",
+    );
+    let (a, b) = (
+        mean(&plain, |n| n.objectives.manipulability),
+        mean(&r, |n| n.objectives.manipulability),
+    );
+    assert!(b > 1.05 * a, "manipulability {b} vs plain {a}");
+    // motion: the least-norm rates of the paper's loop already move the
+    // joints least to first order; what the motion objective buys is less
+    // motion when other objectives move the arm in the null space
+    let moved = |r: &TrackResult| mean(r, |n| n.objectives.motion);
+    let jl = run(
+        Objectives {
+            joint_limits: 1.0,
+            ..Default::default()
+        },
+        "joint_limits",
+    );
+    let both = run(
+        Objectives {
+            joint_limits: 1.0,
+            motion: 5.0,
+            ..Default::default()
+        },
+        "joint_limits + motion",
+    );
+    assert!(
+        moved(&both) < moved(&jl),
+        "{} vs {}",
+        moved(&both),
+        moved(&jl)
+    );
+    let only = run(
+        Objectives {
+            motion: 5.0,
+            ..Default::default()
+        },
+        "motion",
+    );
+    assert!(
+        moved(&only) <= 1.001 * moved(&plain),
+        "{} vs {}",
+        moved(&only),
+        moved(&plain)
+    );
+}
+
+#[test]
+fn strong_objectives_never_leave_the_joint_box() {
+    let arm = Arm::paper();
+    let nodes = &arc21()[..6];
+    let opts = TrackOptions::default();
+    // the manipulability pushes joints towards their limits; a posture far
+    // outside the box pulls them beyond: the limits stay hard
+    let red = with_objectives(Objectives {
+        manipulability: 5.0,
+        posture: Some((50.0, vec![[0.6, -0.6]; 5])),
+        ..Default::default()
+    });
+    let r = track_with(&arm, nodes, &opts, &red).unwrap();
+    assert!(r.all_within_limits);
+    for n in &r.nodes {
+        for (t, s) in n.theta.iter().zip(arm.segments()) {
+            for (k, v) in t.iter().enumerate() {
+                assert!(*v >= s.limits.lower[k] && *v <= s.limits.upper[k]);
+            }
+        }
+    }
+}
+
+/// The wall with a slot of `examples/slot.toml`, the path beyond it.
+fn slot() -> (Vec<Node>, Redundancy) {
+    let nodes = line(
+        Vector3::new(0.6, -0.25, 1.2),
+        Vector3::new(0.6, 0.25, 1.2),
+        21,
+        &DirectionRule::Fixed(Vector3::x()),
+    )
+    .unwrap();
+    let red = Redundancy {
+        obstacles: vec![
+            Obstacle::aabb([0.28, -0.45, 0.7], [0.32, 0.45, 1.12]),
+            Obstacle::aabb([0.28, -0.45, 1.26], [0.32, 0.45, 1.6]),
+        ],
+        avoidance: Avoidance {
+            link_radius: 0.03,
+            clearance: 0.02,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    (nodes, red)
+}
+
+/// Distance from a point to a box's surface, signed.
+fn box_sdf(lo: &Vector3<f64>, hi: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
+    let q = Vector3::from_fn(|k, _| (p[k] - 0.5 * (lo[k] + hi[k])).abs() - 0.5 * (hi[k] - lo[k]));
+    let out = q.map(|v| v.max(0.0)).norm();
+    out + q.max().min(0.0)
+}
+
+/// The smallest link clearance of a configuration, computed here: the joint
+/// centres from `Arm::joint_frames`, and the distance from each link's axis to
+/// each box by a golden-section search of the (convex) signed distance along
+/// the segment.
+fn independent_clearance(arm: &Arm, theta: &[[f64; 2]], red: &Redundancy) -> f64 {
+    let pts: Vec<Vector3<f64>> = arm
+        .joint_frames(theta)
+        .unwrap()
+        .iter()
+        .map(|f| f.translation)
+        .collect();
+    let mut best = f64::INFINITY;
+    for w in pts.windows(2) {
+        for o in &red.obstacles {
+            let Obstacle::Box { min, max } = o else {
+                unreachable!()
+            };
+            let f = |t: f64| box_sdf(min, max, &(w[0] + (w[1] - w[0]) * t));
+            let (mut a, mut b) = (0.0f64, 1.0f64);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..80 {
+                let (c, d) = (b - g * (b - a), a + g * (b - a));
+                if f(c) < f(d) {
+                    b = d;
+                } else {
+                    a = c;
+                }
+            }
+            let d = f(0.0).min(f(1.0)).min(f(0.5 * (a + b)));
+            best = best.min(d - red.avoidance.link_radius);
+        }
+    }
+    best
+}
+
+#[test]
+fn the_plain_loop_hits_the_wall_the_aware_one_keeps_its_clearance() {
+    let arm = Arm::paper();
+    let (nodes, red) = slot();
+    let opts = TrackOptions::default();
+    let plain = track(&arm, &nodes, &opts).unwrap();
+    assert!(plain.ok);
+    let worst_plain = plain
+        .nodes
+        .iter()
+        .map(|n| independent_clearance(&arm, &n.theta, &red))
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst_plain < 0.0, "the plain loop collides: {worst_plain}");
+    let aware = track_with(&arm, &nodes, &opts, &red).unwrap();
+    check_task_and_limits(&arm, &aware, &opts, "aware");
+    for (i, n) in aware.nodes.iter().enumerate() {
+        let d = independent_clearance(&arm, &n.theta, &red);
+        assert!(d >= red.avoidance.clearance, "node {i}: {d}");
+        let c = n.clearance.unwrap();
+        assert!(
+            (c.distance - d).abs() < 1e-9,
+            "node {i}: {} vs {d}",
+            c.distance
+        );
+    }
+    let m = aware.min_clearance.unwrap();
+    assert!(m.distance >= 0.02 && m.distance < 0.03, "{m:?}");
+}
+
+#[test]
+fn a_path_through_an_obstacle_fails_with_the_link_and_the_obstacle() {
+    let arm = Arm::paper();
+    let nodes: Vec<Node> = paper_arc().into_iter().step_by(10).take(6).collect();
+    // a ball around node 3's target: the end cannot get there
+    let red = Redundancy {
+        obstacles: vec![
+            Obstacle::sphere([3.0, 3.0, 3.0], 0.1),
+            Obstacle::Sphere {
+                center: nodes[3].position,
+                radius: 0.05,
+            },
+        ],
+        avoidance: Avoidance {
+            link_radius: 0.02,
+            clearance: 0.01,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let r = track_with(&arm, &nodes, &TrackOptions::default(), &red).unwrap();
+    assert!(!r.ok);
+    let f = r
+        .failures
+        .iter()
+        .find(|f| f.node == 3)
+        .expect("node 3 fails");
+    let c = f.contact.expect("with the pair");
+    assert_eq!(c.obstacle, 1);
+    assert!(c.link >= 25, "a distal link: {}", c.link);
+    assert!(f.reason.contains("obstacle 1 (sphere)"), "{}", f.reason);
+    assert!(
+        f.reason.contains(&format!("link {}", c.link)),
+        "{}",
+        f.reason
+    );
+    assert!(f.pos_err > 0.01, "held away from the target: {}", f.pos_err);
+    // the clearance still holds at every node
+    for n in &r.nodes {
+        assert!(n.clearance.unwrap().distance >= 0.01 - 1e-9);
+    }
+}
+
+#[test]
+fn a_step_with_objectives_and_obstacles_does_not_allocate() {
+    let arm = Arm::paper();
+    let (nodes, mut red) = slot();
+    red.objectives = Objectives {
+        joint_limits: 1.0,
+        posture: Some((1.0, vec![[0.0; 2]; 5])),
+        manipulability: 0.1,
+        motion: 1.0,
+    };
+    let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), red).unwrap();
+    let mut x = tr.initial_state();
+    tr.approach(&mut x, &nodes[0]).unwrap();
+    tr.set_motion_reference(&x).unwrap();
+    let before = ALLOCATIONS.with(Cell::get);
+    let mut last = f64::INFINITY;
+    for node in &nodes[..2] {
+        for _ in 0..60 {
+            last = tr.step(&mut x, node).unwrap().pos_err;
+        }
+    }
+    assert_eq!(ALLOCATIONS.with(Cell::get), before, "a step allocated");
+    assert!(last < 1e-3, "{last}");
+}
