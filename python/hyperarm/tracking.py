@@ -404,7 +404,9 @@ def track(
     if merged.get("solver") != "adaptive":
         merged.pop("max_damping", None)
         merged.pop("threshold", None)
-    obstacles = [dict(o) for o in obstacles] if obstacles else []
+    if obstacles is not None and not isinstance(obstacles, (list, tuple)):
+        raise InvalidParameterError(f"obstacles must be a list of dicts, got {obstacles!r}")
+    obstacles = [dict(o) if isinstance(o, dict) else o for o in obstacles] if obstacles else []
     if objectives is not None and not isinstance(objectives, dict):
         raise InvalidParameterError(f"objectives must be a dict, got {objectives!r}")
     if avoidance is not None and not isinstance(avoidance, dict):
