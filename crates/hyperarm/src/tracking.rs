@@ -41,6 +41,32 @@
 //! assert!(r.ok && r.max_pos_err() < 1e-5);
 //! ```
 
+//! # Beyond the paper: secondary objectives and obstacles
+//! [`track_with`] and [`Tracker::with_redundancy`] take a [`Redundancy`]:
+//! weights of secondary objectives ([`Objectives`]: joint limits, posture,
+//! manipulability, motion) descended in the null space of the task, and
+//! obstacles ([`Obstacle`]) that the links, capsules of
+//! [`Avoidance::link_radius`], keep [`Avoidance::clearance`] away from. The
+//! rates are solved by priority: the active clearance constraints (velocity
+//! dampers on the link-obstacle distances), the task in their null space, the
+//! objectives in the null space of both; joints that would cross their limit
+//! in a step are saturated and the rest re-solved (saturation in the null
+//! space). Every node is checked on the full chain: a contact or a node the
+//! obstacles held back is a [`Failure`] with the link-obstacle pair. See
+//! `docs/redundancy.md`.
+//!
+//! ```
+//! use hyperarm::{paper_arc, track_with, Arm, Avoidance, Objectives, Obstacle, Redundancy, TrackOptions};
+//! let arm = Arm::paper();
+//! let red = Redundancy {
+//!     objectives: Objectives { joint_limits: 1.0, ..Default::default() },
+//!     obstacles: vec![Obstacle::sphere([-0.9, 0.1, 1.0], 0.05)],
+//!     avoidance: Avoidance { link_radius: 0.03, clearance: 0.02, ..Default::default() },
+//! };
+//! let r = track_with(&arm, &paper_arc()[..3], &TrackOptions::default(), &red).unwrap();
+//! assert!(r.ok && r.min_clearance.unwrap().distance >= 0.02);
+//! ```
+
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{wrap_angle, Frame};
 use crate::model::Arm;
