@@ -5,7 +5,12 @@
 //! A counting global allocator, in its own test binary so that it affects no
 //! other test. It counts per thread, so tests running in parallel do not see
 //! each other's allocations.
-#![allow(unsafe_code, clippy::unwrap_used, missing_docs)]
+#![allow(
+    unsafe_code,
+    clippy::unwrap_used,
+    clippy::type_complexity,
+    missing_docs
+)]
 
 use hyperarm::{paper_arc, Arm, TrackOptions, Tracker};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -78,16 +83,16 @@ fn kinematics_do_not_allocate() {
     )> = vec![
         (
             "fk_unchecked",
-            Box::new(|_, _, _| sink((arm.fk_unchecked(&Q)))),
+            Box::new(|_, _, _| sink(arm.fk_unchecked(&Q))),
         ),
-        ("fk", Box::new(|_, _, _| sink((arm.fk(&Q).unwrap())))),
+        ("fk", Box::new(|_, _, _| sink(arm.fk(&Q).unwrap()))),
         (
             "segment_transform",
-            Box::new(|_, _, _| sink((hyperarm::segment_transform(6, 0.1, 0.3, 0.2)))),
+            Box::new(|_, _, _| sink(hyperarm::segment_transform(6, 0.1, 0.3, 0.2))),
         ),
         (
             "bend_sums",
-            Box::new(|_, _, _| sink((hyperarm::bend_sums(6, 0.2)))),
+            Box::new(|_, _, _| sink(hyperarm::bend_sums(6, 0.2))),
         ),
         (
             "jacobian_into",
@@ -107,15 +112,15 @@ fn kinematics_do_not_allocate() {
         ),
         (
             "fk_joints",
-            Box::new(|_, _, _| sink((arm.fk_joints(&theta).unwrap()))),
+            Box::new(|_, _, _| sink(arm.fk_joints(&theta).unwrap())),
         ),
         (
             "fk_joints_unchecked",
-            Box::new(|_, _, _| sink((arm.fk_joints_unchecked(&theta)))),
+            Box::new(|_, _, _| sink(arm.fk_joints_unchecked(&theta))),
         ),
         (
             "fk_chain",
-            Box::new(|_, _, _| sink((arm.fk_chain(&angles).unwrap()))),
+            Box::new(|_, _, _| sink(arm.fk_chain(&angles).unwrap())),
         ),
     ];
     for (name, f) in &cases {
