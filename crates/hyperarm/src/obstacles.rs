@@ -138,6 +138,15 @@ impl Obstacle {
         }
     }
 
+    /// A ball that contains the obstacle: `(centre, radius)`.
+    pub fn bounding_sphere(&self) -> (Vector3<f64>, f64) {
+        match self {
+            Obstacle::Sphere { center, radius } => (*center, *radius),
+            Obstacle::Capsule { a, b, radius } => ((a + b) * 0.5, 0.5 * (b - a).norm() + radius),
+            Obstacle::Box { min, max } => ((min + max) * 0.5, 0.5 * (max - min).norm()),
+        }
+    }
+
     /// Checks the obstacle; `field` names it in errors
     /// (`"obstacles[2].radius must be finite and > 0 m, got -1"`).
     pub fn validate(&self, field: &str) -> Result<()> {

@@ -1661,6 +1661,8 @@ struct RedState {
     row: Vec<f64>,
     /// Rates of the joints taken out of the solve (saturated).
     fixed: Vec<f64>,
+    /// A ball around each obstacle, to skip the pairs that are far apart.
+    bounds: Vec<(Vector3<f64>, f64)>,
     /// The closest pair and the number of active constraints of the last step.
     closest: Option<Clearance>,
     last_active: usize,
@@ -1698,6 +1700,7 @@ impl RedState {
             rate_c: vec![0.0; dof],
             row: vec![0.0; dof],
             fixed: vec![0.0; dof],
+            bounds: spec.obstacles.iter().map(|o| o.bounding_sphere()).collect(),
             closest: None,
             last_active: 0,
             blocked_steps: 0,
@@ -1764,9 +1767,18 @@ impl RedState {
         }
         let dof = self.z.len();
         let av = self.spec.avoidance;
+        let hold = av.clearance + av.margin;
         self.geom.update(arm, theta);
         for k in 0..self.geom.links() {
+            let (p0, p1) = self.geom.link(k);
+            let (mid, half) = ((p0 + p1) * 0.5, 0.5 * (p1 - p0).norm());
             for (j, o) in self.spec.obstacles.iter().enumerate() {
+                // a lower bound of the clearance from the bounding balls
+                let (bc, br) = self.bounds[j];
+                let low = (mid - bc).norm() - half - br - av.link_radius;
+                if low >= hold + av.activation && self.closest.is_some_and(|b| low >= b.distance) {
+                    continue;
+                }
                 let c = self.geom.contact(k, o, av.link_radius);
                 let pair = Clearance {
                     distance: c.distance,
@@ -1776,7 +1788,6 @@ impl RedState {
                 if self.closest.is_none_or(|b| c.distance < b.distance) {
                     self.closest = Some(pair);
                 }
-                let hold = av.clearance + av.margin;
                 if c.distance < hold + av.activation {
                     let n = self.ncand;
                     self.geom.gradient(
