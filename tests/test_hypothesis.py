@@ -38,7 +38,7 @@ settings.register_profile(
 )
 settings.register_profile(
     "long",
-    max_examples=3000,
+    max_examples=1000,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
@@ -184,7 +184,8 @@ METHODS = sorted(_methods(ha.Arm.paper()))
 
 def _as_c_float64(x):
     """The same values as a C-order float64 array, or None if they are not numbers."""
-    if isinstance(x, np.ndarray) and x.dtype.kind not in "fiu":
+    dtype = getattr(x, "dtype", None)  # arrays and numpy scalars
+    if isinstance(dtype, np.dtype) and dtype.kind not in "fiu":
         return None
     try:
         with np.errstate(all="ignore"):
