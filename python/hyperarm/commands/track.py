@@ -247,6 +247,9 @@ def run(args: argparse.Namespace) -> int:
                     p,
                     title="hyperarm track",
                     obstacles=result.extra.get("obstacles"),
+                    pos_err=result.pos_err,
+                    dir_err=result.dir_err,
+                    t=result.t,
                 ),
             )
         )
@@ -257,7 +260,13 @@ def run(args: argparse.Namespace) -> int:
             (
                 "arm.gif",
                 lambda p: animate(
-                    arm, result.theta, path.positions, p, obstacles=result.extra.get("obstacles")
+                    arm,
+                    result.theta,
+                    path.positions,
+                    p,
+                    obstacles=result.extra.get("obstacles"),
+                    t=result.t,
+                    pos_err=result.pos_err,
                 ),
             )
         )
