@@ -132,6 +132,14 @@ pub fn wrap_angle(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
     }
+    // one turn off: angle -+ TAU is exact (Sterbenz: TAU / 2 <= |angle| <= 2 TAU)
+    if angle > PI && angle <= 3.0 * PI {
+        return angle - TAU;
+    }
+    if angle <= -PI && angle > -3.0 * PI {
+        let w = angle + TAU;
+        return if w <= -PI { w + TAU } else { w };
+    }
     // rem_euclid is exact, so w lies in [-pi, pi] for every finite angle
     // (subtracting TAU * floor(...) misses by far more than 2 pi beyond ~1e17)
     let w = (angle + PI).rem_euclid(TAU) - PI;
@@ -151,7 +159,7 @@ const SINCOS_FAST_BELOW: f64 = 100000.0;
 /// of two separate library calls each doing its own reduction. Accurate to
 /// about 1 ulp like the C library; non-finite or huge arguments (|x| >= 1e5)
 /// go to `f64::sin_cos`.
-#[inline]
+#[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     // pi/2 in three parts, the first two with trailing zero bits so that
     // their products with n (|n| < 2^20) are exact (musl __rem_pio2).
@@ -219,7 +227,7 @@ fn kernel_sin_cos(x: f64, y: f64) -> (f64, f64) {
 /// 11-term odd polynomial), about 1 ulp like the C library and about twice as
 /// fast as `f64::atan2` here. Zeros, infinities, NaN and ratios beyond 2^60
 /// or below 2^-60 go to `f64::atan2`.
-#[inline]
+#[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
     const PI_LO: f64 = 1.2246467991473532e-16;
     let (ax, ay) = (x.abs(), y.abs());
@@ -307,6 +315,27 @@ mod tests {
             if ib < 0 { i64::MIN - ib } else { ib },
         );
         ia.abs_diff(ib)
+    }
+
+    #[test]
+    fn wrap_angle_one_turn_off_is_exact() {
+        use std::f64::consts::{PI, TAU};
+        let mut x = -3.0 * PI - 0.5;
+        while x < 3.0 * PI + 0.5 {
+            let w = wrap_angle(x);
+            assert!(w > -PI && w <= PI, "{x}");
+            let r = (x + PI).rem_euclid(TAU) - PI;
+            assert!(
+                (w - r).abs() < 1e-15 || (w - r).abs() > TAU - 1e-12,
+                "{x}: {w} vs {r}"
+            );
+            x += 0.000_913;
+        }
+        for x in [PI, -PI, 3.0 * PI, -3.0 * PI, PI + 1e-15, -PI - 1e-15] {
+            let w = wrap_angle(x);
+            assert!(w > -PI && w <= PI, "{x}: {w}");
+        }
+        assert_eq!(wrap_angle(-PI), PI);
     }
 
     #[test]
