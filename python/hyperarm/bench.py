@@ -1,0 +1,683 @@
+"""Benchmarks of hyperarm on the current machine (``hyperarm bench``).
+
+One run measures, on the paper's 5 x 6 arm (60 revolute axes, 10 active
+angles):
+
+- in Rust (``_core._bench``: the core loop timed in Rust, no Python in the
+  loop): the equivalent forward kinematics (eqs. 5-6, 2N = 10 products), the
+  full chain the traditional way (one 4x4 DH product per axis, 2*N*n = 60) and
+  the full chain as fast as it goes (elementary column turns, shared angles),
+  both Jacobians, the mapping both ways, one resolved-rate tracking step and
+  the whole paper scenario (approach + 101 nodes);
+- from Python: single calls of ``Arm.fk`` etc. (the call overhead above the
+  Rust time), the paper scenario through :func:`hyperarm.tracking.track`,
+  batch throughput of ``Arm.fk`` / ``Arm.jacobian`` on one core and on all
+  cores (configurations per second), and one resolved-rate step written in
+  Python with hyperarm + numpy;
+- when Pinocchio is importable: the same arm loaded from hyperarm's own URDF
+  (:func:`hyperarm.export.to_urdf`) with its mimic joints (nq = 10) and
+  without (nq = 60): forward kinematics + frame placement, the frame
+  Jacobian, and one resolved-rate step in Python with Pinocchio + numpy
+  (pseudo-inverse and damped least squares).
+
+Every number is the median of repeated runs (``repeats`` x ``number`` calls);
+every ratio is between numbers of the same run. Nothing here asserts a time:
+the machine may be shared and noisy (see docs/performance.md).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Any, Callable, Optional
+
+import numpy as np
+
+from . import __version__, _core
+from .arm import Arm
+
+#: The configuration every timing uses (rad): inside the eq. 29 cone of every segment.
+Q = np.array([0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2])
+
+#: Gain (1/s), step (s) and damping of the resolved-rate steps written in Python.
+STEP_GAIN = 100.0
+STEP_DT = 1e-3
+STEP_DAMPING = 1e-4
+
+#: The targets of issue 4: (key, description, test on the results).
+TARGETS: list[tuple[str, str]] = [
+    ("fk_vs_dh", "equivalent FK >= 10x faster than the traditional 2*N*n DH product"),
+    ("fk_vs_best_chain", "equivalent FK faster than the best full-chain FK"),
+    ("step_rust", "one tracking step < 1 us in Rust"),
+    ("scenario_python", "the paper scenario < 5 ms from Python"),
+    ("fk_overhead", "a single arm.fk(q) call < 1 us of overhead above Rust"),
+    ("step_vs_pinocchio", "one resolved-rate step >= 20x faster than Pinocchio + numpy"),
+    ("batch_fk", "batch FK >= 10 M configurations/s on all cores"),
+]
+
+
+# ---------------------------------------------------------------- timing
+
+
+def time_python(fn: Callable[[], Any], number: int, repeats: int) -> float:
+    """Median over ``repeats`` of the mean time of ``number`` calls of ``fn`` (ns)."""
+    runs = []
+    for _ in range(repeats):
+        t0 = time.perf_counter_ns()
+        for _ in range(number):
+            fn()
+        runs.append((time.perf_counter_ns() - t0) / number)
+    return float(statistics.median(runs))
+
+
+def time_rust(name: str, number: int, repeats: int) -> float:
+    """Median of :func:`_core._bench` (the core loop ``name`` timed in Rust, ns per call)."""
+    return float(statistics.median(_core._bench(name, number, repeats)))
+
+
+# ---------------------------------------------------------------- machine
+
+
+def machine() -> dict[str, Any]:
+    """The CPU model, the core counts and the versions of what was measured."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        usable = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):
+        load = None
+    info: dict[str, Any] = {
+        "cpu": cpu,
+        "cores": os.cpu_count() or 1,
+        "usable_cores": usable,
+        "load_average_1min": load,
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "hyperarm": __version__,
+        "pinocchio": None,
+    }
+    pin = _pinocchio()
+    if pin is not None:
+        info["pinocchio"] = str(pin.__version__)
+    return info
+
+
+def _pinocchio():
+    try:
+        import pinocchio  # noqa: PLC0415
+
+        return pinocchio
+    except ImportError:
+        return None
+
+
+# ---------------------------------------------------------------- resolved-rate steps
+
+
+def _deviation(a_e: np.ndarray, a_t: np.ndarray) -> np.ndarray:
+    """Eqs. 15-16: the rotation vector turning a_e onto a_t."""
+    c = np.cross(a_e, a_t)
+    s = float(np.linalg.norm(c))
+    if s < 1e-15:
+        return np.zeros(3)
+    return c / s * np.arctan2(s, float(a_e @ a_t))
+
+
+def _dls(jac: np.ndarray, e: np.ndarray) -> np.ndarray:
+    return jac.T @ np.linalg.solve(jac @ jac.T + STEP_DAMPING**2 * np.eye(6), e)
+
+
+def _pinv(jac: np.ndarray, e: np.ndarray) -> np.ndarray:
+    return np.linalg.pinv(jac) @ e
+
+
+def target_node(arm: Arm) -> tuple[np.ndarray, np.ndarray]:
+    """A reachable target near the configuration Q: its FK position moved 1 cm, a_t = its axis
+    turned by 0.01 rad."""
+    t = arm.fk(Q)
+    p_t = t[:3, 3] + np.array([0.01, -0.005, 0.0])
+    a = t[:3, 2] + np.array([0.0, 0.01, 0.0])
+    return p_t, a / np.linalg.norm(a)
+
+
+def hyperarm_python_step(arm: Arm, solve: Callable = _dls) -> Callable[[], None]:
+    """One resolved-rate step written in Python with hyperarm + numpy: real-arm FK and joint
+    Jacobian, the 6-row task of eq. 17, ``solve``, the Euler update (eq. 19)."""
+    p_t, a_t = target_node(arm)
+    theta = arm.joint_angles(Q)
+
+    def step() -> None:
+        nonlocal theta
+        t = arm.fk_joints(theta)
+        jac = arm.joint_jacobian(theta)
+        e = STEP_GAIN * np.concatenate((p_t - t[:3, 3], _deviation(t[:3, 2], a_t)))
+        theta = theta + (solve(jac, e) * STEP_DT).reshape(theta.shape)
+
+    return step
+
+
+class PinocchioArm:
+    """The arm in Pinocchio, from hyperarm's own URDF (mimic joints kept or not)."""
+
+    def __init__(self, arm: Arm, mimic: bool, folder: str):
+        import pinocchio as pin  # noqa: PLC0415
+
+        from .export import to_urdf  # noqa: PLC0415
+
+        path = os.path.join(folder, "hyperarm.urdf")
+        to_urdf(arm, path)
+        self.pin = pin
+        self.arm = arm
+        self.model = (
+            pin.buildModelFromUrdf(path, mimic=True) if mimic else pin.buildModelFromUrdf(path)
+        )
+        self.data = self.model.createData()
+        self.fid = self.model.getFrameId("end_effector")
+        theta = arm.joint_angles(Q)
+        q = pin.neutral(self.model)
+        if mimic:
+            ids = [
+                self.model.getJointId(f"s{i}_j1_{kind}")
+                for i in range(1, arm.segments + 1)
+                for kind in ("pitch", "yaw")
+            ]
+            for jid, v in zip(ids, np.asarray(theta).ravel()):
+                q[self.model.joints[jid].idx_q] = v
+        else:
+            from .export import joint_names  # noqa: PLC0415
+
+            for name, v in zip(joint_names(arm), arm.expand(theta)):
+                q[self.model.joints[self.model.getJointId(name)].idx_q] = v
+        self.q = q
+
+    @property
+    def nq(self) -> int:
+        return int(self.model.nq)
+
+    def fk(self, q: Optional[np.ndarray] = None) -> Any:
+        q = self.q if q is None else q
+        self.pin.forwardKinematics(self.model, self.data, q)
+        self.pin.updateFramePlacement(self.model, self.data, self.fid)
+        return self.data.oMf[self.fid]
+
+    def jacobian(self, q: Optional[np.ndarray] = None) -> np.ndarray:
+        q = self.q if q is None else q
+        return self.pin.computeFrameJacobian(
+            self.model, self.data, q, self.fid, self.pin.LOCAL_WORLD_ALIGNED
+        )
+
+    def step(self, solve: Callable = _dls) -> Callable[[], None]:
+        """One resolved-rate step in Python: FK + frame placement, frame Jacobian, the
+        6-row task of eq. 17, ``solve``, the Euler update."""
+        p_t, a_t = target_node(self.arm)
+        pin, model, data, fid = self.pin, self.model, self.data, self.fid
+        q = self.q.copy()
+
+        def step() -> None:
+            nonlocal q
+            pin.forwardKinematics(model, data, q)
+            pin.updateFramePlacement(model, data, fid)
+            m = data.oMf[fid]
+            jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+            e = STEP_GAIN * np.concatenate((p_t - m.translation, _deviation(m.rotation[:, 2], a_t)))
+            q = q + solve(jac, e) * STEP_DT
+
+        return step
+
+
+# ---------------------------------------------------------------- batches
+
+
+def _batch_worker(k: int, repeats: int) -> dict[str, float]:
+    """Configurations per second of arm.fk and arm.jacobian on a (k, 2N) batch."""
+    arm = Arm.paper()
+    rng = np.random.default_rng(7)
+    qs = np.tile(Q, (k, 1)) + rng.uniform(-0.05, 0.05, size=(k, Q.size))
+    out = {}
+    for name, fn in (("fk", arm.fk), ("jacobian", arm.jacobian)):
+        fn(qs[:1000])
+        runs = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            fn(qs)
+            runs.append(time.perf_counter() - t0)
+        out[name] = k / float(statistics.median(runs))
+    return out
+
+
+def batch_throughput(threads: int, k: int, repeats: int) -> dict[str, float]:
+    """:func:`_batch_worker` in a fresh interpreter with ``RAYON_NUM_THREADS=threads``
+    (rayon sizes its pool once per process)."""
+    env = dict(os.environ, RAYON_NUM_THREADS=str(threads))
+    code = (
+        "import json, sys; from hyperarm.bench import _batch_worker; "
+        f"print(json.dumps(_batch_worker({k}, {repeats})))"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    return {key: float(v) for key, v in json.loads(r.stdout.strip().splitlines()[-1]).items()}
+
+
+# ---------------------------------------------------------------- checks
+
+
+def checks(arm: Arm) -> dict[str, float]:
+    """Largest differences between fast paths and reference paths (all should be <= 1e-12)."""
+    rng = np.random.default_rng(11)
+    amax = np.arccos(np.cos(np.radians(15)) ** 2)
+    qs = np.empty((300, arm.dof))
+    qs[:, 0::2] = rng.uniform(-np.pi, np.pi, size=(300, arm.segments))
+    qs[:, 1::2] = rng.uniform(0, amax, size=(300, arm.segments))
+    batch = arm.fk(qs)
+    thetas = arm.joint_angles(qs)
+    jb = arm.jacobian(qs)
+    jjb = arm.joint_jacobian(thetas)
+    d_fk = d_chain = d_jac = d_jjac = d_real = 0.0
+    for i, q in enumerate(qs):
+        single = arm.fk(q)
+        d_fk = max(d_fk, float(np.abs(batch[i] - single).max()))
+        theta = arm.joint_angles(q)
+        dh = arm.fk_chain_dh(arm.expand(theta))
+        d_chain = max(d_chain, float(np.abs(dh[:3, 3] - single[:3, 3]).max()))
+        d_real = max(d_real, float(np.abs(arm.fk_joints(theta) - dh).max()))
+        d_jac = max(d_jac, float(np.abs(jb[i] - arm.jacobian(q)).max()))
+        d_jjac = max(d_jjac, float(np.abs(jjb[i] - arm.joint_jacobian(theta)).max()))
+    return {
+        "batch_fk_vs_single_fk": d_fk,
+        "fk_vs_dh_chain_of_joint_angles_position": d_chain,
+        "fk_joints_vs_dh_chain": d_real,
+        "batch_jacobian_vs_single": d_jac,
+        "batch_joint_jacobian_vs_single": d_jjac,
+    }
+
+
+# ---------------------------------------------------------------- the run
+
+
+def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict[str, Any]:
+    """Measures everything; returns ``{"machine", "settings", "rows", "ratios", "targets",
+    "batch", "checks"}`` (times in ns, throughputs in configurations/s)."""
+    repeats = 3 if quick else 5
+    scale = 0.05 if quick else 1.0
+
+    def n(count: int) -> int:
+        return max(1, int(count * scale))
+
+    arm = Arm.paper()
+    big_n, sub_n = arm.segments, arm.subsegments[0]
+    theta = arm.joint_angles(Q)
+    angles = arm.expand(theta)
+    rows: list[dict[str, Any]] = []
+
+    def row(key, label, where, ns, products=None):
+        rows.append({"key": key, "label": label, "where": where, "ns": ns, "products": products})
+
+    eq_products = f"{2 * big_n} (2N)"
+    chain_products = f"{2 * big_n * sub_n} (2Nn)"
+    # Rust
+    row(
+        "sin_cos_std",
+        "sin/cos pair, standard library",
+        "Rust",
+        time_rust("sin_cos_std", n(200_000), repeats),
+    )
+    row(
+        "sin_cos",
+        "sin/cos pair, hyperarm's one-call kernel",
+        "Rust",
+        time_rust("sin_cos", n(200_000), repeats),
+    )
+    row(
+        "fk",
+        "equivalent FK (eqs. 5-6)",
+        "Rust",
+        time_rust("equivalent_fk", n(100_000), repeats),
+        eq_products,
+    )
+    row(
+        "fk_dh",
+        "full-chain FK, traditional: one 4x4 DH product per axis",
+        "Rust",
+        time_rust("chain_fk_dh", n(20_000), repeats),
+        chain_products,
+    )
+    row(
+        "fk_chain",
+        "full-chain FK from all axis angles, column turns",
+        "Rust",
+        time_rust("chain_fk", n(50_000), repeats),
+        chain_products + " rotations",
+    )
+    row(
+        "fk_joints",
+        "full-chain FK from the active pairs (shared angles)",
+        "Rust",
+        time_rust("fk_joints", n(50_000), repeats),
+        chain_products + " rotations",
+    )
+    row(
+        "jacobian",
+        "equivalent Jacobian 6 x 2N (eqs. 7-12)",
+        "Rust",
+        time_rust("jacobian", n(100_000), repeats),
+    )
+    row(
+        "joint_jacobian",
+        "real-arm joint Jacobian 6 x 2N",
+        "Rust",
+        time_rust("joint_jacobian", n(50_000), repeats),
+    )
+    row(
+        "joint_angles",
+        "mapping q -> theta (eq. 24 + roll)",
+        "Rust",
+        time_rust("joint_angles", n(100_000), repeats),
+    )
+    row("equivalent", "mapping theta -> q", "Rust", time_rust("equivalent", n(100_000), repeats))
+    row(
+        "step",
+        "one tracking step (FK + Jacobian + DLS + update)",
+        "Rust",
+        time_rust("tracking_step", n(50_000), repeats),
+    )
+    row(
+        "scenario",
+        "paper scenario: approach + 101 nodes",
+        "Rust",
+        time_rust("paper_scenario", max(1, n(20)), repeats),
+    )
+    # Python
+    row(
+        "py_fk",
+        "arm.fk(q)",
+        "Python",
+        time_python(lambda: arm.fk(Q), n(50_000), repeats),
+        eq_products,
+    )
+    row(
+        "py_fk_dh",
+        "arm.fk_chain_dh(angles)",
+        "Python",
+        time_python(lambda: arm.fk_chain_dh(angles), n(10_000), repeats),
+        chain_products,
+    )
+    row(
+        "py_fk_joints",
+        "arm.fk_joints(theta)",
+        "Python",
+        time_python(lambda: arm.fk_joints(theta), n(30_000), repeats),
+    )
+    row(
+        "py_jacobian",
+        "arm.jacobian(q)",
+        "Python",
+        time_python(lambda: arm.jacobian(Q), n(30_000), repeats),
+    )
+    row(
+        "py_joint_jacobian",
+        "arm.joint_jacobian(theta)",
+        "Python",
+        time_python(lambda: arm.joint_jacobian(theta), n(30_000), repeats),
+    )
+    row(
+        "py_joint_angles",
+        "arm.joint_angles(q)",
+        "Python",
+        time_python(lambda: arm.joint_angles(Q), n(30_000), repeats),
+    )
+    row(
+        "py_step",
+        "resolved-rate step in Python, hyperarm + numpy DLS",
+        "Python",
+        time_python(hyperarm_python_step(arm), n(10_000), repeats),
+    )
+    from .tracking import track  # noqa: PLC0415
+
+    row(
+        "py_scenario",
+        "paper scenario: hyperarm.tracking.track()",
+        "Python",
+        time_python(track, max(1, n(10)), repeats),
+    )
+    # Pinocchio
+    if pinocchio and _pinocchio() is not None:
+        with tempfile.TemporaryDirectory() as folder:
+            for mimic, tag in ((True, "mimic"), (False, "full")):
+                pa = PinocchioArm(arm, mimic, folder)
+                what = f"Pinocchio, nq = {pa.nq}"
+                row(
+                    f"pin_{tag}_fk",
+                    f"{what}: FK + frame placement",
+                    "Python",
+                    time_python(pa.fk, n(30_000), repeats),
+                )
+                row(
+                    f"pin_{tag}_jacobian",
+                    f"{what}: computeFrameJacobian",
+                    "Python",
+                    time_python(pa.jacobian, n(30_000), repeats),
+                )
+                if mimic:
+                    row(
+                        "pin_step_dls",
+                        f"{what}: resolved-rate step + numpy DLS",
+                        "Python",
+                        time_python(pa.step(_dls), n(10_000), repeats),
+                    )
+                    row(
+                        "pin_step_pinv",
+                        f"{what}: resolved-rate step + numpy pinv",
+                        "Python",
+                        time_python(pa.step(_pinv), n(5_000), repeats),
+                    )
+    by = {r["key"]: r["ns"] for r in rows}
+    # batches
+    batches: dict[str, Any] = {}
+    if batch:
+        k = 20_000 if quick else 200_000
+        cores = machine_cores()
+        batches = {
+            "k": k,
+            "threads_all": cores,
+            "one_core": batch_throughput(1, k, repeats),
+            "all_cores": batch_throughput(cores, k, repeats),
+        }
+    ratios = compute_ratios(by, batches)
+    result = {
+        "machine": machine(),
+        "settings": {
+            "arm": repr(arm),
+            "axes": arm.axis_count,
+            "active_angles": arm.dof,
+            "products_equivalent": 2 * big_n,
+            "products_chain": 2 * big_n * sub_n,
+            "repeats": repeats,
+            "quick": quick,
+            "q": Q.tolist(),
+        },
+        "rows": rows,
+        "batch": batches,
+        "ratios": ratios,
+        "targets": evaluate_targets(by, ratios, batches),
+        "checks": checks(arm),
+    }
+    return result
+
+
+def machine_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[str, Any]]:
+    """The ratios between numbers of the same run (``a / b``: how many times b is faster)."""
+    pairs = [
+        ("fk_dh", "fk", "traditional DH chain / equivalent FK (Rust)"),
+        ("fk_joints", "fk", "best full chain (shared angles) / equivalent FK (Rust)"),
+        ("fk_chain", "fk", "full chain from all angles / equivalent FK (Rust)"),
+        ("joint_jacobian", "jacobian", "joint Jacobian / equivalent Jacobian (Rust)"),
+        ("py_fk_dh", "py_fk", "arm.fk_chain_dh / arm.fk (Python)"),
+        ("pin_mimic_fk", "py_fk", "Pinocchio FK nq=10 / arm.fk (Python)"),
+        ("pin_full_fk", "py_fk", "Pinocchio FK nq=60 / arm.fk (Python)"),
+        ("pin_mimic_fk", "fk", "Pinocchio FK nq=10 (Python) / equivalent FK (Rust)"),
+        (
+            "pin_mimic_jacobian",
+            "py_joint_jacobian",
+            "Pinocchio Jacobian nq=10 / arm.joint_jacobian",
+        ),
+        ("pin_full_jacobian", "py_joint_jacobian", "Pinocchio Jacobian nq=60 / arm.joint_jacobian"),
+        ("pin_step_dls", "step", "Pinocchio+numpy DLS step / hyperarm tracking step (Rust)"),
+        ("pin_step_pinv", "step", "Pinocchio+numpy pinv step / hyperarm tracking step (Rust)"),
+        ("pin_step_dls", "py_step", "Pinocchio+numpy DLS step / hyperarm+numpy DLS step"),
+        ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
+    ]
+    out = [
+        {"label": label, "num": a, "den": b, "ratio": by[a] / by[b]}
+        for a, b, label in pairs
+        if a in by and b in by and by[b] > 0
+    ]
+    if "py_fk" in by and "fk" in by:
+        out.append(
+            {
+                "label": "arm.fk(q) overhead above Rust (ns)",
+                "num": "py_fk",
+                "den": "fk",
+                "difference_ns": by["py_fk"] - by["fk"],
+            }
+        )
+    if batches:
+        for name in ("fk", "jacobian"):
+            out.append(
+                {
+                    "label": f"batch {name}: all cores / one core",
+                    "num": "all_cores",
+                    "den": "one_core",
+                    "ratio": batches["all_cores"][name] / batches["one_core"][name],
+                }
+            )
+    return out
+
+
+def evaluate_targets(
+    by: dict[str, float], ratios: list[dict[str, Any]], batches: dict[str, Any]
+) -> list[dict[str, Any]]:
+    """Each target of issue 4 with the measured number and whether this run meets it."""
+    meas: dict[str, tuple[Optional[float], str, Optional[bool]]] = {}
+
+    def ratio(a, b):
+        return by[a] / by[b] if a in by and b in by else None
+
+    r = ratio("fk_dh", "fk")
+    meas["fk_vs_dh"] = (r, "x", None if r is None else r >= 10)
+    r = ratio("fk_joints", "fk")
+    r2 = ratio("fk_chain", "fk")
+    best = None if r is None or r2 is None else min(r, r2)
+    meas["fk_vs_best_chain"] = (best, "x", None if best is None else best > 1)
+    v = by.get("step")
+    meas["step_rust"] = (None if v is None else v / 1e3, "us", None if v is None else v < 1e3)
+    v = by.get("py_scenario")
+    meas["scenario_python"] = (None if v is None else v / 1e6, "ms", None if v is None else v < 5e6)
+    v = by["py_fk"] - by["fk"] if "py_fk" in by and "fk" in by else None
+    meas["fk_overhead"] = (None if v is None else v / 1e3, "us", None if v is None else v < 1e3)
+    r = ratio("pin_step_dls", "step")
+    r2 = ratio("pin_step_pinv", "step")
+    meas["step_vs_pinocchio"] = (
+        r,
+        "x (DLS; pinv: " + ("n/a" if r2 is None else f"{r2:.1f}x") + ")",
+        None if r is None else r >= 20,
+    )
+    v = batches["all_cores"]["fk"] if batches else None
+    meas["batch_fk"] = (None if v is None else v / 1e6, "M/s", None if v is None else v >= 1e7)
+    return [
+        {
+            "key": key,
+            "target": text,
+            "value": meas[key][0],
+            "unit": meas[key][1],
+            "met": meas[key][2],
+        }
+        for key, text in TARGETS
+    ]
+
+
+# ---------------------------------------------------------------- report
+
+
+def _fmt_ns(ns: float) -> str:
+    if ns >= 1e6:
+        return f"{ns / 1e6:.2f} ms"
+    if ns >= 1e3:
+        return f"{ns / 1e3:.2f} us"
+    return f"{ns:.1f} ns"
+
+
+def format_report(result: dict[str, Any]) -> str:
+    """The human-readable table of :func:`run`'s result (Markdown-compatible)."""
+    m, s = result["machine"], result["settings"]
+    load = m.get("load_average_1min")
+    lines = [
+        f"hyperarm bench: {s['arm']}, {s['axes']} axes, {s['active_angles']} active angles",
+        f"machine: {m['cpu']}, {m['cores']} cores ({m['usable_cores']} usable)"
+        + ("" if load is None else f", load average {load:.2f}"),
+        f"versions: hyperarm {m['hyperarm']}, Python {m['python']}, numpy {m['numpy']}, "
+        f"pinocchio {m['pinocchio'] or 'not installed'}; {m['platform']}",
+        f"medians of {s['repeats']} runs of N calls each{' (--quick)' if s['quick'] else ''}; "
+        "ratios from this run",
+        "",
+        "| what | where | median | 4x4 products |",
+        "|---|---|---:|---|",
+    ]
+    for r in result["rows"]:
+        lines.append(
+            f"| {r['label']} | {r['where']} | {_fmt_ns(r['ns'])} | {r['products'] or ''} |"
+        )
+    b = result["batch"]
+    if b:
+        lines += [
+            "",
+            f"batch throughput, k = {b['k']} configurations per call (from Python):",
+            "",
+            "| batch | 1 core | all cores (" + str(b["threads_all"]) + ") |",
+            "|---|---:|---:|",
+        ]
+        for name in ("fk", "jacobian"):
+            lines.append(
+                f"| arm.{name}(q), q (k, 2N) | {b['one_core'][name] / 1e6:.2f} M/s "
+                f"| {b['all_cores'][name] / 1e6:.2f} M/s |"
+            )
+    lines += ["", "| ratio | value |", "|---|---:|"]
+    for r in result["ratios"]:
+        if "ratio" in r:
+            lines.append(f"| {r['label']} | {r['ratio']:.1f}x |")
+        else:
+            lines.append(f"| {r['label']} | {r['difference_ns']:.0f} ns |")
+    lines += ["", "| target (issue 4) | measured | met |", "|---|---:|---|"]
+    for t in result["targets"]:
+        v = "n/a" if t["value"] is None else f"{t['value']:.2f} {t['unit']}"
+        met = "n/a" if t["met"] is None else ("yes" if t["met"] else "NO")
+        lines.append(f"| {t['target']} | {v} | {met} |")
+    lines += ["", "checks (fast path vs reference, max abs difference):"]
+    for k, v in result["checks"].items():
+        lines.append(f"  {k}: {v:.1e}")
+    return "\n".join(lines)

@@ -1,0 +1,50 @@
+"""``hyperarm bench``: time hyperarm (and Pinocchio, if installed) on this machine."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "bench",
+        help="benchmark the kinematics and the tracking on this machine",
+        description="Time, on the paper's 5 x 6 arm, the equivalent FK against the full chain "
+        "(the traditional 2*N*n DH products and the fastest full chain), both Jacobians, the "
+        "mapping, one tracking step and the paper scenario, in Rust and from Python; batch "
+        "throughput on one and on all cores; and, when Pinocchio is installed (pip install "
+        ".[bench]), the same arm in Pinocchio from hyperarm's URDF. Prints a table of medians "
+        "and the ratios between them (see docs/performance.md).",
+    )
+    p.add_argument("--quick", action="store_true", help="fewer and shorter repetitions (tests, CI)")
+    p.add_argument("--json", metavar="FILE", default=None, help="also write the results as JSON")
+    p.add_argument(
+        "--no-pinocchio", action="store_true", help="leave Pinocchio out even if installed"
+    )
+    p.add_argument("--no-batch", action="store_true", help="leave the batch throughput out")
+    p.set_defaults(func=run)
+
+
+def _finite(obj):
+    """The results with non-finite floats as None (strict JSON)."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
+
+
+def run(args: argparse.Namespace) -> int:
+    from .. import bench
+    from .._io import write_text_atomic
+
+    result = bench.run(quick=args.quick, pinocchio=not args.no_pinocchio, batch=not args.no_batch)
+    print(bench.format_report(result))
+    if args.json:
+        write_text_atomic(args.json, json.dumps(_finite(result), indent=2) + "\n")
+        print(f"results written to {args.json}")
+    return 0
