@@ -49,6 +49,10 @@ def _foreign_folder(tmp):
     return d
 
 
+def _track2(**options):
+    return ha.track(ha.Arm(segments=2, subsegments=2), _line(), **options)
+
+
 def _line():
     return ha.paths.line([0.0, 0.0, 0.3], [0.0, 0.1, 0.35], nodes=3, direction=(0, 0, 1))
 
@@ -338,6 +342,52 @@ API_CASES = [
         ha.InvalidParameterError,
         "approach.max_iterations must be in 1..=",
     ),
+    # redundancy: objectives, obstacles, avoidance
+    (
+        "obstacle-shape",
+        lambda t: _track2(obstacles=[{"shape": "cone", "center": [0, 0, 1], "radius": 0.1}]),
+        ha.InvalidParameterError,
+        'obstacles[0].shape must be one of ["sphere", "capsule", "box"], got "cone"',
+    ),
+    (
+        "obstacle-radius",
+        lambda t: _track2(obstacles=[{"shape": "sphere", "center": [0, 0, 1], "radius": -0.1}]),
+        ha.InvalidParameterError,
+        "obstacles[0].radius must be finite and > 0 m",
+    ),
+    (
+        "obstacle-nan",
+        lambda t: _track2(obstacles=[{"shape": "sphere", "center": [0, np.nan, 1], "radius": 0.1}]),
+        ha.NonFiniteError,
+        "obstacles[0].center[1] must be finite",
+    ),
+    (
+        "obstacle-key",
+        lambda t: _track2(obstacles=[{"shape": "sphere", "centre": [0, 0, 1], "radius": 0.1}]),
+        ha.InvalidParameterError,
+        "obstacles[0].centre is not a known key",
+    ),
+    (
+        "objective-unknown",
+        lambda t: _track2(objectives={"happiness": 1.0}),
+        ha.InvalidParameterError,
+        "objectives.happiness is not a known key",
+    ),
+    (
+        "objective-negative",
+        lambda t: _track2(objectives={"posture": -1.0}),
+        ha.InvalidParameterError,
+        "objectives.posture must be finite and >= 0",
+    ),
+    (
+        "avoidance-negative",
+        lambda t: _track2(
+            obstacles=[{"shape": "sphere", "center": [0, 0, 1], "radius": 0.1}],
+            avoidance={"clearance": -1},
+        ),
+        ha.InvalidParameterError,
+        "avoidance.clearance must be finite and >= 0 m",
+    ),
 ]
 
 
@@ -371,6 +421,8 @@ def _files(tmp):
         "header.csv": "x,y\n1,2\n",
         "text.csv": "x,y,z\n0.3,0.2,one\n0.3,0.2,1.4\n",
         "single.csv": "x,y,z\n0.3,0.2,1.4\n",
+        "obstacle.toml": '[[obstacle]]\nshape = "cone"\ncenter = [0.0, 0.0, 1.0]\nradius = 0.1\n',
+        "objective.toml": "[objectives]\nhappiness = 1.0\n",
     }
     for name, text in files.items():
         (tmp / name).write_text(text)
@@ -398,6 +450,8 @@ CLI_CASES = [
     ("task-type", ["track", "--config", "{t}/type.toml"], EXIT_USAGE, "arm.segments must be"),
     ("task-toml", ["track", "--config", "{t}/broken.toml"], EXIT_USAGE, "malformed TOML"),
     ("task-dt", ["track", "--config", "{t}/dt.toml"], EXIT_USAGE, "solver.dt must be > 0"),
+    ("task-obstacle", ["track", "--config", "{t}/obstacle.toml"], EXIT_USAGE, "must be one of"),
+    ("task-objective", ["track", "--config", "{t}/objective.toml"], EXIT_USAGE, "happiness"),
     ("csv-nan", ["track", "--waypoints", "{t}/nan.csv"], EXIT_USAGE, "line 3: column y must be"),
     ("csv-header", ["track", "--waypoints", "{t}/header.csv"], EXIT_USAGE, "header must be"),
     ("csv-text", ["track", "--waypoints", "{t}/text.csv"], EXIT_USAGE, "not a number: 'one'"),
