@@ -11,10 +11,10 @@ mod common;
 use common::*;
 use hyperarm::paths::Node;
 use hyperarm::tracking::{
-    track, ApproachOptions, Gains, Limits, RateSolver, SolverCoordinates, Task, TrackOptions,
-    LIMIT_TOLERANCE,
+    track, track_with, ApproachOptions, Gains, Limits, RateSolver, Redundancy, SolverCoordinates,
+    Task, TrackOptions, LIMIT_TOLERANCE,
 };
-use hyperarm::Error;
+use hyperarm::{Avoidance, Error, Objectives, Obstacle};
 use libfuzzer_sys::arbitrary::Unstructured;
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Vector3;
@@ -38,6 +38,75 @@ fn solver(u: &mut Unstructured) -> RateSolver {
             max_damping: value(u, 0.0, 0.1),
             threshold: value(u, 1e-4, 0.5),
         },
+    }
+}
+
+fn point(u: &mut Unstructured, origin: Vector3<f64>, reach: f64) -> Vector3<f64> {
+    if u.int_in_range(0u8..=5).unwrap_or(0) == 0 {
+        let v = floats(u, 3);
+        Vector3::new(v[0], v[1], v[2])
+    } else {
+        origin + Vector3::new(moderate(u, 1.0), moderate(u, 1.0), moderate(u, 1.0)) * reach
+    }
+}
+
+/// Secondary objectives, obstacles and avoidance settings (mostly sane).
+fn redundancy(u: &mut Unstructured, arm: &hyperarm::Arm) -> Redundancy {
+    let origin = arm.base().translation;
+    let reach = arm.reach();
+    let objectives = Objectives {
+        joint_limits: value(u, 0.0, 2.0),
+        posture: if u.arbitrary::<bool>().unwrap_or(false) {
+            let w = value(u, 0.0, 2.0);
+            let len = if u.int_in_range(0u8..=7).unwrap_or(1) == 0 {
+                size(u, 4).min(8)
+            } else {
+                arm.segment_count()
+            };
+            let p = (0..len)
+                .map(|_| [value(u, -0.3, 0.3), value(u, -0.3, 0.3)])
+                .collect();
+            Some((w, p))
+        } else {
+            None
+        },
+        manipulability: value(u, 0.0, 1.0),
+        motion: value(u, 0.0, 2.0),
+    };
+    let count = u.int_in_range(0u8..=3).unwrap_or(0);
+    let obstacles = (0..count)
+        .map(|_| match u.int_in_range(0u8..=2).unwrap_or(0) {
+            0 => Obstacle::Sphere {
+                center: point(u, origin, reach),
+                radius: value(u, 0.01, 0.5 * reach),
+            },
+            1 => Obstacle::Capsule {
+                a: point(u, origin, reach),
+                b: point(u, origin, reach),
+                radius: value(u, 0.01, 0.5 * reach),
+            },
+            _ => {
+                let a = point(u, origin, reach);
+                let d = Vector3::new(
+                    value(u, 0.01, reach),
+                    value(u, 0.01, reach),
+                    value(u, 0.01, reach),
+                );
+                Obstacle::Box { min: a, max: a + d }
+            }
+        })
+        .collect();
+    let avoidance = Avoidance {
+        link_radius: value(u, 0.0, 0.05),
+        clearance: value(u, 0.0, 0.05),
+        margin: value(u, 0.0, 0.01),
+        activation: value(u, 0.001, 0.1),
+        gain: value(u, 1.0, 50.0),
+    };
+    Redundancy {
+        objectives,
+        obstacles,
+        avoidance,
     }
 }
 
@@ -150,7 +219,16 @@ fuzz_target!(|data: &[u8]| {
             }
         })
         .collect();
-    match track(&arm, &nodes, &opts) {
+    let red = if u.arbitrary::<bool>().unwrap_or(false) {
+        Some(redundancy(&mut u, &arm))
+    } else {
+        None
+    };
+    let result = match &red {
+        None => track(&arm, &nodes, &opts),
+        Some(r) => track_with(&arm, &nodes, &opts, r),
+    };
+    match result {
         Ok(r) => {
             assert_eq!(r.nodes.len(), nodes.len());
             for (i, node) in r.nodes.iter().enumerate() {
