@@ -414,6 +414,18 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
         eq_products,
     )
     row(
+        "py_floor_getter",
+        "floor: a property of the compiled Arm (arm.reach)",
+        "Python",
+        time_python(lambda: arm.reach, n(50_000), repeats),
+    )
+    row(
+        "py_floor_numpy",
+        "floor: np.empty((4, 4)), numpy's own array creation",
+        "Python",
+        time_python(lambda: np.empty((4, 4)), n(50_000), repeats),
+    )
+    row(
         "py_fk_dh",
         "arm.fk_chain_dh(angles)",
         "Python",
