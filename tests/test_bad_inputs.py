@@ -481,6 +481,13 @@ CLI_CASES = [
     ("out-foreign", ["track", "--out", "{t}/theirs"], EXIT_IO, "not written by hyperarm"),
     ("out-unwritable", ["track", "--out", "/proc/self/hyperarm"], EXIT_IO, "/proc/self/hyperarm"),
     ("view-missing", ["view", "--trajectory", "{t}/none"], EXIT_IO, "trajectory file not found"),
+    ("bench-option", ["bench", "--repeat", "0"], EXIT_USAGE, "unrecognized arguments: --repeat"),
+    (
+        "bench-json-out",
+        ["bench", "--quick", "--no-pinocchio", "--no-batch", "--json", "{t}/no/b.json"],
+        EXIT_IO,
+        "does not exist",
+    ),
     (
         "unreachable",
         ["track", "--config", "{t}/far.toml", "--no-plots", "--quiet"],
