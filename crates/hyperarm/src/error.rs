@@ -74,6 +74,20 @@ pub enum Error {
         /// Why it stopped.
         reason: String,
     },
+    /// A wall-clock budget ran out before the work was done.
+    #[error("{field} exceeded: {elapsed:.3e} s elapsed > {field} = {limit} s, after {nodes_done} of {nodes} nodes")]
+    TimeLimit {
+        /// Name of the budget, e.g. `time_limit`.
+        field: String,
+        /// The budget (s).
+        limit: f64,
+        /// Wall-clock time spent when the budget was found exceeded (s).
+        elapsed: f64,
+        /// Nodes completed before it ran out.
+        nodes_done: usize,
+        /// Nodes asked for.
+        nodes: usize,
+    },
 }
 
 impl Error {

@@ -292,6 +292,16 @@ pub struct TrackOptions {
     /// near the limits (on the paper arc with `a_t = +x`, 85 of 101 nodes miss
     /// the default tolerance).
     pub release_saturated: bool,
+    /// Wall-clock budget of [`Tracker::track`] (and so of [`track`] and
+    /// [`track_with`]), approach included (s, finite and > 0; default `None`:
+    /// no limit). The clock starts when `track` is called and is read every
+    /// [`TIME_CHECK_STEPS`] Euler steps and after every node; once it is past
+    /// the budget, `track` stops and returns [`Error::TimeLimit`] with the
+    /// nodes done. Without it every loop is still bounded in iterations
+    /// ([`MAX_ITERATIONS`], [`MAX_RESTARTS`], [`MAX_NODES`]), but the product
+    /// of the caps is far beyond any useful run time. [`Tracker::step`] and
+    /// [`Tracker::approach`] are not timed.
+    pub time_limit: Option<f64>,
 }
 
 impl Default for TrackOptions {
@@ -310,6 +320,79 @@ impl Default for TrackOptions {
             start: None,
             approach: ApproachOptions::default(),
             release_saturated: true,
+            time_limit: None,
+        }
+    }
+}
+
+/// [`Tracker::track`] reads the clock for [`TrackOptions::time_limit`] once
+/// every this many Euler steps (and after every node): a clock read costs
+/// about as much as a few arithmetic operations, a step thousands.
+pub const TIME_CHECK_STEPS: usize = 64;
+
+/// The wall-clock budget of one [`Tracker::track`] call: no allocation, the
+/// clock read once every [`TIME_CHECK_STEPS`] steps.
+#[derive(Debug, Clone, Copy)]
+struct Budget {
+    start: std::time::Instant,
+    /// The limit (s); `None`: never expires.
+    limit: Option<f64>,
+    /// Steps since the clock was last read.
+    steps: usize,
+    /// Set once the limit was found exceeded, with the time elapsed (s).
+    expired: Option<f64>,
+}
+
+impl Budget {
+    fn new(limit: Option<f64>) -> Self {
+        Budget {
+            start: std::time::Instant::now(),
+            limit,
+            steps: 0,
+            expired: None,
+        }
+    }
+
+    /// Reads the clock: whether the budget is exceeded (and remembers it).
+    fn check(&mut self) -> bool {
+        if self.expired.is_some() {
+            return true;
+        }
+        let Some(limit) = self.limit else {
+            return false;
+        };
+        let elapsed = self.start.elapsed().as_secs_f64();
+        if elapsed > limit {
+            self.expired = Some(elapsed);
+        }
+        self.expired.is_some()
+    }
+
+    /// Counts one Euler step; reads the clock on every
+    /// [`TIME_CHECK_STEPS`]-th. Whether the budget is exceeded.
+    #[inline]
+    fn step(&mut self) -> bool {
+        if self.limit.is_none() {
+            return false;
+        }
+        self.steps += 1;
+        if self.steps >= TIME_CHECK_STEPS {
+            self.steps = 0;
+            return self.check();
+        }
+        self.expired.is_some()
+    }
+
+    /// The error of an exceeded budget after `nodes_done` of `nodes` nodes.
+    fn error(&self, nodes_done: usize, nodes: usize) -> Error {
+        Error::TimeLimit {
+            field: "time_limit".into(),
+            limit: self.limit.unwrap_or(f64::INFINITY),
+            elapsed: self
+                .expired
+                .unwrap_or_else(|| self.start.elapsed().as_secs_f64()),
+            nodes_done,
+            nodes,
         }
     }
 }
@@ -321,9 +404,41 @@ fn positive(field: &str, v: f64, unit: &str) -> Result<()> {
     Ok(())
 }
 
-fn check_gains(field: &str, g: &Gains) -> Result<()> {
-    positive(&format!("{field}.position"), g.position, "1/s")?;
-    positive(&format!("{field}.direction"), g.direction, "1/s")
+/// Largest `K dt` of a gain `K` and an Euler step `dt` (exclusive): with
+/// the rates of eq. 18, one Euler step of eq. 19 scales the task error by
+/// `1 - K dt` (to first order), so the loop overshoots for `K dt > 1` and
+/// diverges for `K dt >= 2`.
+pub const MAX_GAIN_STEP: f64 = 2.0;
+
+/// Gains finite, > 0 and `K dt <` [`MAX_GAIN_STEP`] for the step `dt`
+/// (the option `dt_field`, already checked finite and > 0).
+fn check_gains(field: &str, g: &Gains, dt_field: &str, dt: f64) -> Result<()> {
+    for (name, k) in [("position", g.position), ("direction", g.direction)] {
+        let f = format!("{field}.{name}");
+        positive(&f, k, "1/s")?;
+        if k * dt >= MAX_GAIN_STEP {
+            return Err(Error::invalid(
+                f,
+                short(k),
+                format!(
+                    "finite, > 0 and < {MAX_GAIN_STEP} / {dt_field} = {} 1/s",
+                    short(MAX_GAIN_STEP / dt)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A float as text, in exponent form when very large or very small (`1.8e308`
+/// rather than 309 digits).
+fn short(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-6..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
 }
 
 fn check_solver(field: &str, s: &RateSolver) -> Result<()> {
@@ -382,9 +497,9 @@ impl TrackOptions {
     /// Checks every option against `arm`; errors name the field, the value and
     /// the rule ("dt must be finite and > 0 s, got 0").
     pub fn validate(&self, arm: &Arm) -> Result<()> {
-        check_gains("gains", &self.gains)?;
-        check_solver("solver", &self.solver)?;
         positive("dt", self.dt, "s")?;
+        check_gains("gains", &self.gains, "dt", self.dt)?;
+        check_solver("solver", &self.solver)?;
         if !self.node_time.is_finite() || self.node_time < self.dt {
             return Err(Error::invalid(
                 "node_time",
@@ -402,8 +517,13 @@ impl TrackOptions {
         }
         positive("tol_pos", self.tol_pos, "m")?;
         positive("tol_dir", self.tol_dir, "rad")?;
-        check_gains("approach.gains", &self.approach.gains)?;
         positive("approach.dt", self.approach.dt, "s")?;
+        check_gains(
+            "approach.gains",
+            &self.approach.gains,
+            "approach.dt",
+            self.approach.dt,
+        )?;
         check_iterations("approach.max_iterations", self.approach.max_iterations)?;
         check_solver("approach.solver", &self.approach.solver)?;
         if self.approach.restarts > MAX_RESTARTS {
@@ -416,6 +536,9 @@ impl TrackOptions {
         if let Some(start) = &self.start {
             arm.check_theta(start).map_err(|e| rename(e, "start"))?;
             arm.check_limits(start).map_err(|e| rename(e, "start"))?;
+        }
+        if let Some(t) = self.time_limit {
+            positive("time_limit", t, "s")?;
         }
         Ok(())
     }
@@ -1240,15 +1363,25 @@ impl<'a> Tracker<'a> {
     /// the tolerances.
     pub fn approach(&mut self, x: &mut [f64], target: &Node) -> Result<(usize, bool)> {
         self.check_state(x)?;
-        Ok(self.approach_unchecked(x, target))
+        Ok(self.approach_unchecked(x, target, &mut Budget::new(None)))
     }
 
-    fn approach_unchecked(&mut self, x: &mut [f64], target: &Node) -> (usize, bool) {
+    /// The approach loop; stops early (not converged) once `budget` is
+    /// exceeded.
+    fn approach_unchecked(
+        &mut self,
+        x: &mut [f64],
+        target: &Node,
+        budget: &mut Budget,
+    ) -> (usize, bool) {
         const WINDOW: usize = 200;
         let phase = self.approach_phase();
         let (tp, td) = (self.options.tol_pos, self.options.tol_dir);
         let mut window_start = f64::INFINITY;
         for k in 0..self.options.approach.max_iterations {
+            if budget.step() {
+                return (k, false);
+            }
             let e = self.evaluate(x, target);
             if e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td {
                 return (k, true);
@@ -1273,8 +1406,14 @@ impl<'a> Tracker<'a> {
     /// The approach with restarts ([`ApproachOptions::restarts`]): leaves in
     /// `x` the first converged state, else the one closest to the target (by
     /// the larger error relative to its tolerance). Returns the steps in all,
-    /// whether it converged and the restarts used.
-    fn approach_with_restarts(&mut self, x: &mut [f64], target: &Node) -> (usize, bool, usize) {
+    /// whether it converged and the restarts used. Stops (not converged) once
+    /// `budget` is exceeded.
+    fn approach_with_restarts(
+        &mut self,
+        x: &mut [f64],
+        target: &Node,
+        budget: &mut Budget,
+    ) -> (usize, bool, usize) {
         let (tp, td) = (self.options.tol_pos, self.options.tol_dir);
         let start = x.to_vec();
         let mut best = x.to_vec();
@@ -1311,10 +1450,13 @@ impl<'a> Tracker<'a> {
                     SolverCoordinates::Equivalent => self.arm.equivalent_into(&self.theta, x),
                 }
             }
-            let (n, converged) = self.approach_unchecked(x, target);
+            let (n, converged) = self.approach_unchecked(x, target, budget);
             total += n;
             if converged && x.iter().all(|v| v.is_finite()) {
                 return (total, true, attempt);
+            }
+            if budget.expired.is_some() {
+                return (total, false, attempt);
             }
             if x.iter().all(|v| v.is_finite()) {
                 let e = self.evaluate(x, target);
@@ -1333,8 +1475,9 @@ impl<'a> Tracker<'a> {
         (total, false, attempts - 1)
     }
 
-    /// Tracks `nodes` (see [`track`]).
+    /// Tracks `nodes` (see [`track`]), within [`TrackOptions::time_limit`].
     pub fn track(&mut self, nodes: &[Node]) -> Result<TrackResult> {
+        let mut budget = Budget::new(self.options.time_limit);
         let nodes = check_nodes(nodes)?;
         let opts = self.options.clone();
         let arm = self.arm;
@@ -1358,7 +1501,11 @@ impl<'a> Tracker<'a> {
         // the approach is the paper's (objectives off, obstacle constraints on)
         self.null_scale = 0.0;
         let (approach_iterations, approach_converged, approach_restarts) =
-            self.approach_with_restarts(&mut x, &nodes[0]);
+            self.approach_with_restarts(&mut x, &nodes[0], &mut budget);
+        if budget.check() {
+            self.null_scale = 1.0;
+            return Err(budget.error(0, nodes.len()));
+        }
         last_good.copy_from_slice(&x);
         let mut total = approach_iterations;
         let mut approach_note = if approach_converged {
@@ -1386,6 +1533,10 @@ impl<'a> Tracker<'a> {
             let mut iterations = 0;
             let objective_steps = (OBJECTIVE_FRACTION * steps as f64).ceil() as usize;
             for k in 0..steps {
+                if budget.step() {
+                    self.null_scale = 1.0;
+                    return Err(budget.error(i, nodes.len()));
+                }
                 self.null_scale = if k < objective_steps { 1.0 } else { 0.0 };
                 let e = self.evaluate(&x, target);
                 if opts.stop_at_tolerance
@@ -1541,6 +1692,10 @@ impl<'a> Tracker<'a> {
                 objectives: objective_values,
                 clearance,
             });
+            if i + 1 < nodes.len() && budget.check() {
+                self.null_scale = 1.0;
+                return Err(budget.error(i + 1, nodes.len()));
+            }
         }
         let limit_violations = results.iter().filter(|r| !r.within_limits).count();
         let min_clearance = results
@@ -2114,10 +2269,11 @@ fn check_nodes(nodes: &[Node]) -> Result<Vec<Node>> {
 /// the tolerance, [`TrackOptions::stop_at_tolerance`]), then the full-chain
 /// check of the node.
 ///
-/// Returns `Err` only for invalid input (options, nodes). A node that is not
-/// reached, lies out of reach, or has a real joint outside eq. 28 is listed in
-/// [`TrackResult::failures`] and makes [`TrackResult::ok`] false; every loop is
-/// bounded.
+/// Returns `Err` for invalid input (options, nodes) and, with
+/// [`TrackOptions::time_limit`], for a run that exceeds its wall-clock budget
+/// ([`Error::TimeLimit`]). A node that is not reached, lies out of reach, or
+/// has a real joint outside eq. 28 is listed in [`TrackResult::failures`] and
+/// makes [`TrackResult::ok`] false; every loop is bounded.
 pub fn track(arm: &Arm, nodes: &[Node], options: &TrackOptions) -> Result<TrackResult> {
     Tracker::new(arm, options.clone())?.track(nodes)
 }

@@ -2,59 +2,16 @@
 //! full chain), both Jacobians, the mapping, one tracking step, and the step
 //! loops of the approach and of the tracking of a node.
 //!
-//! A counting global allocator, in its own test binary so that it affects no
-//! other test. It counts per thread, so tests running in parallel do not see
-//! each other's allocations.
-#![allow(
-    unsafe_code,
-    clippy::unwrap_used,
-    clippy::type_complexity,
-    missing_docs
-)]
+//! With the counting global allocator of `common/counting.rs`, in its own
+//! test binary so that it affects no other test.
+#![allow(clippy::unwrap_used, clippy::type_complexity, missing_docs)]
 
 use hyperarm::{paper_arc, Arm, TrackOptions, Tracker};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::hint::black_box;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by `f` on this thread.
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+#[path = "common/counting.rs"]
+mod counting;
+use counting::allocations;
 
 /// Keeps `t` alive as far as the optimiser can tell, then drops it.
 fn sink<T>(t: T) {
@@ -155,15 +112,17 @@ fn one_tracking_step_does_not_allocate() {
 }
 
 /// `Tracker::track` allocates for its results (per call and per node), not
-/// per step: doubling the steps per node leaves the count unchanged.
+/// per step: doubling the steps per node leaves the count unchanged, and so
+/// does a wall-clock budget (its clock is read without allocating).
 #[test]
 fn the_tracking_loop_allocates_per_node_not_per_step() {
     let arm = Arm::paper();
     let nodes = &paper_arc()[..20];
-    let count = |node_time: f64| {
+    let count = |node_time: f64, time_limit: Option<f64>| {
         let options = TrackOptions {
             node_time,
             stop_at_tolerance: false,
+            time_limit,
             ..TrackOptions::default()
         };
         let mut tracker = Tracker::new(&arm, options).unwrap();
@@ -175,10 +134,17 @@ fn the_tracking_loop_allocates_per_node_not_per_step() {
         });
         (n, steps)
     };
-    let (a1, s1) = count(0.1);
-    let (a2, s2) = count(0.2);
+    let (a1, s1) = count(0.1, None);
+    let (a2, s2) = count(0.2, None);
     assert!(s2 >= s1 + 1900, "{s1} then {s2} steps");
     assert_eq!(a1, a2, "{a1} allocations for {s1} steps, {a2} for {s2}");
+    for node_time in [0.1, 0.2] {
+        let (a, s) = count(node_time, Some(1e6));
+        assert_eq!(
+            a, a1,
+            "with a time limit: {a} allocations for {s} steps, {a1} without"
+        );
+    }
     eprintln!(
         "track: {a1} allocations for {} nodes ({s1} steps) and for {s2} steps",
         nodes.len()

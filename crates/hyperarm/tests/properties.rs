@@ -734,9 +734,10 @@ fn track_options() -> impl Strategy<Value = TrackOptions> {
                 task,
                 solver,
                 limits,
+                // within the gain bound K dt < 2 (MAX_GAIN_STEP)
                 gains: Gains {
-                    position: gp,
-                    direction: gd,
+                    position: gp.min(1.9 / dt),
+                    direction: gd.min(1.9 / dt),
                 },
                 dt,
                 node_time: dt * steps as f64,
@@ -752,6 +753,7 @@ fn track_options() -> impl Strategy<Value = TrackOptions> {
                     restarts,
                 },
                 release_saturated: release,
+                time_limit: None,
             },
         )
 }

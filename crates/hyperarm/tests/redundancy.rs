@@ -4,7 +4,7 @@
 //! exported angles through the full chain with a distance computed here), the
 //! plain loop collides where the aware one does not, and a path through an
 //! obstacle fails clearly. A step allocates nothing.
-#![allow(unsafe_code, clippy::unwrap_used, missing_docs)]
+#![allow(clippy::unwrap_used, missing_docs)]
 
 use hyperarm::nalgebra::Vector3;
 use hyperarm::objectives::Objectives;
@@ -13,40 +13,9 @@ use hyperarm::{
     paper_arc, track, track_with, Arm, Avoidance, Obstacle, Redundancy, TrackOptions, TrackResult,
     Tracker,
 };
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "common/counting.rs"]
+mod counting;
 
 /// Every 5th node of the paper's arc (21 nodes, 5 deg apart).
 fn arc21() -> Vec<Node> {
@@ -377,13 +346,13 @@ fn a_step_with_objectives_and_obstacles_does_not_allocate() {
     let mut x = tr.initial_state();
     tr.approach(&mut x, &nodes[0]).unwrap();
     tr.set_motion_reference(&x).unwrap();
-    let before = ALLOCATIONS.with(Cell::get);
+    let before = counting::count();
     let mut last = f64::INFINITY;
     for node in &nodes[..2] {
         for _ in 0..60 {
             last = tr.step(&mut x, node).unwrap().pos_err;
         }
     }
-    assert_eq!(ALLOCATIONS.with(Cell::get), before, "a step allocated");
+    assert_eq!(counting::count(), before, "a step allocated");
     assert!(last < 1e-3, "{last}");
 }

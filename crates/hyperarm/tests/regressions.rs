@@ -142,16 +142,19 @@ fn cable_routing_refuses_absurd_radii() {
         .all(|v| v.is_finite()));
 }
 
-/// Found by the `tracking` fuzz target: a direction gain of 1.8e308 passes
-/// validation, the Euler step overflows, and the state is reset to the start,
-/// here the straight arm (no `start` given), which the limits of this arm
-/// exclude, so node 0 ends outside the limits. Reported, not fixed here (see
-/// docs/errors.md); what must hold: such a node is never reported as fine.
+/// Found by the `tracking` fuzz target: a direction gain of 1.8e308 passed
+/// validation, the Euler step overflowed, and the state was reset to the
+/// start, here the straight arm (no `start` given), which the limits of this
+/// arm exclude, so node 0 ended outside the limits. Fixed by the gain bound
+/// `K dt < 2` (the Euler step of eq. 19 diverges beyond): the fuzz input's
+/// options are now refused, naming the gain, its value and the bound. With
+/// gains within the bound the run still starts outside this arm's limits;
+/// what must hold: such a node is never reported as fine.
 #[test]
 fn tracking_breakdown_is_reported_not_silent() {
     use hyperarm::paths::Node;
     use hyperarm::tracking::{track, ApproachOptions, Gains, Limits, RateSolver, TrackOptions};
-    use hyperarm::{Arm, Frame, JointLimits, Segment};
+    use hyperarm::{Arm, Error, Frame, JointLimits, Segment};
     use nalgebra::Vector3;
     let arm = Arm::new(
         vec![Segment {
@@ -165,7 +168,7 @@ fn tracking_breakdown_is_reported_not_silent() {
         Frame::identity(),
     )
     .unwrap();
-    let opts = TrackOptions {
+    let fuzzed = TrackOptions {
         solver: RateSolver::PseudoInverse,
         limits: Limits::Exact,
         gains: Gains {
@@ -189,6 +192,37 @@ fn tracking_breakdown_is_reported_not_silent() {
         position: Vector3::new(1.252237370242215, 1.2725882957556205, 1.2439866869430274),
         direction: Vector3::new(-1.0, -1.0, -1.0).normalize(),
     }];
+    // refused: first the position gain (K dt = 3.14), then the direction gain
+    let e = track(&arm, &nodes, &fuzzed).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter { field, .. } if field == "gains.position"),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("< 2 / dt = 0.6366"), "{e}");
+    let direction_only = TrackOptions {
+        gains: Gains {
+            position: 0.5,
+            direction: f64::MAX,
+        },
+        ..fuzzed.clone()
+    };
+    let e = track(&arm, &nodes, &direction_only)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("gains.direction must be finite, > 0 and < 2 / dt = 0.6366")
+            && e.ends_with("got 1.7976931348623157e308"),
+        "{e}"
+    );
+    // within the bound: tracked, and node 0 outside the limits is a failure
+    let opts = TrackOptions {
+        gains: Gains::uniform(0.5),
+        approach: ApproachOptions {
+            gains: Gains::uniform(0.5),
+            ..fuzzed.approach
+        },
+        ..fuzzed
+    };
     let r = track(&arm, &nodes, &opts).unwrap();
     assert!(!r.ok);
     for (i, n) in r.nodes.iter().enumerate() {

@@ -15,37 +15,10 @@ use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
-/// Counts the allocations of the current thread, to show that a step does
-/// not allocate.
-struct CountingAllocator;
-
-thread_local! {
-    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-
-// SAFETY: forwards every call to the system allocator unchanged; the counter
-// is a const-initialised thread-local Cell, which neither allocates nor drops.
-#[allow(unsafe_code)]
-unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { std::alloc::System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { std::alloc::System.realloc(ptr, layout, size) }
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: CountingAllocator = CountingAllocator;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
+// a step does not allocate: the counting allocator
+#[path = "common/counting.rs"]
+mod counting;
+use counting::count as allocations;
 
 /// The paper's claim (section V.B): 0.01 mm and 0.001 deg.
 const PAPER_POS: f64 = 1e-5;
@@ -837,6 +810,83 @@ fn option_validation_names_field_value_and_rule() {
         ),
         (
             TrackOptions {
+                gains: Gains::uniform(1.7e308),
+                ..d.clone()
+            },
+            "gains.position must be finite, > 0 and < 2 / dt = 2000 1/s, got 1.7e308",
+        ),
+        (
+            TrackOptions {
+                gains: Gains {
+                    position: 100.0,
+                    direction: 2000.0,
+                },
+                ..d.clone()
+            },
+            "gains.direction must be finite, > 0 and < 2 / dt = 2000 1/s, got 2000",
+        ),
+        (
+            TrackOptions {
+                gains: Gains::uniform(50.0),
+                dt: 0.05,
+                node_time: 0.1,
+                ..d.clone()
+            },
+            "gains.position must be finite, > 0 and < 2 / dt = 40 1/s, got 50",
+        ),
+        (
+            TrackOptions {
+                approach: ApproachOptions {
+                    gains: Gains::uniform(200.0),
+                    ..d.approach
+                },
+                ..d.clone()
+            },
+            "approach.gains.position must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 200",
+        ),
+        (
+            TrackOptions {
+                approach: ApproachOptions {
+                    gains: Gains {
+                        position: 5.0,
+                        direction: f64::MAX,
+                    },
+                    ..d.approach
+                },
+                ..d.clone()
+            },
+            "approach.gains.direction must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 1.7976931348623157e308",
+        ),
+        (
+            TrackOptions {
+                time_limit: Some(0.0),
+                ..d.clone()
+            },
+            "time_limit must be finite and > 0 s, got 0",
+        ),
+        (
+            TrackOptions {
+                time_limit: Some(-1.0),
+                ..d.clone()
+            },
+            "time_limit must be finite and > 0 s, got -1",
+        ),
+        (
+            TrackOptions {
+                time_limit: Some(f64::NAN),
+                ..d.clone()
+            },
+            "time_limit must be finite and > 0 s, got NaN",
+        ),
+        (
+            TrackOptions {
+                time_limit: Some(f64::INFINITY),
+                ..d.clone()
+            },
+            "time_limit must be finite and > 0 s, got inf",
+        ),
+        (
+            TrackOptions {
                 tol_pos: 0.0,
                 ..d.clone()
             },
@@ -953,6 +1003,58 @@ fn option_validation_names_field_value_and_rule() {
     let mut tr = Tracker::new(&arm, d).unwrap();
     let e = err_text(tr.step(&mut [0.0; 9], &nodes[0]));
     assert!(e.contains("state: expected 10 values"), "{e}");
+}
+
+#[test]
+fn a_time_limit_stops_the_run_with_a_typed_error() {
+    let arm = Arm::paper();
+    let nodes = paper_arc();
+    let tiny = TrackOptions {
+        time_limit: Some(1e-9),
+        ..Default::default()
+    };
+    // the clock is read after the first 64 steps of the approach (284 steps
+    // from the straight arm), long after 1 ns
+    match track(&arm, &nodes, &tiny) {
+        Err(Error::TimeLimit {
+            field,
+            limit,
+            elapsed,
+            nodes_done,
+            nodes: total,
+        }) => {
+            assert_eq!(field, "time_limit");
+            assert_eq!(limit, 1e-9);
+            assert!(elapsed > limit, "{elapsed}");
+            assert_eq!((nodes_done, total), (0, 101));
+        }
+        other => panic!("expected Error::TimeLimit, got {other:?}"),
+    }
+    let e = err_text(track(&arm, &nodes, &tiny));
+    assert!(
+        e.starts_with("time_limit exceeded: ")
+            && e.ends_with(" s elapsed > time_limit = 0.000000001 s, after 0 of 101 nodes"),
+        "{e}"
+    );
+    // the same from a Tracker, which stays usable
+    let mut tr = Tracker::new(&arm, tiny).unwrap();
+    assert!(matches!(
+        tr.track(&nodes[..2]),
+        Err(Error::TimeLimit { nodes: 2, .. })
+    ));
+    let mut x = tr.initial_state();
+    tr.approach(&mut x, &nodes[0]).unwrap();
+    // no limit and a generous one give the result of the run without it
+    let few = &nodes[..12];
+    let plain = track(&arm, few, &TrackOptions::default()).unwrap();
+    assert!(plain.ok);
+    for limit in [None, Some(1e6), Some(f64::MAX)] {
+        let opts = TrackOptions {
+            time_limit: limit,
+            ..Default::default()
+        };
+        assert_eq!(track(&arm, few, &opts).unwrap(), plain, "{limit:?}");
+    }
 }
 
 #[test]
