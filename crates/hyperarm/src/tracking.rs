@@ -1744,6 +1744,16 @@ pub const MAX_NULL_STEP: f64 = 0.01;
 /// kept). The paper's loop has no such cap.
 pub const MAX_JOINT_STEP: f64 = 0.05;
 
+/// With obstacles, how often the rates of a step that would end a
+/// link-obstacle pair closer than `clearance` (or closer than it was, for a
+/// pair already that close) are solved again with the second-order loss of
+/// the distance added to the constraints.
+pub const MAX_CORRECTIONS: usize = 3;
+
+/// With obstacles, how often such a step is then halved before it is
+/// dropped.
+pub const MAX_STEP_HALVINGS: usize = 16;
+
 /// The objectives act during the first `OBJECTIVE_FRACTION` of each node's
 /// Euler steps in [`Tracker::track`]; the rest of the node's steps track the
 /// task alone, so that the task error the null-space motion leaves (second
@@ -1816,6 +1826,12 @@ struct RedState {
     row: Vec<f64>,
     /// Rates of the joints taken out of the solve (saturated).
     fixed: Vec<f64>,
+    /// The rates of the full solve while those of the constraints alone are
+    /// found, and the configuration a step would reach.
+    full: Vec<f64>,
+    trial: Vec<[f64; 2]>,
+    /// The distance each candidate would reach in the trial step.
+    cand_new: Vec<f64>,
     /// A ball around each obstacle, to skip the pairs that are far apart.
     bounds: Vec<(Vector3<f64>, f64)>,
     /// The closest pair and the number of active constraints of the last step.
@@ -1855,6 +1871,9 @@ impl RedState {
             rate_c: vec![0.0; dof],
             row: vec![0.0; dof],
             fixed: vec![0.0; dof],
+            full: vec![0.0; dof],
+            trial: vec![[0.0; 2]; arm.segments().len()],
+            cand_new: vec![0.0; pairs],
             bounds: spec.obstacles.iter().map(|o| o.bounding_sphere()).collect(),
             closest: None,
             last_active: 0,
@@ -1960,6 +1979,138 @@ impl RedState {
     }
 }
 
+impl RedState {
+    /// By how much `rate` falls short of candidate `c`: `b_c - g_c . rate`
+    /// (> 0: violated), and what is let pass: round-off, and as much as
+    /// would move the damper's target by a thousandth of the margin.
+    fn shortfall_tol(&self, c: usize, rate: &[f64]) -> (f64, f64) {
+        let dof = rate.len();
+        let g = &self.cand_g[c * dof..(c + 1) * dof];
+        let (mut gd, mut size) = (0.0, 0.0);
+        for (a, r) in g.iter().zip(rate) {
+            gd += a * r;
+            size += (a * r).abs();
+        }
+        let b = self.cand_b[c];
+        let av = &self.spec.avoidance;
+        (b - gd, 1e-9 * (b.abs() + size) + 1e-3 * av.gain * av.margin)
+    }
+
+    fn shortfall(&self, c: usize, rate: &[f64]) -> f64 {
+        self.shortfall_tol(c, rate).0
+    }
+
+    /// With obstacles, the factor (<= 1) that scales `rate` so that no
+    /// joint moves more than [`MAX_JOINT_STEP`] in a step of `dt` (the task
+    /// solved in the null space of the constraints can be near-singular,
+    /// where the damped least squares rates become large), and no point of
+    /// the arm more than half the activation distance (so that no link
+    /// crosses the band where the constraints act in one step); 1 without.
+    fn step_scale(&self, rate: &[f64], dt: f64) -> f64 {
+        let mut k = 1.0;
+        if !self.spec.obstacles.is_empty() {
+            let top = rate.iter().fold(0.0f64, |m, r| m.max(r.abs())) * dt;
+            if top > MAX_JOINT_STEP {
+                k = MAX_JOINT_STEP / top;
+            }
+            let reach = self.geom.max_point_speed(rate) * dt * k;
+            let band = 0.5 * self.spec.avoidance.activation;
+            if reach > band {
+                k *= band / reach;
+            }
+        }
+        k
+    }
+
+    /// Whether `rate` violates a candidate constraint beyond round-off.
+    fn violates(&self, rate: &[f64]) -> bool {
+        (0..self.ncand).any(|c| {
+            let (v, tol) = self.shortfall_tol(c, rate);
+            v > tol
+        })
+    }
+
+    /// The largest `s` in [0, 1] for which `rate + s (full - rate)` meets
+    /// every candidate constraint that `rate` meets, and falls short of the
+    /// others by no more than `rate` does.
+    fn blend_factor(&self, rate: &[f64]) -> f64 {
+        let mut s = 1.0f64;
+        for c in 0..self.ncand {
+            let (a, tol) = self.shortfall_tol(c, rate);
+            let (f, _) = self.shortfall_tol(c, &self.full);
+            // shortfalls: -a at s = 0, -f at s = 1 (as excesses a, f below)
+            let (a, f) = (-a, -f);
+            let lo = a.min(0.0) - tol;
+            if f < lo {
+                s = s.min((a - lo) / (a - f));
+            }
+        }
+        s.clamp(0.0, 1.0)
+    }
+
+    /// Whether the configuration in `trial` keeps every link-obstacle pair
+    /// at least `clearance` apart, or, for a pair that was closer at the
+    /// start of the step (a candidate), no closer than then. The new
+    /// distances of the candidates that fail go to `cand_new` (others: inf).
+    fn keeps_clearance(&mut self, arm: &Arm) -> bool {
+        let av = self.spec.avoidance;
+        self.geom.update(arm, &self.trial);
+        let mut ok = true;
+        // the candidates are in link-major order, as the pairs below
+        let mut next = 0;
+        for k in 0..self.geom.links() {
+            let (p0, p1) = self.geom.link(k);
+            let (mid, half) = ((p0 + p1) * 0.5, 0.5 * (p1 - p0).norm());
+            for (j, o) in self.spec.obstacles.iter().enumerate() {
+                let mut need = av.clearance;
+                let mut slot = None;
+                if next < self.ncand && self.cand[next].link == k && self.cand[next].obstacle == j {
+                    need = need.min(self.cand[next].distance);
+                    self.cand_new[next] = f64::INFINITY;
+                    slot = Some(next);
+                    next += 1;
+                }
+                let need = need - 1e-12;
+                let (bc, br) = self.bounds[j];
+                if (mid - bc).norm() - half - br - av.link_radius >= need {
+                    continue;
+                }
+                let d = self.geom.contact(k, o, av.link_radius).distance;
+                if d < need {
+                    ok = false;
+                    if let Some(c) = slot {
+                        self.cand_new[c] = d;
+                    }
+                }
+            }
+        }
+        ok
+    }
+
+    /// After a step of `h * rate` that failed [`RedState::keeps_clearance`]:
+    /// every failing candidate asks in addition for what the curvature of
+    /// the distance lost over the step (its linear prediction minus the
+    /// distance reached, per second). Whether any did.
+    fn correct(&mut self, rate: &[f64], h: f64) -> bool {
+        let dof = rate.len();
+        let mut any = false;
+        for c in 0..self.ncand {
+            let d_new = self.cand_new[c];
+            if !d_new.is_finite() {
+                continue;
+            }
+            let g = &self.cand_g[c * dof..(c + 1) * dof];
+            let gd: f64 = g.iter().zip(rate).map(|(a, r)| a * r).sum();
+            let lost = self.cand[c].distance + h * gd - d_new;
+            if lost > 0.0 {
+                self.cand_b[c] += lost / h;
+                any = true;
+            }
+        }
+        any
+    }
+}
+
 /// `z -= (J_f)^+ J_f z` for the task columns `tcols` (first `$m` rows,
 /// columns with `free[k] == false` left out, their `z` set to 0): the exact
 /// projection of `z` onto the null space of the task, by the
@@ -2022,15 +2173,115 @@ impl Tracker<'_> {
         let Some(mut red) = self.red.take() else {
             return;
         };
-        let dof = x.len();
         red.objective_rates(self.arm, &self.theta, phase.dt, self.null_scale);
         red.collect_constraints(self.arm, &self.theta);
+        let mut k = self.redundant_rates(x, &e, phase, &mut red);
+        if red.last_active > 0 {
+            red.blocked_steps += 1;
+            if let Some(c) = red.closest {
+                if red.blocked_closest.is_none_or(|b| c.distance < b.distance) {
+                    red.blocked_closest = Some(c);
+                }
+            }
+        }
+        if !red.spec.obstacles.is_empty() {
+            // the constraints are linear, the distances are not: the step
+            // (after the clamp of the limits) is measured; where it would end
+            // a pair closer than the clearance (or than it was, for a pair
+            // already closer) the constraints ask in addition for what the
+            // curvature lost (a second-order correction) and the rates are
+            // solved again, then the step is halved; no step at all if none
+            // is accepted
+            let (mut corrections, mut halvings) = (0, 0);
+            loop {
+                for ((t, xk), r) in red
+                    .trial
+                    .as_flattened_mut()
+                    .iter_mut()
+                    .zip(x.iter())
+                    .zip(&self.rate)
+                {
+                    *t = xk + k * r * phase.dt;
+                }
+                self.apply_limits(red.trial.as_flattened_mut());
+                if red.keeps_clearance(self.arm) {
+                    x.copy_from_slice(red.trial.as_flattened());
+                    self.red = Some(red);
+                    return;
+                }
+                if corrections < MAX_CORRECTIONS && k > 0.0 && red.correct(&self.rate, k * phase.dt)
+                {
+                    corrections += 1;
+                    k = self.redundant_rates(x, &e, phase, &mut red);
+                } else if halvings < MAX_STEP_HALVINGS {
+                    halvings += 1;
+                    k *= 0.5;
+                } else {
+                    k = 0.0;
+                    break;
+                }
+            }
+        }
+        self.red = Some(red);
+        for (xk, r) in x.iter_mut().zip(&self.rate) {
+            *xk += k * r * phase.dt;
+        }
+        self.apply_limits(x);
+    }
+
+    /// The rates of a step with obstacles into `self.rate`, and the factor
+    /// (<= 1, [`RedState::step_scale`]) the step is scaled by.
+    fn redundant_rates(
+        &mut self,
+        x: &[f64],
+        e: &[f64; 6],
+        phase: &Phase,
+        red: &mut RedState,
+    ) -> f64 {
+        self.constrained_rates(x, e, phase, red, true);
+        // a step that will be scaled down is scaled in the task first and
+        // solved again: the joints saturate, and the constraints are met,
+        // at the step actually taken
+        let k = red.step_scale(&self.rate, phase.dt);
+        if k < 1.0 {
+            let ek = e.map(|v| v * k);
+            self.constrained_rates(x, &ek, phase, red, true);
+        }
+        red.last_active = red.active.len();
+        if red.violates(&self.rate) {
+            // the saturated joints left too few free ones for the
+            // constraints (or a dependent active row was dropped): blend
+            // towards the rates of the constraints alone, as far as every
+            // candidate holds (task scaling)
+            red.full.copy_from_slice(&self.rate);
+            self.constrained_rates(x, e, phase, red, false);
+            let s = red.blend_factor(&self.rate);
+            for (r, f) in self.rate.iter_mut().zip(&red.full) {
+                *r += s * (f - *r);
+            }
+        }
+        red.step_scale(&self.rate, phase.dt)
+    }
+
+    /// The active-set loop: the prioritised rates into `self.rate`, with
+    /// the joints that would cross a limit in this step saturated and the
+    /// violated candidate constraints added one at a time. Without `task`,
+    /// the rates of the constraints (and the saturated joints) alone.
+    fn constrained_rates(
+        &mut self,
+        x: &[f64],
+        e: &[f64; 6],
+        phase: &Phase,
+        red: &mut RedState,
+        task: bool,
+    ) {
+        let dof = x.len();
         self.free.fill(true);
         red.fixed.fill(0.0);
         red.active.clear();
         let passes = 2 * dof + 2;
         for _ in 0..passes {
-            self.solve_prioritised(&e, &phase.solver, &mut red);
+            self.solve_prioritised(e, &phase.solver, red, task);
             let mut changed = false;
             if self.saturable {
                 // saturation in the null space: a joint whose rate would take
@@ -2060,11 +2311,8 @@ impl Tracker<'_> {
                     if red.active.contains(&c) {
                         continue;
                     }
-                    let g = &red.cand_g[c * dof..(c + 1) * dof];
-                    let gd: f64 = g.iter().zip(&self.rate).map(|(a, b)| a * b).sum();
-                    let b = red.cand_b[c];
-                    let v = b - gd;
-                    if v > 1e-12 * (1.0 + b.abs()) && v > worst_v {
+                    let v = red.shortfall(c, &self.rate);
+                    if v > 1e-12 * (1.0 + red.cand_b[c].abs()) && v > worst_v {
                         worst_v = v;
                         worst = Some(c);
                     }
@@ -2078,42 +2326,17 @@ impl Tracker<'_> {
                 break;
             }
         }
-        red.last_active = red.active.len();
-        if red.last_active > 0 {
-            red.blocked_steps += 1;
-            if let Some(c) = red.closest {
-                if red.blocked_closest.is_none_or(|b| c.distance < b.distance) {
-                    red.blocked_closest = Some(c);
-                }
-            }
-        }
-        // with obstacles: no joint moves more than MAX_JOINT_STEP in one step
-        // (the task solved in the null space of the constraints can be
-        // near-singular, where the damped least squares rates become large),
-        // and no point of the arm more than half the activation distance, so
-        // that no link crosses the band where the constraints act in one step
-        let mut k = 1.0;
-        if !red.spec.obstacles.is_empty() {
-            let top = self.rate.iter().fold(0.0f64, |m, r| m.max(r.abs())) * phase.dt;
-            if top > MAX_JOINT_STEP {
-                k = MAX_JOINT_STEP / top;
-            }
-            let reach = red.geom.max_point_speed(&self.rate) * phase.dt * k;
-            let band = 0.5 * red.spec.avoidance.activation;
-            if reach > band {
-                k *= band / reach;
-            }
-        }
-        self.red = Some(red);
-        for (xk, r) in x.iter_mut().zip(&self.rate) {
-            *xk += k * r * phase.dt;
-        }
-        self.apply_limits(x);
     }
 
     /// The prioritised rates for the current free set and active constraints
     /// into `self.rate`.
-    fn solve_prioritised(&mut self, e: &[f64; 6], solver: &RateSolver, red: &mut RedState) {
+    fn solve_prioritised(
+        &mut self,
+        e: &[f64; 6],
+        solver: &RateSolver,
+        red: &mut RedState,
+        task: bool,
+    ) {
         let dof = self.rate.len();
         // (1) orthonormal basis of the active rows (free columns), and the
         // least-norm rates that meet them: g_i . rate_c = b_i
@@ -2191,11 +2414,12 @@ impl Tracker<'_> {
             }
         }
         match self.options.task {
+            _ if !task => self.rate.fill(0.0),
             Task::Pointing => solve_rates5(&self.pcols, &self.free, &e2, solver, &mut self.rate),
             Task::Full => solve_rates6(&self.pcols, &self.free, &e2, solver, &mut self.rate),
         }
         // (3) the objectives in the null space of both
-        if red.objectives_on && self.null_scale != 0.0 {
+        if task && red.objectives_on && self.null_scale != 0.0 {
             red.row.copy_from_slice(&red.z);
             for b in red.basis[..rank * dof].chunks_exact(dof) {
                 let d: f64 = b

@@ -332,10 +332,68 @@ fn a_path_through_an_obstacle_fails_with_the_link_and_the_obstacle() {
     }
 }
 
+/// The path of the test above with the ball moved or resized by round-off
+/// sized amounts (and a few larger changes): the run depends on the last
+/// bits, the clearance at the nodes must not.
+#[test]
+fn the_clearance_holds_at_every_node_whatever_the_round_off() {
+    let arm = Arm::paper();
+    let nodes: Vec<Node> = paper_arc().into_iter().step_by(10).take(6).collect();
+    let c = nodes[3].position;
+    let mut cases: Vec<(Vector3<f64>, f64)> =
+        (0..=20).map(|k| (c, 0.05 + 1e-7 * k as f64)).collect();
+    for d in [
+        [1e-7, 0.0, 0.0],
+        [0.0, 1e-7, 0.0],
+        [0.0, 0.0, 1e-7],
+        [-1e-6, 2e-6, 0.0],
+        [1e-4, 0.0, -1e-4],
+        [0.0, 0.0, 0.01],
+    ] {
+        cases.push((c + Vector3::from(d), 0.05));
+    }
+    cases.push((c, 0.06));
+    for (center, radius) in cases {
+        let red = Redundancy {
+            obstacles: vec![
+                Obstacle::sphere([3.0, 3.0, 3.0], 0.1),
+                Obstacle::Sphere { center, radius },
+            ],
+            avoidance: Avoidance {
+                link_radius: 0.02,
+                clearance: 0.01,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let r = track_with(&arm, &nodes, &TrackOptions::default(), &red).unwrap();
+        assert!(
+            r.failures
+                .iter()
+                .any(|f| f.node == 3 && f.contact.is_some()),
+            "{center:?} {radius}: node 3 fails"
+        );
+        for (i, n) in r.nodes.iter().enumerate() {
+            let d = n.clearance.unwrap().distance;
+            assert!(d >= 0.01 - 1e-9, "{center:?} {radius}: node {i} at {d}");
+        }
+        assert!(
+            r.failures.iter().all(|f| !f.reason.contains("contact")),
+            "{center:?} {radius}: {:?}",
+            r.failures
+        );
+    }
+}
+
 #[test]
 fn a_step_with_objectives_and_obstacles_does_not_allocate() {
     let arm = Arm::paper();
     let (nodes, mut red) = slot();
+    // start at node 0 as the run of the slot reaches it: from the straight
+    // arm alone the approach stops at the wall above the slot (a local
+    // minimum; the clearance is kept at every step)
+    let start = track_with(&arm, &nodes[..1], &TrackOptions::default(), &red).unwrap();
+    assert!(start.ok, "{:?}", start.failures);
     red.objectives = Objectives {
         joint_limits: 1.0,
         posture: Some((1.0, vec![[0.0; 2]; 5])),
@@ -343,8 +401,7 @@ fn a_step_with_objectives_and_obstacles_does_not_allocate() {
         motion: 1.0,
     };
     let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), red).unwrap();
-    let mut x = tr.initial_state();
-    tr.approach(&mut x, &nodes[0]).unwrap();
+    let mut x = start.nodes[0].theta.as_flattened().to_vec();
     tr.set_motion_reference(&x).unwrap();
     let before = counting::count();
     let mut last = f64::INFINITY;
