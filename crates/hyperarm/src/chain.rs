@@ -356,6 +356,13 @@ impl Arm {
     /// joint) and their moments 2-D cross products; the sums go to the world
     /// once per segment.
     pub fn joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) {
+        self.fk_joint_jacobian_into(theta, cols);
+    }
+
+    /// [`Arm::fk_joints_unchecked`] and [`Arm::joint_jacobian_into`] in the
+    /// one walk they share: returns the real arm's end frame and writes the
+    /// 2N columns.
+    pub fn fk_joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
         let mut r = Cols::of(&self.base().rotation);
         let mut p = self.base().translation;
         for (i, (seg, t)) in self.segments().iter().zip(theta).enumerate() {
@@ -446,6 +453,7 @@ impl Arm {
             col[1] += v[1];
             col[2] += v[2];
         }
+        Frame::new(r.matrix(), pe)
     }
 }
 

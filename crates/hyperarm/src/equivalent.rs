@@ -241,6 +241,12 @@ impl Arm {
     /// with `w` its angular part, so `c` is stored on the way out and `w x p_E`
     /// added once the end point is known.
     pub fn jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) {
+        self.fk_jacobian_into(q, cols);
+    }
+
+    /// [`Arm::fk_unchecked`] and [`Arm::jacobian_into`] in the one pass they
+    /// share (eqs. 6-12): returns the end frame and writes the 2N columns.
+    pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = *self.base();
         for (i, (seg, qi)) in self.segments().iter().zip(q.chunks_exact(2)).enumerate() {
             let (sb, cb) = sin_cos(qi[0]);
@@ -265,5 +271,6 @@ impl Arm {
             col[1] += v[1];
             col[2] += v[2];
         }
+        f
     }
 }

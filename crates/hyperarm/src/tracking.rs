@@ -13,8 +13,13 @@
 //! The solver's coordinates `x` are either the paper's `(beta_i, alpha_i)`
 //! ([`SolverCoordinates::Equivalent`], Jacobian of eqs. 7-12) or the real
 //! arm's active angles `(theta_i1, theta_i2)` ([`SolverCoordinates::Joint`],
-//! the chain-rule Jacobian, regular at the straight pose); both use the
-//! closed-form equivalent forward model. After every node the active angles
+//! the chain-rule Jacobian, regular at the straight pose). The end frame and
+//! the Jacobian come from one pass: eqs. 6-12 in closed form for the
+//! equivalent coordinates; for the active angles the walk of
+//! [`Arm::fk_joint_jacobian_into`], which turns every joint pair as
+//! `Rz(beta') Rx(2 alpha) Rz(-beta')` (eqs. 22-23, no inverse trigonometric
+//! call) and whose end position and end axis are those of the equivalent arm.
+//! After every node the active angles
 //! are run through the full 2 * sum(n_i)-axis chain ([`Arm::fk_joints`]) and
 //! only that measurement decides whether the node was reached.
 //!
@@ -93,9 +98,8 @@ pub const LIMIT_TOLERANCE: f64 = 1e-12;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverCoordinates {
     /// The real arm's active angles `theta = (theta_i1, theta_i2)`, N pairs
-    /// stored flat. Forward model: the closed-form equivalent arm of
-    /// `Arm::equivalent(theta)`; Jacobian: [`Arm::joint_jacobian`] (chain
-    /// rule). Regular at the straight pose, so the approach from the straight
+    /// stored flat. End frame and Jacobian ([`Arm::joint_jacobian`], chain
+    /// rule) from one walk, [`Arm::fk_joint_jacobian_into`]. Regular at the straight pose, so the approach from the straight
     /// arm converges (NOTES.md section 6). The default.
     #[default]
     Joint,
@@ -629,6 +633,64 @@ impl TrackResult {
     }
 }
 
+/// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
+/// (first `M` entries of each).
+#[inline(always)]
+fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
+    let mut a = [[0.0; M]; M];
+    for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
+        for r in 0..M {
+            for c in 0..=r {
+                a[r][c] += t[r] * t[c];
+            }
+        }
+    }
+    a
+}
+
+/// Solves `(A + d2 I) y = e` by Cholesky, `A` given by its lower triangle;
+/// `None` if `A + d2 I` is not numerically positive definite.
+#[inline(always)]
+fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
+    // L L^T = A + d2 I (by divisions, rounded as nalgebra's Cholesky)
+    let mut l = [[0.0; M]; M];
+    for j in 0..M {
+        let mut s = a[j][j] + d2;
+        for k in 0..j {
+            s -= l[j][k] * l[j][k];
+        }
+        if !(s > 0.0 && s.is_finite()) {
+            return None;
+        }
+        let d = s.sqrt();
+        l[j][j] = d;
+        for i in j + 1..M {
+            let mut v = a[i][j];
+            for k in 0..j {
+                v -= l[i][k] * l[j][k];
+            }
+            l[i][j] = v / d;
+        }
+    }
+    // L z = e, then L^T y = z
+    let mut y = [0.0; M];
+    for i in 0..M {
+        let mut v = e[i];
+        for k in 0..i {
+            v -= l[i][k] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    for i in (0..M).rev() {
+        let mut v = y[i];
+        for k in i + 1..M {
+            v -= l[k][i] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    Some(y)
+}
+
 /// Solves `(A + damping) y = e` for the task Jacobian columns `tcols` (first
 /// `$m` entries used, columns with `free[k] == false` left out) and writes the
 /// rates `rate_k = tcol_k . y` (0 for fixed columns).
@@ -641,19 +703,8 @@ macro_rules! solve_rates {
             solver: &RateSolver,
             rate: &mut [f64],
         ) {
-            let mut a = <$mat>::zeros();
-            for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
-                for r in 0..$m {
-                    for c in 0..=r {
-                        a[(r, c)] += t[r] * t[c];
-                    }
-                }
-            }
-            for r in 0..$m {
-                for c in 0..r {
-                    a[(c, r)] = a[(r, c)];
-                }
-            }
+            let g = gram::<$m>(tcols, free);
+            let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
             let rhs = <$vec>::from_fn(|r, _| e[r]);
             let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
                 // damping2 = Some((max_damping, threshold)): adaptive damping
@@ -687,12 +738,8 @@ macro_rules! solve_rates {
             let y = match *solver {
                 RateSolver::PseudoInverse => eig_solve(a, None),
                 RateSolver::DampedLeastSquares { damping } => {
-                    let mut ad = a;
-                    for r in 0..$m {
-                        ad[(r, r)] += damping * damping;
-                    }
-                    match ad.cholesky() {
-                        Some(ch) => ch.solve(&rhs),
+                    match cholesky_solve::<$m>(&g, damping * damping, e) {
+                        Some(y) => <$vec>::from_fn(|r, _| y[r]),
                         None => eig_solve(a, None),
                     }
                 }
@@ -926,23 +973,21 @@ impl<'a> Tracker<'a> {
         }
     }
 
-    /// The closed-form equivalent end frame of a state (eq. 6); leaves the
-    /// active angles in `self.theta` for [`SolverCoordinates::Joint`].
-    fn forward(&mut self, x: &[f64]) -> Frame {
-        match self.options.coordinates {
+    /// Evaluates the model at `x` against `target`: the end frame and the
+    /// Jacobian in the solver's coordinates, in the one pass they share, kept
+    /// for [`Tracker::update`]. [`SolverCoordinates::Joint`]: the real arm's
+    /// walk of [`Arm::fk_joint_jacobian_into`] (its end position and end axis
+    /// are those of the equivalent arm, eqs. 22-23; the active angles stay in
+    /// `self.theta`); [`SolverCoordinates::Equivalent`]: eqs. 6-12,
+    /// [`Arm::fk_jacobian_into`].
+    fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
+        self.frame = match self.options.coordinates {
             SolverCoordinates::Joint => {
                 self.load_theta(x);
-                self.arm.equivalent_into(&self.theta, &mut self.q);
-                self.arm.fk_unchecked(&self.q)
+                self.arm.fk_joint_jacobian_into(&self.theta, &mut self.cols)
             }
-            SolverCoordinates::Equivalent => self.arm.fk_unchecked(x),
-        }
-    }
-
-    /// Evaluates the equivalent model at `x` against `target` and keeps the
-    /// frame for [`Tracker::update`].
-    fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
-        self.frame = self.forward(x);
+            SolverCoordinates::Equivalent => self.arm.fk_jacobian_into(x, &mut self.cols),
+        };
         StepErrors {
             pos_err: (target.position - self.frame.translation).norm(),
             dir_err: angle_between(&self.frame.z_axis(), &target.direction),
@@ -997,19 +1042,15 @@ impl<'a> Tracker<'a> {
             self.update_redundant(x, target, phase);
             return;
         }
-        let e = self.task_rows(x, target, phase);
+        let e = self.task_rows(target, phase);
         self.free.fill(true);
         self.update_plain(x, e, phase);
     }
 
-    /// The Jacobian in the solver's coordinates, the task columns and the
-    /// desired task velocity `K_p [dp; dO]` (eqs. 13-16), in the task's rows.
-    fn task_rows(&mut self, x: &[f64], target: &Node, phase: &Phase) -> [f64; 6] {
-        match self.options.coordinates {
-            // self.theta holds the active angles of x (set by forward)
-            SolverCoordinates::Joint => self.arm.joint_jacobian_into(&self.theta, &mut self.cols),
-            SolverCoordinates::Equivalent => self.arm.jacobian_into(x, &mut self.cols),
-        }
+    /// The task columns and the desired task velocity `K_p [dp; dO]` (eqs.
+    /// 13-16), in the task's rows, from the frame and Jacobian of the last
+    /// [`Tracker::evaluate`].
+    fn task_rows(&mut self, target: &Node, phase: &Phase) -> [f64; 6] {
         let a_e = self.frame.z_axis();
         let dp = (target.position - self.frame.translation) * phase.gains.position;
         let (d_o, _) = orientation_deviation(&a_e, &target.direction);
@@ -1863,7 +1904,7 @@ impl Tracker<'_> {
     /// limit that the rates drive further out are taken out of all three
     /// (as in the paper's loop), and the clamp of eq. 28 follows the step.
     fn update_redundant(&mut self, x: &mut [f64], target: &Node, phase: &Phase) {
-        let e = self.task_rows(x, target, phase);
+        let e = self.task_rows(target, phase);
         let Some(mut red) = self.red.take() else {
             return;
         };
