@@ -561,3 +561,35 @@ fn input_validation() {
         .to_string()
         .starts_with("theta[1][1] = 0.3 rad is outside the joint limit"));
 }
+
+/// The fused passes the tracking loop uses: `fk_jacobian_into` returns the
+/// frame of `fk` and the columns of `jacobian`; `fk_joint_jacobian_into` the
+/// frame of `fk_joints` and the columns of `joint_jacobian`; and the end
+/// position and end axis of that frame are those of the equivalent arm.
+#[test]
+fn fused_frame_and_jacobian_passes_equal_the_separate_ones() {
+    let mut rng = Rng(77);
+    for big_n in 1..=6 {
+        for n in 1..=9 {
+            let arm = uniform_arm(big_n, n, 0.07);
+            let amax = arm.segments()[0].limits.alpha_max_eq29();
+            for _ in 0..40 {
+                let q = random_q(&mut rng, big_n, amax);
+                let mut cols = vec![[0.0; 6]; 2 * big_n];
+                let f = arm.fk_jacobian_into(&q, &mut cols);
+                assert_eq!(f, arm.fk(&q).unwrap());
+                assert_eq!(cols, arm.jacobian(&q).unwrap());
+
+                let theta = random_theta(&mut rng, big_n, 15f64.to_radians());
+                let f = arm.fk_joint_jacobian_into(&theta, &mut cols);
+                let real = arm.fk_joints(&theta).unwrap();
+                assert!((f.rotation - real.rotation).abs().max() < 1e-12);
+                assert!((f.translation - real.translation).norm() < 1e-12);
+                assert_eq!(cols, arm.joint_jacobian(&theta).unwrap());
+                let eq = arm.fk(&arm.equivalent(&theta).unwrap()).unwrap();
+                assert!((f.translation - eq.translation).norm() < 1e-12);
+                assert!(angle_between(&f.z_axis(), &eq.z_axis()) < 1e-10);
+            }
+        }
+    }
+}
