@@ -476,31 +476,17 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
             for mimic, tag in ((True, "mimic"), (False, "full")):
                 pa = PinocchioArm(arm, mimic, folder)
                 what = f"Pinocchio, nq = {pa.nq}"
-                row(
-                    f"pin_{tag}_fk",
-                    f"{what}: FK + frame placement",
-                    "Python",
-                    time_python(pa.fk, n(30_000), repeats),
-                )
-                row(
-                    f"pin_{tag}_jacobian",
-                    f"{what}: computeFrameJacobian",
-                    "Python",
-                    time_python(pa.jacobian, n(30_000), repeats),
-                )
+                timed = [
+                    (f"pin_{tag}_fk", "FK + frame placement", pa.fk, 30_000),
+                    (f"pin_{tag}_jacobian", "computeFrameJacobian", pa.jacobian, 30_000),
+                ]
                 if mimic:
-                    row(
-                        "pin_step_dls",
-                        f"{what}: resolved-rate step + numpy DLS",
-                        "Python",
-                        time_python(pa.step(_dls), n(10_000), repeats),
-                    )
-                    row(
-                        "pin_step_pinv",
-                        f"{what}: resolved-rate step + numpy pinv",
-                        "Python",
-                        time_python(pa.step(_pinv), n(5_000), repeats),
-                    )
+                    timed += [
+                        ("pin_step_dls", "resolved-rate step + numpy DLS", pa.step(_dls), 10_000),
+                        ("pin_step_pinv", "resolved-rate step + numpy pinv", pa.step(_pinv), 5_000),
+                    ]
+                for key, label, fn, count in timed:
+                    row(key, f"{what}: {label}", "Python", time_python(fn, n(count), repeats))
     by = {r["key"]: r["ns"] for r in rows}
     # batches
     batches: dict[str, Any] = {}
