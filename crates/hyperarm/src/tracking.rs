@@ -656,8 +656,8 @@ fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> O
     let mut l = [[0.0; M]; M];
     for j in 0..M {
         let mut s = a[j][j] + d2;
-        for k in 0..j {
-            s -= l[j][k] * l[j][k];
+        for v in &l[j][..j] {
+            s -= v * v;
         }
         if !(s > 0.0 && s.is_finite()) {
             return None;
@@ -666,8 +666,8 @@ fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> O
         l[j][j] = d;
         for i in j + 1..M {
             let mut v = a[i][j];
-            for k in 0..j {
-                v -= l[i][k] * l[j][k];
+            for (x, y) in l[i][..j].iter().zip(&l[j][..j]) {
+                v -= x * y;
             }
             l[i][j] = v / d;
         }
@@ -691,11 +691,28 @@ fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> O
     Some(y)
 }
 
+/// `solve_gram5` / `solve_gram6`: the rates from `A`, the task columns, the
+/// free mask, the task velocity and the solver.
+type GramSolve<const M: usize> =
+    fn(&[[f64; M]; M], &[[f64; 6]], &[bool], &[f64; 6], &RateSolver, &mut [f64]);
+
+/// `A <- A - t t^T` for a task column `t` taken out of the solve (lower
+/// triangle).
+#[inline(always)]
+fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
+    for r in 0..M {
+        for c in 0..=r {
+            a[r][c] -= t[r] * t[c];
+        }
+    }
+}
+
 /// Solves `(A + damping) y = e` for the task Jacobian columns `tcols` (first
 /// `$m` entries used, columns with `free[k] == false` left out) and writes the
-/// rates `rate_k = tcol_k . y` (0 for fixed columns).
+/// rates `rate_k = tcol_k . y` (0 for fixed columns). `$gname` takes `A`
+/// ([`gram`] of the free columns) from the caller.
 macro_rules! solve_rates {
-    ($name:ident, $mat:ty, $vec:ty, $m:expr) => {
+    ($name:ident, $gname:ident, $mat:ty, $vec:ty, $m:expr) => {
         fn $name(
             tcols: &[[f64; 6]],
             free: &[bool],
@@ -703,7 +720,17 @@ macro_rules! solve_rates {
             solver: &RateSolver,
             rate: &mut [f64],
         ) {
-            let g = gram::<$m>(tcols, free);
+            $gname(&gram::<$m>(tcols, free), tcols, free, e, solver, rate)
+        }
+
+        fn $gname(
+            g: &[[f64; $m]; $m],
+            tcols: &[[f64; 6]],
+            free: &[bool],
+            e: &[f64; 6],
+            solver: &RateSolver,
+            rate: &mut [f64],
+        ) {
             let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
             let rhs = <$vec>::from_fn(|r, _| e[r]);
             let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
@@ -738,7 +765,7 @@ macro_rules! solve_rates {
             let y = match *solver {
                 RateSolver::PseudoInverse => eig_solve(a, None),
                 RateSolver::DampedLeastSquares { damping } => {
-                    match cholesky_solve::<$m>(&g, damping * damping, e) {
+                    match cholesky_solve::<$m>(g, damping * damping, e) {
                         Some(y) => <$vec>::from_fn(|r, _| y[r]),
                         None => eig_solve(a, None),
                     }
@@ -759,8 +786,8 @@ macro_rules! solve_rates {
     };
 }
 
-solve_rates!(solve_rates5, Matrix5<f64>, Vector5<f64>, 5);
-solve_rates!(solve_rates6, Matrix6<f64>, Vector6<f64>, 6);
+solve_rates!(solve_rates5, solve_gram5, Matrix5<f64>, Vector5<f64>, 5);
+solve_rates!(solve_rates6, solve_gram6, Matrix6<f64>, Vector6<f64>, 6);
 
 /// The resolved-rate loop with its buffers, for one arm and one set of
 /// options. Build it once; [`Tracker::step`] then runs without allocating.
@@ -1076,40 +1103,9 @@ impl<'a> Tracker<'a> {
     /// The rest of [`Tracker::update`] without secondary objectives or
     /// obstacles: the paper's loop.
     fn update_plain(&mut self, x: &mut [f64], e: [f64; 6], phase: &Phase) {
-        let passes = if self.saturable {
-            self.free.len() + 1
-        } else {
-            1
-        };
-        for _ in 0..passes {
-            match self.options.task {
-                Task::Pointing => {
-                    solve_rates5(&self.tcols, &self.free, &e, &phase.solver, &mut self.rate)
-                }
-                Task::Full => {
-                    solve_rates6(&self.tcols, &self.free, &e, &phase.solver, &mut self.rate)
-                }
-            }
-            if !self.saturable {
-                break;
-            }
-            let mut changed = false;
-            let bounds = self.lower.iter().zip(&self.upper);
-            for (((f, &r), &xk), (&lo, &hi)) in self
-                .free
-                .iter_mut()
-                .zip(&self.rate)
-                .zip(x.iter())
-                .zip(bounds)
-            {
-                if *f && ((xk >= hi && r > 0.0) || (xk <= lo && r < 0.0)) {
-                    *f = false;
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
+        match self.options.task {
+            Task::Pointing => self.solve_saturating::<5>(x, &e, phase, solve_gram5),
+            Task::Full => self.solve_saturating::<6>(x, &e, phase, solve_gram6),
         }
         if self.constrain {
             self.constrain_saturated(x, &e, &phase.solver);
@@ -1118,6 +1114,56 @@ impl<'a> Tracker<'a> {
             *xk += r * phase.dt;
         }
         self.apply_limits(x);
+    }
+
+    /// The rates of [`Tracker::update_plain`]: solved with every column, then,
+    /// while a coordinate at its limit is driven further out, re-solved
+    /// without it (its column's share taken out of `A`, not `A` rebuilt).
+    fn solve_saturating<const M: usize>(
+        &mut self,
+        x: &[f64],
+        e: &[f64; 6],
+        phase: &Phase,
+        solve: GramSolve<M>,
+    ) {
+        let mut a = gram::<M>(&self.tcols, &self.free);
+        let passes = if self.saturable {
+            self.free.len() + 1
+        } else {
+            1
+        };
+        for _ in 0..passes {
+            solve(
+                &a,
+                &self.tcols,
+                &self.free,
+                e,
+                &phase.solver,
+                &mut self.rate,
+            );
+            if !self.saturable {
+                break;
+            }
+            let mut changed = false;
+            let bounds = self.lower.iter().zip(&self.upper);
+            for ((((f, &r), &xk), (&lo, &hi)), t) in self
+                .free
+                .iter_mut()
+                .zip(&self.rate)
+                .zip(x.iter())
+                .zip(bounds)
+                .zip(&self.tcols)
+            {
+                if *f && ((xk >= hi && r > 0.0) || (xk <= lo && r < 0.0)) {
+                    *f = false;
+                    gram_remove(&mut a, t);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
     }
 
     /// Equivalent coordinates with exact limits: the real active angles are
