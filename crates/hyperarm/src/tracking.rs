@@ -73,7 +73,7 @@
 //! ```
 
 use crate::error::{check_finite, Error, Result};
-use crate::frame::{wrap_angle, Frame};
+use crate::frame::{atan2, wrap_angle, Frame};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
 use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
@@ -490,7 +490,7 @@ pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3
     let c = a_e.cross(a_t);
     let s = c.norm();
     let d = a_e.dot(a_t);
-    let phi = s.atan2(d);
+    let phi = atan2(s, d);
     if s > 1e-300 && s.is_finite() {
         (c * (phi / s), phi)
     } else if d < 0.0 {
@@ -502,7 +502,7 @@ pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3
 
 /// The angle between two unit vectors (rad), `atan2(|a x b|, a . b)`.
 pub fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.cross(b).norm().atan2(a.dot(b))
+    atan2(a.cross(b).norm(), a.dot(b))
 }
 
 /// Errors of the equivalent model at the start of a step.
