@@ -296,3 +296,42 @@ def test_examples_run(example, tmp_path):
         == 0
     )
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["ok"] is True
+
+
+def test_time_limit_exceeded_is_a_planning_failure_with_one_line(tmp_path, capsys):
+    out = tmp_path / "out"
+    rc = main(["track", "--time-limit", "1e-9", "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 3, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("hyperarm: error: time_limit exceeded: "), err
+    assert lines[0].endswith(
+        "> time_limit = 0.000000001 s, after 0 of 101 nodes "
+        "(raise --time-limit or solver.time_limit)"
+    ), err
+    assert not out.exists()
+
+
+def test_time_limit_default_and_task_file(tmp_path, capsys):
+    from hyperarm.commands.track import DEFAULT_TIME_LIMIT
+
+    assert DEFAULT_TIME_LIMIT == 600.0
+    assert main(["track", "--help"]) == 0
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "--time-limit SECONDS" in help_text and "default 600" in help_text
+    line = "--no-plots --quiet"
+    # the command line's default is recorded in summary.json ...
+    assert main(["track", *line.split(), "--out", str(tmp_path / "a")]) == 0
+    s = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert s["options"]["time_limit"] == 600.0
+    # ... a task file's solver.time_limit replaces it, --time-limit replaces both
+    task = tmp_path / "task.toml"
+    task.write_text("[solver]\ntime_limit = 30.0\n")
+    assert main(["track", *line.split(), "--config", str(task), "--out", str(tmp_path / "b")]) == 0
+    s = json.loads((tmp_path / "b" / "summary.json").read_text())
+    assert s["options"]["time_limit"] == 30.0
+    argv = [*line.split(), "--config", str(task), "--time-limit", "45"]
+    assert main(["track", *argv, "--out", str(tmp_path / "c")]) == 0
+    s = json.loads((tmp_path / "c" / "summary.json").read_text())
+    assert s["options"]["time_limit"] == 45.0

@@ -116,12 +116,47 @@ def test_bad_options():
         ({"start": np.full((5, 2), 0.5)}, "outside the joint limit"),
         ({"start": np.zeros((4, 2))}, "start: expected shape (5, 2)"),
         ({"bogus": 1}, "bogus is not a tracking option"),
+        ({"gain": 2000.0}, "gains.position must be finite, > 0 and < 2 / dt = 2000 1/s"),
+        ({"time_limit": 0.0}, "time_limit must be finite and > 0 s, got 0"),
     ]
     for opts, fragment in cases:
         with pytest.raises(ha.HyperarmError) as e:
             track(arm, p, **opts)
         assert fragment in str(e.value), (opts, str(e.value))
         assert isinstance(e.value, ValueError)
+
+
+def test_time_limit_error_class_and_message():
+    """A run over its wall-clock budget raises TimeLimitError: a PlanningError
+    (exit code 3 on the command line) and a builtin TimeoutError, whose
+    message names the option, the limit, the time spent and the nodes done."""
+    assert issubclass(ha.TimeLimitError, ha.PlanningError)
+    assert issubclass(ha.TimeLimitError, ha.HyperarmError)
+    assert issubclass(ha.TimeLimitError, TimeoutError)
+    assert not issubclass(ha.TimeLimitError, ValueError)
+    assert "TimeLimitError" in ha.__all__
+    with pytest.raises(TimeoutError) as e:
+        track(ha.Arm.paper(), paths.paper_arc(), time_limit=1e-9)
+    assert type(e.value) is ha.TimeLimitError
+    msg = str(e.value)
+    assert msg.startswith("time_limit exceeded: "), msg
+    # the approach (284 steps from the straight arm) is cut after 64 steps
+    assert msg.endswith(" s elapsed > time_limit = 0.000000001 s, after 0 of 101 nodes"), msg
+    elapsed = float(msg[len("time_limit exceeded: ") :].split(" s elapsed")[0])
+    assert elapsed > 1e-9
+
+
+def test_time_limit_none_or_generous_changes_nothing():
+    arm = ha.Arm.paper()
+    p = paths.line((0.6, -0.3, 1.9), (0.6, 0.3, 1.9), nodes=6, direction="tangent")
+    plain = track(arm, p)
+    assert plain.options["time_limit"] is None
+    for limit in (None, 1e6):
+        r = track(arm, p, time_limit=limit)
+        np.testing.assert_array_equal(r.theta, plain.theta)
+        np.testing.assert_array_equal(r.pos_err, plain.pos_err)
+        assert r.total_iterations == plain.total_iterations
+    assert track(arm, p, time_limit=1e6).options["time_limit"] == 1e6
 
 
 def test_paths():

@@ -82,6 +82,7 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "release_saturated": bool,
         "start": list,
         "approach": dict,
+        "time_limit": _NUM,
     },
     "solver.approach": {
         "gain": _NUM,
@@ -279,6 +280,7 @@ def _check_values(task: Task) -> None:
         "gain",
         "gain_position",
         "gain_direction",
+        "time_limit",
     ):
         if key in s and not s[key] > 0:
             raise _err(src, f"solver.{key}", f"must be > 0, got {s[key]}")

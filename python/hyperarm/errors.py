@@ -2,9 +2,10 @@
 
 Every error raised by hyperarm derives from :class:`HyperarmError`. Errors
 about the input also derive from :class:`ValueError` (or
-:class:`FileNotFoundError` for a missing file), so code that already catches
-those keeps working. Each class maps one-to-one to a variant of the Rust core's
-``Error`` enum, or to a check made by the Python layer.
+:class:`FileNotFoundError` for a missing file, :class:`TimeoutError` for a
+run over its time limit), so code that already catches those keeps working.
+Each class maps one-to-one to a variant of the Rust core's ``Error`` enum, or
+to a check made by the Python layer.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ __all__ = [
     "PlanningError",
     "UnreachableError",
     "NotConvergedError",
+    "TimeLimitError",
     "InternalError",
 ]
 
@@ -72,6 +74,11 @@ class UnreachableError(PlanningError):
 
 class NotConvergedError(PlanningError):
     """An iterative solver stopped before meeting its tolerance."""
+
+
+class TimeLimitError(PlanningError, TimeoutError):
+    """A tracking run exceeded its wall-clock budget (the ``time_limit``
+    option, s); the message gives the limit, the time spent and the nodes done."""
 
 
 class InternalError(HyperarmError):

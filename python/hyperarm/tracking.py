@@ -43,6 +43,7 @@ DEFAULTS: dict[str, Any] = {
     "approach_max_iterations": 20000,
     "approach_damping": 0.01,
     "approach_restarts": 4,
+    "time_limit": None,
 }
 
 #: The first columns of trajectory.csv, in order.
@@ -373,6 +374,9 @@ def track(
     - ``approach_gain``, ``approach_dt``, ``approach_max_iterations``,
       ``approach_damping``, ``approach_restarts``: the approach to the first node
     - ``release_saturated``: take joints at their limits out of the solve (default True)
+    - ``time_limit``: wall-clock budget of the run in s, approach included
+      (default None: no limit; ``hyperarm track`` uses 600 s); a run over it
+      raises :class:`~hyperarm.TimeLimitError`
 
     Beyond the paper (docs/redundancy.md; joint coordinates only):
 
@@ -386,8 +390,9 @@ def track(
       ``activation`` (m), ``gain`` (1/s)
 
     Bad options raise :class:`~hyperarm.InvalidParameterError` naming the
-    option, the value and the rule. A node that is missed is not an
-    exception: it is listed in ``result.failures`` and ``result.ok`` is False.
+    option, the value and the rule (a gain must be < 2 / dt: the Euler step
+    diverges beyond). A node that is missed is not an exception: it is listed
+    in ``result.failures`` and ``result.ok`` is False.
     """
     arm = Arm.paper() if arm is None else arm
     path = paper_arc() if path is None else path

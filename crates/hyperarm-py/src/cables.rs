@@ -1,8 +1,8 @@
 //! Bindings of the cable model: drive-cable lengths, Jacobian, motor
 //! commands and joint angles from cable lengths, as methods of `Arm`.
 
-use crate::convert::{self, batch_shape, guard, output, read, IntoPyResult};
-use crate::{map_batch, pairs, per_segment, read_single, with_shape, PyArm};
+use crate::convert::{self, guard, output, IntoPyResult};
+use crate::{map_configs, pairs, per_segment, read_single, Configs, PyArm};
 use hyperarm::cables::{CableModel, CableRouting, CableSolveOptions};
 use hyperarm::Arm;
 use pyo3::prelude::*;
@@ -90,51 +90,57 @@ pub fn routing_from_py(
 impl PyArm {
     /// k, the number of drive cables of every segment.
     #[getter]
-    fn cables_per_segment(&self) -> usize {
-        self.cables.cables_per_segment()
+    fn cables_per_segment(&self, py: Python<'_>) -> PyResult<usize> {
+        guard(py, || Ok(self.cables.cables_per_segment()))
     }
 
     /// The cable routing as a dict: `count`, and per segment `hole_radius`,
     /// `offset` (rad), `h1`, `h2`, `drum_radius` (m) lists.
     #[getter]
     fn cable_routing<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let r = self.cables.routing();
-        let d = PyDict::new(py);
-        d.set_item("count", r.cables)?;
-        d.set_item(
-            "hole_radius",
-            r.segments.iter().map(|s| s.hole_radius).collect::<Vec<_>>(),
-        )?;
-        d.set_item(
-            "offset",
-            r.segments.iter().map(|s| s.offset).collect::<Vec<_>>(),
-        )?;
-        d.set_item("h1", r.segments.iter().map(|s| s.h1).collect::<Vec<_>>())?;
-        d.set_item("h2", r.segments.iter().map(|s| s.h2).collect::<Vec<_>>())?;
-        d.set_item(
-            "drum_radius",
-            r.segments.iter().map(|s| s.drum_radius).collect::<Vec<_>>(),
-        )?;
-        Ok(d)
+        guard(py, || {
+            let r = self.cables.routing();
+            let d = PyDict::new(py);
+            d.set_item("count", r.cables)?;
+            d.set_item(
+                "hole_radius",
+                r.segments.iter().map(|s| s.hole_radius).collect::<Vec<_>>(),
+            )?;
+            d.set_item(
+                "offset",
+                r.segments.iter().map(|s| s.offset).collect::<Vec<_>>(),
+            )?;
+            d.set_item("h1", r.segments.iter().map(|s| s.h1).collect::<Vec<_>>())?;
+            d.set_item("h2", r.segments.iter().map(|s| s.h2).collect::<Vec<_>>())?;
+            d.set_item(
+                "drum_radius",
+                r.segments.iter().map(|s| s.drum_radius).collect::<Vec<_>>(),
+            )?;
+            Ok(d)
+        })
     }
 
     /// Hole angles of every cable (rad), shape (N, k).
     fn cable_hole_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let (n, k) = (self.n(), self.cables.cables_per_segment());
-        let r = self.cables.routing();
-        let data = (0..n)
-            .flat_map(|i| (0..k).map(move |m| r.hole_angle(i, m)))
-            .collect();
-        output(py, data, vec![n, k])
+        guard(py, || {
+            let (n, k) = (self.n(), self.cables.cables_per_segment());
+            let r = self.cables.routing();
+            let data = (0..n)
+                .flat_map(|i| (0..k).map(move |m| r.hole_angle(i, m)))
+                .collect();
+            output(py, data, vec![n, k])
+        })
     }
 
     /// Cable lengths at the straight pose (m), shape (N, k).
     fn cable_rest_lengths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        output(
-            py,
-            self.cables.rest_lengths().to_vec(),
-            vec![self.n(), self.cables.cables_per_segment()],
-        )
+        guard(py, || {
+            output(
+                py,
+                self.cables.rest_lengths().to_vec(),
+                vec![self.n(), self.cables.cables_per_segment()],
+            )
+        })
     }
 
     /// Drive-cable lengths (m): theta (N, 2) in rad -> (N, k), row i the k
@@ -144,15 +150,10 @@ impl PyArm {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let (n, k) = (self.n(), self.cables.cables_per_segment());
-            let input = read(py, theta, "theta")?;
-            let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
-            let model = &self.cables;
-            let out = map_batch(py, &input.data, 2 * n, n * k, |i, o| {
-                model.cable_lengths_into(&pairs(i), o)
-            });
-            output(py, out, with_shape(batch, &[n, k]))
+        let (n, k) = (self.n(), self.cables.cables_per_segment());
+        let model = &self.cables;
+        map_configs(py, theta, Configs::theta(&[n, 2]), &[n, k], |i, o| {
+            model.cable_lengths_into(&pairs(i), o)
         })
     }
 
@@ -174,8 +175,8 @@ impl PyArm {
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let j = self.cables.cable_jacobian(&pairs(&t)).py_err(py)?;
+            let t = self.read_theta(py, theta)?;
+            let j = self.cables.cable_jacobian(&t).py_err(py)?;
             output(py, j, vec![self.cables.cable_count(), self.arm.dof()])
         })
     }
@@ -259,26 +260,13 @@ impl PyArm {
         f: impl FnOnce(&CableModel, &[[f64; 2]], &[[f64; 2]]) -> hyperarm::Result<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let n = self.n();
-            let t = pairs(&read_single(
-                py,
-                theta,
-                "theta",
-                &[n, 2],
-                "active angles, rad",
-            )?);
+            let t = self.read_theta(py, theta)?;
             let td = match theta_dot {
-                Some(o) => pairs(&read_single(
-                    py,
-                    o,
-                    "theta_dot",
-                    &[n, 2],
-                    "active joint rates, rad/s",
-                )?),
+                Some(o) => self.read_pairs(py, o, "theta_dot", "active joint rates, rad/s")?,
                 None => Vec::new(),
             };
             let v = f(&self.cables, &t, &td).py_err(py)?;
-            output(py, v, vec![n, self.cables.cables_per_segment()])
+            output(py, v, vec![self.n(), self.cables.cables_per_segment()])
         })
     }
 }

@@ -29,6 +29,7 @@ pub fn error_class(e: &Error) -> &'static str {
         Error::JointLimit { .. } => "JointLimitError",
         Error::Unreachable { .. } => "UnreachableError",
         Error::NotConverged { .. } => "NotConvergedError",
+        Error::TimeLimit { .. } => "TimeLimitError",
         _ => "HyperarmError",
     }
 }

@@ -27,19 +27,9 @@ const DETACH_FROM: usize = 16;
 const CHUNK: usize = 128;
 
 /// Maps `f` over a batch of inputs of `in_len` values into outputs of
-/// `out_len` values, with the GIL released, in parallel for large batches.
-pub(crate) fn map_batch(
-    py: Python<'_>,
-    data: &[f64],
-    in_len: usize,
-    out_len: usize,
-    f: impl Fn(&[f64], &mut [f64]) + Sync,
-) -> Vec<f64> {
-    map_batch_with(py, data, in_len, out_len, || (), |_, i, o| f(i, o))
-}
-
-/// [`map_batch`] with a scratch value made by `init` once per chunk of
-/// configurations (not once per configuration) and passed to `f`.
+/// `out_len` values, with the GIL released, in parallel for large batches,
+/// with a scratch value made by `init` once per chunk of configurations (not
+/// once per configuration) and passed to `f`.
 pub(crate) fn map_batch_with<S>(
     py: Python<'_>,
     data: &[f64],
@@ -85,6 +75,72 @@ pub(crate) fn pairs(flat: &[f64]) -> Vec<[f64; 2]> {
 pub(crate) fn with_shape(mut batch: Vec<usize>, core: &[usize]) -> Vec<usize> {
     batch.extend_from_slice(core);
     batch
+}
+
+/// An array argument that holds one configuration of shape `core` or a batch
+/// of them, `(k, *core)`.
+pub(crate) struct Configs<'a> {
+    /// The argument's name, for the error messages.
+    pub name: &'a str,
+    /// The shape of one configuration.
+    pub core: &'a [usize],
+    /// What it holds, for the error messages (e.g. "active angles, rad").
+    pub what: &'a str,
+}
+
+impl<'a> Configs<'a> {
+    /// Equivalent coordinates `q`, one configuration of shape `core` = (2N,).
+    pub fn q(core: &'a [usize]) -> Self {
+        Configs {
+            name: "q",
+            core,
+            what: "equivalent coordinates, rad",
+        }
+    }
+
+    /// Active angles `theta`, one configuration of shape `core` = (N, 2).
+    pub fn theta(core: &'a [usize]) -> Self {
+        Configs {
+            name: "theta",
+            core,
+            what: "active angles, rad",
+        }
+    }
+}
+
+/// Reads `obj` as [`Configs`] (any layout and real dtype, checked shape and
+/// finiteness), maps `f` over its configurations into outputs of shape
+/// `out_core` ([`map_batch_with`]: the GIL released and in parallel for large
+/// batches, a scratch value made by `init` once per chunk) and returns them
+/// as one array, `out_core` or `(k, *out_core)`. A panic becomes
+/// `InternalError`.
+pub(crate) fn map_configs_with<'py, S>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    spec: Configs<'_>,
+    out_core: &[usize],
+    init: impl Fn() -> S + Sync,
+    f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(py, || {
+        let input = read(py, obj, spec.name)?;
+        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
+        let in_len = spec.core.iter().product();
+        let out_len = out_core.iter().product();
+        let out = map_batch_with(py, &input.data, in_len, out_len, init, f);
+        output(py, out, with_shape(batch, out_core))
+    })
+}
+
+/// [`map_configs_with`] without a scratch value.
+pub(crate) fn map_configs<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    spec: Configs<'_>,
+    out_core: &[usize],
+    f: impl Fn(&[f64], &mut [f64]) + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    map_configs_with(py, obj, spec, out_core, || (), |_, i, o| f(i, o))
 }
 
 /// The arm model: N segments of n_i subsegments (universal joint + link),
@@ -133,6 +189,50 @@ impl PyArm {
     pub(crate) fn n(&self) -> usize {
         self.arm.segment_count()
     }
+
+    /// Reads one configuration of N pairs (shape (N, 2), finite) named `name`,
+    /// holding `what` (for the error messages).
+    pub(crate) fn read_pairs(
+        &self,
+        py: Python<'_>,
+        obj: &Bound<'_, PyAny>,
+        name: &str,
+        what: &str,
+    ) -> PyResult<Vec<[f64; 2]>> {
+        Ok(pairs(&read_single(py, obj, name, &[self.n(), 2], what)?))
+    }
+
+    /// [`map_configs`] for Jacobians: `f` fills the 2N columns of one
+    /// configuration (a scratch per chunk), written as (6, 2N) row-major.
+    fn map_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        obj: &Bound<'py, PyAny>,
+        spec: Configs<'_>,
+        f: impl Fn(&[f64], &mut [[f64; 6]]) + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.arm.dof();
+        map_configs_with(
+            py,
+            obj,
+            spec,
+            &[6, m],
+            || vec![[0.0; 6]; m],
+            |cols, i, o| {
+                f(i, cols);
+                write_jacobian(o, cols)
+            },
+        )
+    }
+
+    /// Reads one configuration of active angles `theta` (N, 2) in rad.
+    pub(crate) fn read_theta(
+        &self,
+        py: Python<'_>,
+        obj: &Bound<'_, PyAny>,
+    ) -> PyResult<Vec<[f64; 2]>> {
+        self.read_pairs(py, obj, "theta", "active angles, rad")
+    }
 }
 
 #[pymethods]
@@ -157,184 +257,185 @@ impl PyArm {
         base: Option<&Bound<'_, PyAny>>,
         cables: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        if segments < 1 {
-            return Err(convert::raise(
-                py,
-                "InvalidParameterError",
-                format!("segments must be >= 1, got {segments}"),
-            ));
-        }
-        if segments as u64 > hyperarm::MAX_SEGMENTS as u64 {
-            return Err(convert::raise(
-                py,
-                "InvalidParameterError",
-                format!(
-                    "segments must be <= {}, got {segments}",
-                    hyperarm::MAX_SEGMENTS
-                ),
-            ));
-        }
-        let n = segments as usize;
-        let subs: Vec<i64> = match subsegments {
-            None => vec![6; n],
-            Some(o) => per_segment(py, o, n, "subsegments")?,
-        };
-        let lens: Vec<f64> = match link_length {
-            None => vec![0.1; n],
-            Some(o) => per_segment(py, o, n, "link_length")?,
-        };
-        let limits: Vec<JointLimits> = match joint_limits {
-            None => {
-                if !joint_limit_deg.is_finite() || joint_limit_deg < 0.0 {
-                    return Err(convert::raise(
-                        py,
-                        "InvalidParameterError",
-                        format!(
-                            "joint_limit_deg must be finite and >= 0 deg, got {joint_limit_deg}"
-                        ),
-                    ));
-                }
-                vec![JointLimits::symmetric(joint_limit_deg.to_radians()); n]
-            }
-            Some(o) => {
-                let input = read(py, o, "joint_limits")?;
-                if input.shape != [n, 2, 2] {
-                    return Err(convert::raise(
-                        py,
-                        "ShapeError",
-                        format!(
-                            "joint_limits: expected shape ({n}, 2, 2) rad, got {}",
-                            input.describe()
-                        ),
-                    ));
-                }
-                input
-                    .data
-                    .chunks_exact(4)
-                    .map(|c| JointLimits {
-                        lower: [c[0], c[2]],
-                        upper: [c[1], c[3]],
-                    })
-                    .collect()
-            }
-        };
-        let mut segs = Vec::with_capacity(n);
-        for i in 0..n {
-            if subs[i] < 1 || subs[i] as u64 > hyperarm::MAX_SUBSEGMENTS as u64 {
-                let rule = if subs[i] < 1 {
-                    ">= 1".to_string()
-                } else {
-                    format!("<= {}", hyperarm::MAX_SUBSEGMENTS)
-                };
-                let field = if subsegments.is_some_and(|o| o.extract::<i64>().is_ok())
-                    || subsegments.is_none()
-                {
-                    "subsegments".to_string()
-                } else {
-                    format!("subsegments[{i}]")
-                };
+        guard(py, || {
+            if segments < 1 {
                 return Err(convert::raise(
                     py,
                     "InvalidParameterError",
-                    format!("{field} must be {rule}, got {}", subs[i]),
+                    format!("segments must be >= 1, got {segments}"),
                 ));
             }
-            segs.push(Segment {
-                subsegments: subs[i] as usize,
-                link_length: lens[i],
-                limits: limits[i],
-            });
-        }
-        let base = match base {
-            None => Frame::identity(),
-            Some(b) => read_frame(py, b, "base")?,
-        };
-        let arm = Arm::new(segs, base).py_err(py)?;
-        let cables = cables::routing_from_py(py, &arm, cables)?;
-        Ok(PyArm { arm, cables })
+            if segments as u64 > hyperarm::MAX_SEGMENTS as u64 {
+                return Err(convert::raise(
+                    py,
+                    "InvalidParameterError",
+                    format!(
+                        "segments must be <= {}, got {segments}",
+                        hyperarm::MAX_SEGMENTS
+                    ),
+                ));
+            }
+            let n = segments as usize;
+            let subs: Vec<i64> = match subsegments {
+                None => vec![6; n],
+                Some(o) => per_segment(py, o, n, "subsegments")?,
+            };
+            let lens: Vec<f64> = match link_length {
+                None => vec![0.1; n],
+                Some(o) => per_segment(py, o, n, "link_length")?,
+            };
+            let limits: Vec<JointLimits> = match joint_limits {
+                None => {
+                    if !joint_limit_deg.is_finite() || joint_limit_deg < 0.0 {
+                        return Err(convert::raise(
+                            py,
+                            "InvalidParameterError",
+                            format!(
+                                "joint_limit_deg must be finite and >= 0 deg, got {joint_limit_deg}"
+                            ),
+                        ));
+                    }
+                    vec![JointLimits::symmetric(joint_limit_deg.to_radians()); n]
+                }
+                Some(o) => {
+                    let input = read(py, o, "joint_limits")?;
+                    if input.shape != [n, 2, 2] {
+                        return Err(convert::raise(
+                            py,
+                            "ShapeError",
+                            format!(
+                                "joint_limits: expected shape ({n}, 2, 2) rad, got {}",
+                                input.describe()
+                            ),
+                        ));
+                    }
+                    input
+                        .data
+                        .chunks_exact(4)
+                        .map(|c| JointLimits {
+                            lower: [c[0], c[2]],
+                            upper: [c[1], c[3]],
+                        })
+                        .collect()
+                }
+            };
+            let mut segs = Vec::with_capacity(n);
+            for i in 0..n {
+                if subs[i] < 1 || subs[i] as u64 > hyperarm::MAX_SUBSEGMENTS as u64 {
+                    let rule = if subs[i] < 1 {
+                        ">= 1".to_string()
+                    } else {
+                        format!("<= {}", hyperarm::MAX_SUBSEGMENTS)
+                    };
+                    let field = if subsegments.is_some_and(|o| o.extract::<i64>().is_ok())
+                        || subsegments.is_none()
+                    {
+                        "subsegments".to_string()
+                    } else {
+                        format!("subsegments[{i}]")
+                    };
+                    return Err(convert::raise(
+                        py,
+                        "InvalidParameterError",
+                        format!("{field} must be {rule}, got {}", subs[i]),
+                    ));
+                }
+                segs.push(Segment {
+                    subsegments: subs[i] as usize,
+                    link_length: lens[i],
+                    limits: limits[i],
+                });
+            }
+            let base = match base {
+                None => Frame::identity(),
+                Some(b) => read_frame(py, b, "base")?,
+            };
+            let arm = Arm::new(segs, base).py_err(py)?;
+            let cables = cables::routing_from_py(py, &arm, cables)?;
+            Ok(PyArm { arm, cables })
+        })
     }
 
     /// N, the number of segments.
     #[getter]
-    fn segments(&self) -> usize {
-        self.n()
+    fn segments(&self, py: Python<'_>) -> PyResult<usize> {
+        guard(py, || Ok(self.n()))
     }
 
     /// n_i per segment (list of N ints).
     #[getter]
-    fn subsegments(&self) -> Vec<usize> {
-        self.arm.segments().iter().map(|s| s.subsegments).collect()
+    fn subsegments(&self, py: Python<'_>) -> PyResult<Vec<usize>> {
+        guard(py, || {
+            Ok(self.arm.segments().iter().map(|s| s.subsegments).collect())
+        })
     }
 
     /// L_i per segment (m, list of N floats).
     #[getter]
-    fn link_lengths(&self) -> Vec<f64> {
-        self.arm.segments().iter().map(|s| s.link_length).collect()
+    fn link_lengths(&self, py: Python<'_>) -> PyResult<Vec<f64>> {
+        guard(py, || {
+            Ok(self.arm.segments().iter().map(|s| s.link_length).collect())
+        })
     }
 
     /// Joint limits (rad), shape (N, 2, 2): `[[lo1, hi1], [lo2, hi2]]` per segment.
     #[getter]
     fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let data = self
-            .arm
-            .segments()
-            .iter()
-            .flat_map(|s| {
-                [
-                    s.limits.lower[0],
-                    s.limits.upper[0],
-                    s.limits.lower[1],
-                    s.limits.upper[1],
-                ]
-            })
-            .collect();
-        output(py, data, vec![self.n(), 2, 2])
+        guard(py, || {
+            let data = self
+                .arm
+                .segments()
+                .iter()
+                .flat_map(|s| {
+                    [
+                        s.limits.lower[0],
+                        s.limits.upper[0],
+                        s.limits.lower[1],
+                        s.limits.upper[1],
+                    ]
+                })
+                .collect();
+            output(py, data, vec![self.n(), 2, 2])
+        })
     }
 
     /// The pose of the base in the world, a (4, 4) homogeneous transform
     /// (translation in m).
     #[getter]
     fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        frame_out(py, self.arm.base())
+        guard(py, || frame_out(py, self.arm.base()))
     }
 
     /// 2N, the number of equivalent coordinates and of active angles.
     #[getter]
-    fn dof(&self) -> usize {
-        self.arm.dof()
+    fn dof(&self, py: Python<'_>) -> PyResult<usize> {
+        guard(py, || Ok(self.arm.dof()))
     }
 
     /// 2 * sum(n_i), the number of revolute axes of the real arm.
     #[getter]
-    fn axis_count(&self) -> usize {
-        self.arm.axis_count()
+    fn axis_count(&self, py: Python<'_>) -> PyResult<usize> {
+        guard(py, || Ok(self.arm.axis_count()))
     }
 
     /// Length of the straight arm (m).
     #[getter]
-    fn reach(&self) -> f64 {
-        self.arm.reach()
+    fn reach(&self, py: Python<'_>) -> PyResult<f64> {
+        guard(py, || Ok(self.arm.reach()))
     }
 
     /// Equivalent-arm forward kinematics (eq. 6): q = [beta_1, alpha_1, ...]
     /// (2N,) in rad -> the end pose (4, 4), a homogeneous transform in the
     /// world (translation in m); (k, 2N) -> (k, 4, 4).
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let m = self.arm.dof();
-            let input = read(py, q, "q")?;
-            let batch = batch_shape(
-                py,
-                &input,
-                "q",
-                &[m],
-                "equivalent coordinates [beta_1, alpha_1, ...], rad",
-            )?;
-            let arm = &self.arm;
-            let out = map_batch(py, &input.data, m, 16, |i, o| {
-                write_frame(o, &arm.fk_unchecked(i))
-            });
-            output(py, out, with_shape(batch, &[4, 4]))
+        let arm = &self.arm;
+        let spec = Configs {
+            name: "q",
+            core: &[arm.dof()],
+            what: "equivalent coordinates [beta_1, alpha_1, ...], rad",
+        };
+        map_configs(py, q, spec, &[4, 4], |i, o| {
+            write_frame(o, &arm.fk_unchecked(i))
         })
     }
 
@@ -346,23 +447,16 @@ impl PyArm {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let n = self.n();
-            let input = read(py, theta, "theta")?;
-            let batch = batch_shape(
-                py,
-                &input,
-                "theta",
-                &[n, 2],
-                "active angles theta_i1, theta_i2, rad",
-            )?;
-            let arm = &self.arm;
-            let out = map_batch(py, &input.data, 2 * n, 16, |i, o| {
-                if let Ok(f) = arm.fk_joints(as_pairs(i)) {
-                    write_frame(o, &f)
-                }
-            });
-            output(py, out, with_shape(batch, &[4, 4]))
+        let arm = &self.arm;
+        let spec = Configs {
+            name: "theta",
+            core: &[self.n(), 2],
+            what: "active angles theta_i1, theta_i2, rad",
+        };
+        map_configs(py, theta, spec, &[4, 4], |i, o| {
+            if let Ok(f) = arm.fk_joints(as_pairs(i)) {
+                write_frame(o, &f)
+            }
         })
     }
 
@@ -374,23 +468,16 @@ impl PyArm {
         py: Python<'py>,
         angles: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let m = self.arm.axis_count();
-            let input = read(py, angles, "angles")?;
-            let batch = batch_shape(
-                py,
-                &input,
-                "angles",
-                &[m],
-                "one angle per axis in DH-table order, rad",
-            )?;
-            let arm = &self.arm;
-            let out = map_batch(py, &input.data, m, 16, |i, o| {
-                if let Ok(f) = arm.fk_chain(i) {
-                    write_frame(o, &f)
-                }
-            });
-            output(py, out, with_shape(batch, &[4, 4]))
+        let arm = &self.arm;
+        let spec = Configs {
+            name: "angles",
+            core: &[arm.axis_count()],
+            what: "one angle per axis in DH-table order, rad",
+        };
+        map_configs(py, angles, spec, &[4, 4], |i, o| {
+            if let Ok(f) = arm.fk_chain(i) {
+                write_frame(o, &f)
+            }
         })
     }
 
@@ -444,8 +531,8 @@ impl PyArm {
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            frames_out(py, &self.arm.joint_frames(&pairs(&t)).py_err(py)?)
+            let t = self.read_theta(py, theta)?;
+            frames_out(py, &self.arm.joint_frames(&t).py_err(py)?)
         })
     }
 
@@ -457,8 +544,8 @@ impl PyArm {
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            frames_out(py, &self.arm.real_segment_frames(&pairs(&t)).py_err(py)?)
+            let t = self.read_theta(py, theta)?;
+            frames_out(py, &self.arm.real_segment_frames(&t).py_err(py)?)
         })
     }
 
@@ -467,23 +554,9 @@ impl PyArm {
     /// velocity of the end point (m/s per rad/s), then the angular velocity
     /// (rad/s per rad/s), in the world frame.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let m = self.arm.dof();
-            let input = read(py, q, "q")?;
-            let batch = batch_shape(py, &input, "q", &[m], "equivalent coordinates, rad")?;
-            let arm = &self.arm;
-            let out = map_batch_with(
-                py,
-                &input.data,
-                m,
-                6 * m,
-                || vec![[0.0; 6]; m],
-                |cols, i, o| {
-                    arm.jacobian_into(i, cols);
-                    write_jacobian(o, cols)
-                },
-            );
-            output(py, out, with_shape(batch, &[6, m]))
+        let arm = &self.arm;
+        self.map_jacobians(py, q, Configs::q(&[arm.dof()]), |i, cols| {
+            arm.jacobian_into(i, cols)
         })
     }
 
@@ -496,24 +569,9 @@ impl PyArm {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let n = self.n();
-            let m = 2 * n;
-            let input = read(py, theta, "theta")?;
-            let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
-            let arm = &self.arm;
-            let out = map_batch_with(
-                py,
-                &input.data,
-                m,
-                6 * m,
-                || vec![[0.0; 6]; m],
-                |cols, i, o| {
-                    arm.joint_jacobian_into(as_pairs(i), cols);
-                    write_jacobian(o, cols)
-                },
-            );
-            output(py, out, with_shape(batch, &[6, m]))
+        let arm = &self.arm;
+        self.map_jacobians(py, theta, Configs::theta(&[self.n(), 2]), |i, cols| {
+            arm.joint_jacobian_into(as_pairs(i), cols)
         })
     }
 
@@ -525,15 +583,10 @@ impl PyArm {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let m = self.arm.dof();
-            let input = read(py, q, "q")?;
-            let batch = batch_shape(py, &input, "q", &[m], "equivalent coordinates, rad")?;
-            let arm = &self.arm;
-            let out = map_batch(py, &input.data, m, m, |i, o| {
-                arm.joint_angles_into(i, o.as_chunks_mut::<2>().0)
-            });
-            output(py, out, with_shape(batch, &[m / 2, 2]))
+        let arm = &self.arm;
+        let m = arm.dof();
+        map_configs(py, q, Configs::q(&[m]), &[m / 2, 2], |i, o| {
+            arm.joint_angles_into(i, o.as_chunks_mut::<2>().0)
         })
     }
 
@@ -545,15 +598,10 @@ impl PyArm {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let n = self.n();
-            let input = read(py, theta, "theta")?;
-            let batch = batch_shape(py, &input, "theta", &[n, 2], "active angles, rad")?;
-            let arm = &self.arm;
-            let out = map_batch(py, &input.data, 2 * n, 2 * n, |i, o| {
-                arm.equivalent_into(as_pairs(i), o)
-            });
-            output(py, out, with_shape(batch, &[2 * n]))
+        let arm = &self.arm;
+        let n = self.n();
+        map_configs(py, theta, Configs::theta(&[n, 2]), &[2 * n], |i, o| {
+            arm.equivalent_into(as_pairs(i), o)
         })
     }
 
@@ -565,8 +613,8 @@ impl PyArm {
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-            let a = self.arm.expand(&pairs(&t)).py_err(py)?;
+            let t = self.read_theta(py, theta)?;
+            let a = self.arm.expand(&t).py_err(py)?;
             let len = a.len();
             output(py, a, vec![len])
         })
@@ -575,48 +623,52 @@ impl PyArm {
     /// Raises `JointLimitError` (naming the joint, value and bounds) when
     /// theta (N, 2) is outside the limits of eq. 28.
     fn check_limits(&self, py: Python<'_>, theta: &Bound<'_, PyAny>) -> PyResult<()> {
-        let t = read_single(py, theta, "theta", &[self.n(), 2], "active angles, rad")?;
-        self.arm.check_limits(&pairs(&t)).py_err(py)
+        guard(py, || {
+            let t = self.read_theta(py, theta)?;
+            self.arm.check_limits(&t).py_err(py)
+        })
     }
 
     /// The DH table rows as tuples
     /// `(segment, joint, axis, kind, active, a, alpha, d, theta_offset)`.
     fn _dh_rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let rows: Vec<Bound<'py, PyTuple>> = self
-            .arm
-            .dh_table()
-            .iter()
-            .map(|r| {
-                let kind = match r.kind {
-                    hyperarm::AxisKind::Pitch => "pitch",
-                    hyperarm::AxisKind::Yaw => "yaw",
-                };
-                (
-                    r.segment,
-                    r.joint,
-                    r.axis,
-                    kind,
-                    r.active,
-                    r.a,
-                    r.alpha,
-                    r.d,
-                    r.theta_offset,
-                )
-                    .into_pyobject(py)
-            })
-            .collect::<PyResult<_>>()?;
-        PyList::new(py, rows)
+        guard(py, || {
+            let rows: Vec<Bound<'py, PyTuple>> = self
+                .arm
+                .dh_table()
+                .iter()
+                .map(|r| {
+                    let kind = match r.kind {
+                        hyperarm::AxisKind::Pitch => "pitch",
+                        hyperarm::AxisKind::Yaw => "yaw",
+                    };
+                    (
+                        r.segment,
+                        r.joint,
+                        r.axis,
+                        kind,
+                        r.active,
+                        r.a,
+                        r.alpha,
+                        r.d,
+                        r.theta_offset,
+                    )
+                        .into_pyobject(py)
+                })
+                .collect::<PyResult<_>>()?;
+            PyList::new(py, rows)
+        })
     }
 
     /// The fixed transform from the world to DH frame 0, (4, 4) homogeneous.
     fn dh_base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        frame_out(py, &self.arm.dh_base())
+        guard(py, || frame_out(py, &self.arm.dh_base()))
     }
 
     /// The fixed transform from the last DH frame to the end frame, (4, 4)
     /// homogeneous.
     fn dh_tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        frame_out(py, &self.arm.dh_tool())
+        guard(py, || frame_out(py, &self.arm.dh_tool()))
     }
 }
 
@@ -659,10 +711,19 @@ fn frames_out<'py>(py: Python<'py>, frames: &[Frame]) -> PyResult<Bound<'py, PyA
     output(py, out, vec![frames.len(), 4, 4])
 }
 
+/// `_panic(message)`: a Rust panic with `message` inside `guard()`, as any
+/// binding runs the core; raises `InternalError`. For the tests of the panic
+/// guard (no binding panics on any input the suites found); not a public API.
+#[pyfunction]
+fn _panic(py: Python<'_>, message: &str) -> PyResult<()> {
+    guard(py, || panic!("{message}"))
+}
+
 /// The compiled core of hyperarm.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyArm>()?;
+    m.add_function(wrap_pyfunction!(_panic, m)?)?;
     tracking::register(m)?;
     bench::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;

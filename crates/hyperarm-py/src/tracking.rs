@@ -3,7 +3,7 @@
 //! an error naming the key.
 
 use crate::convert::{self, guard, output, read, IntoPyResult};
-use crate::{pairs, read_single, PyArm};
+use crate::{read_single, PyArm};
 use hyperarm::nalgebra::Vector3;
 use hyperarm::objectives::Objectives;
 use hyperarm::obstacles::{Avoidance, Obstacle};
@@ -110,18 +110,20 @@ fn path_arc<'py>(
     nodes: i64,
     direction: &Bound<'py, PyAny>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let rule = direction_rule(py, direction)?;
-    let n = paths::arc(
-        vec3(py, centre, "centre")?,
-        vec3(py, normal, "normal")?,
-        vec3(py, radius, "radius")?,
-        eta_start,
-        eta_end,
-        count(py, nodes, "nodes")?,
-        &rule,
-    )
-    .py_err(py)?;
-    nodes_out(py, &n)
+    guard(py, || {
+        let rule = direction_rule(py, direction)?;
+        let n = paths::arc(
+            vec3(py, centre, "centre")?,
+            vec3(py, normal, "normal")?,
+            vec3(py, radius, "radius")?,
+            eta_start,
+            eta_end,
+            count(py, nodes, "nodes")?,
+            &rule,
+        )
+        .py_err(py)?;
+        nodes_out(py, &n)
+    })
 }
 
 /// Nodes of a straight line: (positions (k, 3), directions (k, 3)).
@@ -133,15 +135,17 @@ fn path_line<'py>(
     nodes: i64,
     direction: &Bound<'py, PyAny>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let rule = direction_rule(py, direction)?;
-    let n = paths::line(
-        vec3(py, start, "start")?,
-        vec3(py, end, "end")?,
-        count(py, nodes, "nodes")?,
-        &rule,
-    )
-    .py_err(py)?;
-    nodes_out(py, &n)
+    guard(py, || {
+        let rule = direction_rule(py, direction)?;
+        let n = paths::line(
+            vec3(py, start, "start")?,
+            vec3(py, end, "end")?,
+            count(py, nodes, "nodes")?,
+            &rule,
+        )
+        .py_err(py)?;
+        nodes_out(py, &n)
+    })
 }
 
 /// Nodes at given positions (k, 3): (positions, directions).
@@ -151,18 +155,20 @@ fn path_waypoints<'py>(
     positions: &Bound<'py, PyAny>,
     direction: &Bound<'py, PyAny>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let rule = direction_rule(py, direction)?;
-    let n = paths::waypoints(&points(py, positions, "positions")?, &rule).py_err(py)?;
-    nodes_out(py, &n)
+    guard(py, || {
+        let rule = direction_rule(py, direction)?;
+        let n = paths::waypoints(&points(py, positions, "positions")?, &rule).py_err(py)?;
+        nodes_out(py, &n)
+    })
 }
 
 /// The paper's arc (eq. 27, 101 nodes, the default direction rule).
 #[pyfunction]
 fn path_paper_arc(py: Python<'_>) -> PyResult<(Bound<'_, PyAny>, Bound<'_, PyAny>)> {
-    nodes_out(py, &paths::paper_arc())
+    guard(py, || nodes_out(py, &paths::paper_arc()))
 }
 
-const OPTION_KEYS: [&str; 22] = [
+const OPTION_KEYS: [&str; 23] = [
     "coordinates",
     "task",
     "solver",
@@ -185,6 +191,7 @@ const OPTION_KEYS: [&str; 22] = [
     "approach_max_iterations",
     "approach_damping",
     "approach_restarts",
+    "time_limit",
 ];
 
 fn choice<'a>(py: Python<'_>, key: &str, v: &'a str, allowed: &[&'a str]) -> PyResult<&'a str> {
@@ -303,8 +310,7 @@ fn options_from_py(py: Python<'_>, arm: &PyArm, d: &Bound<'_, PyDict>) -> PyResu
         o.release_saturated = v;
     }
     if let Some(s) = d.get_item("start")?.filter(|s| !s.is_none()) {
-        let t = read_single(py, &s, "start", &[arm.n(), 2], "active angles, rad")?;
-        o.start = Some(pairs(&t));
+        o.start = Some(arm.read_pairs(py, &s, "start", "active angles, rad")?);
     }
     if let Some(g) = extract::<f64>(py, d, "approach_gain", "a number")? {
         o.approach.gains = Gains::uniform(g);
@@ -321,6 +327,7 @@ fn options_from_py(py: Python<'_>, arm: &PyArm, d: &Bound<'_, PyDict>) -> PyResu
     if let Some(v) = extract::<i64>(py, d, "approach_restarts", "an integer")? {
         o.approach.restarts = iterations(py, "approach_restarts", v)?;
     }
+    o.time_limit = extract::<f64>(py, d, "time_limit", "a number of seconds or None")?;
     Ok(o)
 }
 
@@ -382,13 +389,9 @@ fn objectives_from_py(
     o.motion = w("motion")?.unwrap_or(0.0);
     let posture = w("posture")?;
     let theta = match d.get_item("posture_theta")?.filter(|v| !v.is_none()) {
-        Some(t) => Some(pairs(&read_single(
-            py,
-            &t,
-            "objectives.posture_theta",
-            &[arm.n(), 2],
-            "active angles, rad",
-        )?)),
+        Some(t) => {
+            Some(arm.read_pairs(py, &t, "objectives.posture_theta", "active angles, rad")?)
+        }
         None => None,
     };
     if theta.is_some() && posture.is_none() {
@@ -514,16 +517,6 @@ fn avoidance_from_py(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<
     Ok(a)
 }
 
-fn theta_arg(py: Python<'_>, arm: &PyArm, obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
-    Ok(pairs(&read_single(
-        py,
-        obj,
-        "theta",
-        &[arm.n(), 2],
-        "active angles, rad",
-    )?))
-}
-
 /// The clearance of every link (capsules of `link_radius`) to every obstacle
 /// at the active angles `theta` (N, 2): (distances (links, obstacles) m,
 /// gradients (links, obstacles, N, 2) m/rad, closest points (links,
@@ -545,7 +538,7 @@ fn link_clearances<'py>(
 )> {
     guard(py, || {
         let a = arm.get();
-        let t = theta_arg(py, a, theta)?;
+        let t = a.read_theta(py, theta)?;
         let obs = obstacles_from_py(py, Some(obstacles))?;
         let c = a.arm.link_clearances(&t, &obs, link_radius).py_err(py)?;
         let links = a.arm.axis_count() / 2;
@@ -579,7 +572,7 @@ fn manipulability<'py>(
 ) -> PyResult<(f64, Bound<'py, PyAny>)> {
     guard(py, || {
         let a = arm.get();
-        let t = theta_arg(py, a, theta)?;
+        let t = a.read_theta(py, theta)?;
         let (w, g) = a.arm.manipulability(&t).py_err(py)?;
         Ok((w, output(py, g, vec![a.n(), 2])?))
     })
@@ -767,33 +760,35 @@ fn resample<'py>(
     profile: &str,
     accel_fraction: f64,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let input = read(py, rows, "rows")?;
-    if input.shape.len() != 2 {
-        return Err(convert::raise(
+    guard(py, || {
+        let input = read(py, rows, "rows")?;
+        if input.shape.len() != 2 {
+            return Err(convert::raise(
+                py,
+                "ShapeError",
+                format!("rows: expected shape (nodes, m), got {}", input.describe()),
+            ));
+        }
+        let m = input.shape[1];
+        let nodes: Vec<Vec<f64>> = input.data.chunks(m.max(1)).map(|c| c.to_vec()).collect();
+        let p = match choice(
             py,
-            "ShapeError",
-            format!("rows: expected shape (nodes, m), got {}", input.describe()),
-        ));
-    }
-    let m = input.shape[1];
-    let nodes: Vec<Vec<f64>> = input.data.chunks(m.max(1)).map(|c| c.to_vec()).collect();
-    let p = match choice(
-        py,
-        "profile",
-        profile,
-        &["linear", "trapezoidal", "quintic"],
-    )? {
-        "linear" => Profile::Linear,
-        "quintic" => Profile::Quintic,
-        _ => Profile::Trapezoidal { accel_fraction },
-    };
-    let s = timing::resample(&nodes, node_time, rate, p).py_err(py)?;
-    let count = s.t.len();
-    Ok((
-        output(py, s.t, vec![count])?,
-        output(py, s.values.concat(), vec![count, m])?,
-        output(py, s.rates.concat(), vec![count, m])?,
-    ))
+            "profile",
+            profile,
+            &["linear", "trapezoidal", "quintic"],
+        )? {
+            "linear" => Profile::Linear,
+            "quintic" => Profile::Quintic,
+            _ => Profile::Trapezoidal { accel_fraction },
+        };
+        let s = timing::resample(&nodes, node_time, rate, p).py_err(py)?;
+        let count = s.t.len();
+        Ok((
+            output(py, s.t, vec![count])?,
+            output(py, s.values.concat(), vec![count, m])?,
+            output(py, s.rates.concat(), vec![count, m])?,
+        ))
+    })
 }
 
 /// Registers the functions of this file in the module.

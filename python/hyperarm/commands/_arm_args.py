@@ -20,6 +20,22 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+#: The arm options, by their name in a task file's [arm] table.
+ARM_KEYS = ("segments", "subsegments", "link_length", "joint_limit_deg")
+
+
+def apply_arm_options(args: argparse.Namespace, table: dict) -> None:
+    """Writes the arm options given on the command line into ``table`` (a task
+    file's [arm] table), over its values; ``--joint-limit-deg`` replaces the
+    table's per-axis ``joint_limits``."""
+    for key in ARM_KEYS:
+        v = getattr(args, key, None)
+        if v is not None:
+            table[key] = v
+            if key == "joint_limit_deg":
+                table.pop("joint_limits", None)
+
+
 def arm_from_args(args: argparse.Namespace, base: dict | None = None) -> Arm:
     """The arm the options describe, over the settings in ``base`` (if any)."""
     kw = {"segments": 5, "subsegments": 6, "link_length": 0.1, "joint_limit_deg": 15.0}

@@ -7,14 +7,12 @@ override both (as for ``hyperarm urdf``).
 
 from __future__ import annotations
 
-import argparse
-import sys
-
-from .urdf import add_export_options, export_arm
+from ._export import register_export
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
+    register_export(
+        sub,
         "mjcf",
         help="write the real arm as a MuJoCo MJCF model",
         description="Write the real arm as a MuJoCo MJCF model: one hinge per universal-joint "
@@ -22,16 +20,7 @@ def register(sub) -> None:
         "equality constraints, simple geoms and the site 'end_effector'. Masses and inertias "
         "are placeholders. The arm is the paper's prototype, or the [arm] table of --config; "
         "arm options override both. See docs/export.md.",
+        what="model",
+        method="to_mjcf",
+        joints="hinge joints",
     )
-    add_export_options(p, "model")
-    p.set_defaults(func=run)
-
-
-def run(args: argparse.Namespace) -> int:
-    arm = export_arm(args)
-    text = arm.to_mjcf(args.out, name=args.name)
-    if args.out is None:
-        sys.stdout.write(text)
-    else:
-        print(f"wrote {args.out}: {arm!r}, {arm.axis_count} hinge joints", file=sys.stderr)
-    return 0

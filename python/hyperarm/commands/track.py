@@ -14,8 +14,19 @@ import sys
 
 import numpy as np
 
-from ..errors import ConfigError, HyperarmError, NotConvergedError, PlanningError, ShapeError
-from ._arm_args import add_arm_options
+from ..errors import (
+    ConfigError,
+    HyperarmError,
+    NotConvergedError,
+    PlanningError,
+    ShapeError,
+    TimeLimitError,
+)
+from ._arm_args import add_arm_options, apply_arm_options
+
+#: Wall-clock budget of ``hyperarm track`` (s) unless ``--time-limit`` or the
+#: task file's ``solver.time_limit`` says otherwise.
+DEFAULT_TIME_LIMIT = 600.0
 
 
 def _vec(text: str) -> list[float]:
@@ -88,6 +99,14 @@ def register(sub) -> None:
         help="exact per-axis limits (eq. 28) or the paper's (beta, alpha) box (eq. 29)",
     )
     s.add_argument("--start-pose", metavar="T11,T12,...", help="start active angles (rad)")
+    s.add_argument(
+        "--time-limit",
+        type=float,
+        metavar="SECONDS",
+        help=f"wall-clock budget of the tracking, approach included (s, default "
+        f"{DEFAULT_TIME_LIMIT:g}, or solver.time_limit of the task file); a run over it "
+        "stops with exit code 3",
+    )
     o = p.add_argument_group("outputs")
     o.add_argument("--rate", type=float, help="also write samples.csv at this rate (Hz)")
     o.add_argument(
@@ -106,13 +125,7 @@ def _task_from_args(args):
     from .. import config
 
     task = config.load_task(args.config) if args.config else config.Task(source="command line")
-    a = task.arm
-    for key in ("segments", "subsegments", "link_length", "joint_limit_deg"):
-        v = getattr(args, key)
-        if v is not None:
-            a[key] = v
-            if key == "joint_limit_deg":
-                a.pop("joint_limits", None)
+    apply_arm_options(args, task.arm)
     pth = task.path
     cli_path = {
         "centre": args.centre,
@@ -154,12 +167,14 @@ def _task_from_args(args):
         ("tol_pos", "tol_pos"),
         ("tol_dir_deg", "tol_dir_deg"),
         ("limits", "limits"),
+        ("time_limit", "time_limit"),
     ):
         v = getattr(args, cli)
         if v is not None:
             s[key] = v
             if key == "tol_dir_deg":
                 s.pop("tol_dir", None)
+    s.setdefault("time_limit", DEFAULT_TIME_LIMIT)
     if args.start_pose:
         try:
             s["start"] = np.array([float(x) for x in args.start_pose.split(",")]).reshape(-1, 2)
@@ -216,6 +231,8 @@ def run(args: argparse.Namespace) -> int:
         )
     try:
         result = track(arm, path, **redundancy, **options)
+    except TimeLimitError as e:
+        raise TimeLimitError(f"{e} (raise --time-limit or solver.time_limit)") from e
     except HyperarmError as e:
         # a bad [objectives] / [[obstacle]] / [avoidance] value the core found
         # (e.g. a preferred posture of the wrong size): name the file
