@@ -1,10 +1,9 @@
 //! Shared input decoding of the fuzz targets: sizes and floats from the raw
 //! bytes, with the interesting floats (NaN, infinities, zero, subnormals,
 //! huge values, multiples of pi) over-represented.
-#![allow(dead_code)]
 
+use arbitrary::Unstructured;
 use hyperarm::{Arm, Frame, JointLimits, Segment};
-use libfuzzer_sys::arbitrary::Unstructured;
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
