@@ -13,8 +13,13 @@
 //! The solver's coordinates `x` are either the paper's `(beta_i, alpha_i)`
 //! ([`SolverCoordinates::Equivalent`], Jacobian of eqs. 7-12) or the real
 //! arm's active angles `(theta_i1, theta_i2)` ([`SolverCoordinates::Joint`],
-//! the chain-rule Jacobian, regular at the straight pose); both use the
-//! closed-form equivalent forward model. After every node the active angles
+//! the chain-rule Jacobian, regular at the straight pose). The end frame and
+//! the Jacobian come from one pass: eqs. 6-12 in closed form for the
+//! equivalent coordinates; for the active angles the walk of
+//! [`Arm::fk_joint_jacobian_into`], which turns every joint pair as
+//! `Rz(beta') Rx(2 alpha) Rz(-beta')` (eqs. 22-23, no inverse trigonometric
+//! call) and whose end position and end axis are those of the equivalent arm.
+//! After every node the active angles
 //! are run through the full 2 * sum(n_i)-axis chain ([`Arm::fk_joints`]) and
 //! only that measurement decides whether the node was reached.
 //!
@@ -68,7 +73,7 @@
 //! ```
 
 use crate::error::{check_finite, Error, Result};
-use crate::frame::{wrap_angle, Frame};
+use crate::frame::{atan2, wrap_angle, Frame};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
 use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
@@ -93,9 +98,8 @@ pub const LIMIT_TOLERANCE: f64 = 1e-12;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverCoordinates {
     /// The real arm's active angles `theta = (theta_i1, theta_i2)`, N pairs
-    /// stored flat. Forward model: the closed-form equivalent arm of
-    /// `Arm::equivalent(theta)`; Jacobian: [`Arm::joint_jacobian`] (chain
-    /// rule). Regular at the straight pose, so the approach from the straight
+    /// stored flat. End frame and Jacobian ([`Arm::joint_jacobian`], chain
+    /// rule) from one walk, [`Arm::fk_joint_jacobian_into`]. Regular at the straight pose, so the approach from the straight
     /// arm converges (NOTES.md section 6). The default.
     #[default]
     Joint,
@@ -609,7 +613,7 @@ pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3
     let c = a_e.cross(a_t);
     let s = c.norm();
     let d = a_e.dot(a_t);
-    let phi = s.atan2(d);
+    let phi = atan2(s, d);
     if s > 1e-300 && s.is_finite() {
         (c * (phi / s), phi)
     } else if d < 0.0 {
@@ -621,7 +625,7 @@ pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3
 
 /// The angle between two unit vectors (rad), `atan2(|a x b|, a . b)`.
 pub fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.cross(b).norm().atan2(a.dot(b))
+    atan2(a.cross(b).norm(), a.dot(b))
 }
 
 /// Errors of the equivalent model at the start of a step.
@@ -752,11 +756,86 @@ impl TrackResult {
     }
 }
 
+/// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
+/// (first `M` entries of each).
+#[inline(always)]
+fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
+    let mut a = [[0.0; M]; M];
+    for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
+        for r in 0..M {
+            for c in 0..=r {
+                a[r][c] += t[r] * t[c];
+            }
+        }
+    }
+    a
+}
+
+/// Solves `(A + d2 I) y = e` by Cholesky, `A` given by its lower triangle;
+/// `None` if `A + d2 I` is not numerically positive definite.
+#[inline(always)]
+fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
+    // L L^T = A + d2 I (by divisions, rounded as nalgebra's Cholesky)
+    let mut l = [[0.0; M]; M];
+    for j in 0..M {
+        let mut s = a[j][j] + d2;
+        for v in &l[j][..j] {
+            s -= v * v;
+        }
+        if !(s > 0.0 && s.is_finite()) {
+            return None;
+        }
+        let d = s.sqrt();
+        l[j][j] = d;
+        for i in j + 1..M {
+            let mut v = a[i][j];
+            for (x, y) in l[i][..j].iter().zip(&l[j][..j]) {
+                v -= x * y;
+            }
+            l[i][j] = v / d;
+        }
+    }
+    // L z = e, then L^T y = z
+    let mut y = [0.0; M];
+    for i in 0..M {
+        let mut v = e[i];
+        for k in 0..i {
+            v -= l[i][k] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    for i in (0..M).rev() {
+        let mut v = y[i];
+        for k in i + 1..M {
+            v -= l[k][i] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    Some(y)
+}
+
+/// `solve_gram5` / `solve_gram6`: the rates from `A`, the task columns, the
+/// free mask, the task velocity and the solver.
+type GramSolve<const M: usize> =
+    fn(&[[f64; M]; M], &[[f64; 6]], &[bool], &[f64; 6], &RateSolver, &mut [f64]);
+
+/// `A <- A - t t^T` for a task column `t` taken out of the solve (lower
+/// triangle).
+#[inline(always)]
+fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
+    for r in 0..M {
+        for c in 0..=r {
+            a[r][c] -= t[r] * t[c];
+        }
+    }
+}
+
 /// Solves `(A + damping) y = e` for the task Jacobian columns `tcols` (first
 /// `$m` entries used, columns with `free[k] == false` left out) and writes the
-/// rates `rate_k = tcol_k . y` (0 for fixed columns).
+/// rates `rate_k = tcol_k . y` (0 for fixed columns). `$gname` takes `A`
+/// ([`gram`] of the free columns) from the caller.
 macro_rules! solve_rates {
-    ($name:ident, $mat:ty, $vec:ty, $m:expr) => {
+    ($name:ident, $gname:ident, $mat:ty, $vec:ty, $m:expr) => {
         fn $name(
             tcols: &[[f64; 6]],
             free: &[bool],
@@ -764,19 +843,18 @@ macro_rules! solve_rates {
             solver: &RateSolver,
             rate: &mut [f64],
         ) {
-            let mut a = <$mat>::zeros();
-            for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
-                for r in 0..$m {
-                    for c in 0..=r {
-                        a[(r, c)] += t[r] * t[c];
-                    }
-                }
-            }
-            for r in 0..$m {
-                for c in 0..r {
-                    a[(c, r)] = a[(r, c)];
-                }
-            }
+            $gname(&gram::<$m>(tcols, free), tcols, free, e, solver, rate)
+        }
+
+        fn $gname(
+            g: &[[f64; $m]; $m],
+            tcols: &[[f64; 6]],
+            free: &[bool],
+            e: &[f64; 6],
+            solver: &RateSolver,
+            rate: &mut [f64],
+        ) {
+            let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
             let rhs = <$vec>::from_fn(|r, _| e[r]);
             let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
                 // damping2 = Some((max_damping, threshold)): adaptive damping
@@ -810,12 +888,8 @@ macro_rules! solve_rates {
             let y = match *solver {
                 RateSolver::PseudoInverse => eig_solve(a, None),
                 RateSolver::DampedLeastSquares { damping } => {
-                    let mut ad = a;
-                    for r in 0..$m {
-                        ad[(r, r)] += damping * damping;
-                    }
-                    match ad.cholesky() {
-                        Some(ch) => ch.solve(&rhs),
+                    match cholesky_solve::<$m>(g, damping * damping, e) {
+                        Some(y) => <$vec>::from_fn(|r, _| y[r]),
                         None => eig_solve(a, None),
                     }
                 }
@@ -835,8 +909,8 @@ macro_rules! solve_rates {
     };
 }
 
-solve_rates!(solve_rates5, Matrix5<f64>, Vector5<f64>, 5);
-solve_rates!(solve_rates6, Matrix6<f64>, Vector6<f64>, 6);
+solve_rates!(solve_rates5, solve_gram5, Matrix5<f64>, Vector5<f64>, 5);
+solve_rates!(solve_rates6, solve_gram6, Matrix6<f64>, Vector6<f64>, 6);
 
 /// The resolved-rate loop with its buffers, for one arm and one set of
 /// options. Build it once; [`Tracker::step`] then runs without allocating.
@@ -1049,23 +1123,21 @@ impl<'a> Tracker<'a> {
         }
     }
 
-    /// The closed-form equivalent end frame of a state (eq. 6); leaves the
-    /// active angles in `self.theta` for [`SolverCoordinates::Joint`].
-    fn forward(&mut self, x: &[f64]) -> Frame {
-        match self.options.coordinates {
+    /// Evaluates the model at `x` against `target`: the end frame and the
+    /// Jacobian in the solver's coordinates, in the one pass they share, kept
+    /// for [`Tracker::update`]. [`SolverCoordinates::Joint`]: the real arm's
+    /// walk of [`Arm::fk_joint_jacobian_into`] (its end position and end axis
+    /// are those of the equivalent arm, eqs. 22-23; the active angles stay in
+    /// `self.theta`); [`SolverCoordinates::Equivalent`]: eqs. 6-12,
+    /// [`Arm::fk_jacobian_into`].
+    fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
+        self.frame = match self.options.coordinates {
             SolverCoordinates::Joint => {
                 self.load_theta(x);
-                self.arm.equivalent_into(&self.theta, &mut self.q);
-                self.arm.fk_unchecked(&self.q)
+                self.arm.fk_joint_jacobian_into(&self.theta, &mut self.cols)
             }
-            SolverCoordinates::Equivalent => self.arm.fk_unchecked(x),
-        }
-    }
-
-    /// Evaluates the equivalent model at `x` against `target` and keeps the
-    /// frame for [`Tracker::update`].
-    fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
-        self.frame = self.forward(x);
+            SolverCoordinates::Equivalent => self.arm.fk_jacobian_into(x, &mut self.cols),
+        };
         StepErrors {
             pos_err: (target.position - self.frame.translation).norm(),
             dir_err: angle_between(&self.frame.z_axis(), &target.direction),
@@ -1120,19 +1192,15 @@ impl<'a> Tracker<'a> {
             self.update_redundant(x, target, phase);
             return;
         }
-        let e = self.task_rows(x, target, phase);
+        let e = self.task_rows(target, phase);
         self.free.fill(true);
         self.update_plain(x, e, phase);
     }
 
-    /// The Jacobian in the solver's coordinates, the task columns and the
-    /// desired task velocity `K_p [dp; dO]` (eqs. 13-16), in the task's rows.
-    fn task_rows(&mut self, x: &[f64], target: &Node, phase: &Phase) -> [f64; 6] {
-        match self.options.coordinates {
-            // self.theta holds the active angles of x (set by forward)
-            SolverCoordinates::Joint => self.arm.joint_jacobian_into(&self.theta, &mut self.cols),
-            SolverCoordinates::Equivalent => self.arm.jacobian_into(x, &mut self.cols),
-        }
+    /// The task columns and the desired task velocity `K_p [dp; dO]` (eqs.
+    /// 13-16), in the task's rows, from the frame and Jacobian of the last
+    /// [`Tracker::evaluate`].
+    fn task_rows(&mut self, target: &Node, phase: &Phase) -> [f64; 6] {
         let a_e = self.frame.z_axis();
         let dp = (target.position - self.frame.translation) * phase.gains.position;
         let (d_o, _) = orientation_deviation(&a_e, &target.direction);
@@ -1158,40 +1226,9 @@ impl<'a> Tracker<'a> {
     /// The rest of [`Tracker::update`] without secondary objectives or
     /// obstacles: the paper's loop.
     fn update_plain(&mut self, x: &mut [f64], e: [f64; 6], phase: &Phase) {
-        let passes = if self.saturable {
-            self.free.len() + 1
-        } else {
-            1
-        };
-        for _ in 0..passes {
-            match self.options.task {
-                Task::Pointing => {
-                    solve_rates5(&self.tcols, &self.free, &e, &phase.solver, &mut self.rate)
-                }
-                Task::Full => {
-                    solve_rates6(&self.tcols, &self.free, &e, &phase.solver, &mut self.rate)
-                }
-            }
-            if !self.saturable {
-                break;
-            }
-            let mut changed = false;
-            let bounds = self.lower.iter().zip(&self.upper);
-            for (((f, &r), &xk), (&lo, &hi)) in self
-                .free
-                .iter_mut()
-                .zip(&self.rate)
-                .zip(x.iter())
-                .zip(bounds)
-            {
-                if *f && ((xk >= hi && r > 0.0) || (xk <= lo && r < 0.0)) {
-                    *f = false;
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
+        match self.options.task {
+            Task::Pointing => self.solve_saturating::<5>(x, &e, phase, solve_gram5),
+            Task::Full => self.solve_saturating::<6>(x, &e, phase, solve_gram6),
         }
         if self.constrain {
             self.constrain_saturated(x, &e, &phase.solver);
@@ -1200,6 +1237,56 @@ impl<'a> Tracker<'a> {
             *xk += r * phase.dt;
         }
         self.apply_limits(x);
+    }
+
+    /// The rates of [`Tracker::update_plain`]: solved with every column, then,
+    /// while a coordinate at its limit is driven further out, re-solved
+    /// without it (its column's share taken out of `A`, not `A` rebuilt).
+    fn solve_saturating<const M: usize>(
+        &mut self,
+        x: &[f64],
+        e: &[f64; 6],
+        phase: &Phase,
+        solve: GramSolve<M>,
+    ) {
+        let mut a = gram::<M>(&self.tcols, &self.free);
+        let passes = if self.saturable {
+            self.free.len() + 1
+        } else {
+            1
+        };
+        for _ in 0..passes {
+            solve(
+                &a,
+                &self.tcols,
+                &self.free,
+                e,
+                &phase.solver,
+                &mut self.rate,
+            );
+            if !self.saturable {
+                break;
+            }
+            let mut changed = false;
+            let bounds = self.lower.iter().zip(&self.upper);
+            for ((((f, &r), &xk), (&lo, &hi)), t) in self
+                .free
+                .iter_mut()
+                .zip(&self.rate)
+                .zip(x.iter())
+                .zip(bounds)
+                .zip(&self.tcols)
+            {
+                if *f && ((xk >= hi && r > 0.0) || (xk <= lo && r < 0.0)) {
+                    *f = false;
+                    gram_remove(&mut a, t);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
     }
 
     /// Equivalent coordinates with exact limits: the real active angles are
@@ -2169,7 +2256,7 @@ impl Tracker<'_> {
     /// limit that the rates drive further out are taken out of all three
     /// (as in the paper's loop), and the clamp of eq. 28 follows the step.
     fn update_redundant(&mut self, x: &mut [f64], target: &Node, phase: &Phase) {
-        let e = self.task_rows(x, target, phase);
+        let e = self.task_rows(target, phase);
         let Some(mut red) = self.red.take() else {
             return;
         };
