@@ -386,45 +386,75 @@ impl Arm {
                 (1.0, 0.0)
             };
             // the two axis directions in Rz(-beta') coordinates: pitch
-            // Rz(-b) e_y, yaw Rz(-b) Ry(t1) e_x
-            let up = Vector3::new(sb, cb, 0.0);
-            let uy = Vector3::new(cb * c1, -sb * c1, -s1);
+            // Rz(-b) e_y = (sb, cb, 0), yaw Rz(-b) Ry(t1) e_x = (cb c1, -sb c1,
+            // -s1). Rx(k alpha) keeps their x components and turns their
+            // (y, z) parts, taken as complex numbers y + i z, by e^{i k alpha};
+            // a link end moves by L Rx(k alpha) e_z = L i e^{i k alpha}.
+            let yaw_x = cb * c1;
+            let (yaw_y, yaw_z) = (-sb * c1, -s1);
             let l = seg.link_length;
-            // by pairs of joints 2m, 2m+1: e = e^{i 2m alpha}, (cy, cz) the
-            // link-end point before joint 2m, dp = Rx(2m alpha) up the pitch
-            // axis of joint 2m, which is also that of joint 2m - 1
             let n = seg.subsegments;
+            // by pairs of joints 2m, 2m+1: e = e^{i 2m alpha} turns the yaw
+            // axis of both and the pitch axis of joint 2m (that of 2m + 1 is
+            // turned by e^{i (2m+2) alpha}); c = (cy, cz) is the point of joint
+            // 2m. Sums over the joints j of the segment (points c_j, pitch
+            // turns p_j, yaw turns y_j):
+            // sum_c = sum c_j, sum_p = sum p_j, sum_y = sum y_j,
+            // x_p = sum Im(conj(p_j) c_j), q_y = sum conj(y_j) c_j.
             let (mut ec, mut es) = (1.0, 0.0);
             let (mut cy, mut cz) = (0.0, 0.0);
-            let mut dp = up;
-            let mut w = [Vector3::zeros(); 2];
-            let mut mo = [Vector3::zeros(); 2];
+            let (mut sum_cy, mut sum_cz) = (0.0, 0.0);
+            let (mut sum_pc, mut sum_ps) = (0.0, 0.0);
+            let (mut sum_yc, mut sum_ys) = (0.0, 0.0);
+            let mut x_p = 0.0;
+            let (mut q_re, mut q_im) = (0.0, 0.0);
             for _ in 0..n / 2 {
-                // the yaw axis of both joints
-                let dy = rot_x_vec(ec, es, &uy);
                 let (e1c, e1s) = (ec * ca - es * sa, es * ca + ec * sa);
                 let (cy1, cz1) = (cy - l * e1s, cz + l * e1c);
                 let (e2c, e2s) = (e1c * ca - e1s * sa, e1s * ca + e1c * sa);
-                let dp2 = rot_x_vec(e2c, e2s, &up);
-                w[0] += dp + dp2;
-                mo[0] += cross_yz(&dp, cy, cz) + cross_yz(&dp2, cy1, cz1);
-                w[1] += dy * 2.0;
-                mo[1] += cross_yz(&dy, cy + cy1, cz + cz1);
+                let (dy, dz) = (cy + cy1, cz + cz1);
+                sum_cy += dy;
+                sum_cz += dz;
+                sum_pc += ec + e2c;
+                sum_ps += es + e2s;
+                sum_yc += 2.0 * ec;
+                sum_ys += 2.0 * es;
+                x_p += (ec * cz - es * cy) + (e2c * cz1 - e2s * cy1);
+                q_re += ec * dy + es * dz;
+                q_im += ec * dz - es * dy;
                 (cy, cz) = (cy1 - l * e2s, cz1 + l * e2c);
                 (ec, es) = (e2c, e2s);
-                dp = dp2;
             }
             let odd = n % 2 == 1;
             if odd {
                 // the last joint 2m = n - 1 (e stays e^{i (n-1) alpha})
-                let dy = rot_x_vec(ec, es, &uy);
-                w[0] += dp;
-                mo[0] += cross_yz(&dp, cy, cz);
-                w[1] += dy;
-                mo[1] += cross_yz(&dy, cy, cz);
+                sum_cy += cy;
+                sum_cz += cz;
+                sum_pc += ec;
+                sum_ps += es;
+                sum_yc += ec;
+                sum_ys += es;
+                x_p += ec * cz - es * cy;
+                q_re += ec * cy + es * cz;
+                q_im += ec * cz - es * cy;
                 cy -= l * (es * ca + ec * sa);
                 cz += l * (ec * ca - es * sa);
             }
+            // the axis sums w and the moments sum_j u_j x c_j, with
+            // u x (0, cy, cz) = (u_y cz - u_z cy, -u_x cz, u_x cy)
+            let nf = n as f64;
+            let w = [
+                Vector3::new(nf * sb, cb * sum_pc, cb * sum_ps),
+                Vector3::new(
+                    nf * yaw_x,
+                    yaw_y * sum_yc - yaw_z * sum_ys,
+                    yaw_y * sum_ys + yaw_z * sum_yc,
+                ),
+            ];
+            let mo = [
+                Vector3::new(cb * x_p, -sb * sum_cz, sb * sum_cy),
+                Vector3::new(yaw_y * q_im - yaw_z * q_re, -yaw_x * sum_cz, yaw_x * sum_cy),
+            ];
             // G = R Rz(beta')
             let [r0, r1, r2] = r.0;
             let g0 = r0 * cb + r1 * sb;
@@ -491,18 +521,6 @@ impl Cols {
         self.0[1] = r1 * c + r2 * s;
         self.0[2] = r2 * c - r1 * s;
     }
-}
-
-/// `Rot(x, angle) v` from the cosine and sine of the angle.
-#[inline(always)]
-fn rot_x_vec(c: f64, s: f64, v: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(v[0], c * v[1] - s * v[2], s * v[1] + c * v[2])
-}
-
-/// `a x (0, cy, cz)`.
-#[inline(always)]
-fn cross_yz(a: &Vector3<f64>, cy: f64, cz: f64) -> Vector3<f64> {
-    Vector3::new(a[1] * cz - a[2] * cy, -a[0] * cz, a[0] * cy)
 }
 
 #[cfg(test)]
