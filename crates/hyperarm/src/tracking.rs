@@ -775,8 +775,9 @@ fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
 /// `None` if `A + d2 I` is not numerically positive definite.
 #[inline(always)]
 fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
-    // L L^T = A + d2 I (by divisions, rounded as nalgebra's Cholesky)
+    // L L^T = A + d2 I, with the reciprocals of the diagonal of L
     let mut l = [[0.0; M]; M];
+    let mut inv = [0.0; M];
     for j in 0..M {
         let mut s = a[j][j] + d2;
         for v in &l[j][..j] {
@@ -785,14 +786,13 @@ fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> O
         if !(s > 0.0 && s.is_finite()) {
             return None;
         }
-        let d = s.sqrt();
-        l[j][j] = d;
+        inv[j] = 1.0 / s.sqrt();
         for i in j + 1..M {
             let mut v = a[i][j];
             for (x, y) in l[i][..j].iter().zip(&l[j][..j]) {
                 v -= x * y;
             }
-            l[i][j] = v / d;
+            l[i][j] = v * inv[j];
         }
     }
     // L z = e, then L^T y = z
@@ -802,14 +802,14 @@ fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> O
         for k in 0..i {
             v -= l[i][k] * y[k];
         }
-        y[i] = v / l[i][i];
+        y[i] = v * inv[i];
     }
     for i in (0..M).rev() {
         let mut v = y[i];
         for k in i + 1..M {
             v -= l[k][i] * y[k];
         }
-        y[i] = v / l[i][i];
+        y[i] = v * inv[i];
     }
     Some(y)
 }
