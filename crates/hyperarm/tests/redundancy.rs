@@ -289,18 +289,13 @@ fn the_plain_loop_hits_the_wall_the_aware_one_keeps_its_clearance() {
     assert!(m.distance >= 0.02 && m.distance < 0.03, "{m:?}");
 }
 
-#[test]
-fn a_path_through_an_obstacle_fails_with_the_link_and_the_obstacle() {
-    let arm = Arm::paper();
-    let nodes: Vec<Node> = paper_arc().into_iter().step_by(10).take(6).collect();
-    // a ball around node 3's target: the end cannot get there
-    let red = Redundancy {
+/// A far-away sphere and a ball of `radius` at `center`; links 0.02 m thick,
+/// 0.01 m clearance.
+fn ball_around(center: Vector3<f64>, radius: f64) -> Redundancy {
+    Redundancy {
         obstacles: vec![
             Obstacle::sphere([3.0, 3.0, 3.0], 0.1),
-            Obstacle::Sphere {
-                center: nodes[3].position,
-                radius: 0.05,
-            },
+            Obstacle::Sphere { center, radius },
         ],
         avoidance: Avoidance {
             link_radius: 0.02,
@@ -308,7 +303,15 @@ fn a_path_through_an_obstacle_fails_with_the_link_and_the_obstacle() {
             ..Default::default()
         },
         ..Default::default()
-    };
+    }
+}
+
+#[test]
+fn a_path_through_an_obstacle_fails_with_the_link_and_the_obstacle() {
+    let arm = Arm::paper();
+    let nodes: Vec<Node> = paper_arc().into_iter().step_by(10).take(6).collect();
+    // a ball around node 3's target: the end cannot get there
+    let red = ball_around(nodes[3].position, 0.05);
     let r = track_with(&arm, &nodes, &TrackOptions::default(), &red).unwrap();
     assert!(!r.ok);
     let f = r
@@ -354,18 +357,7 @@ fn the_clearance_holds_at_every_node_whatever_the_round_off() {
     }
     cases.push((c, 0.06));
     for (center, radius) in cases {
-        let red = Redundancy {
-            obstacles: vec![
-                Obstacle::sphere([3.0, 3.0, 3.0], 0.1),
-                Obstacle::Sphere { center, radius },
-            ],
-            avoidance: Avoidance {
-                link_radius: 0.02,
-                clearance: 0.01,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
+        let red = ball_around(center, radius);
         let r = track_with(&arm, &nodes, &TrackOptions::default(), &red).unwrap();
         assert!(
             r.failures
