@@ -153,13 +153,25 @@ API_CASES = [
         "arm-link-zero",
         lambda t: ha.Arm(link_length=0.0),
         ha.InvalidParameterError,
-        "segments[0].link_length must be finite and > 0 m, got 0",
+        "segments[0].link_length must be finite, > 0 and <= 1000 m, got 0",
     ),
     (
         "arm-link-nan",
         lambda t: ha.Arm(link_length=float("nan")),
         ha.InvalidParameterError,
-        "link_length must be finite and > 0 m, got NaN",
+        "link_length must be finite, > 0 and <= 1000 m, got NaN",
+    ),
+    (
+        "arm-link-huge",
+        lambda t: ha.Arm(link_length=4.4e291),
+        ha.InvalidParameterError,
+        "segments[0].link_length must be finite, > 0 and <= 1000 m, got 4.4e291",
+    ),
+    (
+        "arm-base-far",
+        lambda t: ha.Arm(base=np.array([[1, 0, 0, 0], [0, 1, 0, 2e6], [0, 0, 1, 0], [0, 0, 0, 1]])),
+        ha.InvalidParameterError,
+        "base translation must be within +-1000000 m per axis, got 2000000",
     ),
     (
         "arm-limit-negative",

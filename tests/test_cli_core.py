@@ -45,6 +45,6 @@ def test_console_script_runs():
     )
     assert r.returncode == 2
     assert r.stderr.strip() == (
-        "hyperarm: error: segments[0].link_length must be finite and > 0 m, got -1"
+        "hyperarm: error: segments[0].link_length must be finite, > 0 and <= 1000 m, got -1"
     )
     assert "Traceback" not in r.stderr

@@ -208,7 +208,7 @@ def test_bad_inputs(arm, call, cls, fragment):
         ({"subsegments": 100000}, "subsegments must be <= 256, got 100000"),
         ({"segments": 2, "subsegments": [6, 0]}, "subsegments[1] must be >= 1, got 0"),
         ({"segments": 2, "subsegments": [6]}, "subsegments: expected 2 values"),
-        ({"link_length": 0.0}, "segments[0].link_length must be finite and > 0 m, got 0"),
+        ({"link_length": 0.0}, "segments[0].link_length must be finite, > 0 and <= 1000 m, got 0"),
         ({"link_length": -1.0}, "got -1"),
         ({"link_length": float("nan")}, "got NaN"),
         ({"link_length": float("inf")}, "got inf"),

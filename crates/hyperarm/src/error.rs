@@ -90,6 +90,17 @@ pub enum Error {
     },
 }
 
+/// A float as text, in exponent form when very large or very small (`1.8e308`
+/// rather than 309 digits).
+pub(crate) fn short(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-6..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 impl Error {
     /// Shorthand for [`Error::InvalidParameter`].
     pub fn invalid(

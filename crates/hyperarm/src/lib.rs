@@ -38,7 +38,10 @@ pub use chain::{AxisKind, DhRow};
 pub use equivalent::{bend_sums, segment_transform, BendSums};
 pub use error::{Error, Result};
 pub use frame::Frame;
-pub use model::{Arm, JointLimits, Segment, MAX_AXES, MAX_SEGMENTS, MAX_SUBSEGMENTS};
+pub use model::{
+    Arm, JointLimits, Segment, MAX_AXES, MAX_BASE_OFFSET, MAX_LINK_LENGTH, MAX_SEGMENTS,
+    MAX_SUBSEGMENTS,
+};
 pub use objectives::{ObjectiveValues, Objectives};
 pub use obstacles::{Avoidance, Clearance, Contact, LinkClearance, Obstacle};
 pub use paths::{paper_arc, Arc, DirectionRule, Node};

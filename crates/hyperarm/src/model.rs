@@ -5,7 +5,7 @@
 //! The model is immutable once built and validated; algorithms read it and
 //! never change it.
 
-use crate::error::{Error, Result};
+use crate::error::{short, Error, Result};
 use crate::frame::Frame;
 use std::f64::consts::FRAC_PI_2;
 
@@ -15,6 +15,11 @@ pub const MAX_SEGMENTS: usize = 256;
 pub const MAX_SUBSEGMENTS: usize = 256;
 /// Largest number of revolute axes (2 * sum of n_i) a model may have.
 pub const MAX_AXES: usize = 65_536;
+/// Longest link (m). Far beyond any real arm; it keeps every position of the
+/// kinematics, and the squares the error norms take of them, finite.
+pub const MAX_LINK_LENGTH: f64 = 1e3;
+/// Largest distance (m) of the base from the world origin along each axis.
+pub const MAX_BASE_OFFSET: f64 = 1e6;
 
 /// Limits of the two active angles of a segment (rad), applied to every
 /// universal joint of the segment since eq. 1 copies the angles (eq. 28).
@@ -99,9 +104,9 @@ impl Arm {
     ///
     /// Errors name the field, the value and the rule: `segments` in
     /// 1..=[`MAX_SEGMENTS`], `subsegments` in 1..=[`MAX_SUBSEGMENTS`],
-    /// `link_length` finite and > 0, limits finite, `lower <= upper`, inside
+    /// `link_length` finite, > 0 and <= [`MAX_LINK_LENGTH`], limits finite, `lower <= upper`, inside
     /// (-pi/2, pi/2) (a universal joint cannot fold back), and a base made of a
-    /// finite proper rotation and a finite translation.
+    /// finite proper rotation and a translation within [`MAX_BASE_OFFSET`].
     pub fn new(segments: Vec<Segment>, base: Frame) -> Result<Self> {
         if segments.is_empty() {
             return Err(Error::invalid("segments", 0, ">= 1"));
@@ -126,11 +131,11 @@ impl Arm {
                     format!("<= {MAX_SUBSEGMENTS}"),
                 ));
             }
-            if !s.link_length.is_finite() || s.link_length <= 0.0 {
+            if !(s.link_length > 0.0 && s.link_length <= MAX_LINK_LENGTH) {
                 return Err(Error::invalid(
                     name("link_length"),
-                    s.link_length,
-                    "finite and > 0 m",
+                    short(s.link_length),
+                    format!("finite, > 0 and <= {MAX_LINK_LENGTH} m"),
                 ));
             }
             for k in 0..2 {
@@ -279,6 +284,13 @@ fn validate_base(base: &Frame) -> Result<()> {
         .find(|v| !v.is_finite())
     {
         return Err(Error::invalid("base", v, "finite"));
+    }
+    if let Some(v) = base.translation.iter().find(|v| v.abs() > MAX_BASE_OFFSET) {
+        return Err(Error::invalid(
+            "base translation",
+            short(*v),
+            format!("within +-{MAX_BASE_OFFSET} m per axis"),
+        ));
     }
     let err = (r.transpose() * r - nalgebra::Matrix3::identity())
         .abs()

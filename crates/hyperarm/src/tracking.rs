@@ -72,7 +72,7 @@
 //! assert!(r.ok && r.min_clearance.unwrap().distance >= 0.02);
 //! ```
 
-use crate::error::{check_finite, Error, Result};
+use crate::error::{check_finite, short, Error, Result};
 use crate::frame::{atan2, wrap_angle, Frame};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
@@ -432,17 +432,6 @@ fn check_gains(field: &str, g: &Gains, dt_field: &str, dt: f64) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// A float as text, in exponent form when very large or very small (`1.8e308`
-/// rather than 309 digits).
-fn short(v: f64) -> String {
-    let a = v.abs();
-    if v.is_finite() && a != 0.0 && !(1e-6..1e16).contains(&a) {
-        format!("{v:e}")
-    } else {
-        v.to_string()
-    }
 }
 
 fn check_solver(field: &str, s: &RateSolver) -> Result<()> {

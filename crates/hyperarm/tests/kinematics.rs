@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use hyperarm::{bend_sums, Arm, Error, Frame, JointLimits, Segment};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.cross(b).norm().atan2(a.dot(b))
@@ -461,7 +461,22 @@ fn model_validation_names_field_value_and_rule() {
                 ..seg
             },
         ),
-        "link_length must be finite and > 0 m, got 0",
+        "link_length must be finite, > 0 and <= 1000 m, got 0",
+    );
+    expect_err(
+        Arm::uniform(
+            2,
+            Segment {
+                link_length: 4.4e291,
+                ..seg
+            },
+        ),
+        "segments[0].link_length must be finite, > 0 and <= 1000 m, got 4.4e291",
+    );
+    let far = Frame::new(Matrix3::identity(), Vector3::new(0.0, 2e6, 0.0));
+    expect_err(
+        Arm::new(vec![seg; 2], far),
+        "base translation must be within +-1000000 m per axis, got 2000000",
     );
     expect_err(
         Arm::uniform(
