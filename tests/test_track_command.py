@@ -241,7 +241,10 @@ def test_usage_errors_exit_2(tmp_path, capsys, argv, fragment):
         ),
         ("[solver]\nmethod = 'magic'\n", "solver.method must be one of"),
         ("[solver.approach]\nrestarts = 1.5\n", "solver.approach.restarts must be an integer"),
-        ("[arm]\nlink_length = -0.1\n", "arm: segments[0].link_length must be finite and > 0"),
+        (
+            "[arm]\nlink_length = -0.1\n",
+            "arm: segments[0].link_length must be finite, > 0 and <= 1000 m, got -0.1",
+        ),
         ("[output]\nprofile = 'cubic'\n", "output.profile must be one of"),
         ("[path]\nkind = 'waypoints'\nfile = 'missing.csv'\n", "waypoint file not found"),
     ],
