@@ -333,78 +333,47 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
 
     eq_products = f"{2 * big_n} (2N)"
     chain_products = f"{2 * big_n * sub_n} (2Nn)"
-    # Rust
-    row(
-        "sin_cos_std",
-        "sin/cos pair, standard library",
-        "Rust",
-        time_rust("sin_cos_std", n(200_000), repeats),
-    )
-    row(
-        "sin_cos",
-        "sin/cos pair, hyperarm's one-call kernel",
-        "Rust",
-        time_rust("sin_cos", n(200_000), repeats),
-    )
-    row(
-        "fk",
-        "equivalent FK (eqs. 5-6)",
-        "Rust",
-        time_rust("equivalent_fk", n(100_000), repeats),
-        eq_products,
-    )
-    row(
-        "fk_dh",
-        "full-chain FK, traditional: one 4x4 DH product per axis",
-        "Rust",
-        time_rust("chain_fk_dh", n(20_000), repeats),
-        chain_products,
-    )
-    row(
-        "fk_chain",
-        "full-chain FK from all axis angles, column turns",
-        "Rust",
-        time_rust("chain_fk", n(50_000), repeats),
-        chain_products + " rotations",
-    )
-    row(
-        "fk_joints",
-        "full-chain FK from the active pairs (shared angles)",
-        "Rust",
-        time_rust("fk_joints", n(50_000), repeats),
-        chain_products + " rotations",
-    )
-    row(
-        "jacobian",
-        "equivalent Jacobian 6 x 2N (eqs. 7-12)",
-        "Rust",
-        time_rust("jacobian", n(100_000), repeats),
-    )
-    row(
-        "joint_jacobian",
-        "real-arm joint Jacobian 6 x 2N",
-        "Rust",
-        time_rust("joint_jacobian", n(50_000), repeats),
-    )
-    row(
-        "joint_angles",
-        "mapping q -> theta (eq. 24 + roll)",
-        "Rust",
-        time_rust("joint_angles", n(100_000), repeats),
-    )
-    row("equivalent", "mapping theta -> q", "Rust", time_rust("equivalent", n(100_000), repeats))
-    row(
-        "step",
-        "one tracking step (FK + Jacobian + DLS + update)",
-        "Rust",
-        time_rust("tracking_step", n(50_000), repeats),
-    )
-    row(
-        "scenario",
-        "paper scenario: approach + 101 nodes",
-        "Rust",
-        time_rust("paper_scenario", max(1, n(20)), repeats),
-    )
+    # Rust: (key, label, name in _core._bench, calls, 4x4 products)
+    rust_rows = [
+        ("sin_cos_std", "sin/cos pair, standard library", "sin_cos_std", 200_000, None),
+        ("sin_cos", "sin/cos pair, hyperarm's one-call kernel", "sin_cos", 200_000, None),
+        ("fk", "equivalent FK (eqs. 5-6)", "equivalent_fk", 100_000, eq_products),
+        (
+            "fk_dh",
+            "full-chain FK, traditional: one 4x4 DH product per axis",
+            "chain_fk_dh",
+            20_000,
+            chain_products,
+        ),
+        (
+            "fk_chain",
+            "full-chain FK from all axis angles, column turns",
+            "chain_fk",
+            50_000,
+            chain_products + " rotations",
+        ),
+        (
+            "fk_joints",
+            "full-chain FK from the active pairs (shared angles)",
+            "fk_joints",
+            50_000,
+            chain_products + " rotations",
+        ),
+        ("jacobian", "equivalent Jacobian 6 x 2N (eqs. 7-12)", "jacobian", 100_000, None),
+        ("joint_jacobian", "real-arm joint Jacobian 6 x 2N", "joint_jacobian", 50_000, None),
+        ("joint_angles", "mapping q -> theta (eq. 24 + roll)", "joint_angles", 100_000, None),
+        ("equivalent", "mapping theta -> q", "equivalent", 100_000, None),
+        (
+            "step",
+            "one tracking step (FK + Jacobian + DLS + update)",
+            "tracking_step",
+            50_000,
+            None,
+        ),
+        ("scenario", "paper scenario: approach + 101 nodes", "paper_scenario", 20, None),
+    ]
+    for key, label, name, count, products in rust_rows:
+        row(key, label, "Rust", time_rust(name, n(count), repeats), products)
     # Python
     row(
         "py_fk",

@@ -256,16 +256,8 @@ impl Arm {
         let mut k = 0;
         for (i, seg) in self.segments().iter().enumerate() {
             for j in 0..seg.subsegments {
-                let (s0, c0) = sin_cos(angles[k]);
-                let (s1, c1) = sin_cos(angles[k + 1]);
+                r.turn_joint(j, sin_cos(angles[k]), sin_cos(angles[k + 1]));
                 k += 2;
-                if j % 2 == 0 {
-                    r.turn_y(s0, c0);
-                    r.turn_x(s1, c1);
-                } else {
-                    r.turn_x(s0, c0);
-                    r.turn_y(s1, c1);
-                }
                 f.translation += r.0[2] * seg.link_length;
                 f.rotation = r.matrix();
                 visit(i, j, &f);
@@ -287,12 +279,11 @@ impl Arm {
             let (s2, c2) = sin_cos(t[1]);
             let l = seg.link_length;
             for j in 0..seg.subsegments {
+                // eq. 1: the axes of odd joints come in the other order
                 if j % 2 == 0 {
-                    r.turn_y(s1, c1);
-                    r.turn_x(s2, c2);
+                    r.turn_joint(j, (s1, c1), (s2, c2));
                 } else {
-                    r.turn_x(s2, c2);
-                    r.turn_y(s1, c1);
+                    r.turn_joint(j, (s2, c2), (s1, c1));
                 }
                 p += r.0[2] * l;
             }
@@ -504,6 +495,19 @@ impl Cols {
     #[inline(always)]
     fn matrix(&self) -> Matrix3<f64> {
         Matrix3::from_columns(&self.0)
+    }
+
+    /// `R <- R R_j(a) R_j(b)` for joint `j` of a segment, its two axes' sines
+    /// and cosines in chain order: y then x for even `j`, x then y for odd.
+    #[inline(always)]
+    fn turn_joint(&mut self, j: usize, a: (f64, f64), b: (f64, f64)) {
+        if j.is_multiple_of(2) {
+            self.turn_y(a.0, a.1);
+            self.turn_x(b.0, b.1);
+        } else {
+            self.turn_x(a.0, a.1);
+            self.turn_y(b.0, b.1);
+        }
     }
 
     /// `R <- R Rot(y, angle)` from its sine and cosine.

@@ -808,6 +808,25 @@ fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> O
 type GramSolve<const M: usize> =
     fn(&[[f64; M]; M], &[[f64; 6]], &[bool], &[f64; 6], &RateSolver, &mut [f64]);
 
+/// The task columns projected into the null space of orthonormal rows `basis`
+/// (each of `tcols.len()` entries): `J P = J - sum_u (J u) u^T`, into `pcols`.
+fn project_columns(tcols: &[[f64; 6]], basis: &[f64], pcols: &mut [[f64; 6]]) {
+    pcols.copy_from_slice(tcols);
+    for b in basis.chunks_exact(tcols.len()) {
+        let mut ju = [0.0; 6];
+        for (t, bv) in tcols.iter().zip(b) {
+            for r in 0..6 {
+                ju[r] += t[r] * bv;
+            }
+        }
+        for (p, bv) in pcols.iter_mut().zip(b) {
+            for r in 0..6 {
+                p[r] -= ju[r] * bv;
+            }
+        }
+    }
+}
+
 /// `A <- A - t t^T` for a task column `t` taken out of the solve (lower
 /// triangle).
 #[inline(always)]
@@ -1364,20 +1383,7 @@ impl<'a> Tracker<'a> {
                 break;
             }
             // projected columns: J P = J - sum_u (J u) u^T
-            self.pcols.copy_from_slice(&self.tcols);
-            for b in self.basis[..rank * dof].chunks_exact(dof) {
-                let mut ju = [0.0; 6];
-                for (t, bv) in self.tcols.iter().zip(b) {
-                    for r in 0..6 {
-                        ju[r] += t[r] * bv;
-                    }
-                }
-                for (p, bv) in self.pcols.iter_mut().zip(b) {
-                    for r in 0..6 {
-                        p[r] -= ju[r] * bv;
-                    }
-                }
-            }
+            project_columns(&self.tcols, &self.basis[..rank * dof], &mut self.pcols);
             self.free.fill(true);
             match self.options.task {
                 Task::Pointing => solve_rates5(&self.pcols, &self.free, e, solver, &mut self.rate),
@@ -2460,7 +2466,7 @@ impl Tracker<'_> {
         }
         // (2) the task in the null space of the constraints: columns of J P
         // with P = I - U^T U, and what the constrained rates already do
-        self.pcols.copy_from_slice(&self.tcols);
+        project_columns(&self.tcols, &red.basis[..rank * dof], &mut self.pcols);
         let mut e2 = *e;
         for ((t, &f), &fx) in self.tcols.iter().zip(&self.free).zip(&red.fixed) {
             if !f && fx != 0.0 {
@@ -2470,19 +2476,6 @@ impl Tracker<'_> {
             }
         }
         if rank > 0 {
-            for b in red.basis[..rank * dof].chunks_exact(dof) {
-                let mut ju = [0.0; 6];
-                for (t, bv) in self.tcols.iter().zip(b) {
-                    for r in 0..6 {
-                        ju[r] += t[r] * bv;
-                    }
-                }
-                for (p, bv) in self.pcols.iter_mut().zip(b) {
-                    for r in 0..6 {
-                        p[r] -= ju[r] * bv;
-                    }
-                }
-            }
             for (t, rc) in self.tcols.iter().zip(&red.rate_c) {
                 for r in 0..6 {
                     e2[r] -= t[r] * rc;
