@@ -862,7 +862,9 @@ macro_rules! solve_rates {
             solver: &RateSolver,
             rate: &mut [f64],
         ) {
-            let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
+            // A as a matrix only for the eigen-decomposition (the pseudo-inverse,
+            // adaptive damping, or a Cholesky that failed)
+            let a = || <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
             let rhs = <$vec>::from_fn(|r, _| e[r]);
             let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
                 // damping2 = Some((max_damping, threshold)): adaptive damping
@@ -894,17 +896,17 @@ macro_rules! solve_rates {
                 y
             };
             let y = match *solver {
-                RateSolver::PseudoInverse => eig_solve(a, None),
+                RateSolver::PseudoInverse => eig_solve(a(), None),
                 RateSolver::DampedLeastSquares { damping } => {
                     match cholesky_solve::<$m>(g, damping * damping, e) {
                         Some(y) => <$vec>::from_fn(|r, _| y[r]),
-                        None => eig_solve(a, None),
+                        None => eig_solve(a(), None),
                     }
                 }
                 RateSolver::AdaptiveDamping {
                     max_damping,
                     threshold,
-                } => eig_solve(a, Some((max_damping, threshold))),
+                } => eig_solve(a(), Some((max_damping, threshold))),
             };
             for ((r, t), f) in rate.iter_mut().zip(tcols).zip(free) {
                 *r = if *f {
