@@ -173,6 +173,11 @@ pub fn batch_shape(
             ),
         ));
     }
+    // a branch-free count first (vectorised), the position only on failure
+    let bad = |v: &&f64| !v.is_finite();
+    if input.data.iter().filter(bad).count() == 0 {
+        return Ok(input.shape[..nd - core.len()].to_vec());
+    }
     if let Some(i) = input.data.iter().position(|v| !v.is_finite()) {
         return Err(raise(
             py,

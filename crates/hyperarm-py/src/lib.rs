@@ -26,39 +26,31 @@ const DETACH_FROM: usize = 16;
 /// small enough to balance two to many cores.
 const CHUNK: usize = 128;
 
-/// Maps `f` over a batch of inputs of `in_len` values into outputs of
-/// `out_len` values, with the GIL released, in parallel for large batches,
-/// with a scratch value made by `init` once per chunk of configurations (not
-/// once per configuration) and passed to `f`.
-pub(crate) fn map_batch_with<S>(
+/// Maps `run` over a batch of inputs of `in_len` values into outputs of
+/// `out_len` values, a block of whole configurations per call (`run(inputs,
+/// outputs)`), with the GIL released, in parallel for large batches.
+pub(crate) fn map_batch_blocks(
     py: Python<'_>,
     data: &[f64],
     in_len: usize,
     out_len: usize,
-    init: impl Fn() -> S + Sync,
-    f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
+    run: impl Fn(&[f64], &mut [f64]) + Sync,
 ) -> Vec<f64> {
     let k = data.len().checked_div(in_len).unwrap_or(0);
     let mut out = vec![0.0; k * out_len];
     if out_len == 0 || in_len == 0 {
         return out;
     }
-    let run = |out: &mut [f64], data: &[f64]| {
-        let mut scratch = init();
-        for (o, i) in out.chunks_exact_mut(out_len).zip(data.chunks_exact(in_len)) {
-            f(&mut scratch, i, o);
-        }
-    };
     if k >= PARALLEL_FROM {
         py.detach(|| {
             out.par_chunks_mut(out_len * CHUNK)
                 .zip(data.par_chunks(in_len * CHUNK))
-                .for_each(|(o, i)| run(o, i));
+                .for_each(|(o, i)| run(i, o));
         });
     } else if k >= DETACH_FROM {
-        py.detach(|| run(&mut out, data));
+        py.detach(|| run(data, &mut out));
     } else {
-        run(&mut out, data);
+        run(data, &mut out);
     }
     out
 }
@@ -109,11 +101,29 @@ impl<'a> Configs<'a> {
 }
 
 /// Reads `obj` as [`Configs`] (any layout and real dtype, checked shape and
-/// finiteness), maps `f` over its configurations into outputs of shape
-/// `out_core` ([`map_batch_with`]: the GIL released and in parallel for large
-/// batches, a scratch value made by `init` once per chunk) and returns them
-/// as one array, `out_core` or `(k, *out_core)`. A panic becomes
-/// `InternalError`.
+/// finiteness), maps `run` over blocks of its configurations into outputs of
+/// shape `out_core` ([`map_batch_blocks`]: the GIL released and in parallel
+/// for large batches) and returns them as one array, `out_core` or
+/// `(k, *out_core)`. A panic becomes `InternalError`.
+pub(crate) fn map_config_blocks<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    spec: Configs<'_>,
+    out_core: &[usize],
+    run: impl Fn(&[f64], &mut [f64]) + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(py, || {
+        let input = read(py, obj, spec.name)?;
+        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
+        let in_len = spec.core.iter().product();
+        let out_len = out_core.iter().product();
+        let out = map_batch_blocks(py, &input.data, in_len, out_len, run);
+        output(py, out, with_shape(batch, out_core))
+    })
+}
+
+/// [`map_config_blocks`] one configuration at a time, with a scratch value
+/// made by `init` once per block and passed to `f`.
 pub(crate) fn map_configs_with<'py, S>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
@@ -122,13 +132,13 @@ pub(crate) fn map_configs_with<'py, S>(
     init: impl Fn() -> S + Sync,
     f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
-    guard(py, || {
-        let input = read(py, obj, spec.name)?;
-        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
-        let in_len = spec.core.iter().product();
-        let out_len = out_core.iter().product();
-        let out = map_batch_with(py, &input.data, in_len, out_len, init, f);
-        output(py, out, with_shape(batch, out_core))
+    let out_len: usize = out_core.iter().product();
+    let in_len: usize = spec.core.iter().product();
+    map_config_blocks(py, obj, spec, out_core, |data, out| {
+        let mut scratch = init();
+        for (o, i) in out.chunks_exact_mut(out_len).zip(data.chunks_exact(in_len)) {
+            f(&mut scratch, i, o);
+        }
     })
 }
 
@@ -434,8 +444,18 @@ impl PyArm {
             core: &[arm.dof()],
             what: "equivalent coordinates [beta_1, alpha_1, ...], rad",
         };
-        map_configs(py, q, spec, &[4, 4], |i, o| {
-            write_frame(o, &arm.fk_unchecked(i))
+        // blocks of configurations through the core's batch FK (SIMD lanes)
+        const BLOCK: usize = 64;
+        let dof = arm.dof();
+        map_config_blocks(py, q, spec, &[4, 4], |data, out| {
+            let mut frames = [Frame::identity(); BLOCK];
+            for (i, o) in data.chunks(BLOCK * dof).zip(out.chunks_mut(BLOCK * 16)) {
+                let frames = &mut frames[..i.len() / dof];
+                arm.fk_many_unchecked(i, frames);
+                for (f, o) in frames.iter().zip(o.chunks_exact_mut(16)) {
+                    write_frame(o, f);
+                }
+            }
         })
     }
 

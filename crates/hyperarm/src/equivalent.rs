@@ -1,8 +1,17 @@
 //! The kinematic-equivalence arm (paper section III): each segment replaced by
 //! a roll `beta_i` and n_i equal bends `alpha_i` (eq. 4), in closed form.
 
-use crate::error::Result;
+use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::{F64x4, LANES};
+
+/// The segments whose terms [`Arm::segment_terms`] computes in one pass.
+#[cfg(target_arch = "x86_64")]
+const LANES_OR_1: usize = LANES;
+#[cfg(not(target_arch = "x86_64"))]
+const LANES_OR_1: usize = 1;
+use crate::lanes::Real;
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -13,46 +22,65 @@ const SERIES_BELOW: f64 = 0.05;
 /// The trigonometric sums of one equivalent segment with n bends of `alpha`:
 /// `sum_{j=1..n} sin(j alpha)`, `sum_{j=1..n} cos(j alpha)` (eq. 5) and, for the
 /// Jacobian, `sum_j j cos(j alpha)` and `sum_j j sin(j alpha)`, all in closed
-/// form (O(1) in n) and accurate as `alpha -> 0`.
+/// form (O(1) in n) and accurate as `alpha -> 0`; one segment (`f64`) or the
+/// same segment in four configurations (`F64x4`, internal).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BendSums {
+pub struct BendSums<T = f64> {
     /// `sum_{j=1..n} sin(j alpha)`.
-    pub sin_sum: f64,
+    pub sin_sum: T,
     /// `sum_{j=1..n} cos(j alpha)`.
-    pub cos_sum: f64,
+    pub cos_sum: T,
     /// `sum_{j=1..n} j cos(j alpha)` (= d sin_sum / d alpha).
-    pub j_cos_sum: f64,
+    pub j_cos_sum: T,
     /// `sum_{j=1..n} j sin(j alpha)` (= -d cos_sum / d alpha).
-    pub j_sin_sum: f64,
+    pub j_sin_sum: T,
     /// `sin(n alpha)`.
-    pub sin_n: f64,
+    pub sin_n: T,
     /// `cos(n alpha)`.
-    pub cos_n: f64,
+    pub cos_n: T,
 }
 
 /// `D(x) = sin(n x) / sin(x)` and `D'(x)`, the Dirichlet ratio behind the
 /// closed-form sums, with its removable singularity at `x = 0` handled by the
 /// Taylor series `n - n(n^2-1)x^2/6 + n(n^2-1)(3n^2-7)x^4/360 - ...`.
-#[inline]
-fn dirichlet(n: f64, x: f64, sx: f64, cx: f64, snx: f64, cnx: f64) -> (f64, f64) {
-    if (n * x).abs() < SERIES_BELOW {
-        let n2 = n * n;
-        let k = n * (n2 - 1.0);
-        let c2 = -k / 6.0;
-        let c4 = k * (3.0 * n2 - 7.0) / 360.0;
-        let c6 = -k * ((3.0 * n2 - 18.0) * n2 + 31.0) / 15120.0;
-        let c8 = k * (((5.0 * n2 - 55.0) * n2 + 239.0) * n2 - 381.0) / 1_814_400.0;
-        let x2 = x * x;
-        let d = n + x2 * (c2 + x2 * (c4 + x2 * (c6 + x2 * c8)));
-        let dd = x * (2.0 * c2 + x2 * (4.0 * c4 + x2 * (6.0 * c6 + x2 * 8.0 * c8)));
-        (d, dd)
+#[inline(always)]
+fn dirichlet<T: Real>(n: f64, x: T, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
+    let small = (T::splat(n) * x).abs().lt(T::splat(SERIES_BELOW));
+    if T::all(small) {
+        dirichlet_series(n, x)
+    } else if !T::any(small) {
+        dirichlet_quotient(n, sx, cx, snx, cnx)
     } else {
-        // one division: D' = (n cos(nx) - D cos x) / sin x
-        let inv = 1.0 / sx;
-        let d = snx * inv;
-        let dd = (n * cnx - d * cx) * inv;
-        (d, dd)
+        let (d1, dd1) = dirichlet_series(n, x);
+        let (d2, dd2) = dirichlet_quotient(n, sx, cx, snx, cnx);
+        (T::select(small, d1, d2), T::select(small, dd1, dd2))
     }
+}
+
+/// [`dirichlet`] near `x = 0`: the series to `x^8`.
+#[inline(always)]
+fn dirichlet_series<T: Real>(n: f64, x: T) -> (T, T) {
+    let k = T::splat;
+    let n2 = n * n;
+    let k1 = n * (n2 - 1.0);
+    let c2 = -k1 / 6.0;
+    let c4 = k1 * (3.0 * n2 - 7.0) / 360.0;
+    let c6 = -k1 * ((3.0 * n2 - 18.0) * n2 + 31.0) / 15120.0;
+    let c8 = k1 * (((5.0 * n2 - 55.0) * n2 + 239.0) * n2 - 381.0) / 1_814_400.0;
+    let x2 = x * x;
+    let d = k(n) + x2 * (k(c2) + x2 * (k(c4) + x2 * (k(c6) + x2 * k(c8))));
+    let dd = x * (k(2.0 * c2) + x2 * (k(4.0 * c4) + x2 * (k(6.0 * c6) + x2 * k(8.0) * k(c8))));
+    (d, dd)
+}
+
+/// [`dirichlet`] away from `x = 0`, with one division:
+/// `D' = (n cos(nx) - D cos x) / sin x`.
+#[inline(always)]
+fn dirichlet_quotient<T: Real>(n: f64, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
+    let inv = T::splat(1.0) / sx;
+    let d = snx * inv;
+    let dd = (T::splat(n) * cnx - d * cx) * inv;
+    (d, dd)
 }
 
 /// Up to this many bends per segment `sin, cos (n alpha / 2)` come from the
@@ -69,42 +97,50 @@ const POWER_UP_TO: usize = 32;
 /// One sin/cos pair (of `x`) per call for n up to 32: `e^{i n x}` is its n-th
 /// power (at most 2 log2(n) complex products); two pairs beyond.
 pub fn bend_sums(n: usize, alpha: f64) -> BendSums {
-    sums::<true>(n, alpha)
+    sums::<f64, true>(n, alpha)
 }
 
 /// [`bend_sums`]; the `j`-weighted sums (Jacobian only) are left at 0 when
 /// `DERIV` is false.
 #[inline(always)]
-fn sums<const DERIV: bool>(n: usize, alpha: f64) -> BendSums {
+fn sums<T: Real, const DERIV: bool>(n: usize, alpha: T) -> BendSums<T> {
+    use std::f64::consts::PI;
+    let k = T::splat;
     let nf = n as f64;
     // every sum is 2 pi periodic in alpha: wrapping keeps n x finite (and
     // accurate) for huge alpha
-    let x = 0.5 * wrap_angle(alpha);
-    let (sx, cx) = sin_cos(x);
+    let in_range = T::and(k(-PI).lt(alpha), alpha.le(k(PI)));
+    let alpha = if T::all(in_range) {
+        alpha
+    } else {
+        alpha.map(wrap_angle)
+    };
+    let x = k(0.5) * alpha;
+    let (sx, cx) = x.sin_cos();
     let (snx, cnx) = if n <= POWER_UP_TO {
         // e^{i n x} by binary powering of e^{i x}: at most 2 log2(n) complex
         // products, error growing like n ulp (a three-term Chebyshev
         // recurrence would be cheaper but its error grows like n^2 ulp)
-        let (mut rs, mut rc) = (0.0, 1.0);
+        let (mut rs, mut rc) = (k(0.0), k(1.0));
         let (mut bs, mut bc) = (sx, cx);
-        let mut k = n;
+        let mut m = n;
         loop {
-            if k & 1 == 1 {
+            if m & 1 == 1 {
                 let t = rc * bc - rs * bs;
                 rs = rs * bc + rc * bs;
                 rc = t;
             }
-            k >>= 1;
-            if k == 0 {
+            m >>= 1;
+            if m == 0 {
                 break;
             }
             let t = (bc - bs) * (bc + bs);
-            bs = 2.0 * bs * bc;
+            bs = k(2.0) * bs * bc;
             bc = t;
         }
         (rs, rc)
     } else {
-        sin_cos(nf * x)
+        (k(nf) * x).sin_cos()
     };
     let (d, dd) = dirichlet(nf, x, sx, cx, snx, cnx);
     // sin, cos of (n+1) x from the two pairs above
@@ -112,18 +148,18 @@ fn sums<const DERIV: bool>(n: usize, alpha: f64) -> BendSums {
     let c1 = cnx * cx - snx * sx;
     let (j_cos_sum, j_sin_sum) = if DERIV {
         (
-            0.5 * ((nf + 1.0) * d * c1 + dd * s1),
-            0.5 * ((nf + 1.0) * d * s1 - dd * c1),
+            k(0.5) * (k(nf + 1.0) * d * c1 + dd * s1),
+            k(0.5) * (k(nf + 1.0) * d * s1 - dd * c1),
         )
     } else {
-        (0.0, 0.0)
+        (k(0.0), k(0.0))
     };
     BendSums {
         sin_sum: d * s1,
         cos_sum: d * c1,
         j_cos_sum,
         j_sin_sum,
-        sin_n: 2.0 * snx * cnx,
+        sin_n: k(2.0) * snx * cnx,
         cos_n: (cnx - snx) * (cnx + snx),
     }
 }
@@ -136,7 +172,7 @@ fn sums<const DERIV: bool>(n: usize, alpha: f64) -> BendSums {
 #[inline]
 pub fn segment_transform(n: usize, link_length: f64, beta: f64, alpha: f64) -> Frame {
     let (sb, cb) = sin_cos(beta);
-    segment_transform_sc(link_length, sb, cb, &sums::<false>(n, alpha))
+    segment_transform_sc(link_length, sb, cb, &sums::<f64, false>(n, alpha))
 }
 
 #[inline]
@@ -148,6 +184,130 @@ fn segment_transform_sc(l: f64, sb: f64, cb: f64, s: &BendSums) -> Frame {
     }
 }
 
+/// What a segment contributes to eqs. 6-12: `sin beta`, `cos beta` and the
+/// sums of its bends.
+#[derive(Clone, Copy)]
+struct SegmentTerms {
+    sb: f64,
+    cb: f64,
+    sums: BendSums,
+}
+
+impl SegmentTerms {
+    const ZERO: SegmentTerms = SegmentTerms {
+        sb: 0.0,
+        cb: 0.0,
+        sums: BendSums {
+            sin_sum: 0.0,
+            cos_sum: 0.0,
+            j_cos_sum: 0.0,
+            j_sin_sum: 0.0,
+            sin_n: 0.0,
+            cos_n: 0.0,
+        },
+    };
+}
+
+/// A frame as three rotation columns and a translation, one pose (`f64`) or
+/// four ([`F64x4`]).
+#[derive(Clone, Copy)]
+struct Pose<T> {
+    r: [[T; 3]; 3],
+    p: [T; 3],
+}
+
+impl<T: Real> Pose<T> {
+    #[inline(always)]
+    fn splat(f: &Frame) -> Self {
+        let m = &f.rotation;
+        let c = |i: usize, k: usize| T::splat(m[(i, k)]);
+        let p = &f.translation;
+        Pose {
+            r: [
+                [c(0, 0), c(1, 0), c(2, 0)],
+                [c(0, 1), c(1, 1), c(2, 1)],
+                [c(0, 2), c(1, 2), c(2, 2)],
+            ],
+            p: [T::splat(p[0]), T::splat(p[1]), T::splat(p[2])],
+        }
+    }
+}
+
+impl Pose<f64> {
+    #[inline(always)]
+    fn frame(&self) -> Frame {
+        let [c0, c1, c2] = self.r;
+        Frame {
+            rotation: Matrix3::from_columns(&[c0.into(), c1.into(), c2.into()]),
+            translation: self.p.into(),
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl BendSums<F64x4> {
+    /// The four lanes as the sums of four segments.
+    #[inline(always)]
+    fn lanes(&self) -> [BendSums; LANES] {
+        let a = [
+            self.sin_sum.to_array(),
+            self.cos_sum.to_array(),
+            self.j_cos_sum.to_array(),
+            self.j_sin_sum.to_array(),
+            self.sin_n.to_array(),
+            self.cos_n.to_array(),
+        ];
+        let one = |l: usize| BendSums {
+            sin_sum: a[0][l],
+            cos_sum: a[1][l],
+            j_cos_sum: a[2][l],
+            j_sin_sum: a[3][l],
+            sin_n: a[4][l],
+            cos_n: a[5][l],
+        };
+        [one(0), one(1), one(2), one(3)]
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Pose<F64x4> {
+    /// The four lanes as frames.
+    #[inline(always)]
+    fn frames(&self) -> [Frame; LANES] {
+        let [r0, r1, r2] = self.r;
+        let a = |c: [F64x4; 3]| [c[0].to_array(), c[1].to_array(), c[2].to_array()];
+        let (r0, r1, r2, p) = (a(r0), a(r1), a(r2), a(self.p));
+        let frame = |l: usize| Frame {
+            rotation: Matrix3::new(
+                r0[0][l], r1[0][l], r2[0][l], r0[1][l], r1[1][l], r2[1][l], r0[2][l], r1[2][l],
+                r2[2][l],
+            ),
+            translation: Vector3::new(p[0][l], p[1][l], p[2][l]),
+        };
+        [frame(0), frame(1), frame(2), frame(3)]
+    }
+}
+
+/// `a ka + b kb`, per component.
+#[inline(always)]
+fn lin<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
+    [
+        a[0] * ka + b[0] * kb,
+        a[1] * ka + b[1] * kb,
+        a[2] * ka + b[2] * kb,
+    ]
+}
+
+/// `a ka - b kb`, per component.
+#[inline(always)]
+fn lin_sub<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
+    [
+        a[0] * ka - b[0] * kb,
+        a[1] * ka - b[1] * kb,
+        a[2] * ka - b[2] * kb,
+    ]
+}
+
 /// `f <- f * T_i` for the segment of eq. 5 without forming `T_i`: the
 /// rotation `Rot(z, beta) Rot(x, n alpha)` applied as two column rotations
 /// (24 products instead of 27 for the matrix product and 9 for `T_i`), the
@@ -156,22 +316,16 @@ fn segment_transform_sc(l: f64, sb: f64, cb: f64, s: &BendSums) -> Frame {
 /// Returns `f.rotation * Rot(z, beta)` (its columns 0 and 1; column 2 is the
 /// one of `f` before the call), which the Jacobian needs.
 #[inline(always)]
-fn apply_segment(f: &mut Frame, l: f64, sb: f64, cb: f64, s: &BendSums) -> [Vector3<f64>; 2] {
-    let r = &mut f.rotation;
-    let (f0, f1, f2) = (
-        r.column(0).into_owned(),
-        r.column(1).into_owned(),
-        r.column(2).into_owned(),
-    );
+fn apply_segment<T: Real>(f: &mut Pose<T>, l: T, sb: T, cb: T, s: &BendSums<T>) -> [[T; 3]; 2] {
+    let [f0, f1, f2] = f.r;
     // G = R Rz(beta)
-    let g0 = f0 * cb + f1 * sb;
-    let g1 = f1 * cb - f0 * sb;
-    f.translation += (f2 * s.cos_sum - g1 * s.sin_sum) * l;
+    let g0 = lin(f0, cb, f1, sb);
+    let g1 = lin_sub(f1, cb, f0, sb);
+    let dp = lin_sub(f2, s.cos_sum, g1, s.sin_sum);
+    f.p = [f.p[0] + dp[0] * l, f.p[1] + dp[1] * l, f.p[2] + dp[2] * l];
     // R' = G Rx(n alpha)
     let (sn, cn) = (s.sin_n, s.cos_n);
-    r.set_column(0, &g0);
-    r.set_column(1, &(g1 * cn + f2 * sn));
-    r.set_column(2, &(f2 * cn - g1 * sn));
+    f.r = [g0, lin(g1, cn, f2, sn), lin_sub(f2, cn, g1, sn)];
     [g0, g1]
 }
 
@@ -197,26 +351,162 @@ impl Arm {
     /// [`Arm::fk`] without the input checks (`q.len() == 2N` is still required).
     #[inline]
     pub fn fk_unchecked(&self, q: &[f64]) -> Frame {
-        let mut f = *self.base();
-        for (seg, qi) in self.segments().iter().zip(q.chunks_exact(2)) {
-            let (sb, cb) = sin_cos(qi[0]);
-            let s = sums::<false>(seg.subsegments, qi[1]);
-            apply_segment(&mut f, seg.link_length, sb, cb, &s);
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::has_avx2() {
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2, the one requirement of fk_avx2
+            unsafe {
+                return self.fk_avx2(q);
+            }
+        }
+        self.fk_terms::<false>(q)
+    }
+
+    /// [`Arm::fk_terms`] with the segment terms four at a time in AVX2 lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fk_avx2(&self, q: &[f64]) -> Frame {
+        self.fk_terms::<true>(q)
+    }
+
+    /// Eq. 6 from the terms of [`Arm::segment_terms`].
+    #[inline(always)]
+    fn fk_terms<const SIMD: bool>(&self, q: &[f64]) -> Frame {
+        let mut f = Pose::splat(self.base());
+        let segs = self.segments();
+        let mut t = [SegmentTerms::ZERO; LANES_OR_1];
+        let mut i = 0;
+        while i < segs.len() {
+            let m = self.segment_terms::<false, SIMD>(q, i, &mut t);
+            for (seg, t) in segs[i..i + m].iter().zip(&t) {
+                apply_segment(&mut f, seg.link_length, t.sb, t.cb, &t.sums);
+            }
+            i += m;
+        }
+        f.frame()
+    }
+
+    /// The terms of segment `i` and of up to three more after it into `out`;
+    /// returns how many (`q.len() >= 2N`). With `SIMD`, which only the
+    /// `*_avx2` functions set, up to four segments with the same number of
+    /// bends in one pass in AVX2 lanes, bit for bit the scalar terms.
+    #[inline(always)]
+    fn segment_terms<const DERIV: bool, const SIMD: bool>(
+        &self,
+        q: &[f64],
+        i: usize,
+        out: &mut [SegmentTerms; LANES_OR_1],
+    ) -> usize {
+        let segs = self.segments();
+        let m = (segs.len() - i).min(LANES_OR_1);
+        let n = segs[i].subsegments;
+        #[cfg(target_arch = "x86_64")]
+        if SIMD && m > 1 && segs[i..i + m].iter().all(|s| s.subsegments == n) {
+            // lanes j < m hold segments i + j, the others repeat segment i
+            let k = [0, 1, 2, 3].map(|j| 2 * (i + if j < m { j } else { 0 }));
+            let beta = F64x4::new([q[k[0]], q[k[1]], q[k[2]], q[k[3]]]);
+            let alpha = F64x4::new([q[k[0] + 1], q[k[1] + 1], q[k[2] + 1], q[k[3] + 1]]);
+            let (sb, cb) = beta.sin_cos();
+            let s = sums::<F64x4, DERIV>(n, alpha).lanes();
+            let (sb, cb) = (sb.to_array(), cb.to_array());
+            for j in 0..LANES {
+                out[j] = SegmentTerms {
+                    sb: sb[j],
+                    cb: cb[j],
+                    sums: s[j],
+                };
+            }
+            return m;
+        }
+        let (sb, cb) = sin_cos(q[2 * i]);
+        out[0] = SegmentTerms {
+            sb,
+            cb,
+            sums: sums::<f64, DERIV>(n, q[2 * i + 1]),
+        };
+        1
+    }
+
+    /// Eq. 6 over [`Real`] lanes, with `q(k)` the k-th equivalent coordinate.
+    #[inline(always)]
+    fn fk_pose<T: Real>(&self, q: impl Fn(usize) -> T) -> Pose<T> {
+        let mut f = Pose::splat(self.base());
+        for (i, seg) in self.segments().iter().enumerate() {
+            let (sb, cb) = q(2 * i).sin_cos();
+            let s = sums::<T, false>(seg.subsegments, q(2 * i + 1));
+            apply_segment(&mut f, T::splat(seg.link_length), sb, cb, &s);
         }
         f
+    }
+
+    /// [`Arm::fk`] of many configurations: `q` holds `out.len()`
+    /// configurations of 2N values one after the other, `out` gets their end
+    /// frames. Four configurations at a time in SIMD lanes (AVX2 where the
+    /// CPU has it), each lane with the single call's numbers bit for bit.
+    pub fn fk_many(&self, q: &[f64], out: &mut [Frame]) -> Result<()> {
+        let dof = self.dof();
+        if q.len() != out.len() * dof {
+            return Err(Error::shape(
+                "q",
+                format!(
+                    "{} values ({} configurations of 2N = {dof})",
+                    out.len() * dof,
+                    out.len()
+                ),
+                format!("{}", q.len()),
+            ));
+        }
+        check_finite("q", q)?;
+        self.fk_many_unchecked(q, out);
+        Ok(())
+    }
+
+    /// [`Arm::fk_many`] without the checks (`q.len() == out.len() * 2N` is
+    /// still required: configurations beyond it are left out).
+    pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::has_avx2() {
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2, the one requirement of fk_many_avx2
+            unsafe {
+                return self.fk_many_avx2(q, out);
+            }
+        }
+        for (o, qi) in out.iter_mut().zip(q.chunks_exact(self.dof())) {
+            *o = self.fk_unchecked(qi);
+        }
+    }
+
+    /// [`Arm::fk_many_unchecked`] four configurations at a time in AVX2
+    /// lanes; the last `k mod 4` one by one.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fk_many_avx2(&self, q: &[f64], out: &mut [Frame]) {
+        let dof = self.dof();
+        let mut blocks = out.chunks_exact_mut(LANES);
+        let mut qs = q.chunks_exact(dof * LANES);
+        for (o, qb) in (&mut blocks).zip(&mut qs) {
+            let lane =
+                |k: usize| F64x4::new([qb[k], qb[dof + k], qb[2 * dof + k], qb[3 * dof + k]]);
+            o.copy_from_slice(&self.fk_pose(lane).frames());
+        }
+        let rest = qs.remainder().chunks_exact(dof);
+        for (o, qi) in blocks.into_remainder().iter_mut().zip(rest) {
+            *o = self.fk_unchecked(qi);
+        }
     }
 
     /// The base and every segment-end frame of the equivalent arm (N + 1 frames).
     pub fn segment_frames(&self, q: &[f64]) -> Result<Vec<Frame>> {
         self.check_q_fast(q)?;
         let mut out = Vec::with_capacity(self.segment_count() + 1);
-        let mut f = *self.base();
-        out.push(f);
+        let mut f = Pose::splat(self.base());
+        out.push(f.frame());
         for (seg, qi) in self.segments().iter().zip(q.chunks_exact(2)) {
             let (sb, cb) = sin_cos(qi[0]);
-            let s = sums::<false>(seg.subsegments, qi[1]);
+            let s = sums::<f64, false>(seg.subsegments, qi[1]);
             apply_segment(&mut f, seg.link_length, sb, cb, &s);
-            out.push(f);
+            out.push(f.frame());
         }
         Ok(out)
     }
@@ -247,23 +537,52 @@ impl Arm {
     /// [`Arm::fk_unchecked`] and [`Arm::jacobian_into`] in the one pass they
     /// share (eqs. 6-12): returns the end frame and writes the 2N columns.
     pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
-        let mut f = *self.base();
-        for (i, (seg, qi)) in self.segments().iter().zip(q.chunks_exact(2)).enumerate() {
-            let (sb, cb) = sin_cos(qi[0]);
-            let s = sums::<true>(seg.subsegments, qi[1]);
-            // roll axis: z of frame i-1 through its origin
-            let z = f.rotation.column(2).into_owned();
-            let c_beta = -z.cross(&f.translation);
-            let [u, v] = apply_segment(&mut f, seg.link_length, sb, cb, &s);
-            // n parallel bend axes u (the x-axis of R_{i-1} Rz(beta)); their
-            // moment about the segment end
-            let un = u * seg.subsegments as f64;
-            let c_alpha =
-                (v * -s.j_cos_sum - z * s.j_sin_sum) * seg.link_length - un.cross(&f.translation);
-            cols[2 * i] = [c_beta[0], c_beta[1], c_beta[2], z[0], z[1], z[2]];
-            cols[2 * i + 1] = [c_alpha[0], c_alpha[1], c_alpha[2], un[0], un[1], un[2]];
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::has_avx2() {
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2, the one requirement of fk_jacobian_avx2
+            unsafe {
+                return self.fk_jacobian_avx2(q, cols);
+            }
         }
-        let pe = f.translation;
+        self.fk_jacobian_terms::<false>(q, cols)
+    }
+
+    /// [`Arm::fk_jacobian_terms`] with the segment terms four at a time in
+    /// AVX2 lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fk_jacobian_avx2(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
+        self.fk_jacobian_terms::<true>(q, cols)
+    }
+
+    /// Eqs. 6-12 from the terms of [`Arm::segment_terms`].
+    #[inline(always)]
+    fn fk_jacobian_terms<const SIMD: bool>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
+        let mut f = Pose::splat(self.base());
+        let segs = self.segments();
+        let mut t = [SegmentTerms::ZERO; LANES_OR_1];
+        let mut i0 = 0;
+        while i0 < segs.len() {
+            let m = self.segment_terms::<true, SIMD>(q, i0, &mut t);
+            for (j, t) in t[..m].iter().enumerate() {
+                let (i, seg, s) = (i0 + j, &segs[i0 + j], &t.sums);
+                // roll axis: z of frame i-1 through its origin
+                let z = Vector3::from(f.r[2]);
+                let c_beta = -z.cross(&Vector3::from(f.p));
+                let [u, v] = apply_segment(&mut f, seg.link_length, t.sb, t.cb, s);
+                let (u, v) = (Vector3::from(u), Vector3::from(v));
+                // n parallel bend axes u (the x-axis of R_{i-1} Rz(beta)); their
+                // moment about the segment end
+                let un = u * seg.subsegments as f64;
+                let c_alpha = (v * -s.j_cos_sum - z * s.j_sin_sum) * seg.link_length
+                    - un.cross(&Vector3::from(f.p));
+                cols[2 * i] = [c_beta[0], c_beta[1], c_beta[2], z[0], z[1], z[2]];
+                cols[2 * i + 1] = [c_alpha[0], c_alpha[1], c_alpha[2], un[0], un[1], un[2]];
+            }
+            i0 += m;
+        }
+        let pe = Vector3::from(f.p);
         for col in cols.iter_mut() {
             let w = Vector3::new(col[3], col[4], col[5]);
             let v = w.cross(&pe);
@@ -271,6 +590,116 @@ impl Arm {
             col[1] += v[1];
             col[2] += v[2];
         }
-        f
+        f.frame()
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use crate::model::{Arm, JointLimits, Segment};
+    use crate::Frame;
+
+    fn bits(f: &Frame) -> Vec<u64> {
+        f.rotation
+            .iter()
+            .chain(f.translation.iter())
+            .map(|v| v.to_bits())
+            .collect()
+    }
+
+    /// Arms of 1 to 9 segments, all with 6 bends or with mixed numbers of
+    /// bends (which the 4-lane pass must leave to the scalar one).
+    fn arms() -> Vec<Arm> {
+        let mut arms = vec![Arm::paper()];
+        for n_seg in 1..=9 {
+            for mixed in [false, true] {
+                let segs = (0..n_seg)
+                    .map(|i| Segment {
+                        subsegments: if mixed {
+                            [6, 6, 3, 6, 40, 1, 6][i % 7]
+                        } else {
+                            6
+                        },
+                        link_length: 0.1 + 0.01 * i as f64,
+                        limits: JointLimits::symmetric(0.26),
+                    })
+                    .collect();
+                arms.push(Arm::new(segs, Frame::identity()).unwrap());
+            }
+        }
+        arms
+    }
+
+    /// Angles of every size: tiny (the series branch of the Dirichlet ratio),
+    /// ordinary, beyond pi (wrapped) and huge (the library sin/cos).
+    fn configurations(dof: usize) -> Vec<Vec<f64>> {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let scales = [1e-3, 0.02, 0.5, 3.0, 20.0, 1e6];
+        (0..240)
+            .map(|c| {
+                (0..dof)
+                    .map(|k| next() * scales[(c + k / 3) % scales.len()])
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_simd_paths_give_the_scalar_numbers_bit_for_bit() {
+        for arm in arms() {
+            let dof = arm.dof();
+            let qs = configurations(dof);
+            let flat: Vec<f64> = qs.concat();
+            let mut many = vec![Frame::identity(); qs.len()];
+            arm.fk_many(&flat, &mut many).unwrap();
+            let (mut c1, mut c2) = (vec![[0.0; 6]; dof], vec![[0.0; 6]; dof]);
+            for (q, m) in qs.iter().zip(&many) {
+                let scalar = arm.fk_terms::<false>(q);
+                assert_eq!(bits(&arm.fk_unchecked(q)), bits(&scalar), "fk, q = {q:?}");
+                assert_eq!(bits(m), bits(&scalar), "fk_many, q = {q:?}");
+                let f1 = arm.fk_jacobian_into(q, &mut c1);
+                let f2 = arm.fk_jacobian_terms::<false>(q, &mut c2);
+                assert_eq!(
+                    bits(&f1),
+                    bits(&scalar),
+                    "fk_jacobian_into frame, q = {q:?}"
+                );
+                assert_eq!(bits(&f2), bits(&scalar), "scalar jacobian frame, q = {q:?}");
+                let b = |c: &[[f64; 6]]| {
+                    c.as_flattened()
+                        .iter()
+                        .map(|v| v.to_bits())
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(b(&c1), b(&c2), "jacobian, q = {q:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn fk_many_checks_its_input() {
+        let arm = Arm::paper();
+        let mut out = vec![Frame::identity(); 3];
+        let err = arm.fk_many(&[0.0; 29], &mut out).unwrap_err().to_string();
+        assert!(
+            err.contains("q") && err.contains("30") && err.contains("29"),
+            "{err}"
+        );
+        let mut q = vec![0.1; 30];
+        q[17] = f64::NAN;
+        let err = arm.fk_many(&q, &mut out).unwrap_err().to_string();
+        assert!(
+            err.contains("q") && err.contains("17") && err.contains("NaN"),
+            "{err}"
+        );
+        // nothing to do is not an error
+        arm.fk_many(&[], &mut []).unwrap();
     }
 }

@@ -1,5 +1,6 @@
 //! Rigid frames (rotation + translation) and the elementary rotations of the paper.
 
+use crate::lanes::Real;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 /// A rigid transform: `x_parent = rotation * x_child + translation`.
@@ -152,7 +153,7 @@ pub fn wrap_angle(angle: f64) -> f64 {
 
 /// Beyond this magnitude [`sin_cos`] defers to the standard library (its
 /// two-step Cody-Waite reduction stays exact while `n * PIO2_1` is).
-const SINCOS_FAST_BELOW: f64 = 100000.0;
+pub(crate) const SINCOS_FAST_BELOW: f64 = 100000.0;
 
 /// `(sin x, cos x)` in one call: one argument reduction modulo pi/2 (Cody-Waite,
 /// 118 bits of pi/2) shared by the two fdlibm/musl kernel polynomials, instead
@@ -161,6 +162,17 @@ const SINCOS_FAST_BELOW: f64 = 100000.0;
 /// go to `f64::sin_cos`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    // NaN fails the comparison too
+    if x.abs().partial_cmp(&SINCOS_FAST_BELOW) != Some(std::cmp::Ordering::Less) {
+        return x.sin_cos();
+    }
+    sin_cos_reduced(x)
+}
+
+/// [`sin_cos`] for `|x| < SINCOS_FAST_BELOW` in every lane, written once for
+/// one value and for four ([`Real`]).
+#[inline(always)]
+pub(crate) fn sin_cos_reduced<T: Real>(x: T) -> (T, T) {
     // pi/2 in three parts, the first two with trailing zero bits so that
     // their products with n (|n| < 2^20) are exact (musl __rem_pio2).
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
@@ -168,34 +180,27 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     const PIO2_2: f64 = 6.077100506303966e-11;
     const PIO2_2T: f64 = 2.0222662487959506e-21;
     const TOINT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
-    if x.abs() <= std::f64::consts::FRAC_PI_4 {
-        return kernel_sin_cos(x, 0.0);
+    let c = T::splat;
+    if T::all(x.abs().le(c(std::f64::consts::FRAC_PI_4))) {
+        return kernel_sin_cos(x, c(0.0));
     }
-    // NaN fails the comparison too
-    if x.abs().partial_cmp(&SINCOS_FAST_BELOW) != Some(std::cmp::Ordering::Less) {
-        return x.sin_cos();
-    }
-    let f = (x * INV_PIO2 + TOINT) - TOINT;
-    let q = f as i64;
-    // y = x - f pi/2 as a double-double (hi, lo)
-    let r = x - f * PIO2_1;
-    let w = f * PIO2_2;
+    // f = round(x 2 / pi); the low bits of y hold it as an integer
+    let y = x * c(INV_PIO2) + c(TOINT);
+    let f = y - c(TOINT);
+    // x - f pi/2 as a double-double (hi, lo); exactly (x, 0) where f = 0
+    let r = x - f * c(PIO2_1);
+    let w = f * c(PIO2_2);
     let t = r - w;
-    let w = f * PIO2_2T - ((r - t) - w);
+    let w = f * c(PIO2_2T) - ((r - t) - w);
     let hi = t - w;
     let lo = (t - hi) - w;
-    let (s, c) = kernel_sin_cos(hi, lo);
-    match q & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    let (s, co) = kernel_sin_cos(hi, lo);
+    T::quadrant(y, s, co)
 }
 
 /// The musl kernels `__sin(x, y, 1)` and `__cos(x, y)` on `|x + y| <= pi/4`.
 #[inline(always)]
-fn kernel_sin_cos(x: f64, y: f64) -> (f64, f64) {
+fn kernel_sin_cos<T: Real>(x: T, y: T) -> (T, T) {
     const S1: f64 = -0.16666666666666632;
     const S2: f64 = 0.00833333333332249;
     const S3: f64 = -0.0001984126982985795;
@@ -208,17 +213,18 @@ fn kernel_sin_cos(x: f64, y: f64) -> (f64, f64) {
     const C4: f64 = -2.7557314351390663e-07;
     const C5: f64 = 2.087572321298175e-09;
     const C6: f64 = -1.1359647557788195e-11;
+    let k = T::splat;
     let z = x * x;
     let w = z * z;
     // sine
-    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let r = k(S2) + z * (k(S3) + z * k(S4)) + z * w * (k(S5) + z * k(S6));
     let v = z * x;
-    let s = x - ((z * (0.5 * y - v * r) - y) - v * S1);
+    let s = x - ((z * (k(0.5) * y - v * r) - y) - v * k(S1));
     // cosine
-    let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-    let hz = 0.5 * z;
-    let wc = 1.0 - hz;
-    let c = wc + (((1.0 - wc) - hz) + (z * rc - x * y));
+    let rc = z * (k(C1) + z * (k(C2) + z * k(C3))) + w * w * (k(C4) + z * (k(C5) + z * k(C6)));
+    let hz = k(0.5) * z;
+    let wc = k(1.0) - hz;
+    let c = wc + (((k(1.0) - wc) - hz) + (z * rc - x * y));
     (s, c)
 }
 

@@ -44,6 +44,14 @@ fn kinematics_do_not_allocate() {
         ),
         ("fk", Box::new(|_, _, _| sink(arm.fk(&Q).unwrap()))),
         (
+            "fk_many",
+            Box::new(|_, _, _| {
+                let mut out = [hyperarm::Frame::identity(); 5];
+                arm.fk_many([Q; 5].as_flattened(), &mut out).unwrap();
+                sink(out)
+            }),
+        ),
+        (
             "segment_transform",
             Box::new(|_, _, _| sink(hyperarm::segment_transform(6, 0.1, 0.3, 0.2))),
         ),
