@@ -122,6 +122,46 @@ pub(crate) fn map_config_blocks<'py>(
     })
 }
 
+/// [`map_config_blocks`] for outputs of `OUT` values, four configurations
+/// per call of `run` (the last call may get fewer): the results are collected
+/// straight into the output, which is never zero-filled first.
+pub(crate) fn map_configs_by_4<'py, const OUT: usize>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    spec: Configs<'_>,
+    out_core: &[usize],
+    run: impl Fn(&[f64], &mut [[f64; OUT]; 4]) + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(py, || {
+        let input = read(py, obj, spec.name)?;
+        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
+        let in_len: usize = spec.core.iter().product();
+        let k = input.data.len().checked_div(in_len).unwrap_or(0);
+        let block = |i: &[f64]| {
+            let mut o = [[0.0; OUT]; 4];
+            run(i, &mut o);
+            o
+        };
+        let blocks: Vec<[[f64; OUT]; 4]> = if in_len == 0 {
+            Vec::new()
+        } else if k >= PARALLEL_FROM {
+            py.detach(|| {
+                input
+                    .data
+                    .par_chunks(4 * in_len)
+                    .with_min_len(CHUNK / 4)
+                    .map(block)
+                    .collect()
+            })
+        } else {
+            input.data.chunks(4 * in_len).map(block).collect()
+        };
+        let mut out = blocks.into_flattened().into_flattened();
+        out.truncate(k * OUT);
+        output(py, out, with_shape(batch, out_core))
+    })
+}
+
 /// [`map_config_blocks`] one configuration at a time, with a scratch value
 /// made by `init` once per block and passed to `f`.
 pub(crate) fn map_configs_with<'py, S>(
@@ -444,17 +484,14 @@ impl PyArm {
             core: &[arm.dof()],
             what: "equivalent coordinates [beta_1, alpha_1, ...], rad",
         };
-        // blocks of configurations through the core's batch FK (SIMD lanes)
-        const BLOCK: usize = 64;
+        // four configurations at a time through the core's batch FK (SIMD lanes)
         let dof = arm.dof();
-        map_config_blocks(py, q, spec, &[4, 4], |data, out| {
-            let mut frames = [Frame::identity(); BLOCK];
-            for (i, o) in data.chunks(BLOCK * dof).zip(out.chunks_mut(BLOCK * 16)) {
-                let frames = &mut frames[..i.len() / dof];
-                arm.fk_many_unchecked(i, frames);
-                for (f, o) in frames.iter().zip(o.chunks_exact_mut(16)) {
-                    write_frame(o, f);
-                }
+        map_configs_by_4(py, q, spec, &[4, 4], |i, o: &mut [[f64; 16]; 4]| {
+            let mut frames = [Frame::identity(); 4];
+            let frames = &mut frames[..i.len() / dof];
+            arm.fk_many_unchecked(i, frames);
+            for (f, o) in frames.iter().zip(o) {
+                write_frame(o, f);
             }
         })
     }

@@ -9,6 +9,7 @@
 
 use crate::error::{check_vector, Result};
 use crate::frame::{sin_cos, Frame};
+use crate::lanes::{sin_cos_pairs, LANES_OR_1};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -354,11 +355,43 @@ impl Arm {
     /// one walk they share: returns the real arm's end frame and writes the
     /// 2N columns.
     pub fn fk_joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::has_avx2() {
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2, the one requirement of the callee
+            unsafe {
+                return self.fk_joint_jacobian_avx2(theta, cols);
+            }
+        }
+        self.fk_joint_jacobian_walk::<false>(theta, cols)
+    }
+
+    /// [`Arm::fk_joint_jacobian_walk`] with the sines and cosines of four
+    /// segments' active angles at a time in AVX2 lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fk_joint_jacobian_avx2(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
+        self.fk_joint_jacobian_walk::<true>(theta, cols)
+    }
+
+    /// The walk of [`Arm::fk_joint_jacobian_into`] (`SIMD`: see
+    /// [`sin_cos_pairs`]).
+    #[inline(always)]
+    fn fk_joint_jacobian_walk<const SIMD: bool>(
+        &self,
+        theta: &[[f64; 2]],
+        cols: &mut [[f64; 6]],
+    ) -> Frame {
         let mut r = Cols::of(&self.base().rotation);
         let mut p = self.base().translation;
-        for (i, (seg, t)) in self.segments().iter().zip(theta).enumerate() {
-            let (s1, c1) = sin_cos(t[0]);
-            let (s2, c2) = sin_cos(t[1]);
+        let segments = &self.segments()[..self.segment_count().min(theta.len())];
+        let mut sc = [[0.0; 4]; LANES_OR_1];
+        let mut block = 0..0;
+        for (i, seg) in segments.iter().enumerate() {
+            if !block.contains(&i) {
+                block = i..i + sin_cos_pairs::<SIMD>(theta, i, &mut sc);
+            }
+            let [s1, c1, s2, c2] = sc[i - block.start];
             let (wx, wy) = (s2, s1 * c2);
             let sa2 = wx * wx + wy * wy;
             let sa = if sa2 > 1e-300 {
@@ -532,6 +565,51 @@ mod tests {
     use super::*;
     use crate::frame::{rot_x_sc, rot_y_sc};
     use crate::model::{JointLimits, Segment};
+
+    #[test]
+    fn the_simd_joint_walk_gives_the_scalar_numbers_bit_for_bit() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n_seg in 1..=9 {
+            let segs = (0..n_seg)
+                .map(|i| Segment {
+                    subsegments: [6, 5, 1, 6, 12][i % 5],
+                    link_length: 0.1,
+                    limits: JointLimits::symmetric(0.26),
+                })
+                .collect();
+            let arm = Arm::new(segs, Frame::identity()).expect("a valid arm");
+            for c in 0..200 {
+                let scale = [1e-9, 0.01, 0.3, 2.0, 1e6][c % 5];
+                let theta: Vec<[f64; 2]> = (0..n_seg)
+                    .map(|_| [next() * scale, next() * scale])
+                    .collect();
+                let (mut a, mut b) = (vec![[0.0; 6]; arm.dof()], vec![[0.0; 6]; arm.dof()]);
+                let fa = arm.fk_joint_jacobian_into(&theta, &mut a);
+                let fb = arm.fk_joint_jacobian_walk::<false>(&theta, &mut b);
+                let bits = |f: &Frame| {
+                    f.rotation
+                        .iter()
+                        .chain(f.translation.iter())
+                        .map(|v| v.to_bits())
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&fa), bits(&fb), "frame, theta = {theta:?}");
+                let cb = |c: &[[f64; 6]]| {
+                    c.as_flattened()
+                        .iter()
+                        .map(|v| v.to_bits())
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(cb(&a), cb(&b), "columns, theta = {theta:?}");
+            }
+        }
+    }
 
     /// The joint Jacobian the long way: every axis of every joint by 3x3
     /// products, its column `[a x (p_E - c); a]` summed per active angle.

@@ -3,15 +3,10 @@
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
+use crate::lanes::Real;
+use crate::lanes::LANES_OR_1;
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::{F64x4, LANES};
-
-/// The segments whose terms [`Arm::segment_terms`] computes in one pass.
-#[cfg(target_arch = "x86_64")]
-const LANES_OR_1: usize = LANES;
-#[cfg(not(target_arch = "x86_64"))]
-const LANES_OR_1: usize = 1;
-use crate::lanes::Real;
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 

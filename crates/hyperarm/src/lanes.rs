@@ -113,6 +113,54 @@ impl Real for f64 {
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx2::{F64x4, LANES};
 
+/// How many values the kernels take at once where they can ([`LANES`] on
+/// x86-64, 1 elsewhere).
+#[cfg(target_arch = "x86_64")]
+pub(crate) const LANES_OR_1: usize = LANES;
+/// How many values the kernels take at once where they can (1 off x86-64).
+#[cfg(not(target_arch = "x86_64"))]
+pub(crate) const LANES_OR_1: usize = 1;
+
+/// `[sin a, cos a, sin b, cos b]` of each pair `(a, b)` of `pairs[i..]`, up
+/// to [`LANES_OR_1`] of them, into `out`; returns how many. With `SIMD`,
+/// which only the `*_avx2` functions set, two 4-lane passes for up to four
+/// pairs, bit for bit the scalar [`crate::frame::sin_cos`].
+#[inline(always)]
+pub(crate) fn sin_cos_pairs<const SIMD: bool>(
+    pairs: &[[f64; 2]],
+    i: usize,
+    out: &mut [[f64; 4]; LANES_OR_1],
+) -> usize {
+    let m = (pairs.len() - i).min(LANES_OR_1);
+    #[cfg(target_arch = "x86_64")]
+    if SIMD && m > 1 {
+        // lanes j < m hold pairs i + j, the others repeat pair i
+        let k = [0, 1, 2, 3].map(|j| i + if j < m { j } else { 0 });
+        let a = F64x4::new([
+            pairs[k[0]][0],
+            pairs[k[1]][0],
+            pairs[k[2]][0],
+            pairs[k[3]][0],
+        ]);
+        let b = F64x4::new([
+            pairs[k[0]][1],
+            pairs[k[1]][1],
+            pairs[k[2]][1],
+            pairs[k[3]][1],
+        ]);
+        let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
+        let (sa, ca, sb, cb) = (sa.to_array(), ca.to_array(), sb.to_array(), cb.to_array());
+        for j in 0..LANES {
+            out[j] = [sa[j], ca[j], sb[j], cb[j]];
+        }
+        return m;
+    }
+    let (sa, ca) = crate::frame::sin_cos(pairs[i][0]);
+    let (sb, cb) = crate::frame::sin_cos(pairs[i][1]);
+    out[0] = [sa, ca, sb, cb];
+    1
+}
+
 /// True when this x86-64 CPU has AVX2, so the `*_avx2` kernels may run
 /// (detected once by the standard library, then an atomic load; no
 /// allocation).
