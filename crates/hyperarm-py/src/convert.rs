@@ -149,8 +149,23 @@ pub fn read(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Inpu
 }
 
 /// Splits `input` into a batch of items of shape `core`: returns the batch
-/// shape (empty for a single item). Raises `ShapeError` naming `name`.
+/// shape (empty for a single item). Raises `ShapeError` naming `name`, and
+/// `NonFiniteError` naming the first entry that is not finite.
 pub fn batch_shape(
+    py: Python<'_>,
+    input: &Input,
+    name: &str,
+    core: &[usize],
+    what: &str,
+) -> PyResult<Vec<usize>> {
+    let batch = batch_shape_only(py, input, name, core, what)?;
+    check_finite_input(py, input, name)?;
+    Ok(batch)
+}
+
+/// [`batch_shape`] without the finiteness check, for callers that check
+/// blocks of the batch where they compute (then [`check_finite_input`]).
+pub fn batch_shape_only(
     py: Python<'_>,
     input: &Input,
     name: &str,
@@ -173,10 +188,20 @@ pub fn batch_shape(
             ),
         ));
     }
-    // a branch-free count first (vectorised), the position only on failure
-    let bad = |v: &&f64| !v.is_finite();
-    if input.data.iter().filter(bad).count() == 0 {
-        return Ok(input.shape[..nd - core.len()].to_vec());
+    Ok(input.shape[..nd - core.len()].to_vec())
+}
+
+/// True when every value is finite: a branch-free count (vectorised).
+#[inline]
+pub fn all_finite(values: &[f64]) -> bool {
+    values.iter().filter(|v| !v.is_finite()).count() == 0
+}
+
+/// Raises `NonFiniteError` naming the first entry of `input` that is not
+/// finite, with its index in the array.
+pub fn check_finite_input(py: Python<'_>, input: &Input, name: &str) -> PyResult<()> {
+    if all_finite(&input.data) {
+        return Ok(());
     }
     if let Some(i) = input.data.iter().position(|v| !v.is_finite()) {
         return Err(raise(
@@ -189,7 +214,7 @@ pub fn batch_shape(
             ),
         ));
     }
-    Ok(input.shape[..nd - core.len()].to_vec())
+    Ok(())
 }
 
 fn flat_index(shape: &[usize], mut i: usize) -> String {

@@ -14,6 +14,7 @@ use hyperarm::{Arm, Frame, JointLimits, Segment};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Batches at least this large run on all cores.
 const PARALLEL_FROM: usize = 256;
@@ -134,12 +135,19 @@ pub(crate) fn map_configs_by_4<'py, const OUT: usize>(
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(py, || {
         let input = read(py, obj, spec.name)?;
-        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
+        let batch = convert::batch_shape_only(py, &input, spec.name, spec.core, spec.what)?;
         let in_len: usize = spec.core.iter().product();
         let k = input.data.len().checked_div(in_len).unwrap_or(0);
+        // each block checks its inputs (in cache, in parallel); a non-finite
+        // one leaves its block unused and is reported after the run
+        let bad = AtomicBool::new(false);
         let block = |i: &[f64]| {
             let mut o = [[0.0; OUT]; 4];
-            run(i, &mut o);
+            if convert::all_finite(i) {
+                run(i, &mut o);
+            } else {
+                bad.store(true, Ordering::Relaxed);
+            }
             o
         };
         let blocks: Vec<[[f64; OUT]; 4]> = if in_len == 0 {
@@ -156,6 +164,9 @@ pub(crate) fn map_configs_by_4<'py, const OUT: usize>(
         } else {
             input.data.chunks(4 * in_len).map(block).collect()
         };
+        if bad.load(Ordering::Relaxed) {
+            convert::check_finite_input(py, &input, spec.name)?;
+        }
         let mut out = blocks.into_flattened().into_flattened();
         out.truncate(k * OUT);
         output(py, out, with_shape(batch, out_core))
