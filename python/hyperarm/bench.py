@@ -339,6 +339,13 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
         ("sin_cos", "sin/cos pair, hyperarm's one-call kernel", "sin_cos", 200_000, None),
         ("fk", "equivalent FK (eqs. 5-6)", "equivalent_fk", 100_000, eq_products),
         (
+            "fk_many",
+            "equivalent FK in a batch (Arm::fk_many, SIMD lanes), per configuration",
+            "equivalent_fk_many",
+            200_000,
+            eq_products,
+        ),
+        (
             "fk_dh",
             "full-chain FK, traditional: one 4x4 DH product per axis",
             "chain_fk_dh",
@@ -501,6 +508,7 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
     """The ratios between numbers of the same run (``a / b``: how many times b is faster)."""
     pairs = [
         ("fk_dh", "fk", "traditional DH chain / equivalent FK (Rust)"),
+        ("fk", "fk_many", "equivalent FK one by one / in a batch (Rust)"),
         ("fk_joints", "fk", "best full chain (shared angles) / equivalent FK (Rust)"),
         ("fk_chain", "fk", "full chain from all angles / equivalent FK (Rust)"),
         ("joint_jacobian", "jacobian", "joint Jacobian / equivalent Jacobian (Rust)"),

@@ -14,10 +14,11 @@ use std::time::Instant;
 const Q: [f64; 10] = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
 
 /// The names `_bench` accepts.
-const NAMES: [&str; 13] = [
+const NAMES: [&str; 14] = [
     "sin_cos_std",
     "sin_cos",
     "equivalent_fk",
+    "equivalent_fk_many",
     "chain_fk_dh",
     "chain_fk",
     "fk_joints",
@@ -68,6 +69,18 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
         "equivalent_fk" => time(iterations, repeats, |_| {
             black_box(arm.fk_unchecked(black_box(&Q)));
         }),
+        "equivalent_fk_many" => {
+            // per configuration, in batches of BATCH around Q
+            const BATCH: usize = 1024;
+            let qs: Vec<f64> = (0..BATCH * Q.len())
+                .map(|k| Q[k % Q.len()] + 1e-4 * (k / Q.len()) as f64)
+                .collect();
+            let mut out = vec![hyperarm::Frame::identity(); BATCH];
+            let per_call = time(iterations.div_ceil(BATCH), repeats, |_| {
+                arm.fk_many_unchecked(black_box(&qs), black_box(&mut out));
+            });
+            per_call.into_iter().map(|t| t / BATCH as f64).collect()
+        }
         "chain_fk_dh" => time(iterations, repeats, |_| {
             black_box(arm.fk_chain_dh(black_box(&angles)).ok());
         }),

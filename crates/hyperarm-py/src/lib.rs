@@ -123,15 +123,20 @@ pub(crate) fn map_config_blocks<'py>(
     })
 }
 
-/// [`map_config_blocks`] for outputs of `OUT` values, four configurations
-/// per call of `run` (the last call may get fewer): the results are collected
-/// straight into the output, which is never zero-filled first.
-pub(crate) fn map_configs_by_4<'py, const OUT: usize>(
+/// Configurations per call of the `run` of [`map_configs_by_lanes`]: the
+/// most SIMD lanes of the core's batch kernels.
+const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
+
+/// [`map_config_blocks`] for outputs of `OUT` values, [`LANE_BLOCK`]
+/// configurations per call of `run` (the last call may get fewer): the
+/// results are collected straight into the output, which is never
+/// zero-filled first.
+pub(crate) fn map_configs_by_lanes<'py, const OUT: usize>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
     spec: Configs<'_>,
     out_core: &[usize],
-    run: impl Fn(&[f64], &mut [[f64; OUT]; 4]) + Sync,
+    run: impl Fn(&[f64], &mut [[f64; OUT]; LANE_BLOCK]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(py, || {
         let input = read(py, obj, spec.name)?;
@@ -142,7 +147,7 @@ pub(crate) fn map_configs_by_4<'py, const OUT: usize>(
         // one leaves its block unused and is reported after the run
         let bad = AtomicBool::new(false);
         let block = |i: &[f64]| {
-            let mut o = [[0.0; OUT]; 4];
+            let mut o = [[0.0; OUT]; LANE_BLOCK];
             if convert::all_finite(i) {
                 run(i, &mut o);
             } else {
@@ -150,19 +155,19 @@ pub(crate) fn map_configs_by_4<'py, const OUT: usize>(
             }
             o
         };
-        let blocks: Vec<[[f64; OUT]; 4]> = if in_len == 0 {
+        let blocks: Vec<[[f64; OUT]; LANE_BLOCK]> = if in_len == 0 {
             Vec::new()
         } else if k >= PARALLEL_FROM {
             py.detach(|| {
                 input
                     .data
-                    .par_chunks(4 * in_len)
-                    .with_min_len(CHUNK / 4)
+                    .par_chunks(LANE_BLOCK * in_len)
+                    .with_min_len(CHUNK / LANE_BLOCK)
                     .map(block)
                     .collect()
             })
         } else {
-            input.data.chunks(4 * in_len).map(block).collect()
+            input.data.chunks(LANE_BLOCK * in_len).map(block).collect()
         };
         if bad.load(Ordering::Relaxed) {
             convert::check_finite_input(py, &input, spec.name)?;
@@ -495,16 +500,22 @@ impl PyArm {
             core: &[arm.dof()],
             what: "equivalent coordinates [beta_1, alpha_1, ...], rad",
         };
-        // four configurations at a time through the core's batch FK (SIMD lanes)
+        // blocks of configurations through the core's batch FK (SIMD lanes)
         let dof = arm.dof();
-        map_configs_by_4(py, q, spec, &[4, 4], |i, o: &mut [[f64; 16]; 4]| {
-            let mut frames = [Frame::identity(); 4];
-            let frames = &mut frames[..i.len() / dof];
-            arm.fk_many_unchecked(i, frames);
-            for (f, o) in frames.iter().zip(o) {
-                write_frame(o, f);
-            }
-        })
+        map_configs_by_lanes(
+            py,
+            q,
+            spec,
+            &[4, 4],
+            |i, o: &mut [[f64; 16]; LANE_BLOCK]| {
+                let mut frames = [Frame::identity(); LANE_BLOCK];
+                let frames = &mut frames[..i.len() / dof];
+                arm.fk_many_unchecked(i, frames);
+                for (f, o) in frames.iter().zip(o) {
+                    write_frame(o, f);
+                }
+            },
+        )
     }
 
     /// Real-arm forward kinematics from the active angles (eq. 1 + full chain):

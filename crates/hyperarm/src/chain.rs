@@ -9,7 +9,7 @@
 
 use crate::error::{check_vector, Result};
 use crate::frame::{sin_cos, Frame};
-use crate::lanes::{sin_cos_pairs, LANES_OR_1};
+use crate::lanes::{simd_kernel, sin_cos_pairs, Real, MAX_LANES};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -351,45 +351,25 @@ impl Arm {
         self.fk_joint_jacobian_into(theta, cols);
     }
 
+    simd_kernel! {
     /// [`Arm::fk_joints_unchecked`] and [`Arm::joint_jacobian_into`] in the
     /// one walk they share: returns the real arm's end frame and writes the
     /// 2N columns.
-    pub fn fk_joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
-        #[cfg(target_arch = "x86_64")]
-        if crate::lanes::has_avx2() {
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2, the one requirement of the callee
-            unsafe {
-                return self.fk_joint_jacobian_avx2(theta, cols);
-            }
-        }
-        self.fk_joint_jacobian_walk::<false>(theta, cols)
+    pub fn fk_joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame = fk_joint_jacobian_walk;
     }
 
-    /// [`Arm::fk_joint_jacobian_walk`] with the sines and cosines of four
-    /// segments' active angles at a time in AVX2 lanes.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn fk_joint_jacobian_avx2(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
-        self.fk_joint_jacobian_walk::<true>(theta, cols)
-    }
-
-    /// The walk of [`Arm::fk_joint_jacobian_into`] (`SIMD`: see
-    /// [`sin_cos_pairs`]).
+    /// The walk of [`Arm::fk_joint_jacobian_into`], with the sines and
+    /// cosines of up to `V::LANES` segments' active angles in one pass.
     #[inline(always)]
-    fn fk_joint_jacobian_walk<const SIMD: bool>(
-        &self,
-        theta: &[[f64; 2]],
-        cols: &mut [[f64; 6]],
-    ) -> Frame {
+    fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
         let mut r = Cols::of(&self.base().rotation);
         let mut p = self.base().translation;
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
-        let mut sc = [[0.0; 4]; LANES_OR_1];
+        let mut sc = [[0.0; 4]; MAX_LANES];
         let mut block = 0..0;
         for (i, seg) in segments.iter().enumerate() {
             if !block.contains(&i) {
-                block = i..i + sin_cos_pairs::<SIMD>(theta, i, &mut sc);
+                block = i..i + sin_cos_pairs::<V>(theta, i, &mut sc);
             }
             let [s1, c1, s2, c2] = sc[i - block.start];
             let (wx, wy) = (s2, s1 * c2);
@@ -568,6 +548,21 @@ mod tests {
 
     #[test]
     fn the_simd_joint_walk_gives_the_scalar_numbers_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx2") {
+                joint_walk_lanes::<crate::lanes::F64x4>();
+            }
+            if is_x86_feature_detected!("avx512f") {
+                joint_walk_lanes::<crate::lanes::F64x8>();
+            }
+        }
+        joint_walk_lanes::<f64>();
+    }
+
+    /// The walk with the sines and cosines in `V` lanes, and the public
+    /// entry point (the widest lanes), against the scalar walk.
+    fn joint_walk_lanes<V: Real>() {
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = move || {
             state ^= state << 13;
@@ -575,7 +570,20 @@ mod tests {
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
-        for n_seg in 1..=9 {
+        let bits = |f: &Frame| {
+            f.rotation
+                .iter()
+                .chain(f.translation.iter())
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        let cb = |c: &[[f64; 6]]| {
+            c.as_flattened()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        for n_seg in 1..=10 {
             let segs = (0..n_seg)
                 .map(|i| Segment {
                     subsegments: [6, 5, 1, 6, 12][i % 5],
@@ -589,24 +597,18 @@ mod tests {
                 let theta: Vec<[f64; 2]> = (0..n_seg)
                     .map(|_| [next() * scale, next() * scale])
                     .collect();
-                let (mut a, mut b) = (vec![[0.0; 6]; arm.dof()], vec![[0.0; 6]; arm.dof()]);
-                let fa = arm.fk_joint_jacobian_into(&theta, &mut a);
-                let fb = arm.fk_joint_jacobian_walk::<false>(&theta, &mut b);
-                let bits = |f: &Frame| {
-                    f.rotation
-                        .iter()
-                        .chain(f.translation.iter())
-                        .map(|v| v.to_bits())
-                        .collect::<Vec<_>>()
-                };
+                let (mut a, mut b, mut d) = (
+                    vec![[0.0; 6]; arm.dof()],
+                    vec![[0.0; 6]; arm.dof()],
+                    vec![[0.0; 6]; arm.dof()],
+                );
+                let fa = arm.fk_joint_jacobian_walk::<V>(&theta, &mut a);
+                let fb = arm.fk_joint_jacobian_walk::<f64>(&theta, &mut b);
+                let fd = arm.fk_joint_jacobian_into(&theta, &mut d);
                 assert_eq!(bits(&fa), bits(&fb), "frame, theta = {theta:?}");
-                let cb = |c: &[[f64; 6]]| {
-                    c.as_flattened()
-                        .iter()
-                        .map(|v| v.to_bits())
-                        .collect::<Vec<_>>()
-                };
+                assert_eq!(bits(&fd), bits(&fb), "frame, theta = {theta:?}");
                 assert_eq!(cb(&a), cb(&b), "columns, theta = {theta:?}");
+                assert_eq!(cb(&d), cb(&b), "columns, theta = {theta:?}");
             }
         }
     }

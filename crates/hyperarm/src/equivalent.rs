@@ -3,10 +3,7 @@
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
-use crate::lanes::Real;
-use crate::lanes::LANES_OR_1;
-#[cfg(target_arch = "x86_64")]
-use crate::lanes::{F64x4, LANES};
+use crate::lanes::{simd_kernel, Real, MAX_LANES};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -17,8 +14,8 @@ const SERIES_BELOW: f64 = 0.05;
 /// The trigonometric sums of one equivalent segment with n bends of `alpha`:
 /// `sum_{j=1..n} sin(j alpha)`, `sum_{j=1..n} cos(j alpha)` (eq. 5) and, for the
 /// Jacobian, `sum_j j cos(j alpha)` and `sum_j j sin(j alpha)`, all in closed
-/// form (O(1) in n) and accurate as `alpha -> 0`; one segment (`f64`) or the
-/// same segment in four configurations (`F64x4`, internal).
+/// form (O(1) in n) and accurate as `alpha -> 0`; one segment (`f64`) or
+/// several in SIMD lanes (internal).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BendSums<T = f64> {
     /// `sum_{j=1..n} sin(j alpha)`.
@@ -204,7 +201,7 @@ impl SegmentTerms {
 }
 
 /// A frame as three rotation columns and a translation, one pose (`f64`) or
-/// four ([`F64x4`]).
+/// one per SIMD lane.
 #[derive(Clone, Copy)]
 struct Pose<T> {
     r: [[T; 3]; 3],
@@ -239,47 +236,44 @@ impl Pose<f64> {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-impl BendSums<F64x4> {
-    /// The four lanes as the sums of four segments.
+impl<V: Real> BendSums<V> {
+    /// The lanes as the sums of `V::LANES` segments (zeros beyond).
     #[inline(always)]
-    fn lanes(&self) -> [BendSums; LANES] {
-        let a = [
-            self.sin_sum.to_array(),
-            self.cos_sum.to_array(),
-            self.j_cos_sum.to_array(),
-            self.j_sin_sum.to_array(),
-            self.sin_n.to_array(),
-            self.cos_n.to_array(),
-        ];
-        let one = |l: usize| BendSums {
+    fn lanes(&self) -> [BendSums; MAX_LANES] {
+        let mut a = [[0.0; MAX_LANES]; 6];
+        self.sin_sum.store(&mut a[0]);
+        self.cos_sum.store(&mut a[1]);
+        self.j_cos_sum.store(&mut a[2]);
+        self.j_sin_sum.store(&mut a[3]);
+        self.sin_n.store(&mut a[4]);
+        self.cos_n.store(&mut a[5]);
+        std::array::from_fn(|l| BendSums {
             sin_sum: a[0][l],
             cos_sum: a[1][l],
             j_cos_sum: a[2][l],
             j_sin_sum: a[3][l],
             sin_n: a[4][l],
             cos_n: a[5][l],
-        };
-        [one(0), one(1), one(2), one(3)]
+        })
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-impl Pose<F64x4> {
-    /// The four lanes as frames.
+impl<V: Real> Pose<V> {
+    /// The first `out.len()` (at most `V::LANES`) lanes as frames.
     #[inline(always)]
-    fn frames(&self) -> [Frame; LANES] {
-        let [r0, r1, r2] = self.r;
-        let a = |c: [F64x4; 3]| [c[0].to_array(), c[1].to_array(), c[2].to_array()];
-        let (r0, r1, r2, p) = (a(r0), a(r1), a(r2), a(self.p));
-        let frame = |l: usize| Frame {
-            rotation: Matrix3::new(
-                r0[0][l], r1[0][l], r2[0][l], r0[1][l], r1[1][l], r2[1][l], r0[2][l], r1[2][l],
-                r2[2][l],
-            ),
-            translation: Vector3::new(p[0][l], p[1][l], p[2][l]),
-        };
-        [frame(0), frame(1), frame(2), frame(3)]
+    fn frames_into(&self, out: &mut [Frame]) {
+        let mut v = [[0.0; MAX_LANES]; 12];
+        for (k, c) in self.r.iter().flatten().chain(&self.p).enumerate() {
+            c.store(&mut v[k]);
+        }
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = Frame {
+                rotation: Matrix3::new(
+                    v[0][l], v[3][l], v[6][l], v[1][l], v[4][l], v[7][l], v[2][l], v[5][l], v[8][l],
+                ),
+                translation: Vector3::new(v[9][l], v[10][l], v[11][l]),
+            };
+        }
     }
 }
 
@@ -343,36 +337,21 @@ impl Arm {
         Ok(self.fk_unchecked(q))
     }
 
-    /// [`Arm::fk`] without the input checks (`q.len() == 2N` is still required).
-    #[inline]
-    pub fn fk_unchecked(&self, q: &[f64]) -> Frame {
-        #[cfg(target_arch = "x86_64")]
-        if crate::lanes::has_avx2() {
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2, the one requirement of fk_avx2
-            unsafe {
-                return self.fk_avx2(q);
-            }
-        }
-        self.fk_terms::<false>(q)
-    }
-
-    /// [`Arm::fk_terms`] with the segment terms four at a time in AVX2 lanes.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn fk_avx2(&self, q: &[f64]) -> Frame {
-        self.fk_terms::<true>(q)
+    simd_kernel! {
+        /// [`Arm::fk`] without the input checks (`q.len() == 2N` is still required).
+        #[inline]
+        pub fn fk_unchecked(&self, q: &[f64]) -> Frame = fk_terms;
     }
 
     /// Eq. 6 from the terms of [`Arm::segment_terms`].
     #[inline(always)]
-    fn fk_terms<const SIMD: bool>(&self, q: &[f64]) -> Frame {
+    fn fk_terms<V: Real>(&self, q: &[f64]) -> Frame {
         let mut f = Pose::splat(self.base());
         let segs = self.segments();
-        let mut t = [SegmentTerms::ZERO; LANES_OR_1];
+        let mut t = [SegmentTerms::ZERO; MAX_LANES];
         let mut i = 0;
         while i < segs.len() {
-            let m = self.segment_terms::<false, SIMD>(q, i, &mut t);
+            let m = self.segment_terms::<false, V>(q, i, &mut t);
             for (seg, t) in segs[i..i + m].iter().zip(&t) {
                 apply_segment(&mut f, seg.link_length, t.sb, t.cb, &t.sums);
             }
@@ -381,45 +360,49 @@ impl Arm {
         f.frame()
     }
 
-    /// The terms of segment `i` and of up to three more after it into `out`;
-    /// returns how many (`q.len() >= 2N`). With `SIMD`, which only the
-    /// `*_avx2` functions set, up to four segments with the same number of
-    /// bends in one pass in AVX2 lanes, bit for bit the scalar terms.
+    /// The terms of segment `i` and of up to `V::LANES - 1` more after it
+    /// that have as many bends, from one pass in `V` lanes, into `out`;
+    /// returns how many (`q.len() >= 2N`). Bit for bit the scalar terms.
     #[inline(always)]
-    fn segment_terms<const DERIV: bool, const SIMD: bool>(
+    fn segment_terms<const DERIV: bool, V: Real>(
         &self,
         q: &[f64],
         i: usize,
-        out: &mut [SegmentTerms; LANES_OR_1],
+        out: &mut [SegmentTerms; MAX_LANES],
     ) -> usize {
         let segs = self.segments();
-        let m = (segs.len() - i).min(LANES_OR_1);
         let n = segs[i].subsegments;
-        #[cfg(target_arch = "x86_64")]
-        if SIMD && m > 1 && segs[i..i + m].iter().all(|s| s.subsegments == n) {
-            // lanes j < m hold segments i + j, the others repeat segment i
-            let k = [0, 1, 2, 3].map(|j| 2 * (i + if j < m { j } else { 0 }));
-            let beta = F64x4::new([q[k[0]], q[k[1]], q[k[2]], q[k[3]]]);
-            let alpha = F64x4::new([q[k[0] + 1], q[k[1] + 1], q[k[2] + 1], q[k[3] + 1]]);
-            let (sb, cb) = beta.sin_cos();
-            let s = sums::<F64x4, DERIV>(n, alpha).lanes();
-            let (sb, cb) = (sb.to_array(), cb.to_array());
-            for j in 0..LANES {
-                out[j] = SegmentTerms {
-                    sb: sb[j],
-                    cb: cb[j],
-                    sums: s[j],
-                };
-            }
-            return m;
+        let m = segs[i..]
+            .iter()
+            .take(V::LANES)
+            .take_while(|s| s.subsegments == n)
+            .count();
+        if m == 1 {
+            // one segment: the scalar kernels (which skip the reduction of
+            // small angles)
+            let (sb, cb) = sin_cos(q[2 * i]);
+            out[0] = SegmentTerms {
+                sb,
+                cb,
+                sums: sums::<f64, DERIV>(n, q[2 * i + 1]),
+            };
+            return 1;
         }
-        let (sb, cb) = sin_cos(q[2 * i]);
-        out[0] = SegmentTerms {
-            sb,
-            cb,
-            sums: sums::<f64, DERIV>(n, q[2 * i + 1]),
-        };
-        1
+        // lanes j < m hold segments i + j, the others repeat segment i
+        let at = |j: usize, k: usize| q[2 * (i + if j < m { j } else { 0 }) + k];
+        let (sb, cb) = V::from_fn(|j| at(j, 0)).sin_cos();
+        let s = sums::<V, DERIV>(n, V::from_fn(|j| at(j, 1))).lanes();
+        let (mut sbv, mut cbv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+        sb.store(&mut sbv);
+        cb.store(&mut cbv);
+        for (j, o) in out.iter_mut().enumerate().take(m) {
+            *o = SegmentTerms {
+                sb: sbv[j],
+                cb: cbv[j],
+                sums: s[j],
+            };
+        }
+        m
     }
 
     /// Eq. 6 over [`Real`] lanes, with `q(k)` the k-th equivalent coordinate.
@@ -436,8 +419,9 @@ impl Arm {
 
     /// [`Arm::fk`] of many configurations: `q` holds `out.len()`
     /// configurations of 2N values one after the other, `out` gets their end
-    /// frames. Four configurations at a time in SIMD lanes (AVX2 where the
-    /// CPU has it), each lane with the single call's numbers bit for bit.
+    /// frames. Eight configurations at a time in AVX-512 lanes, or four in
+    /// AVX2 lanes, where the CPU has them; each lane gives the single call's
+    /// numbers bit for bit.
     pub fn fk_many(&self, q: &[f64], out: &mut [Frame]) -> Result<()> {
         let dof = self.dof();
         if q.len() != out.len() * dof {
@@ -456,38 +440,26 @@ impl Arm {
         Ok(())
     }
 
-    /// [`Arm::fk_many`] without the checks (`q.len() == out.len() * 2N` is
-    /// still required: configurations beyond it are left out).
-    pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::lanes::has_avx2() {
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2, the one requirement of fk_many_avx2
-            unsafe {
-                return self.fk_many_avx2(q, out);
-            }
-        }
-        for (o, qi) in out.iter_mut().zip(q.chunks_exact(self.dof())) {
-            *o = self.fk_unchecked(qi);
-        }
+    simd_kernel! {
+        /// [`Arm::fk_many`] without the checks (`q.len() == out.len() * 2N` is
+        /// still required: configurations beyond it are left out).
+        pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) -> () = fk_many_lanes, wide;
     }
 
-    /// [`Arm::fk_many_unchecked`] four configurations at a time in AVX2
-    /// lanes; the last `k mod 4` one by one.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn fk_many_avx2(&self, q: &[f64], out: &mut [Frame]) {
+    /// [`Arm::fk_many_unchecked`] `V::LANES` configurations at a time, the
+    /// last `k mod V::LANES` one by one.
+    #[inline(always)]
+    fn fk_many_lanes<V: Real>(&self, q: &[f64], out: &mut [Frame]) {
         let dof = self.dof();
-        let mut blocks = out.chunks_exact_mut(LANES);
-        let mut qs = q.chunks_exact(dof * LANES);
+        let mut blocks = out.chunks_exact_mut(V::LANES);
+        let mut qs = q.chunks_exact(dof * V::LANES);
         for (o, qb) in (&mut blocks).zip(&mut qs) {
-            let lane =
-                |k: usize| F64x4::new([qb[k], qb[dof + k], qb[2 * dof + k], qb[3 * dof + k]]);
-            o.copy_from_slice(&self.fk_pose(lane).frames());
+            self.fk_pose(|k| V::from_fn(|j| qb[j * dof + k]))
+                .frames_into(o);
         }
         let rest = qs.remainder().chunks_exact(dof);
         for (o, qi) in blocks.into_remainder().iter_mut().zip(rest) {
-            *o = self.fk_unchecked(qi);
+            *o = self.fk_terms::<V>(qi);
         }
     }
 
@@ -529,37 +501,21 @@ impl Arm {
         self.fk_jacobian_into(q, cols);
     }
 
-    /// [`Arm::fk_unchecked`] and [`Arm::jacobian_into`] in the one pass they
-    /// share (eqs. 6-12): returns the end frame and writes the 2N columns.
-    pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
-        #[cfg(target_arch = "x86_64")]
-        if crate::lanes::has_avx2() {
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2, the one requirement of fk_jacobian_avx2
-            unsafe {
-                return self.fk_jacobian_avx2(q, cols);
-            }
-        }
-        self.fk_jacobian_terms::<false>(q, cols)
-    }
-
-    /// [`Arm::fk_jacobian_terms`] with the segment terms four at a time in
-    /// AVX2 lanes.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn fk_jacobian_avx2(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
-        self.fk_jacobian_terms::<true>(q, cols)
+    simd_kernel! {
+        /// [`Arm::fk_unchecked`] and [`Arm::jacobian_into`] in the one pass they
+        /// share (eqs. 6-12): returns the end frame and writes the 2N columns.
+        pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame = fk_jacobian_terms;
     }
 
     /// Eqs. 6-12 from the terms of [`Arm::segment_terms`].
     #[inline(always)]
-    fn fk_jacobian_terms<const SIMD: bool>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
+    fn fk_jacobian_terms<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::splat(self.base());
         let segs = self.segments();
-        let mut t = [SegmentTerms::ZERO; LANES_OR_1];
+        let mut t = [SegmentTerms::ZERO; MAX_LANES];
         let mut i0 = 0;
         while i0 < segs.len() {
-            let m = self.segment_terms::<true, SIMD>(q, i0, &mut t);
+            let m = self.segment_terms::<true, V>(q, i0, &mut t);
             for (j, t) in t[..m].iter().enumerate() {
                 let (i, seg, s) = (i0 + j, &segs[i0 + j], &t.sums);
                 // roll axis: z of frame i-1 through its origin
@@ -592,6 +548,7 @@ impl Arm {
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
+    use crate::lanes::Real;
     use crate::model::{Arm, JointLimits, Segment};
     use crate::Frame;
 
@@ -648,32 +605,61 @@ mod tests {
 
     #[test]
     fn the_simd_paths_give_the_scalar_numbers_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx2") {
+                lanes_give_the_scalar_numbers::<crate::lanes::F64x4>();
+            }
+            if is_x86_feature_detected!("avx512f") {
+                lanes_give_the_scalar_numbers::<crate::lanes::F64x8>();
+            }
+        }
+        // the widest kernels, through the public entry points
+        lanes_give_the_scalar_numbers::<f64>();
+    }
+
+    /// `V` lanes over configurations (batch FK) and over segments (FK,
+    /// Jacobian), against the scalar kernels, and the public entry points.
+    fn lanes_give_the_scalar_numbers<V: Real>() {
+        let cb = |c: &[[f64; 6]]| {
+            c.as_flattened()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
         for arm in arms() {
             let dof = arm.dof();
             let qs = configurations(dof);
             let flat: Vec<f64> = qs.concat();
-            let mut many = vec![Frame::identity(); qs.len()];
+            let (mut many, mut many_v) = (
+                vec![Frame::identity(); qs.len()],
+                vec![Frame::identity(); qs.len()],
+            );
             arm.fk_many(&flat, &mut many).unwrap();
-            let (mut c1, mut c2) = (vec![[0.0; 6]; dof], vec![[0.0; 6]; dof]);
-            for (q, m) in qs.iter().zip(&many) {
-                let scalar = arm.fk_terms::<false>(q);
-                assert_eq!(bits(&arm.fk_unchecked(q)), bits(&scalar), "fk, q = {q:?}");
-                assert_eq!(bits(m), bits(&scalar), "fk_many, q = {q:?}");
-                let f1 = arm.fk_jacobian_into(q, &mut c1);
-                let f2 = arm.fk_jacobian_terms::<false>(q, &mut c2);
+            arm.fk_many_lanes::<V>(&flat, &mut many_v);
+            let (mut c1, mut c2, mut c3) = (
+                vec![[0.0; 6]; dof],
+                vec![[0.0; 6]; dof],
+                vec![[0.0; 6]; dof],
+            );
+            for ((q, m), mv) in qs.iter().zip(&many).zip(&many_v) {
+                let scalar = arm.fk_terms::<f64>(q);
                 assert_eq!(
-                    bits(&f1),
+                    bits(&arm.fk_terms::<V>(q)),
                     bits(&scalar),
-                    "fk_jacobian_into frame, q = {q:?}"
+                    "fk lanes, q = {q:?}"
                 );
-                assert_eq!(bits(&f2), bits(&scalar), "scalar jacobian frame, q = {q:?}");
-                let b = |c: &[[f64; 6]]| {
-                    c.as_flattened()
-                        .iter()
-                        .map(|v| v.to_bits())
-                        .collect::<Vec<_>>()
-                };
-                assert_eq!(b(&c1), b(&c2), "jacobian, q = {q:?}");
+                assert_eq!(bits(&arm.fk_unchecked(q)), bits(&scalar), "fk, q = {q:?}");
+                assert_eq!(bits(mv), bits(&scalar), "fk_many lanes, q = {q:?}");
+                assert_eq!(bits(m), bits(&scalar), "fk_many, q = {q:?}");
+                let f1 = arm.fk_jacobian_terms::<V>(q, &mut c1);
+                let f2 = arm.fk_jacobian_terms::<f64>(q, &mut c2);
+                let f3 = arm.fk_jacobian_into(q, &mut c3);
+                for f in [f1, f2, f3] {
+                    assert_eq!(bits(&f), bits(&scalar), "jacobian pass frame, q = {q:?}");
+                }
+                assert_eq!(cb(&c1), cb(&c2), "jacobian lanes, q = {q:?}");
+                assert_eq!(cb(&c3), cb(&c2), "jacobian, q = {q:?}");
             }
         }
     }

@@ -1,17 +1,25 @@
 //! Lane-generic arithmetic for the hot loops.
 //!
 //! The sin/cos kernel, the closed-form segment sums of eq. 5 and the segment
-//! product of eq. 6 are written once over [`Real`], which is `f64` (one value)
-//! or, on x86-64 CPUs with AVX2, `F64x4` (four values in one vector register:
-//! four configurations of a batch, see [`Arm::fk_many`](crate::Arm::fk_many)).
-//! A lane does exactly the scalar operations in the same order (no fused
-//! multiply-add, no reassociation), so four lanes give the four single calls'
-//! numbers bit for bit. Branches of the scalar code become per-lane selects;
-//! where they depend on the data, both sides run only when the lanes disagree.
+//! product of eq. 6 are written once over [`Real`]: `f64` (one value) or, on
+//! x86-64, `F64x4` (four values in an AVX2 register) and `F64x8` (eight in
+//! an AVX-512 register). The lanes hold configurations of a batch
+//! ([`Arm::fk_many`](crate::Arm::fk_many)) or segments of one arm (their
+//! sines, cosines and bend sums, before the sequential frame products). A
+//! lane does exactly the scalar operations in the same order (no fused
+//! multiply-add, no reassociation), so every width gives the scalar numbers
+//! bit for bit. Branches of the scalar code become per-lane selects; where
+//! they depend on the data, both sides run only when the lanes disagree.
+//!
+//! The widest kernels the CPU has are chosen at run time ([`simd_kernel!`]).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// A number type the kinematic kernels are written over: `f64` or `F64x4` (four lanes, internal).
+/// The most lanes of any [`Real`].
+pub const MAX_LANES: usize = 8;
+
+/// A number type the kinematic kernels are written over: `f64`, or four or
+/// eight lanes (internal, x86-64).
 pub trait Real:
     Copy
     + Add<Output = Self>
@@ -22,6 +30,12 @@ pub trait Real:
 {
     /// One boolean per lane.
     type Mask: Copy;
+    /// The number of lanes.
+    const LANES: usize;
+    /// The lanes `f(0), ..., f(LANES - 1)`.
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self;
+    /// The lanes into `out[..LANES]`.
+    fn store(self, out: &mut [f64; MAX_LANES]);
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
     /// `|self|`, per lane.
@@ -60,6 +74,15 @@ fn quadrant_scalar(y: f64, s: f64, c: f64) -> (f64, f64) {
 
 impl Real for f64 {
     type Mask = bool;
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64; MAX_LANES]) {
+        out[0] = self;
+    }
     #[inline(always)]
     fn splat(x: f64) -> Self {
         x
@@ -111,80 +134,138 @@ impl Real for f64 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub(crate) use avx2::{F64x4, LANES};
-
-/// How many values the kernels take at once where they can ([`LANES`] on
-/// x86-64, 1 elsewhere).
+pub(crate) use avx2::F64x4;
 #[cfg(target_arch = "x86_64")]
-pub(crate) const LANES_OR_1: usize = LANES;
-/// How many values the kernels take at once where they can (1 off x86-64).
-#[cfg(not(target_arch = "x86_64"))]
-pub(crate) const LANES_OR_1: usize = 1;
+pub(crate) use avx512::F64x8;
 
 /// `[sin a, cos a, sin b, cos b]` of each pair `(a, b)` of `pairs[i..]`, up
-/// to [`LANES_OR_1`] of them, into `out`; returns how many. With `SIMD`,
-/// which only the `*_avx2` functions set, two 4-lane passes for up to four
-/// pairs, bit for bit the scalar [`crate::frame::sin_cos`].
+/// to `V::LANES` of them (one pass of two `V` sin/cos), into `out`; returns
+/// how many. Bit for bit the scalar [`crate::frame::sin_cos`].
 #[inline(always)]
-pub(crate) fn sin_cos_pairs<const SIMD: bool>(
+pub(crate) fn sin_cos_pairs<V: Real>(
     pairs: &[[f64; 2]],
     i: usize,
-    out: &mut [[f64; 4]; LANES_OR_1],
+    out: &mut [[f64; 4]; MAX_LANES],
 ) -> usize {
-    let m = (pairs.len() - i).min(LANES_OR_1);
-    #[cfg(target_arch = "x86_64")]
-    if SIMD && m > 1 {
-        // lanes j < m hold pairs i + j, the others repeat pair i
-        let k = [0, 1, 2, 3].map(|j| i + if j < m { j } else { 0 });
-        let a = F64x4::new([
-            pairs[k[0]][0],
-            pairs[k[1]][0],
-            pairs[k[2]][0],
-            pairs[k[3]][0],
-        ]);
-        let b = F64x4::new([
-            pairs[k[0]][1],
-            pairs[k[1]][1],
-            pairs[k[2]][1],
-            pairs[k[3]][1],
-        ]);
-        let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
-        let (sa, ca, sb, cb) = (sa.to_array(), ca.to_array(), sb.to_array(), cb.to_array());
-        for j in 0..LANES {
-            out[j] = [sa[j], ca[j], sb[j], cb[j]];
-        }
-        return m;
+    let m = (pairs.len() - i).min(V::LANES);
+    if m == 1 {
+        // one pair: the scalar kernel (which skips the reduction of small
+        // angles)
+        let (sa, ca) = crate::frame::sin_cos(pairs[i][0]);
+        let (sb, cb) = crate::frame::sin_cos(pairs[i][1]);
+        out[0] = [sa, ca, sb, cb];
+        return 1;
     }
-    let (sa, ca) = crate::frame::sin_cos(pairs[i][0]);
-    let (sb, cb) = crate::frame::sin_cos(pairs[i][1]);
-    out[0] = [sa, ca, sb, cb];
-    1
+    // lanes j < m hold pairs i + j, the others repeat pair i
+    let at = |j: usize| pairs[i + if j < m { j } else { 0 }];
+    let (sa, ca) = V::from_fn(|j| at(j)[0]).sin_cos();
+    let (sb, cb) = V::from_fn(|j| at(j)[1]).sin_cos();
+    let mut v = [[0.0; MAX_LANES]; 4];
+    sa.store(&mut v[0]);
+    ca.store(&mut v[1]);
+    sb.store(&mut v[2]);
+    cb.store(&mut v[3]);
+    for (j, o) in out.iter_mut().enumerate().take(m) {
+        *o = [v[0][j], v[1][j], v[2][j], v[3][j]];
+    }
+    m
 }
 
-/// True when this x86-64 CPU has AVX2, so the `*_avx2` kernels may run
-/// (detected once by the standard library, then an atomic load; no
-/// allocation).
+/// The widest lanes this CPU runs the kernels in.
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Simd {
+    /// Eight lanes (AVX-512F).
+    Avx512,
+    /// Four lanes (AVX2).
+    Avx2,
+    /// One (scalar).
+    None,
+}
+
+/// What [`Simd`] this x86-64 CPU has (detected once by the standard
+/// library, then atomic loads; no allocation).
 #[cfg(target_arch = "x86_64")]
 #[inline]
-pub(crate) fn has_avx2() -> bool {
-    is_x86_feature_detected!("avx2")
+pub(crate) fn simd() -> Simd {
+    if is_x86_feature_detected!("avx512f") {
+        Simd::Avx512
+    } else if is_x86_feature_detected!("avx2") {
+        Simd::Avx2
+    } else {
+        Simd::None
+    }
 }
+
+/// `fn name(&self, args) -> R` on [`Arm`](crate::Arm) running
+/// `self.generic::<V>(args)` with the widest lanes `V` this CPU has: `F64x4`
+/// in a function compiled for AVX2, else `f64`; with `wide`, `F64x8` in one
+/// compiled for AVX-512F first. All give the same numbers.
+///
+/// Eight lanes pay for batches of configurations only: for the lanes over
+/// the segments of one arm (5 on the paper's) the 4-lane kernels measured
+/// faster here, so those are not `wide`.
+macro_rules! simd_kernel {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty = $generic:ident;
+    ) => {
+        $crate::lanes::simd_kernel!(@ false $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) -> $ret = $generic);
+    };
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty = $generic:ident, wide;
+    ) => {
+        $crate::lanes::simd_kernel!(@ true $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) -> $ret = $generic);
+    };
+    (
+        @ $wide:literal
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)*) -> $ret:ty = $generic:ident
+    ) => {
+        $(#[$meta])*
+        #[allow(unsafe_code)]
+        $vis fn $name(&self $(, $arg: $ty)*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f")]
+                fn avx512(arm: &Arm $(, $arg: $ty)*) -> $ret {
+                    arm.$generic::<$crate::lanes::F64x8>($($arg),*)
+                }
+                #[target_feature(enable = "avx2")]
+                fn avx2(arm: &Arm $(, $arg: $ty)*) -> $ret {
+                    arm.$generic::<$crate::lanes::F64x4>($($arg),*)
+                }
+                match $crate::lanes::simd() {
+                    // SAFETY: the CPU has AVX-512F (detected)
+                    $crate::lanes::Simd::Avx512 if $wide => return unsafe { avx512(self $(, $arg)*) },
+                    // SAFETY: the CPU has AVX2 (detected; AVX-512F CPUs have it)
+                    $crate::lanes::Simd::Avx512 | $crate::lanes::Simd::Avx2 => {
+                        return unsafe { avx2(self $(, $arg)*) }
+                    }
+                    $crate::lanes::Simd::None => {}
+                }
+            }
+            self.$generic::<f64>($($arg),*)
+        }
+    };
+}
+pub(crate) use simd_kernel;
 
 /// Four lanes in one AVX2 register.
 ///
 /// Safety: every method runs AVX/AVX2 instructions, so an `F64x4` may only
 /// exist on a CPU that has them. The type is crate-private and only made in
-/// code reached after `is_x86_feature_detected!("avx2")` (the `*_avx2`
-/// functions and the tests, which check first).
+/// code reached after [`simd`] found AVX2 (the functions of [`simd_kernel!`]
+/// and the tests, which check first).
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod avx2 {
-    use super::Real;
+    use super::{Real, MAX_LANES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Neg, Sub};
 
-    /// The number of lanes of [`F64x4`].
-    pub(crate) const LANES: usize = 4;
+    const LANES: usize = 4;
 
     /// Four `f64` lanes (see the module documentation).
     #[derive(Debug, Clone, Copy)]
@@ -237,6 +318,17 @@ mod avx2 {
     impl Real for F64x4 {
         /// All ones in a true lane, zeros in a false one.
         type Mask = __m256d;
+        const LANES: usize = LANES;
+        #[inline(always)]
+        fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+            // SAFETY: AVX (module documentation)
+            F64x4(unsafe { _mm256_set_pd(f(3), f(2), f(1), f(0)) })
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64; MAX_LANES]) {
+            // SAFETY: AVX (module documentation); out holds 8 >= 4 values
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        }
         #[inline(always)]
         fn splat(x: f64) -> Self {
             // SAFETY: AVX (module documentation)
@@ -315,47 +407,204 @@ mod avx2 {
             }
         }
     }
+}
 
-    #[cfg(test)]
-    mod tests {
-        use super::*;
+/// Eight lanes in one AVX-512 register.
+///
+/// Safety: every method runs AVX-512F instructions, so an `F64x8` may only
+/// exist on a CPU that has them. The type is crate-private and only made in
+/// code reached after [`simd`] found AVX-512F (the functions of
+/// [`simd_kernel!`] and the tests, which check first).
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod avx512 {
+    use super::{Real, MAX_LANES};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Neg, Sub};
 
-        #[test]
-        fn four_lanes_give_the_scalar_sin_cos_bit_for_bit() {
-            if !crate::lanes::has_avx2() {
-                eprintln!("no AVX2 on this CPU: the 4-lane kernels are not used, nothing to test");
-                return;
-            }
-            let xs = [
-                0.0,
-                -0.0,
-                0.3,
-                -0.78,
-                0.79,
-                1.0,
-                -2.5,
-                3.2,
-                7.0,
-                -12.0,
-                99_999.0,
-                1e5,
-                -1e7,
-                f64::NAN,
-                f64::INFINITY,
-                1e-300,
-                std::f64::consts::FRAC_PI_4,
-                -3.0,
-                2.0,
-                1.5,
-            ];
-            for w in xs.windows(LANES) {
-                let (s, c) = Real::sin_cos(F64x4::new([w[0], w[1], w[2], w[3]]));
-                for (i, (s, c)) in s.to_array().into_iter().zip(c.to_array()).enumerate() {
-                    let (s1, c1) = crate::frame::sin_cos(w[i]);
-                    assert_eq!(s.to_bits(), s1.to_bits(), "sin {}", w[i]);
-                    assert_eq!(c.to_bits(), c1.to_bits(), "cos {}", w[i]);
+    /// Eight `f64` lanes (see the module documentation).
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct F64x8(__m512d);
+
+    macro_rules! lane_op {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for F64x8 {
+                type Output = F64x8;
+                #[inline(always)]
+                fn $f(self, o: F64x8) -> F64x8 {
+                    // SAFETY: AVX-512F (module documentation)
+                    F64x8(unsafe { $intr(self.0, o.0) })
                 }
             }
+        };
+    }
+    lane_op!(Add, add, _mm512_add_pd);
+    lane_op!(Sub, sub, _mm512_sub_pd);
+    lane_op!(Mul, mul, _mm512_mul_pd);
+    lane_op!(Div, div, _mm512_div_pd);
+
+    /// The sign bit of every lane.
+    #[inline(always)]
+    fn sign_bits() -> __m512i {
+        // SAFETY: AVX-512F (module documentation)
+        unsafe { _mm512_set1_epi64(i64::MIN) }
+    }
+
+    impl Neg for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn neg(self) -> F64x8 {
+            // SAFETY: AVX-512F (module documentation); flips the sign bits
+            F64x8(unsafe {
+                _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(self.0), sign_bits()))
+            })
+        }
+    }
+
+    impl Real for F64x8 {
+        /// One bit per lane.
+        type Mask = __mmask8;
+        const LANES: usize = 8;
+        #[inline(always)]
+        fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+            // SAFETY: AVX-512F (module documentation)
+            F64x8(unsafe { _mm512_set_pd(f(7), f(6), f(5), f(4), f(3), f(2), f(1), f(0)) })
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64; MAX_LANES]) {
+            // SAFETY: AVX-512F (module documentation); out holds 8 values
+            unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) };
+        }
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            // SAFETY: AVX-512F (module documentation)
+            F64x8(unsafe { _mm512_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            // SAFETY: AVX-512F (module documentation); clears the sign bits
+            F64x8(unsafe { _mm512_abs_pd(self.0) })
+        }
+        #[inline(always)]
+        fn lt(self, other: Self) -> __mmask8 {
+            // SAFETY: AVX-512F (module documentation); false for NaN, like `<`
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, other.0) }
+        }
+        #[inline(always)]
+        fn le(self, other: Self) -> __mmask8 {
+            // SAFETY: AVX-512F (module documentation); false for NaN, like `<=`
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(self.0, other.0) }
+        }
+        #[inline(always)]
+        fn and(a: __mmask8, b: __mmask8) -> __mmask8 {
+            a & b
+        }
+        #[inline(always)]
+        fn select(m: __mmask8, a: Self, b: Self) -> Self {
+            // SAFETY: AVX-512F (module documentation); a where m is set
+            F64x8(unsafe { _mm512_mask_blend_pd(m, b.0, a.0) })
+        }
+        #[inline(always)]
+        fn all(m: __mmask8) -> bool {
+            m == 0xff
+        }
+        #[inline(always)]
+        fn any(m: __mmask8) -> bool {
+            m != 0
+        }
+        #[inline(always)]
+        fn map(self, f: impl Fn(f64) -> f64) -> Self {
+            let mut a = [0.0; MAX_LANES];
+            self.store(&mut a);
+            Self::from_fn(|j| f(a[j]))
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let fast = self.abs().lt(Self::splat(crate::frame::SINCOS_FAST_BELOW));
+            if Self::all(fast) {
+                return crate::frame::sin_cos_reduced(self);
+            }
+            // a huge or non-finite lane: every lane by the scalar function
+            let mut a = [0.0; MAX_LANES];
+            self.store(&mut a);
+            let sc = a.map(crate::frame::sin_cos);
+            (Self::from_fn(|j| sc[j].0), Self::from_fn(|j| sc[j].1))
+        }
+        #[inline(always)]
+        fn quadrant(y: Self, s: Self, c: Self) -> (Self, Self) {
+            // SAFETY: AVX-512F (module documentation). Branch-free: swap
+            // where q is odd, then flip the sign bits of the sine where q & 2
+            // and of the cosine where (q + 1) & 2.
+            unsafe {
+                let q = _mm512_castpd_si512(y.0);
+                let one = _mm512_set1_epi64(1);
+                let two = _mm512_set1_epi64(2);
+                let odd = _mm512_test_epi64_mask(q, one);
+                let a = _mm512_castpd_si512(_mm512_mask_blend_pd(odd, s.0, c.0));
+                let b = _mm512_castpd_si512(_mm512_mask_blend_pd(odd, c.0, s.0));
+                let ns = _mm512_slli_epi64::<62>(_mm512_and_si512(q, two));
+                let nc = _mm512_slli_epi64::<62>(_mm512_and_si512(_mm512_add_epi64(q, one), two));
+                (
+                    F64x8(_mm512_castsi512_pd(_mm512_xor_si512(a, ns))),
+                    F64x8(_mm512_castsi512_pd(_mm512_xor_si512(b, nc))),
+                )
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Arguments of every kind: zeros, both sides of pi/4, every quadrant,
+    /// the edge of the fast range, huge, non-finite, tiny.
+    const XS: [f64; 20] = [
+        0.0,
+        -0.0,
+        0.3,
+        -0.78,
+        0.79,
+        1.0,
+        -2.5,
+        3.2,
+        7.0,
+        -12.0,
+        99_999.0,
+        1e5,
+        -1e7,
+        f64::NAN,
+        f64::INFINITY,
+        1e-300,
+        std::f64::consts::FRAC_PI_4,
+        -3.0,
+        2.0,
+        1.5,
+    ];
+
+    fn lanes_give_the_scalar_sin_cos<V: Real>() {
+        for start in 0..XS.len() {
+            let x = |j: usize| XS[(start + j) % XS.len()];
+            let (s, c) = V::from_fn(x).sin_cos();
+            let (mut sv, mut cv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+            s.store(&mut sv);
+            c.store(&mut cv);
+            for j in 0..V::LANES {
+                let (s1, c1) = crate::frame::sin_cos(x(j));
+                assert_eq!(sv[j].to_bits(), s1.to_bits(), "sin {}", x(j));
+                assert_eq!(cv[j].to_bits(), c1.to_bits(), "cos {}", x(j));
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn every_width_gives_the_scalar_sin_cos_bit_for_bit() {
+        if is_x86_feature_detected!("avx2") {
+            lanes_give_the_scalar_sin_cos::<F64x4>();
+        }
+        if is_x86_feature_detected!("avx512f") {
+            lanes_give_the_scalar_sin_cos::<F64x8>();
         }
     }
 }
