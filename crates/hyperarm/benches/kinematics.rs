@@ -1,7 +1,7 @@
 //! Kinematics benchmarks on the paper's 5 x 6 arm (60 axes): the equivalent
 //! arm (2N = 10 products) against the full chain done the traditional way
 //! (one 4x4 DH product per axis, 2*N*n = 60 of them) and done as well as it
-//! can be done, both Jacobians, and the mapping.
+//! can be done, both Jacobians, the mapping, and the batch FK in SIMD lanes.
 //!
 //! `cargo bench -p hyperarm --bench kinematics`. Kept short (2 shared cores):
 //! small samples, 1 s of measurement per function.
@@ -39,6 +39,17 @@ fn kinematics(c: &mut Criterion) {
     g.bench_function("equivalent_fk_checked", |b| {
         b.iter(|| arm.fk(black_box(&Q)).expect("valid"))
     });
+    // a batch of 1024 configurations in SIMD lanes (throughput: per element)
+    const BATCH: usize = 1024;
+    let qs: Vec<f64> = (0..BATCH * Q.len())
+        .map(|k| Q[k % Q.len()] + 1e-4 * (k / Q.len()) as f64)
+        .collect();
+    let mut frames = vec![hyperarm::Frame::identity(); BATCH];
+    g.throughput(criterion::Throughput::Elements(BATCH as u64));
+    g.bench_function("equivalent_fk_many_1024", |b| {
+        b.iter(|| arm.fk_many_unchecked(black_box(&qs), black_box(&mut frames)))
+    });
+    g.throughput(criterion::Throughput::Elements(1));
     g.bench_function("chain_fk_dh_traditional", |b| {
         b.iter(|| arm.fk_chain_dh(black_box(&angles)).expect("valid"))
     });
