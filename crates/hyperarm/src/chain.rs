@@ -548,28 +548,13 @@ mod tests {
 
     #[test]
     fn the_simd_joint_walk_gives_the_scalar_numbers_bit_for_bit() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if is_x86_feature_detected!("avx2") {
-                joint_walk_lanes::<crate::lanes::F64x4>();
-            }
-            if is_x86_feature_detected!("avx512f") {
-                joint_walk_lanes::<crate::lanes::F64x8>();
-            }
-        }
-        joint_walk_lanes::<f64>();
+        crate::lanes::for_each_width!(joint_walk_lanes);
     }
 
     /// The walk with the sines and cosines in `V` lanes, and the public
     /// entry point (the widest lanes), against the scalar walk.
     fn joint_walk_lanes<V: Real>() {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::lanes::test_numbers(0x9e37_79b9_7f4a_7c15);
         let bits = |f: &Frame| {
             f.rotation
                 .iter()

@@ -586,13 +586,7 @@ mod tests {
     /// Angles of every size: tiny (the series branch of the Dirichlet ratio),
     /// ordinary, beyond pi (wrapped) and huge (the library sin/cos).
     fn configurations(dof: usize) -> Vec<Vec<f64>> {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::lanes::test_numbers(0x2545_f491_4f6c_dd1d);
         let scales = [1e-3, 0.02, 0.5, 3.0, 20.0, 1e6];
         (0..240)
             .map(|c| {
@@ -605,17 +599,7 @@ mod tests {
 
     #[test]
     fn the_simd_paths_give_the_scalar_numbers_bit_for_bit() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if is_x86_feature_detected!("avx2") {
-                lanes_give_the_scalar_numbers::<crate::lanes::F64x4>();
-            }
-            if is_x86_feature_detected!("avx512f") {
-                lanes_give_the_scalar_numbers::<crate::lanes::F64x8>();
-            }
-        }
-        // the widest kernels, through the public entry points
-        lanes_give_the_scalar_numbers::<f64>();
+        crate::lanes::for_each_width!(lanes_give_the_scalar_numbers);
     }
 
     /// `V` lanes over configurations (batch FK) and over segments (FK,

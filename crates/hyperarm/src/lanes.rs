@@ -252,6 +252,28 @@ macro_rules! simd_kernel {
 }
 pub(crate) use simd_kernel;
 
+/// `+ - * /` of a lane type `$t(register)` by its intrinsics.
+#[cfg(target_arch = "x86_64")]
+macro_rules! lane_ops {
+    ($t:ident, $add:ident, $sub:ident, $mul:ident, $div:ident) => {
+        lane_ops!(@ $t, Add, add, $add);
+        lane_ops!(@ $t, Sub, sub, $sub);
+        lane_ops!(@ $t, Mul, mul, $mul);
+        lane_ops!(@ $t, Div, div, $div);
+    };
+    (@ $t:ident, $tr:ident, $f:ident, $intr:ident) => {
+        impl $tr for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn $f(self, o: $t) -> $t {
+                // SAFETY: the CPU has the lane type's features (its module
+                // documentation)
+                $t(unsafe { $intr(self.0, o.0) })
+            }
+        }
+    };
+}
+
 /// Four lanes in one AVX2 register.
 ///
 /// Safety: every method runs AVX/AVX2 instructions, so an `F64x4` may only
@@ -289,22 +311,13 @@ mod avx2 {
         }
     }
 
-    macro_rules! lane_op {
-        ($tr:ident, $f:ident, $intr:ident) => {
-            impl $tr for F64x4 {
-                type Output = F64x4;
-                #[inline(always)]
-                fn $f(self, o: F64x4) -> F64x4 {
-                    // SAFETY: AVX (module documentation)
-                    F64x4(unsafe { $intr(self.0, o.0) })
-                }
-            }
-        };
-    }
-    lane_op!(Add, add, _mm256_add_pd);
-    lane_op!(Sub, sub, _mm256_sub_pd);
-    lane_op!(Mul, mul, _mm256_mul_pd);
-    lane_op!(Div, div, _mm256_div_pd);
+    lane_ops!(
+        F64x4,
+        _mm256_add_pd,
+        _mm256_sub_pd,
+        _mm256_mul_pd,
+        _mm256_div_pd
+    );
 
     impl Neg for F64x4 {
         type Output = F64x4;
@@ -426,22 +439,13 @@ mod avx512 {
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct F64x8(__m512d);
 
-    macro_rules! lane_op {
-        ($tr:ident, $f:ident, $intr:ident) => {
-            impl $tr for F64x8 {
-                type Output = F64x8;
-                #[inline(always)]
-                fn $f(self, o: F64x8) -> F64x8 {
-                    // SAFETY: AVX-512F (module documentation)
-                    F64x8(unsafe { $intr(self.0, o.0) })
-                }
-            }
-        };
-    }
-    lane_op!(Add, add, _mm512_add_pd);
-    lane_op!(Sub, sub, _mm512_sub_pd);
-    lane_op!(Mul, mul, _mm512_mul_pd);
-    lane_op!(Div, div, _mm512_div_pd);
+    lane_ops!(
+        F64x8,
+        _mm512_add_pd,
+        _mm512_sub_pd,
+        _mm512_mul_pd,
+        _mm512_div_pd
+    );
 
     /// The sign bit of every lane.
     #[inline(always)]
@@ -553,6 +557,37 @@ mod avx512 {
     }
 }
 
+/// Runs the generic test function `$f::<V>()` for every lane type `V` this
+/// CPU can run: `f64`, and `F64x4` / `F64x8` where it has AVX2 / AVX-512F.
+#[cfg(test)]
+macro_rules! for_each_width {
+    ($f:ident) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx2") {
+                $f::<$crate::lanes::F64x4>();
+            }
+            if is_x86_feature_detected!("avx512f") {
+                $f::<$crate::lanes::F64x8>();
+            }
+        }
+        $f::<f64>();
+    }};
+}
+#[cfg(test)]
+pub(crate) use for_each_width;
+
+/// A xorshift generator of uniform numbers in [-0.5, 0.5), for the tests.
+#[cfg(test)]
+pub(crate) fn test_numbers(mut state: u64) -> impl FnMut() -> f64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -597,14 +632,8 @@ mod tests {
         }
     }
 
-    #[cfg(target_arch = "x86_64")]
     #[test]
     fn every_width_gives_the_scalar_sin_cos_bit_for_bit() {
-        if is_x86_feature_detected!("avx2") {
-            lanes_give_the_scalar_sin_cos::<F64x4>();
-        }
-        if is_x86_feature_detected!("avx512f") {
-            lanes_give_the_scalar_sin_cos::<F64x8>();
-        }
+        for_each_width!(lanes_give_the_scalar_sin_cos);
     }
 }
