@@ -2,7 +2,8 @@
 //! and both Jacobians with arbitrary sizes and floats.
 //!
 //! Checks: no panic; construction errors are `InvalidParameter`; bad inputs
-//! give `ShapeMismatch` / `NonFinite`; finite inputs on a moderate arm give
+//! give `ShapeMismatch` / `NonFinite`; the batch FK gives each single FK bit
+//! for bit; finite inputs on a moderate arm give
 //! finite outputs; for moderate angles the mapped real arm equals the
 //! equivalent arm at the end, and the round trip keeps the pose.
 use crate::common::*;
@@ -39,6 +40,29 @@ pub fn run(data: &[u8]) {
     let fk = arm.fk(&x);
     typed(&fk.as_ref().map(|_| ()).map_err(|e| e.clone()));
     assert_eq!(fk.is_ok(), len == m && finite, "fk: {fk:?}");
+    // the batch FK (SIMD lanes): every configuration bit for bit the single call
+    let k = u.int_in_range(0usize..=11).unwrap_or(0);
+    let batch: Vec<f64> = (0..k)
+        .flat_map(|c| x.iter().map(move |v| v * (1.0 + 0.25 * c as f64)))
+        .collect();
+    let mut frames_many = vec![hyperarm::Frame::identity(); k];
+    let many = arm.fk_many(&batch, &mut frames_many);
+    typed(&many);
+    if many.is_ok() {
+        for (f, q) in frames_many.iter().zip(batch.chunks_exact(m)) {
+            let one = arm.fk_unchecked(q);
+            let bits = |f: &hyperarm::Frame| {
+                let v: Vec<u64> = f
+                    .rotation
+                    .iter()
+                    .chain(f.translation.iter())
+                    .map(|v| v.to_bits())
+                    .collect();
+                v
+            };
+            assert_eq!(bits(f), bits(&one), "fk_many differs from fk at q = {q:?}");
+        }
+    }
     let jac = arm.jacobian(&x);
     let theta_r = arm.joint_angles(&x);
     let frames = arm.segment_frames(&x);
