@@ -492,7 +492,8 @@ impl PyArm {
 
     /// Equivalent-arm forward kinematics (eq. 6): q = [beta_1, alpha_1, ...]
     /// (2N,) in rad -> the end pose (4, 4), a homogeneous transform in the
-    /// world (translation in m); (k, 2N) -> (k, 4, 4).
+    /// world (translation in m); (k, 2N) -> (k, 4, 4), in SIMD lanes on all
+    /// cores with the GIL released, each pose bit for bit the single call's.
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let arm = &self.arm;
         let spec = Configs {
