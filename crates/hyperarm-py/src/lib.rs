@@ -27,31 +27,39 @@ const DETACH_FROM: usize = 16;
 /// small enough to balance two to many cores.
 const CHUNK: usize = 128;
 
-/// Maps `run` over a batch of inputs of `in_len` values into outputs of
-/// `out_len` values, a block of whole configurations per call (`run(inputs,
-/// outputs)`), with the GIL released, in parallel for large batches.
-pub(crate) fn map_batch_blocks(
+/// Maps `f` over a batch of inputs of `in_len` values into outputs of
+/// `out_len` values, with the GIL released, in parallel for large batches,
+/// with a scratch value made by `init` once per chunk of configurations (not
+/// once per configuration) and passed to `f`.
+pub(crate) fn map_batch_with<S>(
     py: Python<'_>,
     data: &[f64],
     in_len: usize,
     out_len: usize,
-    run: impl Fn(&[f64], &mut [f64]) + Sync,
+    init: impl Fn() -> S + Sync,
+    f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> Vec<f64> {
     let k = data.len().checked_div(in_len).unwrap_or(0);
     let mut out = vec![0.0; k * out_len];
     if out_len == 0 || in_len == 0 {
         return out;
     }
+    let run = |out: &mut [f64], data: &[f64]| {
+        let mut scratch = init();
+        for (o, i) in out.chunks_exact_mut(out_len).zip(data.chunks_exact(in_len)) {
+            f(&mut scratch, i, o);
+        }
+    };
     if k >= PARALLEL_FROM {
         py.detach(|| {
             out.par_chunks_mut(out_len * CHUNK)
                 .zip(data.par_chunks(in_len * CHUNK))
-                .for_each(|(o, i)| run(i, o));
+                .for_each(|(o, i)| run(o, i));
         });
     } else if k >= DETACH_FROM {
-        py.detach(|| run(data, &mut out));
+        py.detach(|| run(&mut out, data));
     } else {
-        run(data, &mut out);
+        run(&mut out, data);
     }
     out
 }
@@ -102,84 +110,11 @@ impl<'a> Configs<'a> {
 }
 
 /// Reads `obj` as [`Configs`] (any layout and real dtype, checked shape and
-/// finiteness), maps `run` over blocks of its configurations into outputs of
-/// shape `out_core` ([`map_batch_blocks`]: the GIL released and in parallel
-/// for large batches) and returns them as one array, `out_core` or
-/// `(k, *out_core)`. A panic becomes `InternalError`.
-pub(crate) fn map_config_blocks<'py>(
-    py: Python<'py>,
-    obj: &Bound<'py, PyAny>,
-    spec: Configs<'_>,
-    out_core: &[usize],
-    run: impl Fn(&[f64], &mut [f64]) + Sync,
-) -> PyResult<Bound<'py, PyAny>> {
-    guard(py, || {
-        let input = read(py, obj, spec.name)?;
-        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
-        let in_len = spec.core.iter().product();
-        let out_len = out_core.iter().product();
-        let out = map_batch_blocks(py, &input.data, in_len, out_len, run);
-        output(py, out, with_shape(batch, out_core))
-    })
-}
-
-/// Configurations per call of the `run` of [`map_configs_by_lanes`]: the
-/// most SIMD lanes of the core's batch kernels.
-const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
-
-/// [`map_config_blocks`] for outputs of `OUT` values, [`LANE_BLOCK`]
-/// configurations per call of `run` (the last call may get fewer): the
-/// results are collected straight into the output, which is never
-/// zero-filled first.
-pub(crate) fn map_configs_by_lanes<'py, const OUT: usize>(
-    py: Python<'py>,
-    obj: &Bound<'py, PyAny>,
-    spec: Configs<'_>,
-    out_core: &[usize],
-    run: impl Fn(&[f64], &mut [[f64; OUT]; LANE_BLOCK]) + Sync,
-) -> PyResult<Bound<'py, PyAny>> {
-    guard(py, || {
-        let input = read(py, obj, spec.name)?;
-        let batch = convert::batch_shape_only(py, &input, spec.name, spec.core, spec.what)?;
-        let in_len: usize = spec.core.iter().product();
-        let k = input.data.len().checked_div(in_len).unwrap_or(0);
-        // each block checks its inputs (in cache, in parallel); a non-finite
-        // one leaves its block unused and is reported after the run
-        let bad = AtomicBool::new(false);
-        let block = |i: &[f64]| {
-            let mut o = [[0.0; OUT]; LANE_BLOCK];
-            if convert::all_finite(i) {
-                run(i, &mut o);
-            } else {
-                bad.store(true, Ordering::Relaxed);
-            }
-            o
-        };
-        let blocks: Vec<[[f64; OUT]; LANE_BLOCK]> = if in_len == 0 {
-            Vec::new()
-        } else if k >= PARALLEL_FROM {
-            py.detach(|| {
-                input
-                    .data
-                    .par_chunks(LANE_BLOCK * in_len)
-                    .with_min_len(CHUNK / LANE_BLOCK)
-                    .map(block)
-                    .collect()
-            })
-        } else {
-            input.data.chunks(LANE_BLOCK * in_len).map(block).collect()
-        };
-        if bad.load(Ordering::Relaxed) {
-            convert::check_finite_input(py, &input, spec.name)?;
-        }
-        let mut out = blocks.into_flattened().into_flattened();
-        out.truncate(k * OUT);
-        output(py, out, with_shape(batch, out_core))
-    })
-}
-
-/// [`map_config_blocks`] one configuration at a time, with a scratch value
-/// made by `init` once per block and passed to `f`.
+/// finiteness), maps `f` over its configurations into outputs of shape
+/// `out_core` ([`map_batch_with`]: the GIL released and in parallel for large
+/// batches, a scratch value made by `init` once per chunk) and returns them
+/// as one array, `out_core` or `(k, *out_core)`. A panic becomes
+/// `InternalError`.
 pub(crate) fn map_configs_with<'py, S>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
@@ -188,13 +123,70 @@ pub(crate) fn map_configs_with<'py, S>(
     init: impl Fn() -> S + Sync,
     f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let out_len: usize = out_core.iter().product();
-    let in_len: usize = spec.core.iter().product();
-    map_config_blocks(py, obj, spec, out_core, |data, out| {
-        let mut scratch = init();
-        for (o, i) in out.chunks_exact_mut(out_len).zip(data.chunks_exact(in_len)) {
-            f(&mut scratch, i, o);
-        }
+    guard(py, || {
+        let input = read(py, obj, spec.name)?;
+        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
+        let in_len = spec.core.iter().product();
+        let out_len = out_core.iter().product();
+        let out = map_batch_with(py, &input.data, in_len, out_len, init, f);
+        output(py, out, with_shape(batch, out_core))
+    })
+}
+
+/// Configurations per call of `run` in the parallel path of
+/// [`map_configs_by_lanes`]: the most SIMD lanes of the core's batch kernels.
+const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
+
+/// [`map_configs_with`] for outputs of `OUT` values, with `run` taking a
+/// block of configurations and their outputs (`[LANE_BLOCK]` or fewer in
+/// parallel, all of them otherwise), for the core's batch kernels. In
+/// parallel the results are collected straight into the output, which is
+/// never zero-filled first, and each block checks its own inputs for
+/// finiteness (in cache); a bad entry is reported by its index after the run.
+pub(crate) fn map_configs_by_lanes<'py, const OUT: usize>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    spec: Configs<'_>,
+    out_core: &[usize],
+    run: impl Fn(&[f64], &mut [[f64; OUT]]) + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(py, || {
+        let input = read(py, obj, spec.name)?;
+        let batch = convert::batch_shape_only(py, &input, spec.name, spec.core, spec.what)?;
+        let in_len: usize = spec.core.iter().product();
+        let k = input.data.len().checked_div(in_len).unwrap_or(0);
+        let out: Vec<f64> = if in_len == 0 || k < PARALLEL_FROM {
+            convert::check_finite_input(py, &input, spec.name)?;
+            let mut out = vec![[0.0; OUT]; k];
+            if k >= DETACH_FROM {
+                py.detach(|| run(&input.data, &mut out));
+            } else if k > 0 {
+                run(&input.data, &mut out);
+            }
+            out.into_flattened()
+        } else {
+            let bad = AtomicBool::new(false);
+            let block = |i: &[f64]| {
+                let mut o = [[0.0; OUT]; LANE_BLOCK];
+                if convert::all_finite(i) {
+                    run(i, &mut o[..i.len() / in_len]);
+                } else {
+                    bad.store(true, Ordering::Relaxed);
+                }
+                o
+            };
+            let blocks: Vec<[[f64; OUT]; LANE_BLOCK]> = py.detach(|| {
+                let chunks = input.data.par_chunks(LANE_BLOCK * in_len);
+                chunks.with_min_len(CHUNK / LANE_BLOCK).map(block).collect()
+            });
+            if bad.load(Ordering::Relaxed) {
+                convert::check_finite_input(py, &input, spec.name)?;
+            }
+            let mut out = blocks.into_flattened().into_flattened();
+            out.truncate(k * OUT);
+            out
+        };
+        output(py, out, with_shape(batch, out_core))
     })
 }
 
@@ -503,20 +495,16 @@ impl PyArm {
         };
         // blocks of configurations through the core's batch FK (SIMD lanes)
         let dof = arm.dof();
-        map_configs_by_lanes(
-            py,
-            q,
-            spec,
-            &[4, 4],
-            |i, o: &mut [[f64; 16]; LANE_BLOCK]| {
-                let mut frames = [Frame::identity(); LANE_BLOCK];
-                let frames = &mut frames[..i.len() / dof];
+        map_configs_by_lanes(py, q, spec, &[4, 4], |i, o: &mut [[f64; 16]]| {
+            let mut frames = [Frame::identity(); LANE_BLOCK];
+            for (i, o) in i.chunks(LANE_BLOCK * dof).zip(o.chunks_mut(LANE_BLOCK)) {
+                let frames = &mut frames[..o.len()];
                 arm.fk_many_unchecked(i, frames);
                 for (f, o) in frames.iter().zip(o) {
                     write_frame(o, f);
                 }
-            },
-        )
+            }
+        })
     }
 
     /// Real-arm forward kinematics from the active angles (eq. 1 + full chain):

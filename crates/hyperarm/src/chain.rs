@@ -352,10 +352,14 @@ impl Arm {
     }
 
     simd_kernel! {
-    /// [`Arm::fk_joints_unchecked`] and [`Arm::joint_jacobian_into`] in the
-    /// one walk they share: returns the real arm's end frame and writes the
-    /// 2N columns.
-    pub fn fk_joint_jacobian_into(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame = fk_joint_jacobian_walk;
+        /// [`Arm::fk_joints_unchecked`] and [`Arm::joint_jacobian_into`] in the
+        /// one walk they share: returns the real arm's end frame and writes the
+        /// 2N columns.
+        pub fn fk_joint_jacobian_into(
+            &self,
+            theta: &[[f64; 2]],
+            cols: &mut [[f64; 6]],
+        ) -> Frame = fk_joint_jacobian_walk;
     }
 
     /// The walk of [`Arm::fk_joint_jacobian_into`], with the sines and

@@ -447,7 +447,7 @@ impl Arm {
     }
 
     /// [`Arm::fk_many_unchecked`] `V::LANES` configurations at a time, the
-    /// last `k mod V::LANES` one by one.
+    /// last `k mod V::LANES` by the single call.
     #[inline(always)]
     fn fk_many_lanes<V: Real>(&self, q: &[f64], out: &mut [Frame]) {
         let dof = self.dof();
@@ -459,7 +459,7 @@ impl Arm {
         }
         let rest = qs.remainder().chunks_exact(dof);
         for (o, qi) in blocks.into_remainder().iter_mut().zip(rest) {
-            *o = self.fk_terms::<V>(qi);
+            *o = self.fk_unchecked(qi);
         }
     }
 

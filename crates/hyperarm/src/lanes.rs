@@ -53,9 +53,27 @@ pub trait Real:
     /// True when some lane of `m` is.
     fn any(m: Self::Mask) -> bool;
     /// `f` applied to each lane.
-    fn map(self, f: impl Fn(f64) -> f64) -> Self;
-    /// `(sin x, cos x)` per lane, to about 1 ulp ([`crate::frame::sin_cos`]).
-    fn sin_cos(self) -> (Self, Self);
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        let mut a = [0.0; MAX_LANES];
+        self.store(&mut a);
+        Self::from_fn(|j| f(a[j]))
+    }
+    /// `(sin x, cos x)` per lane, to about 1 ulp ([`crate::frame::sin_cos`]):
+    /// one shared reduction when every lane is within its fast range, else
+    /// lane by lane.
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let fast = self.abs().lt(Self::splat(crate::frame::SINCOS_FAST_BELOW));
+        if Self::all(fast) {
+            return crate::frame::sin_cos_reduced(self);
+        }
+        // a huge or non-finite lane
+        let mut a = [0.0; MAX_LANES];
+        self.store(&mut a);
+        let sc = a.map(crate::frame::sin_cos);
+        (Self::from_fn(|j| sc[j].0), Self::from_fn(|j| sc[j].1))
+    }
     /// `(sin, cos)` of `x = r + q pi/2` from `(s, c) = (sin r, cos r)` and
     /// `y = x 2/pi + 1.5 2^52` of a Cody-Waite reduction, whose low mantissa
     /// bits hold `q = round(x 2/pi)` (two's complement).
@@ -118,10 +136,6 @@ impl Real for f64 {
     #[inline(always)]
     fn any(m: bool) -> bool {
         m
-    }
-    #[inline(always)]
-    fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        f(self)
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
@@ -293,24 +307,6 @@ mod avx2 {
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct F64x4(__m256d);
 
-    impl F64x4 {
-        /// The lanes `v[0], ..., v[3]`.
-        #[inline(always)]
-        pub(crate) fn new(v: [f64; LANES]) -> Self {
-            // SAFETY: AVX (module documentation); v holds 4 values
-            F64x4(unsafe { _mm256_loadu_pd(v.as_ptr()) })
-        }
-
-        /// The four lanes.
-        #[inline(always)]
-        pub(crate) fn to_array(self) -> [f64; LANES] {
-            let mut a = [0.0; LANES];
-            // SAFETY: AVX (module documentation); a holds 4 values
-            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
-            a
-        }
-    }
-
     lane_ops!(
         F64x4,
         _mm256_add_pd,
@@ -381,23 +377,6 @@ mod avx2 {
         fn any(m: __m256d) -> bool {
             // SAFETY: AVX (module documentation)
             unsafe { _mm256_movemask_pd(m) != 0 }
-        }
-        #[inline(always)]
-        fn map(self, f: impl Fn(f64) -> f64) -> Self {
-            F64x4::new(self.to_array().map(f))
-        }
-        #[inline(always)]
-        fn sin_cos(self) -> (Self, Self) {
-            let fast = self.abs().lt(Self::splat(crate::frame::SINCOS_FAST_BELOW));
-            if Self::all(fast) {
-                return crate::frame::sin_cos_reduced(self);
-            }
-            // a huge or non-finite lane: every lane by the scalar function
-            let (mut s, mut c) = ([0.0; LANES], [0.0; LANES]);
-            for (i, x) in self.to_array().into_iter().enumerate() {
-                (s[i], c[i]) = crate::frame::sin_cos(x);
-            }
-            (F64x4::new(s), F64x4::new(c))
         }
         #[inline(always)]
         fn quadrant(y: Self, s: Self, c: Self) -> (Self, Self) {
@@ -515,24 +494,6 @@ mod avx512 {
         #[inline(always)]
         fn any(m: __mmask8) -> bool {
             m != 0
-        }
-        #[inline(always)]
-        fn map(self, f: impl Fn(f64) -> f64) -> Self {
-            let mut a = [0.0; MAX_LANES];
-            self.store(&mut a);
-            Self::from_fn(|j| f(a[j]))
-        }
-        #[inline(always)]
-        fn sin_cos(self) -> (Self, Self) {
-            let fast = self.abs().lt(Self::splat(crate::frame::SINCOS_FAST_BELOW));
-            if Self::all(fast) {
-                return crate::frame::sin_cos_reduced(self);
-            }
-            // a huge or non-finite lane: every lane by the scalar function
-            let mut a = [0.0; MAX_LANES];
-            self.store(&mut a);
-            let sc = a.map(crate::frame::sin_cos);
-            (Self::from_fn(|j| sc[j].0), Self::from_fn(|j| sc[j].1))
         }
         #[inline(always)]
         fn quadrant(y: Self, s: Self, c: Self) -> (Self, Self) {
