@@ -253,7 +253,10 @@ def _batch_worker(k: int, repeats: int) -> dict[str, float]:
     qs = np.tile(Q, (k, 1)) + rng.uniform(-0.05, 0.05, size=(k, Q.size))
     out = {}
     for name, fn in (("fk", arm.fk), ("jacobian", arm.jacobian)):
-        fn(qs[:1000])
+        # one call of the full size first: it starts the thread pool and
+        # maps the memory of the input copy and of the output, whose first
+        # page faults are not what the batch costs
+        fn(qs)
         runs = []
         for _ in range(repeats):
             t0 = time.perf_counter()

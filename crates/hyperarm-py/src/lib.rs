@@ -137,6 +137,43 @@ pub(crate) fn map_configs_with<'py, S>(
 /// [`map_configs_by_lanes`]: the most SIMD lanes of the core's batch kernels.
 const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
 
+/// The outputs of `k` configurations (`data` holds `k * in_len` values),
+/// computed in parallel by `block` for [`LANE_BLOCK`] configurations at a
+/// time (fewer in the last block) and written straight into the result,
+/// which is neither zero-filled first (a 25.6 MB memset for 200,000 frames)
+/// nor copied after.
+fn fill_by_blocks<const OUT: usize>(
+    k: usize,
+    data: &[f64],
+    in_len: usize,
+    block: impl Fn(&[f64], &mut [[f64; OUT]]) + Sync,
+) -> Vec<[f64; OUT]> {
+    // (so that the zip below pairs every chunk of slots with configurations)
+    assert!(data.len() >= k * in_len, "fill_by_blocks: too few inputs");
+    let mut out: Vec<[f64; OUT]> = Vec::with_capacity(k);
+    out.spare_capacity_mut()[..k]
+        .par_chunks_mut(LANE_BLOCK)
+        .zip(data.par_chunks(LANE_BLOCK * in_len))
+        .with_min_len(CHUNK / LANE_BLOCK)
+        .for_each(|(o, i)| {
+            let mut buf = [[0.0; OUT]; LANE_BLOCK];
+            let buf = &mut buf[..o.len()];
+            block(i, buf);
+            for (o, b) in o.iter_mut().zip(buf) {
+                o.write(*b);
+            }
+        });
+    // SAFETY: the chunks above cover the first k slots, one chunk of
+    // configurations per chunk of slots (data has at least k * in_len
+    // values), and every slot of every chunk was written; on a panic this is not reached
+    // and `out` is dropped with length 0.
+    #[allow(unsafe_code)]
+    unsafe {
+        out.set_len(k)
+    };
+    out
+}
+
 /// [`map_configs_with`] for outputs of `OUT` values, with `run` taking a
 /// block of configurations and their outputs (`[LANE_BLOCK]` or fewer in
 /// parallel, all of them otherwise), for the core's batch kernels. In
@@ -166,25 +203,19 @@ pub(crate) fn map_configs_by_lanes<'py, const OUT: usize>(
             out.into_flattened()
         } else {
             let bad = AtomicBool::new(false);
-            let block = |i: &[f64]| {
-                let mut o = [[0.0; OUT]; LANE_BLOCK];
-                if convert::all_finite(i) {
-                    run(i, &mut o[..i.len() / in_len]);
-                } else {
-                    bad.store(true, Ordering::Relaxed);
-                }
-                o
-            };
-            let blocks: Vec<[[f64; OUT]; LANE_BLOCK]> = py.detach(|| {
-                let chunks = input.data.par_chunks(LANE_BLOCK * in_len);
-                chunks.with_min_len(CHUNK / LANE_BLOCK).map(block).collect()
+            let out = py.detach(|| {
+                fill_by_blocks(k, &input.data, in_len, |i, o| {
+                    if convert::all_finite(i) {
+                        run(i, o);
+                    } else {
+                        bad.store(true, Ordering::Relaxed);
+                    }
+                })
             });
             if bad.load(Ordering::Relaxed) {
                 convert::check_finite_input(py, &input, spec.name)?;
             }
-            let mut out = blocks.into_flattened().into_flattened();
-            out.truncate(k * OUT);
-            out
+            out.into_flattened()
         };
         output(py, out, with_shape(batch, out_core))
     })
