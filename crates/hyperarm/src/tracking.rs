@@ -597,7 +597,8 @@ pub fn perpendicular_axis(a: &Vector3<f64>) -> Vector3<f64> {
 /// (eq. 16's `acos` is not). At `phi = 0` the deviation is zero. When the cross
 /// product vanishes with `a_e . a_t < 0` (`phi = pi`, opposite directions),
 /// every axis perpendicular to `a_e` turns `a_e` onto `a_t`:
-/// [`perpendicular_axis`]`(a_e)` is used. Never NaN for finite input.
+/// [`perpendicular_axis`]`(a_e)` is used. Never NaN for finite input; `phi`
+/// is [`angle_between`]`(a_e, a_t)` in every case.
 pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3<f64>, f64) {
     let c = a_e.cross(a_t);
     let s = c.norm();
@@ -606,9 +607,9 @@ pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3
     if s > 1e-300 && s.is_finite() {
         (c * (phi / s), phi)
     } else if d < 0.0 {
-        (perpendicular_axis(a_e) * PI, PI)
+        (perpendicular_axis(a_e) * PI, phi)
     } else {
-        (Vector3::zeros(), 0.0)
+        (Vector3::zeros(), phi)
     }
 }
 
@@ -955,6 +956,8 @@ pub struct Tracker<'a> {
     alpha_max: Vec<f64>,
     /// Frame of the last evaluation.
     frame: Frame,
+    /// The direction deviation `dO` of the last evaluation (eqs. 15-16).
+    d_o: Vector3<f64>,
     /// Secondary objectives and obstacles, with their buffers (`None`: the
     /// paper's loop).
     red: Option<Box<RedState>>,
@@ -1027,6 +1030,7 @@ impl<'a> Tracker<'a> {
             saturable,
             alpha_max,
             frame: Frame::identity(),
+            d_o: Vector3::zeros(),
             red: None,
             null_scale: 1.0,
         })
@@ -1139,7 +1143,8 @@ impl<'a> Tracker<'a> {
     /// walk of [`Arm::fk_joint_jacobian_into`] (its end position and end axis
     /// are those of the equivalent arm, eqs. 22-23; the active angles stay in
     /// `self.theta`); [`SolverCoordinates::Equivalent`]: eqs. 6-12,
-    /// [`Arm::fk_jacobian_into`].
+    /// [`Arm::fk_jacobian_into`]. The direction deviation (eqs. 15-16) is kept
+    /// too: its angle is the error, its vector the task's rows.
     fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
         self.frame = match self.options.coordinates {
             SolverCoordinates::Joint => {
@@ -1148,9 +1153,11 @@ impl<'a> Tracker<'a> {
             }
             SolverCoordinates::Equivalent => self.arm.fk_jacobian_into(x, &mut self.cols),
         };
+        let (d_o, phi) = orientation_deviation(&self.frame.z_axis(), &target.direction);
+        self.d_o = d_o;
         StepErrors {
             pos_err: (target.position - self.frame.translation).norm(),
-            dir_err: angle_between(&self.frame.z_axis(), &target.direction),
+            dir_err: phi,
         }
     }
 
@@ -1208,13 +1215,12 @@ impl<'a> Tracker<'a> {
     }
 
     /// The task columns and the desired task velocity `K_p [dp; dO]` (eqs.
-    /// 13-16), in the task's rows, from the frame and Jacobian of the last
-    /// [`Tracker::evaluate`].
+    /// 13-16), in the task's rows, from the frame, Jacobian and direction
+    /// deviation of the last [`Tracker::evaluate`].
     fn task_rows(&mut self, target: &Node, phase: &Phase) -> [f64; 6] {
         let a_e = self.frame.z_axis();
         let dp = (target.position - self.frame.translation) * phase.gains.position;
-        let (d_o, _) = orientation_deviation(&a_e, &target.direction);
-        let d_o = d_o * phase.gains.direction;
+        let d_o = self.d_o * phase.gains.direction;
         let mut e = [dp[0], dp[1], dp[2], d_o[0], d_o[1], d_o[2]];
         match self.options.task {
             Task::Full => self.tcols.copy_from_slice(&self.cols),
