@@ -15,8 +15,10 @@ for ex in crates/hyperarm/examples/*.rs; do cargo run -q -p hyperarm --profile t
 echo "== Fuzz targets (fuzz/, docs/errors.md): replay the stored inputs, build, run each for a while"
 # CI has only the stable toolchain: cargo fuzz passes -Z flags (coverage
 # instrumentation), which RUSTC_BOOTSTRAP=1 allows on stable. No sanitizer:
-# the code is safe Rust (unsafe_code = "deny"), a panic or abort is caught
-# without one, and the build and the runs take half the time. A crash or a
+# the core is safe Rust (unsafe_code = "deny") but for the SIMD intrinsics of
+# lanes.rs, which the fuzz targets check bit for bit against the scalar
+# path; a panic or abort is caught without one, and the build and the runs
+# take half the time. A crash or a
 # timeout of the fuzzer, or a stored input that panics, fails the script.
 CARGO_FUZZ_VERSION=0.13.2
 FUZZ_SECONDS="${HYPERARM_FUZZ_SECONDS:-20}"

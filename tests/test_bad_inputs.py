@@ -67,6 +67,19 @@ API_CASES = [
         ha.NonFiniteError,
         "q[0][0] must be finite, got inf",
     ),
+    # batches of 256 or more run in parallel blocks and check their inputs there
+    (
+        "fk-nan-parallel-batch",
+        lambda t: PAPER.fk(_nan_at((1003, 10), (517, 3))),
+        ha.NonFiniteError,
+        "q[517][3] must be finite, got NaN",
+    ),
+    (
+        "jacobian-inf-parallel-batch",
+        lambda t: PAPER.jacobian(np.where(np.arange(3000).reshape(300, 10) == 2999, np.inf, 0.1)),
+        ha.NonFiniteError,
+        "q[299][9] must be finite, got inf",
+    ),
     ("fk-short", lambda t: PAPER.fk(np.zeros(9)), ha.ShapeError, "expected shape (10,) or (k, 10)"),
     ("fk-empty", lambda t: PAPER.fk(np.zeros(0)), ha.ShapeError, "got (0,)"),
     ("fk-3d", lambda t: PAPER.fk(np.zeros((2, 3, 10))), ha.ShapeError, "got (2, 3, 10)"),

@@ -132,7 +132,7 @@ def test_core_bench_entry():
 # ---------------------------------------------------------------- fast paths
 
 
-@pytest.mark.parametrize("k", [1, 5, 40, 300, 1000])
+@pytest.mark.parametrize("k", [1, 5, 40, 300, 1003])
 def test_batches_equal_single_calls_and_the_dh_chain(arm, rng, k):
     """Batch FK == single FK == fk_chain_dh(expand(joint_angles(q))) (positions), and the
     other batch entry points against their single calls, for batches below the GIL release,

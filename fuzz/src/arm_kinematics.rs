@@ -63,6 +63,25 @@ pub fn run(data: &[u8]) {
             assert_eq!(bits(f), bits(&one), "fk_many differs from fk at q = {q:?}");
         }
     }
+    // the batch Jacobian likewise
+    let mut cols_many = vec![[0.0; 6]; k * m];
+    let jmany = arm.jacobian_many(&batch, &mut cols_many);
+    typed(&jmany);
+    assert_eq!(jmany.is_ok(), many.is_ok(), "jacobian_many: {jmany:?}");
+    if jmany.is_ok() {
+        let mut one = vec![[0.0; 6]; m];
+        for (c, q) in cols_many.chunks_exact(m).zip(batch.chunks_exact(m)) {
+            arm.jacobian_into(q, &mut one);
+            let bits = |c: &[[f64; 6]]| -> Vec<u64> {
+                c.as_flattened().iter().map(|v| v.to_bits()).collect()
+            };
+            assert_eq!(
+                bits(c),
+                bits(&one),
+                "jacobian_many differs from jacobian at q = {q:?}"
+            );
+        }
+    }
     let jac = arm.jacobian(&x);
     let theta_r = arm.joint_angles(&x);
     let frames = arm.segment_frames(&x);

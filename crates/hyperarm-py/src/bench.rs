@@ -14,11 +14,12 @@ use std::time::Instant;
 const Q: [f64; 10] = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
 
 /// The names `_bench` accepts.
-const NAMES: [&str; 14] = [
+const NAMES: [&str; 15] = [
     "sin_cos_std",
     "sin_cos",
     "equivalent_fk",
     "equivalent_fk_many",
+    "jacobian_many",
     "chain_fk_dh",
     "chain_fk",
     "fk_joints",
@@ -48,6 +49,21 @@ fn time(iterations: usize, repeats: usize, mut f: impl FnMut(usize)) -> Vec<f64>
         .collect()
 }
 
+/// Configurations per call of the batch timings.
+const BATCH: usize = 1024;
+
+/// `BATCH` configurations around `Q`, one after the other.
+fn batch() -> Vec<f64> {
+    (0..BATCH * Q.len())
+        .map(|k| Q[k % Q.len()] + 1e-4 * (k / Q.len()) as f64)
+        .collect()
+}
+
+/// Times per call of a batch as times per configuration.
+fn per_config(per_call: Vec<f64>) -> Vec<f64> {
+    per_call.into_iter().map(|t| t / BATCH as f64).collect()
+}
+
 fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
     let arm = Arm::paper();
     let theta = arm.joint_angles(&Q).ok()?;
@@ -70,16 +86,18 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
             black_box(arm.fk_unchecked(black_box(&Q)));
         }),
         "equivalent_fk_many" => {
-            // per configuration, in batches of BATCH around Q
-            const BATCH: usize = 1024;
-            let qs: Vec<f64> = (0..BATCH * Q.len())
-                .map(|k| Q[k % Q.len()] + 1e-4 * (k / Q.len()) as f64)
-                .collect();
+            let qs = batch();
             let mut out = vec![hyperarm::Frame::identity(); BATCH];
-            let per_call = time(iterations.div_ceil(BATCH), repeats, |_| {
+            per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
                 arm.fk_many_unchecked(black_box(&qs), black_box(&mut out));
-            });
-            per_call.into_iter().map(|t| t / BATCH as f64).collect()
+            }))
+        }
+        "jacobian_many" => {
+            let qs = batch();
+            let mut out = vec![[0.0; 6]; qs.len()];
+            per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
+                arm.jacobian_many_unchecked(black_box(&qs), black_box(&mut out));
+            }))
         }
         "chain_fk_dh" => time(iterations, repeats, |_| {
             black_box(arm.fk_chain_dh(black_box(&angles)).ok());

@@ -137,76 +137,91 @@ pub(crate) fn map_configs_with<'py, S>(
 /// [`map_configs_by_lanes`]: the most SIMD lanes of the core's batch kernels.
 const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
 
-/// The outputs of `k` configurations (`data` holds `k * in_len` values),
-/// computed in parallel by `block` for [`LANE_BLOCK`] configurations at a
-/// time (fewer in the last block) and written straight into the result,
-/// which is neither zero-filled first (a 25.6 MB memset for 200,000 frames)
-/// nor copied after.
-fn fill_by_blocks<const OUT: usize>(
+/// The outputs of `k` configurations (`data` holds `k * in_len` values, an
+/// output `out_len`), computed in parallel by `block` for [`LANE_BLOCK`]
+/// configurations at a time (fewer in the last block), with a scratch value
+/// made by `init` once per parallel task, and written straight into the
+/// result, which is neither zero-filled first (a 25.6 MB memset for 200,000
+/// frames) nor copied after.
+fn fill_by_blocks<S>(
     k: usize,
     data: &[f64],
-    in_len: usize,
-    block: impl Fn(&[f64], &mut [[f64; OUT]]) + Sync,
-) -> Vec<[f64; OUT]> {
+    (in_len, out_len): (usize, usize),
+    init: impl Fn() -> S + Sync,
+    block: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
+) -> Vec<f64> {
     // (so that the zip below pairs every chunk of slots with configurations)
     assert!(data.len() >= k * in_len, "fill_by_blocks: too few inputs");
-    let mut out: Vec<[f64; OUT]> = Vec::with_capacity(k);
-    out.spare_capacity_mut()[..k]
-        .par_chunks_mut(LANE_BLOCK)
-        .zip(data.par_chunks(LANE_BLOCK * in_len))
+    let mut out: Vec<f64> = Vec::with_capacity(k * out_len);
+    if out_len == 0 {
+        return out;
+    }
+    out.spare_capacity_mut()[..k * out_len]
+        .par_chunks_mut(LANE_BLOCK * out_len)
+        .zip(data.par_chunks(LANE_BLOCK * in_len.max(1)))
         .with_min_len(CHUNK / LANE_BLOCK)
-        .for_each(|(o, i)| {
-            let mut buf = [[0.0; OUT]; LANE_BLOCK];
-            let buf = &mut buf[..o.len()];
-            block(i, buf);
-            for (o, b) in o.iter_mut().zip(buf) {
-                o.write(*b);
-            }
-        });
-    // SAFETY: the chunks above cover the first k slots, one chunk of
-    // configurations per chunk of slots (data has at least k * in_len
-    // values), and every slot of every chunk was written; on a panic this is not reached
-    // and `out` is dropped with length 0.
+        .for_each_init(
+            || (vec![0.0; LANE_BLOCK * out_len], init()),
+            |(buf, scratch), (o, i)| {
+                let buf = &mut buf[..o.len()];
+                block(scratch, i, buf);
+                for (o, b) in o.iter_mut().zip(buf) {
+                    o.write(*b);
+                }
+            },
+        );
+    // SAFETY: the chunks above cover the first k * out_len slots, one chunk
+    // of configurations per chunk of slots (data has at least k * in_len
+    // values), and every slot of every chunk was written; on a panic this is
+    // not reached and `out` is dropped with length 0.
     #[allow(unsafe_code)]
     unsafe {
-        out.set_len(k)
+        out.set_len(k * out_len)
     };
     out
 }
 
-/// [`map_configs_with`] for outputs of `OUT` values, with `run` taking a
-/// block of configurations and their outputs (`[LANE_BLOCK]` or fewer in
-/// parallel, all of them otherwise), for the core's batch kernels. In
-/// parallel the results are collected straight into the output, which is
-/// never zero-filled first, and each block checks its own inputs for
+/// [`map_configs_with`] for the core's batch kernels: `run` takes a scratch
+/// value (made by `init` once per parallel task), a block of at most
+/// [`LANE_BLOCK`] configurations and their outputs. Large batches run in
+/// parallel ([`fill_by_blocks`]), each block checking its own inputs for
 /// finiteness (in cache); a bad entry is reported by its index after the run.
-pub(crate) fn map_configs_by_lanes<'py, const OUT: usize>(
+pub(crate) fn map_configs_by_lanes<'py, S>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
     spec: Configs<'_>,
     out_core: &[usize],
-    run: impl Fn(&[f64], &mut [[f64; OUT]]) + Sync,
+    init: impl Fn() -> S + Sync,
+    run: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(py, || {
         let input = read(py, obj, spec.name)?;
         let batch = convert::batch_shape_only(py, &input, spec.name, spec.core, spec.what)?;
         let in_len: usize = spec.core.iter().product();
+        let out_len: usize = out_core.iter().product();
         let k = input.data.len().checked_div(in_len).unwrap_or(0);
-        let out: Vec<f64> = if in_len == 0 || k < PARALLEL_FROM {
+        let out = if in_len == 0 || k < PARALLEL_FROM {
             convert::check_finite_input(py, &input, spec.name)?;
-            let mut out = vec![[0.0; OUT]; k];
+            let mut out = vec![0.0; k * out_len];
+            let serial = |out: &mut [f64]| {
+                let mut scratch = init();
+                let blocks = input.data.chunks(LANE_BLOCK * in_len.max(1));
+                for (i, o) in blocks.zip(out.chunks_mut(LANE_BLOCK * out_len.max(1))) {
+                    run(&mut scratch, i, o);
+                }
+            };
             if k >= DETACH_FROM {
-                py.detach(|| run(&input.data, &mut out));
-            } else if k > 0 {
-                run(&input.data, &mut out);
+                py.detach(|| serial(&mut out));
+            } else if k > 0 && in_len > 0 {
+                serial(&mut out);
             }
-            out.into_flattened()
+            out
         } else {
             let bad = AtomicBool::new(false);
             let out = py.detach(|| {
-                fill_by_blocks(k, &input.data, in_len, |i, o| {
+                fill_by_blocks(k, &input.data, (in_len, out_len), &init, |s, i, o| {
                     if convert::all_finite(i) {
-                        run(i, o);
+                        run(s, i, o);
                     } else {
                         bad.store(true, Ordering::Relaxed);
                     }
@@ -215,7 +230,7 @@ pub(crate) fn map_configs_by_lanes<'py, const OUT: usize>(
             if bad.load(Ordering::Relaxed) {
                 convert::check_finite_input(py, &input, spec.name)?;
             }
-            out.into_flattened()
+            out
         };
         output(py, out, with_shape(batch, out_core))
     })
@@ -525,17 +540,20 @@ impl PyArm {
             what: "equivalent coordinates [beta_1, alpha_1, ...], rad",
         };
         // blocks of configurations through the core's batch FK (SIMD lanes)
-        let dof = arm.dof();
-        map_configs_by_lanes(py, q, spec, &[4, 4], |i, o: &mut [[f64; 16]]| {
-            let mut frames = [Frame::identity(); LANE_BLOCK];
-            for (i, o) in i.chunks(LANE_BLOCK * dof).zip(o.chunks_mut(LANE_BLOCK)) {
-                let frames = &mut frames[..o.len()];
+        map_configs_by_lanes(
+            py,
+            q,
+            spec,
+            &[4, 4],
+            || [Frame::identity(); LANE_BLOCK],
+            |frames, i, o| {
+                let frames = &mut frames[..o.len() / 16];
                 arm.fk_many_unchecked(i, frames);
-                for (f, o) in frames.iter().zip(o) {
+                for (f, o) in frames.iter().zip(o.chunks_exact_mut(16)) {
                     write_frame(o, f);
                 }
-            }
-        })
+            },
+        )
     }
 
     /// Real-arm forward kinematics from the active angles (eq. 1 + full chain):
@@ -653,10 +671,23 @@ impl PyArm {
     /// velocity of the end point (m/s per rad/s), then the angular velocity
     /// (rad/s per rad/s), in the world frame.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let arm = &self.arm;
-        self.map_jacobians(py, q, Configs::q(&[arm.dof()]), |i, cols| {
-            arm.jacobian_into(i, cols)
-        })
+        // blocks of configurations through the core's batch Jacobian (SIMD
+        // lanes)
+        let (arm, m) = (&self.arm, self.arm.dof());
+        map_configs_by_lanes(
+            py,
+            q,
+            Configs::q(&[m]),
+            &[6, m],
+            || vec![[0.0; 6]; LANE_BLOCK * m],
+            |cols, i, o| {
+                let cols = &mut cols[..i.len()];
+                arm.jacobian_many_unchecked(i, cols);
+                for (o, c) in o.chunks_exact_mut(6 * m).zip(cols.chunks_exact(m)) {
+                    write_jacobian(o, c);
+                }
+            },
+        )
     }
 
     /// Jacobian of the real arm's end frame with respect to the active angles:

@@ -517,31 +517,134 @@ impl Arm {
         while i0 < segs.len() {
             let m = self.segment_terms::<true, V>(q, i0, &mut t);
             for (j, t) in t[..m].iter().enumerate() {
-                let (i, seg, s) = (i0 + j, &segs[i0 + j], &t.sums);
-                // roll axis: z of frame i-1 through its origin
-                let z = Vector3::from(f.r[2]);
-                let c_beta = -z.cross(&Vector3::from(f.p));
-                let [u, v] = apply_segment(&mut f, seg.link_length, t.sb, t.cb, s);
-                let (u, v) = (Vector3::from(u), Vector3::from(v));
-                // n parallel bend axes u (the x-axis of R_{i-1} Rz(beta)); their
-                // moment about the segment end
-                let un = u * seg.subsegments as f64;
-                let c_alpha = (v * -s.j_cos_sum - z * s.j_sin_sum) * seg.link_length
-                    - un.cross(&Vector3::from(f.p));
-                cols[2 * i] = [c_beta[0], c_beta[1], c_beta[2], z[0], z[1], z[2]];
-                cols[2 * i + 1] = [c_alpha[0], c_alpha[1], c_alpha[2], un[0], un[1], un[2]];
+                let (l, n) = (segs[i0 + j].link_length, segs[i0 + j].subsegments as f64);
+                let i = i0 + j;
+                [cols[2 * i], cols[2 * i + 1]] =
+                    jacobian_segment(&mut f, l, n, t.sb, t.cb, &t.sums);
             }
             i0 += m;
         }
-        let pe = Vector3::from(f.p);
-        for col in cols.iter_mut() {
-            let w = Vector3::new(col[3], col[4], col[5]);
-            let v = w.cross(&pe);
-            col[0] += v[0];
-            col[1] += v[1];
-            col[2] += v[2];
-        }
+        add_end_moments(cols, f.p);
         f.frame()
+    }
+
+    /// [`Arm::jacobian_into`] of many configurations: `q` holds `k`
+    /// configurations of 2N values one after the other, `cols` gets their
+    /// 2N columns each (`k * 2N` columns). Eight configurations at a time in
+    /// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; each
+    /// lane gives the single call's numbers bit for bit.
+    pub fn jacobian_many(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Result<()> {
+        let dof = self.dof();
+        if q.len() != cols.len() || q.len() % dof != 0 {
+            let k = cols.len() / dof;
+            return Err(Error::shape(
+                "q",
+                format!(
+                    "{} values ({k} configurations of 2N = {dof}, for {} columns)",
+                    k * dof,
+                    cols.len()
+                ),
+                format!("{}", q.len()),
+            ));
+        }
+        check_finite("q", q)?;
+        self.jacobian_many_unchecked(q, cols);
+        Ok(())
+    }
+
+    simd_kernel! {
+        /// [`Arm::jacobian_many`] without the checks (`q.len() == cols.len()`
+        /// is still required: configurations beyond it are left out).
+        pub fn jacobian_many_unchecked(&self, q: &[f64], cols: &mut [[f64; 6]]) -> () = jacobian_many_lanes, wide;
+    }
+
+    /// [`Arm::jacobian_many_unchecked`] `V::LANES` configurations at a time,
+    /// the last `k mod V::LANES` by the single call.
+    #[inline(always)]
+    fn jacobian_many_lanes<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) {
+        let dof = self.dof();
+        let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
+        let mut qs = q.chunks_exact(dof * V::LANES);
+        for (c, qb) in (&mut blocks).zip(&mut qs) {
+            let at = |k: usize| V::from_fn(|j| qb[j * dof + k]);
+            let mut f = Pose::splat(self.base());
+            for (i, seg) in self.segments().iter().enumerate() {
+                let (sb, cb) = at(2 * i).sin_cos();
+                let s = sums::<V, true>(seg.subsegments, at(2 * i + 1));
+                let (l, n) = (V::splat(seg.link_length), V::splat(seg.subsegments as f64));
+                let pair = jacobian_segment(&mut f, l, n, sb, cb, &s);
+                for (k, col) in pair.iter().enumerate() {
+                    let mut v = [[0.0; MAX_LANES]; 6];
+                    for (v, x) in v.iter_mut().zip(col) {
+                        x.store(v);
+                    }
+                    for (j, c) in c.chunks_exact_mut(dof).enumerate() {
+                        c[2 * i + k] = std::array::from_fn(|r| v[r][j]);
+                    }
+                }
+            }
+            let mut pe = [[0.0; MAX_LANES]; 3];
+            for (v, x) in pe.iter_mut().zip(f.p) {
+                x.store(v);
+            }
+            for (j, c) in c.chunks_exact_mut(dof).enumerate() {
+                add_end_moments(c, [pe[0][j], pe[1][j], pe[2][j]]);
+            }
+        }
+        let rest = qs.remainder().chunks_exact(dof);
+        for (c, qi) in blocks.into_remainder().chunks_exact_mut(dof).zip(rest) {
+            self.fk_jacobian_into(qi, c);
+        }
+    }
+}
+
+/// `a x b`.
+#[inline(always)]
+fn cross<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// The two columns of segment i (eqs. 7-12) without their `w x p_E` term,
+/// and `f <- f T_i` ([`apply_segment`]; `l`, `n` the link length and the
+/// number of bends). The roll axis is the z-axis of frame i-1 through its
+/// origin; the n bend axes are parallel (`u = R_{i-1} Rot(z, beta_i) x`), so
+/// the bend column is `[n u x (p_E - p_i) + L R' (0, -sum j cos, -sum j
+/// sin); n u]`.
+#[inline(always)]
+fn jacobian_segment<T: Real>(
+    f: &mut Pose<T>,
+    l: T,
+    n: T,
+    sb: T,
+    cb: T,
+    s: &BendSums<T>,
+) -> [[T; 6]; 2] {
+    let z = f.r[2];
+    let m = cross(z, f.p);
+    let [u, v] = apply_segment(f, l, sb, cb, s);
+    let un = [u[0] * n, u[1] * n, u[2] * n];
+    let mu = cross(un, f.p);
+    let (jc, js) = (-s.j_cos_sum, s.j_sin_sum);
+    let c = |k: usize| (v[k] * jc - z[k] * js) * l - mu[k];
+    [
+        [-m[0], -m[1], -m[2], z[0], z[1], z[2]],
+        [c(0), c(1), c(2), un[0], un[1], un[2]],
+    ]
+}
+
+/// Adds `w x p_E` to the linear part of every column (`w` its angular part):
+/// the columns of [`jacobian_segment`] then are eqs. 7-12.
+#[inline(always)]
+fn add_end_moments(cols: &mut [[f64; 6]], pe: [f64; 3]) {
+    for col in cols.iter_mut() {
+        let v = cross([col[3], col[4], col[5]], pe);
+        col[0] += v[0];
+        col[1] += v[1];
+        col[2] += v[2];
     }
 }
 
@@ -588,7 +691,7 @@ mod tests {
     fn configurations(dof: usize) -> Vec<Vec<f64>> {
         let mut next = crate::lanes::test_numbers(0x2545_f491_4f6c_dd1d);
         let scales = [1e-3, 0.02, 0.5, 3.0, 20.0, 1e6];
-        (0..240)
+        (0..243)
             .map(|c| {
                 (0..dof)
                     .map(|k| next() * scales[(c + k / 3) % scales.len()])
@@ -621,12 +724,16 @@ mod tests {
             );
             arm.fk_many(&flat, &mut many).unwrap();
             arm.fk_many_lanes::<V>(&flat, &mut many_v);
+            let (mut jmany, mut jmany_v) = (vec![[0.0; 6]; flat.len()], vec![[0.0; 6]; flat.len()]);
+            arm.jacobian_many(&flat, &mut jmany).unwrap();
+            arm.jacobian_many_lanes::<V>(&flat, &mut jmany_v);
             let (mut c1, mut c2, mut c3) = (
                 vec![[0.0; 6]; dof],
                 vec![[0.0; 6]; dof],
                 vec![[0.0; 6]; dof],
             );
-            for ((q, m), mv) in qs.iter().zip(&many).zip(&many_v) {
+            let jm = jmany.chunks_exact(dof).zip(jmany_v.chunks_exact(dof));
+            for (((q, m), mv), (jm, jmv)) in qs.iter().zip(&many).zip(&many_v).zip(jm) {
                 let scalar = arm.fk_terms::<f64>(q);
                 assert_eq!(
                     bits(&arm.fk_terms::<V>(q)),
@@ -644,6 +751,8 @@ mod tests {
                 }
                 assert_eq!(cb(&c1), cb(&c2), "jacobian lanes, q = {q:?}");
                 assert_eq!(cb(&c3), cb(&c2), "jacobian, q = {q:?}");
+                assert_eq!(cb(jmv), cb(&c2), "jacobian_many lanes, q = {q:?}");
+                assert_eq!(cb(jm), cb(&c2), "jacobian_many, q = {q:?}");
             }
         }
     }
@@ -666,5 +775,34 @@ mod tests {
         );
         // nothing to do is not an error
         arm.fk_many(&[], &mut []).unwrap();
+    }
+
+    #[test]
+    fn jacobian_many_checks_its_input() {
+        let arm = Arm::paper();
+        let mut cols = vec![[0.0; 6]; 30];
+        let err = arm
+            .jacobian_many(&[0.0; 29], &mut cols)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("q") && err.contains("30") && err.contains("29"),
+            "{err}"
+        );
+        // as many values as columns, but not whole configurations
+        let mut cols15 = vec![[0.0; 6]; 15];
+        let err = arm
+            .jacobian_many(&[0.0; 15], &mut cols15)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("10 values") && err.contains("15"), "{err}");
+        let mut q = vec![0.1; 30];
+        q[17] = f64::INFINITY;
+        let err = arm.jacobian_many(&q, &mut cols).unwrap_err().to_string();
+        assert!(
+            err.contains("q") && err.contains("17") && err.contains("inf"),
+            "{err}"
+        );
+        arm.jacobian_many(&[], &mut []).unwrap();
     }
 }

@@ -52,6 +52,14 @@ fn kinematics_do_not_allocate() {
             }),
         ),
         (
+            "jacobian_many",
+            Box::new(|_, _, _| {
+                let mut cols = [[0.0; 6]; 90];
+                arm.jacobian_many([Q; 9].as_flattened(), &mut cols).unwrap();
+                sink(cols)
+            }),
+        ),
+        (
             "segment_transform",
             Box::new(|_, _, _| sink(hyperarm::segment_transform(6, 0.1, 0.3, 0.2))),
         ),
