@@ -49,9 +49,9 @@ fn kinematics(c: &mut Criterion) {
     g.bench_function("equivalent_fk_many_1024", |b| {
         b.iter(|| arm.fk_many_unchecked(black_box(&qs), black_box(&mut frames)))
     });
-    let mut cols = vec![[0.0; 6]; qs.len()];
+    let mut cols_many = vec![[0.0; 6]; qs.len()];
     g.bench_function("equivalent_jacobian_many_1024", |b| {
-        b.iter(|| arm.jacobian_many_unchecked(black_box(&qs), black_box(&mut cols)))
+        b.iter(|| arm.jacobian_many_unchecked(black_box(&qs), black_box(&mut cols_many)))
     });
     g.throughput(criterion::Throughput::Elements(1));
     g.bench_function("chain_fk_dh_traditional", |b| {

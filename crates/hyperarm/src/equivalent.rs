@@ -535,7 +535,7 @@ impl Arm {
     /// lane gives the single call's numbers bit for bit.
     pub fn jacobian_many(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Result<()> {
         let dof = self.dof();
-        if q.len() != cols.len() || q.len() % dof != 0 {
+        if q.len() != cols.len() || !q.len().is_multiple_of(dof) {
             let k = cols.len() / dof;
             return Err(Error::shape(
                 "q",
