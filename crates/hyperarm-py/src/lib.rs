@@ -667,9 +667,10 @@ impl PyArm {
     }
 
     /// Jacobian of the equivalent arm (eqs. 7-12): q (2N,) in rad -> (6, 2N);
-    /// (k, 2N) -> (k, 6, 2N). Columns d/d beta_i, d/d alpha_i; rows the linear
-    /// velocity of the end point (m/s per rad/s), then the angular velocity
-    /// (rad/s per rad/s), in the world frame.
+    /// (k, 2N) -> (k, 6, 2N), in SIMD lanes on all cores with the GIL
+    /// released, each bit for bit the single call's. Columns d/d beta_i,
+    /// d/d alpha_i; rows the linear velocity of the end point (m/s per
+    /// rad/s), then the angular velocity (rad/s per rad/s), in the world frame.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         // blocks of configurations through the core's batch Jacobian (SIMD
         // lanes)
