@@ -176,28 +176,59 @@ fn segment_transform_sc(l: f64, sb: f64, cb: f64, s: &BendSums) -> Frame {
     }
 }
 
-/// What a segment contributes to eqs. 6-12: `sin beta`, `cos beta` and the
-/// sums of its bends.
+/// What up to [`MAX_LANES`] segments contribute to eqs. 6-12, entry `j` for
+/// the j-th: `sin beta`, `cos beta` and the sums of its bends (one array
+/// per term, so that the lanes of a SIMD pass are stored as they are).
 #[derive(Clone, Copy)]
 struct SegmentTerms {
-    sb: f64,
-    cb: f64,
-    sums: BendSums,
+    sb: [f64; MAX_LANES],
+    cb: [f64; MAX_LANES],
+    sums: BendSums<[f64; MAX_LANES]>,
 }
 
 impl SegmentTerms {
     const ZERO: SegmentTerms = SegmentTerms {
-        sb: 0.0,
-        cb: 0.0,
+        sb: [0.0; MAX_LANES],
+        cb: [0.0; MAX_LANES],
         sums: BendSums {
-            sin_sum: 0.0,
-            cos_sum: 0.0,
-            j_cos_sum: 0.0,
-            j_sin_sum: 0.0,
-            sin_n: 0.0,
-            cos_n: 0.0,
+            sin_sum: [0.0; MAX_LANES],
+            cos_sum: [0.0; MAX_LANES],
+            j_cos_sum: [0.0; MAX_LANES],
+            j_sin_sum: [0.0; MAX_LANES],
+            sin_n: [0.0; MAX_LANES],
+            cos_n: [0.0; MAX_LANES],
         },
     };
+
+    /// Stores `sin beta`, `cos beta` and the sums of `V::LANES` segments
+    /// (one segment for `f64`) in the first entries.
+    #[inline(always)]
+    fn store<V: Real>(&mut self, sb: V, cb: V, s: &BendSums<V>) {
+        sb.store(&mut self.sb);
+        cb.store(&mut self.cb);
+        let t = &mut self.sums;
+        s.sin_sum.store(&mut t.sin_sum);
+        s.cos_sum.store(&mut t.cos_sum);
+        s.j_cos_sum.store(&mut t.j_cos_sum);
+        s.j_sin_sum.store(&mut t.j_sin_sum);
+        s.sin_n.store(&mut t.sin_n);
+        s.cos_n.store(&mut t.cos_n);
+    }
+
+    /// Entry `j`: `sin beta`, `cos beta` and the sums.
+    #[inline(always)]
+    fn get(&self, j: usize) -> (f64, f64, BendSums) {
+        let t = &self.sums;
+        let sums = BendSums {
+            sin_sum: t.sin_sum[j],
+            cos_sum: t.cos_sum[j],
+            j_cos_sum: t.j_cos_sum[j],
+            j_sin_sum: t.j_sin_sum[j],
+            sin_n: t.sin_n[j],
+            cos_n: t.cos_n[j],
+        };
+        (self.sb[j], self.cb[j], sums)
+    }
 }
 
 /// A frame as three rotation columns and a translation, one pose (`f64`) or
@@ -233,28 +264,6 @@ impl Pose<f64> {
             rotation: Matrix3::from_columns(&[c0.into(), c1.into(), c2.into()]),
             translation: self.p.into(),
         }
-    }
-}
-
-impl<V: Real> BendSums<V> {
-    /// The lanes as the sums of `V::LANES` segments (zeros beyond).
-    #[inline(always)]
-    fn lanes(&self) -> [BendSums; MAX_LANES] {
-        let mut a = [[0.0; MAX_LANES]; 6];
-        self.sin_sum.store(&mut a[0]);
-        self.cos_sum.store(&mut a[1]);
-        self.j_cos_sum.store(&mut a[2]);
-        self.j_sin_sum.store(&mut a[3]);
-        self.sin_n.store(&mut a[4]);
-        self.cos_n.store(&mut a[5]);
-        std::array::from_fn(|l| BendSums {
-            sin_sum: a[0][l],
-            cos_sum: a[1][l],
-            j_cos_sum: a[2][l],
-            j_sin_sum: a[3][l],
-            sin_n: a[4][l],
-            cos_n: a[5][l],
-        })
     }
 }
 
@@ -348,12 +357,13 @@ impl Arm {
     fn fk_terms<V: Real>(&self, q: &[f64]) -> Frame {
         let mut f = Pose::splat(self.base());
         let segs = self.segments();
-        let mut t = [SegmentTerms::ZERO; MAX_LANES];
+        let mut t = SegmentTerms::ZERO;
         let mut i = 0;
         while i < segs.len() {
             let m = self.segment_terms::<false, V>(q, i, &mut t);
-            for (seg, t) in segs[i..i + m].iter().zip(&t) {
-                apply_segment(&mut f, seg.link_length, t.sb, t.cb, &t.sums);
+            for (j, seg) in segs[i..i + m].iter().enumerate() {
+                let (sb, cb, s) = t.get(j);
+                apply_segment(&mut f, seg.link_length, sb, cb, &s);
             }
             i += m;
         }
@@ -368,7 +378,7 @@ impl Arm {
         &self,
         q: &[f64],
         i: usize,
-        out: &mut [SegmentTerms; MAX_LANES],
+        out: &mut SegmentTerms,
     ) -> usize {
         let segs = self.segments();
         let n = segs[i].subsegments;
@@ -381,27 +391,18 @@ impl Arm {
             // one segment: the scalar kernels (which skip the reduction of
             // small angles)
             let (sb, cb) = sin_cos(q[2 * i]);
-            out[0] = SegmentTerms {
-                sb,
-                cb,
-                sums: sums::<f64, DERIV>(n, q[2 * i + 1]),
-            };
+            out.store(sb, cb, &sums::<f64, DERIV>(n, q[2 * i + 1]));
             return 1;
         }
         // lanes j < m hold segments i + j, the others repeat segment i
-        let at = |j: usize, k: usize| q[2 * (i + if j < m { j } else { 0 }) + k];
-        let (sb, cb) = V::from_fn(|j| at(j, 0)).sin_cos();
-        let s = sums::<V, DERIV>(n, V::from_fn(|j| at(j, 1))).lanes();
-        let (mut sbv, mut cbv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
-        sb.store(&mut sbv);
-        cb.store(&mut cbv);
-        for (j, o) in out.iter_mut().enumerate().take(m) {
-            *o = SegmentTerms {
-                sb: sbv[j],
-                cb: cbv[j],
-                sums: s[j],
-            };
-        }
+        let (beta, alpha) = if m == V::LANES {
+            V::from_pairs(&q[2 * i..2 * (i + m)])
+        } else {
+            let at = |j: usize, k: usize| q[2 * (i + if j < m { j } else { 0 }) + k];
+            (V::from_fn(|j| at(j, 0)), V::from_fn(|j| at(j, 1)))
+        };
+        let (sb, cb) = beta.sin_cos();
+        out.store(sb, cb, &sums::<V, DERIV>(n, alpha));
         m
     }
 
@@ -512,15 +513,15 @@ impl Arm {
     fn fk_jacobian_terms<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::splat(self.base());
         let segs = self.segments();
-        let mut t = [SegmentTerms::ZERO; MAX_LANES];
+        let mut t = SegmentTerms::ZERO;
         let mut i0 = 0;
         while i0 < segs.len() {
             let m = self.segment_terms::<true, V>(q, i0, &mut t);
-            for (j, t) in t[..m].iter().enumerate() {
+            for j in 0..m {
                 let (l, n) = (segs[i0 + j].link_length, segs[i0 + j].subsegments as f64);
+                let (sb, cb, s) = t.get(j);
                 let i = i0 + j;
-                [cols[2 * i], cols[2 * i + 1]] =
-                    jacobian_segment(&mut f, l, n, t.sb, t.cb, &t.sums);
+                [cols[2 * i], cols[2 * i + 1]] = jacobian_segment(&mut f, l, n, sb, cb, &s);
             }
             i0 += m;
         }

@@ -36,6 +36,12 @@ pub trait Real:
     fn from_fn(f: impl Fn(usize) -> f64) -> Self;
     /// The lanes into `out[..LANES]`.
     fn store(self, out: &mut [f64; MAX_LANES]);
+    /// The even and the odd entries of `q[..2 LANES]` (pairs `(x_j, y_j)` as
+    /// the lanes of x and of y).
+    #[inline(always)]
+    fn from_pairs(q: &[f64]) -> (Self, Self) {
+        (Self::from_fn(|j| q[2 * j]), Self::from_fn(|j| q[2 * j + 1]))
+    }
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
     /// `|self|`, per lane.
@@ -339,6 +345,22 @@ mod avx2 {
             unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
         }
         #[inline(always)]
+        fn from_pairs(q: &[f64]) -> (Self, Self) {
+            let q: &[f64; 8] = q.first_chunk().expect("from_pairs: 8 values");
+            // SAFETY: AVX2 (module documentation); q holds 8 values
+            unsafe {
+                let a = _mm256_loadu_pd(q.as_ptr());
+                let b = _mm256_loadu_pd(q.as_ptr().add(4));
+                // (q0, q4, q2, q6) and (q1, q5, q3, q7), then lanes 1 and 2 swapped
+                let x = _mm256_unpacklo_pd(a, b);
+                let y = _mm256_unpackhi_pd(a, b);
+                (
+                    F64x4(_mm256_permute4x64_pd(x, 0b11_01_10_00)),
+                    F64x4(_mm256_permute4x64_pd(y, 0b11_01_10_00)),
+                )
+            }
+        }
+        #[inline(always)]
         fn splat(x: f64) -> Self {
             // SAFETY: AVX (module documentation)
             F64x4(unsafe { _mm256_set1_pd(x) })
@@ -457,6 +479,22 @@ mod avx512 {
         fn store(self, out: &mut [f64; MAX_LANES]) {
             // SAFETY: AVX-512F (module documentation); out holds 8 values
             unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) };
+        }
+        #[inline(always)]
+        fn from_pairs(q: &[f64]) -> (Self, Self) {
+            let q: &[f64; 16] = q.first_chunk().expect("from_pairs: 16 values");
+            // SAFETY: AVX-512F (module documentation); q holds 16 values
+            unsafe {
+                let a = _mm512_loadu_pd(q.as_ptr());
+                let b = _mm512_loadu_pd(q.as_ptr().add(8));
+                // entries 0-7 from a, 8-15 from b
+                let even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
+                let odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+                (
+                    F64x8(_mm512_permutex2var_pd(a, even, b)),
+                    F64x8(_mm512_permutex2var_pd(a, odd, b)),
+                )
+            }
         }
         #[inline(always)]
         fn splat(x: f64) -> Self {
@@ -596,5 +634,28 @@ mod tests {
     #[test]
     fn every_width_gives_the_scalar_sin_cos_bit_for_bit() {
         for_each_width!(lanes_give_the_scalar_sin_cos);
+    }
+
+    fn pairs_split_into_their_lanes<V: Real>() {
+        let q: Vec<f64> = (0..2 * MAX_LANES + 3).map(|k| XS[k % XS.len()]).collect();
+        for start in 0..3 {
+            let (x, y) = V::from_pairs(&q[start..]);
+            let (mut xv, mut yv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+            x.store(&mut xv);
+            y.store(&mut yv);
+            for j in 0..V::LANES {
+                assert_eq!(xv[j].to_bits(), q[start + 2 * j].to_bits(), "x lane {j}");
+                assert_eq!(
+                    yv[j].to_bits(),
+                    q[start + 2 * j + 1].to_bits(),
+                    "y lane {j}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_width_splits_pairs_into_lanes() {
+        for_each_width!(pairs_split_into_their_lanes);
     }
 }
