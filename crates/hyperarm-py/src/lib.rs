@@ -11,9 +11,11 @@ use convert::{
     batch_shape, guard, output, read, read_frame, write_frame, write_jacobian, IntoPyResult,
 };
 use hyperarm::{Arm, Frame, JointLimits, Segment};
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Batches at least this large run on all cores.
@@ -137,28 +139,31 @@ pub(crate) fn map_configs_with<'py, S>(
 /// [`map_configs_by_lanes`]: the most SIMD lanes of the core's batch kernels.
 const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
 
-/// The outputs of `k` configurations (`data` holds `k * in_len` values, an
-/// output `out_len`), computed in parallel by `block` for [`LANE_BLOCK`]
-/// configurations at a time (fewer in the last block), with a scratch value
-/// made by `init` once per parallel task, and written straight into the
-/// result, which is neither zero-filled first (a 25.6 MB memset for 200,000
-/// frames) nor copied after.
+/// Writes the outputs of the configurations of `data` (`in_len` values
+/// each, an output `out_len`) into `out`, every slot of it, in parallel:
+/// `block` computes [`LANE_BLOCK`] configurations at a time (fewer in the
+/// last block) into a buffer, with a scratch value made by `init` once per
+/// parallel task.
 fn fill_by_blocks<S>(
-    k: usize,
+    out: &mut [MaybeUninit<f64>],
     data: &[f64],
     (in_len, out_len): (usize, usize),
     init: impl Fn() -> S + Sync,
     block: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
-) -> Vec<f64> {
-    // (so that the zip below pairs every chunk of slots with configurations)
-    assert!(data.len() >= k * in_len, "fill_by_blocks: too few inputs");
-    let mut out: Vec<f64> = Vec::with_capacity(k * out_len);
-    if out_len == 0 {
-        return out;
+) {
+    if out.is_empty() {
+        return;
     }
-    out.spare_capacity_mut()[..k * out_len]
-        .par_chunks_mut(LANE_BLOCK * out_len)
-        .zip(data.par_chunks(LANE_BLOCK * in_len.max(1)))
+    // every chunk of slots is paired with its configurations
+    assert!(
+        in_len > 0
+            && out_len > 0
+            && out.len().is_multiple_of(out_len)
+            && data.len() == out.len() / out_len * in_len,
+        "fill_by_blocks: sizes"
+    );
+    out.par_chunks_mut(LANE_BLOCK * out_len)
+        .zip(data.par_chunks(LANE_BLOCK * in_len))
         .with_min_len(CHUNK / LANE_BLOCK)
         .for_each_init(
             || (vec![0.0; LANE_BLOCK * out_len], init()),
@@ -170,15 +175,37 @@ fn fill_by_blocks<S>(
                 }
             },
         );
-    // SAFETY: the chunks above cover the first k * out_len slots, one chunk
-    // of configurations per chunk of slots (data has at least k * in_len
-    // values), and every slot of every chunk was written; on a panic this is
-    // not reached and `out` is dropped with length 0.
+}
+
+/// A new C-contiguous float64 array of `shape` (`data` holds its
+/// configurations) filled by [`fill_by_blocks`] with the GIL released. The
+/// array comes from numpy's allocator uninitialised: no zero-fill first (a
+/// 25.6 MB memset for 200,000 frames), no copy after, and numpy's huge-page
+/// hint for large arrays (first touching a 96 MB batch of Jacobians in 4 KiB
+/// pages took longer than computing it).
+fn par_fill_array<'py, S>(
+    py: Python<'py>,
+    shape: &[usize],
+    data: &[f64],
+    sizes: (usize, usize),
+    init: impl Fn() -> S + Sync,
+    block: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
+) -> Bound<'py, PyAny> {
+    let len: usize = shape.iter().product();
     #[allow(unsafe_code)]
+    // SAFETY: the elements are f64 (nothing to drop) and are all written by
+    // fill_by_blocks (which panics, before any is read, if the sizes do not
+    // pair every slot with its configuration) before the array is returned
+    // to Python; `arr.data()` points to `len` C-contiguous elements that
+    // nothing else refers to yet, and MaybeUninit<f64> has f64's layout.
     unsafe {
-        out.set_len(k * out_len)
-    };
-    out
+        let arr = PyArrayDyn::<f64>::new(py, numpy::ndarray::IxDyn(shape), false);
+        if len > 0 {
+            let out = std::slice::from_raw_parts_mut(arr.data().cast::<MaybeUninit<f64>>(), len);
+            py.detach(|| fill_by_blocks(out, data, sizes, &init, &block));
+        }
+        arr.into_any()
+    }
 }
 
 /// [`map_configs_with`] for the core's batch kernels: `run` takes a scratch
@@ -218,19 +245,19 @@ pub(crate) fn map_configs_by_lanes<'py, S>(
             out
         } else {
             let bad = AtomicBool::new(false);
-            let out = py.detach(|| {
-                fill_by_blocks(k, &input.data, (in_len, out_len), &init, |s, i, o| {
-                    if convert::all_finite(i) {
-                        run(s, i, o);
-                    } else {
-                        bad.store(true, Ordering::Relaxed);
-                    }
-                })
+            let shape = with_shape(batch, out_core);
+            let sizes = (in_len, out_len);
+            let out = par_fill_array(py, &shape, &input.data, sizes, &init, |s, i, o| {
+                if convert::all_finite(i) {
+                    run(s, i, o);
+                } else {
+                    bad.store(true, Ordering::Relaxed);
+                }
             });
             if bad.load(Ordering::Relaxed) {
                 convert::check_finite_input(py, &input, spec.name)?;
             }
-            out
+            return Ok(out);
         };
         output(py, out, with_shape(batch, out_core))
     })
