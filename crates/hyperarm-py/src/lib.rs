@@ -29,43 +29,6 @@ const DETACH_FROM: usize = 16;
 /// small enough to balance two to many cores.
 const CHUNK: usize = 128;
 
-/// Maps `f` over a batch of inputs of `in_len` values into outputs of
-/// `out_len` values, with the GIL released, in parallel for large batches,
-/// with a scratch value made by `init` once per chunk of configurations (not
-/// once per configuration) and passed to `f`.
-pub(crate) fn map_batch_with<S>(
-    py: Python<'_>,
-    data: &[f64],
-    in_len: usize,
-    out_len: usize,
-    init: impl Fn() -> S + Sync,
-    f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
-) -> Vec<f64> {
-    let k = data.len().checked_div(in_len).unwrap_or(0);
-    let mut out = vec![0.0; k * out_len];
-    if out_len == 0 || in_len == 0 {
-        return out;
-    }
-    let run = |out: &mut [f64], data: &[f64]| {
-        let mut scratch = init();
-        for (o, i) in out.chunks_exact_mut(out_len).zip(data.chunks_exact(in_len)) {
-            f(&mut scratch, i, o);
-        }
-    };
-    if k >= PARALLEL_FROM {
-        py.detach(|| {
-            out.par_chunks_mut(out_len * CHUNK)
-                .zip(data.par_chunks(in_len * CHUNK))
-                .for_each(|(o, i)| run(o, i));
-        });
-    } else if k >= DETACH_FROM {
-        py.detach(|| run(&mut out, data));
-    } else {
-        run(&mut out, data);
-    }
-    out
-}
-
 /// A flat slice of pairs as pairs, without copying.
 pub(crate) fn as_pairs(flat: &[f64]) -> &[[f64; 2]] {
     flat.as_chunks::<2>().0
@@ -113,10 +76,10 @@ impl<'a> Configs<'a> {
 
 /// Reads `obj` as [`Configs`] (any layout and real dtype, checked shape and
 /// finiteness), maps `f` over its configurations into outputs of shape
-/// `out_core` ([`map_batch_with`]: the GIL released and in parallel for large
-/// batches, a scratch value made by `init` once per chunk) and returns them
-/// as one array, `out_core` or `(k, *out_core)`. A panic becomes
-/// `InternalError`.
+/// `out_core` ([`map_configs_by_lanes`]: the GIL released and in parallel
+/// for large batches, a scratch value made by `init` once per task, not once
+/// per configuration) and returns them as one array, `out_core` or `(k,
+/// *out_core)`. A panic becomes `InternalError`.
 pub(crate) fn map_configs_with<'py, S>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
@@ -125,18 +88,19 @@ pub(crate) fn map_configs_with<'py, S>(
     init: impl Fn() -> S + Sync,
     f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
-    guard(py, || {
-        let input = read(py, obj, spec.name)?;
-        let batch = batch_shape(py, &input, spec.name, spec.core, spec.what)?;
-        let in_len = spec.core.iter().product();
-        let out_len = out_core.iter().product();
-        let out = map_batch_with(py, &input.data, in_len, out_len, init, f);
-        output(py, out, with_shape(batch, out_core))
+    let in_len: usize = spec.core.iter().product();
+    let out_len: usize = out_core.iter().product();
+    map_configs_by_lanes(py, obj, spec, out_core, init, |s, i, o| {
+        if out_len > 0 {
+            for (i, o) in i.chunks_exact(in_len).zip(o.chunks_exact_mut(out_len)) {
+                f(s, i, o);
+            }
+        }
     })
 }
 
-/// Configurations per call of `run` in the parallel path of
-/// [`map_configs_by_lanes`]: the most SIMD lanes of the core's batch kernels.
+/// Configurations per call of `run` in [`map_configs_by_lanes`]: the most
+/// SIMD lanes of the core's batch kernels.
 const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
 
 /// Writes the outputs of the configurations of `data` (`in_len` values
@@ -208,11 +172,16 @@ fn par_fill_array<'py, S>(
     }
 }
 
-/// [`map_configs_with`] for the core's batch kernels: `run` takes a scratch
-/// value (made by `init` once per parallel task), a block of at most
-/// [`LANE_BLOCK`] configurations and their outputs. Large batches run in
-/// parallel ([`fill_by_blocks`]), each block checking its own inputs for
-/// finiteness (in cache); a bad entry is reported by its index after the run.
+/// Reads `obj` as [`Configs`] (any layout and real dtype, checked shape and
+/// finiteness) and returns the outputs of its configurations, of shape
+/// `out_core` each, as one array (`out_core` or `(k, *out_core)`): `run`
+/// takes a scratch value (made by `init` once per task), a block of at most
+/// [`LANE_BLOCK`] configurations and their outputs, so the core's batch
+/// kernels get their SIMD lanes. Batches of [`PARALLEL_FROM`] or more run
+/// in parallel ([`par_fill_array`]), each block checking its own inputs for
+/// finiteness (in cache; a bad entry is reported by its index after the
+/// run); smaller ones serially, with the GIL released from [`DETACH_FROM`]
+/// on. A panic becomes `InternalError`.
 pub(crate) fn map_configs_by_lanes<'py, S>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
