@@ -395,12 +395,7 @@ impl Arm {
             return 1;
         }
         // lanes j < m hold segments i + j, the others repeat segment i
-        let (beta, alpha) = if m == V::LANES {
-            V::from_pairs(&q[2 * i..2 * (i + m)])
-        } else {
-            let at = |j: usize, k: usize| q[2 * (i + if j < m { j } else { 0 }) + k];
-            (V::from_fn(|j| at(j, 0)), V::from_fn(|j| at(j, 1)))
-        };
+        let (beta, alpha) = V::from_pairs(&q[2 * i..2 * (i + m)]);
         let (sb, cb) = beta.sin_cos();
         out.store(sb, cb, &sums::<V, DERIV>(n, alpha));
         m
@@ -424,21 +419,23 @@ impl Arm {
     /// AVX2 lanes, where the CPU has them; each lane gives the single call's
     /// numbers bit for bit.
     pub fn fk_many(&self, q: &[f64], out: &mut [Frame]) -> Result<()> {
+        self.check_batch(q, out.len())?;
+        self.fk_many_unchecked(q, out);
+        Ok(())
+    }
+
+    /// The checks of the batch entry points: `q` holds `k` configurations of
+    /// finite values.
+    fn check_batch(&self, q: &[f64], k: usize) -> Result<()> {
         let dof = self.dof();
-        if q.len() != out.len() * dof {
+        if q.len() != k * dof {
             return Err(Error::shape(
                 "q",
-                format!(
-                    "{} values ({} configurations of 2N = {dof})",
-                    out.len() * dof,
-                    out.len()
-                ),
+                format!("{} values ({k} configurations of 2N = {dof})", k * dof),
                 format!("{}", q.len()),
             ));
         }
-        check_finite("q", q)?;
-        self.fk_many_unchecked(q, out);
-        Ok(())
+        check_finite("q", q)
     }
 
     simd_kernel! {
@@ -536,19 +533,14 @@ impl Arm {
     /// lane gives the single call's numbers bit for bit.
     pub fn jacobian_many(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Result<()> {
         let dof = self.dof();
-        if q.len() != cols.len() || !q.len().is_multiple_of(dof) {
-            let k = cols.len() / dof;
+        if !cols.len().is_multiple_of(dof) {
             return Err(Error::shape(
-                "q",
-                format!(
-                    "{} values ({k} configurations of 2N = {dof}, for {} columns)",
-                    k * dof,
-                    cols.len()
-                ),
-                format!("{}", q.len()),
+                "cols",
+                format!("a multiple of 2N = {dof} columns"),
+                format!("{}", cols.len()),
             ));
         }
-        check_finite("q", q)?;
+        self.check_batch(q, cols.len() / dof)?;
         self.jacobian_many_unchecked(q, cols);
         Ok(())
     }
@@ -790,13 +782,13 @@ mod tests {
             err.contains("q") && err.contains("30") && err.contains("29"),
             "{err}"
         );
-        // as many values as columns, but not whole configurations
+        // columns that are not whole configurations
         let mut cols15 = vec![[0.0; 6]; 15];
         let err = arm
             .jacobian_many(&[0.0; 15], &mut cols15)
             .unwrap_err()
             .to_string();
-        assert!(err.contains("10 values") && err.contains("15"), "{err}");
+        assert!(err.contains("cols") && err.contains("15"), "{err}");
         let mut q = vec![0.1; 30];
         q[17] = f64::INFINITY;
         let err = arm.jacobian_many(&q, &mut cols).unwrap_err().to_string();

@@ -36,11 +36,14 @@ pub trait Real:
     fn from_fn(f: impl Fn(usize) -> f64) -> Self;
     /// The lanes into `out[..LANES]`.
     fn store(self, out: &mut [f64; MAX_LANES]);
-    /// The even and the odd entries of `q[..2 LANES]` (pairs `(x_j, y_j)` as
-    /// the lanes of x and of y).
+    /// The pairs `(x_j, y_j)` of `q` (`m` pairs, `1 <= m <= LANES`) as the
+    /// lanes of x and of y; lanes `j >= m` repeat lane 0 (so they take the
+    /// branches lane 0 takes).
     #[inline(always)]
     fn from_pairs(q: &[f64]) -> (Self, Self) {
-        (Self::from_fn(|j| q[2 * j]), Self::from_fn(|j| q[2 * j + 1]))
+        let m = q.len() / 2;
+        let at = |j: usize, k: usize| q[2 * if j < m { j } else { 0 } + k];
+        (Self::from_fn(|j| at(j, 0)), Self::from_fn(|j| at(j, 1)))
     }
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
@@ -346,7 +349,12 @@ mod avx2 {
         }
         #[inline(always)]
         fn from_pairs(q: &[f64]) -> (Self, Self) {
-            let q: &[f64; 8] = q.first_chunk().expect("from_pairs: 8 values");
+            let Ok(q) = <&[f64; 8]>::try_from(q) else {
+                // fewer than four pairs: lane by lane
+                let m = q.len() / 2;
+                let at = |j: usize, k: usize| q[2 * if j < m { j } else { 0 } + k];
+                return (Self::from_fn(|j| at(j, 0)), Self::from_fn(|j| at(j, 1)));
+            };
             // SAFETY: AVX2 (module documentation); q holds 8 values
             unsafe {
                 let a = _mm256_loadu_pd(q.as_ptr());
@@ -482,17 +490,42 @@ mod avx512 {
         }
         #[inline(always)]
         fn from_pairs(q: &[f64]) -> (Self, Self) {
-            let q: &[f64; 16] = q.first_chunk().expect("from_pairs: 16 values");
-            // SAFETY: AVX-512F (module documentation); q holds 16 values
+            let m = (q.len() / 2).clamp(1, 8);
+            assert!(q.len() >= 2 * m, "from_pairs: at least one pair");
+            // masked loads of the 2m values (masked-off lanes are not read)
+            let (na, nb) = ((2 * m).min(8), (2 * m).saturating_sub(8));
+            let mask = |n: usize| ((1u16 << n) - 1) as __mmask8;
+            // SAFETY: AVX-512F (module documentation); the masks cover
+            // q[..2m] only, and q.as_ptr().add(8) is formed only when q
+            // holds more than 8 values
             unsafe {
-                let a = _mm512_loadu_pd(q.as_ptr());
-                let b = _mm512_loadu_pd(q.as_ptr().add(8));
+                let a = _mm512_maskz_loadu_pd(mask(na), q.as_ptr());
+                let b = if nb > 0 {
+                    _mm512_maskz_loadu_pd(mask(nb), q.as_ptr().add(8))
+                } else {
+                    _mm512_setzero_pd()
+                };
                 // entries 0-7 from a, 8-15 from b
                 let even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
                 let odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+                let (x, y) = (
+                    _mm512_permutex2var_pd(a, even, b),
+                    _mm512_permutex2var_pd(a, odd, b),
+                );
+                // lanes m.. take lane 0
+                let pad = !mask(m);
+                let first = _mm512_setzero_si512();
                 (
-                    F64x8(_mm512_permutex2var_pd(a, even, b)),
-                    F64x8(_mm512_permutex2var_pd(a, odd, b)),
+                    F64x8(_mm512_mask_blend_pd(
+                        pad,
+                        x,
+                        _mm512_permutexvar_pd(first, x),
+                    )),
+                    F64x8(_mm512_mask_blend_pd(
+                        pad,
+                        y,
+                        _mm512_permutexvar_pd(first, y),
+                    )),
                 )
             }
         }
@@ -639,17 +672,16 @@ mod tests {
     fn pairs_split_into_their_lanes<V: Real>() {
         let q: Vec<f64> = (0..2 * MAX_LANES + 3).map(|k| XS[k % XS.len()]).collect();
         for start in 0..3 {
-            let (x, y) = V::from_pairs(&q[start..]);
-            let (mut xv, mut yv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
-            x.store(&mut xv);
-            y.store(&mut yv);
-            for j in 0..V::LANES {
-                assert_eq!(xv[j].to_bits(), q[start + 2 * j].to_bits(), "x lane {j}");
-                assert_eq!(
-                    yv[j].to_bits(),
-                    q[start + 2 * j + 1].to_bits(),
-                    "y lane {j}"
-                );
+            for m in 1..=V::LANES {
+                let (x, y) = V::from_pairs(&q[start..start + 2 * m]);
+                let (mut xv, mut yv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+                x.store(&mut xv);
+                y.store(&mut yv);
+                for j in 0..V::LANES {
+                    let k = start + 2 * if j < m { j } else { 0 };
+                    assert_eq!(xv[j].to_bits(), q[k].to_bits(), "x lane {j} of {m}");
+                    assert_eq!(yv[j].to_bits(), q[k + 1].to_bits(), "y lane {j} of {m}");
+                }
             }
         }
     }
