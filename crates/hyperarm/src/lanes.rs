@@ -180,9 +180,9 @@ pub(crate) fn sin_cos_pairs<V: Real>(
         return 1;
     }
     // lanes j < m hold pairs i + j, the others repeat pair i
-    let at = |j: usize| pairs[i + if j < m { j } else { 0 }];
-    let (sa, ca) = V::from_fn(|j| at(j)[0]).sin_cos();
-    let (sb, cb) = V::from_fn(|j| at(j)[1]).sin_cos();
+    let (a, b) = V::from_pairs(pairs[i..i + m].as_flattened());
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
     let mut v = [[0.0; MAX_LANES]; 4];
     sa.store(&mut v[0]);
     ca.store(&mut v[1]);
