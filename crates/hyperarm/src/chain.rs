@@ -7,7 +7,10 @@
 //! layout of Fig. 2), then the link `Trans(z, L_i)`. Eq. 1 gives every joint of
 //! a segment the angles of its first, active joint.
 
-use crate::error::{check_vector, Result};
+use crate::equivalent::{
+    add_end_moments, add_lane_end_moments, cross, lin, lin_sub, store_lane_columns,
+};
+use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Frame};
 use crate::lanes::{simd_kernel, sin_cos_pairs, Real, MAX_LANES};
 use crate::model::Arm;
@@ -366,8 +369,7 @@ impl Arm {
     /// cosines of up to `V::LANES` segments' active angles in one pass.
     #[inline(always)]
     fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
-        let mut r = Cols::of(&self.base().rotation);
-        let mut p = self.base().translation;
+        let (mut r, mut p) = base_pose::<f64>(self.base());
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
         let mut sc = [[0.0; 4]; MAX_LANES];
         let mut block = 0..0;
@@ -375,124 +377,268 @@ impl Arm {
             if !block.contains(&i) {
                 block = i..i + sin_cos_pairs::<V>(theta, i, &mut sc);
             }
-            let [s1, c1, s2, c2] = sc[i - block.start];
-            let (wx, wy) = (s2, s1 * c2);
-            let sa2 = wx * wx + wy * wy;
-            let sa = if sa2 > 1e-300 {
-                sa2.sqrt()
-            } else {
-                wx.hypot(wy)
-            };
-            let ca = c1 * c2;
-            let (cb, sb) = if sa > 1e-300 {
-                let inv = 1.0 / sa;
-                (wx * inv, wy * inv)
-            } else if sa > 0.0 {
-                // 1 / sa would overflow
-                (wx / sa, wy / sa)
-            } else {
-                (1.0, 0.0)
-            };
-            // the two axis directions in Rz(-beta') coordinates: pitch
-            // Rz(-b) e_y = (sb, cb, 0), yaw Rz(-b) Ry(t1) e_x = (cb c1, -sb c1,
-            // -s1). Rx(k alpha) keeps their x components and turns their
-            // (y, z) parts, taken as complex numbers y + i z, by e^{i k alpha};
-            // a link end moves by L Rx(k alpha) e_z = L i e^{i k alpha}.
-            let yaw_x = cb * c1;
-            let (yaw_y, yaw_z) = (-sb * c1, -s1);
-            let l = seg.link_length;
-            let n = seg.subsegments;
-            // by pairs of joints 2m, 2m+1: e = e^{i 2m alpha} turns the yaw
-            // axis of both and the pitch axis of joint 2m (that of 2m + 1 is
-            // turned by e^{i (2m+2) alpha}); c = (cy, cz) is the point of joint
-            // 2m. Sums over the joints j of the segment (points c_j, pitch
-            // turns p_j, yaw turns y_j):
-            // sum_c = sum c_j, sum_p = sum p_j, sum_y = sum y_j,
-            // x_p = sum Im(conj(p_j) c_j), q_y = sum conj(y_j) c_j.
-            let (mut ec, mut es) = (1.0, 0.0);
-            let (mut cy, mut cz) = (0.0, 0.0);
-            let (mut sum_cy, mut sum_cz) = (0.0, 0.0);
-            let (mut sum_pc, mut sum_ps) = (0.0, 0.0);
-            let (mut sum_yc, mut sum_ys) = (0.0, 0.0);
-            let mut x_p = 0.0;
-            let (mut q_re, mut q_im) = (0.0, 0.0);
-            for _ in 0..n / 2 {
-                let (e1c, e1s) = (ec * ca - es * sa, es * ca + ec * sa);
-                let (cy1, cz1) = (cy - l * e1s, cz + l * e1c);
-                let (e2c, e2s) = (e1c * ca - e1s * sa, e1s * ca + e1c * sa);
-                let (dy, dz) = (cy + cy1, cz + cz1);
-                sum_cy += dy;
-                sum_cz += dz;
-                sum_pc += ec + e2c;
-                sum_ps += es + e2s;
-                sum_yc += 2.0 * ec;
-                sum_ys += 2.0 * es;
-                x_p += (ec * cz - es * cy) + (e2c * cz1 - e2s * cy1);
-                q_re += ec * dy + es * dz;
-                q_im += ec * dz - es * dy;
-                (cy, cz) = (cy1 - l * e2s, cz1 + l * e2c);
-                (ec, es) = (e2c, e2s);
-            }
-            let odd = n % 2 == 1;
-            if odd {
-                // the last joint 2m = n - 1 (e stays e^{i (n-1) alpha})
-                sum_cy += cy;
-                sum_cz += cz;
-                sum_pc += ec;
-                sum_ps += es;
-                sum_yc += ec;
-                sum_ys += es;
-                x_p += ec * cz - es * cy;
-                q_re += ec * cy + es * cz;
-                q_im += ec * cz - es * cy;
-                cy -= l * (es * ca + ec * sa);
-                cz += l * (ec * ca - es * sa);
-            }
-            // the axis sums w and the moments sum_j u_j x c_j, with
-            // u x (0, cy, cz) = (u_y cz - u_z cy, -u_x cz, u_x cy)
-            let nf = n as f64;
-            let w = [
-                Vector3::new(nf * sb, cb * sum_pc, cb * sum_ps),
-                Vector3::new(
-                    nf * yaw_x,
-                    yaw_y * sum_yc - yaw_z * sum_ys,
-                    yaw_y * sum_ys + yaw_z * sum_yc,
-                ),
-            ];
-            let mo = [
-                Vector3::new(cb * x_p, -sb * sum_cz, sb * sum_cy),
-                Vector3::new(yaw_y * q_im - yaw_z * q_re, -yaw_x * sum_cz, yaw_x * sum_cy),
-            ];
-            // G = R Rz(beta')
-            let [r0, r1, r2] = r.0;
-            let g0 = r0 * cb + r1 * sb;
-            let g1 = r1 * cb - r0 * sb;
-            let g = |v: &Vector3<f64>| g0 * v[0] + g1 * v[1] + r2 * v[2];
-            for k in 0..2 {
-                let wk = g(&w[k]);
-                let mk = -wk.cross(&p) - g(&mo[k]);
-                cols[2 * i + k] = [mk[0], mk[1], mk[2], wk[0], wk[1], wk[2]];
-            }
-            // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with
-            // m = n (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
-            p += g1 * cy + r2 * cz;
-            let h1 = g1 * ec + r2 * es;
-            let h2 = r2 * ec - g1 * es;
-            r = Cols([g0 * cb - h1 * sb, g0 * sb + h1 * cb, h2]);
-            if odd {
-                r.turn_y(s1, c1);
-                r.turn_x(s2, c2);
-            }
+            let (l, n) = (seg.link_length, seg.subsegments);
+            [cols[2 * i], cols[2 * i + 1]] =
+                joint_segment(&mut r, &mut p, l, n, sc[i - block.start]);
         }
-        let pe = p;
-        for col in cols.iter_mut() {
-            let v = Vector3::new(col[3], col[4], col[5]).cross(&pe);
-            col[0] += v[0];
-            col[1] += v[1];
-            col[2] += v[2];
-        }
-        Frame::new(r.matrix(), pe)
+        add_end_moments(cols, p);
+        let c = |k: usize| Vector3::from(r[k]);
+        Frame::new(Matrix3::from_columns(&[c(0), c(1), c(2)]), p.into())
     }
+
+    /// [`Arm::joint_jacobian_into`] of many configurations: `theta` holds `k`
+    /// configurations of N active pairs one after the other, `cols` gets
+    /// their 2N columns each (`k * 2N` columns). Eight configurations at a
+    /// time in AVX-512 lanes, or four in AVX2 lanes, where the CPU has them;
+    /// each lane gives the single call's numbers bit for bit.
+    pub fn joint_jacobian_many(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Result<()> {
+        let (n, dof) = (self.segment_count(), self.dof());
+        if !cols.len().is_multiple_of(dof) {
+            return Err(Error::shape(
+                "cols",
+                format!("a multiple of 2N = {dof} columns"),
+                format!("{}", cols.len()),
+            ));
+        }
+        let k = cols.len() / dof;
+        if theta.len() != k * n {
+            return Err(Error::shape(
+                "theta",
+                format!("{} pairs ({k} configurations of N = {n})", k * n),
+                format!("{}", theta.len()),
+            ));
+        }
+        check_finite("theta", theta.as_flattened())?;
+        self.joint_jacobian_many_unchecked(theta, cols);
+        Ok(())
+    }
+
+    simd_kernel! {
+        /// [`Arm::joint_jacobian_many`] without the checks (`theta.len() * 2 ==
+        /// cols.len()` is still required: configurations beyond it are left out).
+        pub fn joint_jacobian_many_unchecked(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> () = joint_jacobian_many_lanes, wide;
+    }
+
+    /// [`Arm::joint_jacobian_many_unchecked`] `V::LANES` configurations at a
+    /// time, the last `k mod V::LANES` by the single call.
+    #[inline(always)]
+    fn joint_jacobian_many_lanes<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) {
+        let (n, dof) = (self.segment_count(), self.dof());
+        let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
+        let mut ts = theta.chunks_exact(n * V::LANES);
+        for (c, tb) in (&mut blocks).zip(&mut ts) {
+            let (mut r, mut p) = base_pose::<V>(self.base());
+            for (i, seg) in self.segments().iter().enumerate() {
+                let (s1, c1) = V::from_fn(|j| tb[j * n + i][0]).sin_cos();
+                let (s2, c2) = V::from_fn(|j| tb[j * n + i][1]).sin_cos();
+                let (l, m) = (seg.link_length, seg.subsegments);
+                let pair = joint_segment(&mut r, &mut p, l, m, [s1, c1, s2, c2]);
+                store_lane_columns(c, dof, i, &pair);
+            }
+            add_lane_end_moments(c, dof, p);
+        }
+        let rest = ts.remainder().chunks_exact(n);
+        for (c, ti) in blocks.into_remainder().chunks_exact_mut(dof).zip(rest) {
+            self.fk_joint_jacobian_into(ti, c);
+        }
+    }
+}
+
+/// The base frame's rotation columns and origin, in every lane.
+#[inline(always)]
+fn base_pose<T: Real>(base: &Frame) -> ([[T; 3]; 3], [T; 3]) {
+    let (m, b) = (&base.rotation, &base.translation);
+    let k = T::splat;
+    let c = |i: usize| [k(m[(0, i)]), k(m[(1, i)]), k(m[(2, i)])];
+    ([c(0), c(1), c(2)], [k(b[0]), k(b[1]), k(b[2])])
+}
+
+/// `(sin alpha, cos beta', sin beta')` of a segment from `(wx, wy) =
+/// sin(alpha) (cos beta', sin beta') = (s2, s1 c2)` (eqs. 22-23), with no
+/// inverse trigonometric call; straight (`alpha = 0`): `beta' = 0`.
+#[inline(always)]
+fn bend_axis(wx: f64, wy: f64) -> (f64, f64, f64) {
+    let sa2 = wx * wx + wy * wy;
+    let sa = if sa2 > 1e-300 {
+        sa2.sqrt()
+    } else {
+        wx.hypot(wy)
+    };
+    let (cb, sb) = if sa > 1e-300 {
+        let inv = 1.0 / sa;
+        (wx * inv, wy * inv)
+    } else if sa > 0.0 {
+        // 1 / sa would overflow
+        (wx / sa, wy / sa)
+    } else {
+        (1.0, 0.0)
+    };
+    (sa, cb, sb)
+}
+
+/// [`bend_axis`] per lane: one square root and one division for all lanes
+/// when none is (nearly) straight, else lane by lane.
+#[inline(always)]
+fn bend_axis_lanes<T: Real>(wx: T, wy: T) -> (T, T, T) {
+    let sa2 = wx * wx + wy * wy;
+    if T::all(T::splat(1e-300).lt(sa2)) {
+        let sa = sa2.sqrt();
+        let inv = T::splat(1.0) / sa;
+        return (sa, wx * inv, wy * inv);
+    }
+    let (mut x, mut y) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+    wx.store(&mut x);
+    wy.store(&mut y);
+    let b: [(f64, f64, f64); MAX_LANES] = std::array::from_fn(|j| bend_axis(x[j], y[j]));
+    (
+        T::from_fn(|j| b[j].0),
+        T::from_fn(|j| b[j].1),
+        T::from_fn(|j| b[j].2),
+    )
+}
+
+/// `G v` for the rotation columns `g`.
+#[inline(always)]
+fn turned<T: Real>(g: &[[T; 3]; 3], v: [T; 3]) -> [T; 3] {
+    let [g0, g1, g2] = g;
+    [
+        g0[0] * v[0] + g1[0] * v[1] + g2[0] * v[2],
+        g0[1] * v[0] + g1[1] * v[1] + g2[1] * v[2],
+        g0[2] * v[0] + g1[2] * v[1] + g2[2] * v[2],
+    ]
+}
+
+/// The column `[-(G w) x p - G mo; G w]` of an active angle whose axes sum to
+/// `w` with moments `mo` in the frame `G` at `p`.
+#[inline(always)]
+fn joint_column<T: Real>(g: &[[T; 3]; 3], w: [T; 3], mo: [T; 3], p: [T; 3]) -> [T; 6] {
+    let wk = turned(g, w);
+    let m = cross(wk, p);
+    let gm = turned(g, mo);
+    [
+        -m[0] - gm[0],
+        -m[1] - gm[1],
+        -m[2] - gm[2],
+        wk[0],
+        wk[1],
+        wk[2],
+    ]
+}
+
+/// One segment of the joint walk (eqs. 22-23): from the rotation columns `r`
+/// and origin `p` of the frame before it and its active sines and cosines
+/// `[s1, c1, s2, c2]`, the two columns of its active angles without their
+/// `w x p_E` term ([`add_end_moments`]), and `r`, `p` moved to its end.
+///
+/// With `sin(alpha) (cos beta', sin beta') = (s2, s1 c2)`, `cos(alpha) = c1
+/// c2`, every pair of joints turns `Rz(beta') Rx(2 alpha) Rz(-beta')`, so in
+/// the frame `G = R_{i-1} Rz(beta')` the frame before joint 2m is `Rx(2m
+/// alpha) Rz(-beta')` and every link end is the equivalent one, `L sum_k
+/// Rx(k alpha) e_z`. The 2n axes of the segment are then two fixed vectors
+/// turned about x by multiples of alpha (one complex product per joint) and
+/// their moments 2-D cross products; the sums go to the world once.
+#[inline(always)]
+fn joint_segment<T: Real>(
+    r: &mut [[T; 3]; 3],
+    p: &mut [T; 3],
+    link_length: f64,
+    n: usize,
+    [s1, c1, s2, c2]: [T; 4],
+) -> [[T; 6]; 2] {
+    let k = T::splat;
+    let (sa, cb, sb) = bend_axis_lanes(s2, s1 * c2);
+    let ca = c1 * c2;
+    // the two axis directions in Rz(-beta') coordinates: pitch Rz(-b) e_y =
+    // (sb, cb, 0), yaw Rz(-b) Ry(t1) e_x = (cb c1, -sb c1, -s1). Rx(k alpha)
+    // keeps their x components and turns their (y, z) parts, taken as
+    // complex numbers y + i z, by e^{i k alpha}; a link end moves by
+    // L Rx(k alpha) e_z = L i e^{i k alpha}.
+    let yaw_x = cb * c1;
+    let (yaw_y, yaw_z) = (-sb * c1, -s1);
+    let l = k(link_length);
+    // by pairs of joints 2m, 2m+1: e = e^{i 2m alpha} turns the yaw axis of
+    // both and the pitch axis of joint 2m (that of 2m + 1 is turned by
+    // e^{i (2m+2) alpha}); c = (cy, cz) is the point of joint 2m. Sums over
+    // the joints j of the segment (points c_j, pitch turns p_j, yaw turns
+    // y_j): sum_c = sum c_j, sum_p = sum p_j, sum_y = sum y_j,
+    // x_p = sum Im(conj(p_j) c_j), q_y = sum conj(y_j) c_j.
+    let zero = k(0.0);
+    let (mut ec, mut es) = (k(1.0), zero);
+    let (mut cy, mut cz) = (zero, zero);
+    let (mut sum_cy, mut sum_cz) = (zero, zero);
+    let (mut sum_pc, mut sum_ps) = (zero, zero);
+    let (mut sum_yc, mut sum_ys) = (zero, zero);
+    let mut x_p = zero;
+    let (mut q_re, mut q_im) = (zero, zero);
+    for _ in 0..n / 2 {
+        let (e1c, e1s) = (ec * ca - es * sa, es * ca + ec * sa);
+        let (cy1, cz1) = (cy - l * e1s, cz + l * e1c);
+        let (e2c, e2s) = (e1c * ca - e1s * sa, e1s * ca + e1c * sa);
+        let (dy, dz) = (cy + cy1, cz + cz1);
+        sum_cy = sum_cy + dy;
+        sum_cz = sum_cz + dz;
+        sum_pc = sum_pc + (ec + e2c);
+        sum_ps = sum_ps + (es + e2s);
+        sum_yc = sum_yc + k(2.0) * ec;
+        sum_ys = sum_ys + k(2.0) * es;
+        x_p = x_p + ((ec * cz - es * cy) + (e2c * cz1 - e2s * cy1));
+        q_re = q_re + (ec * dy + es * dz);
+        q_im = q_im + (ec * dz - es * dy);
+        (cy, cz) = (cy1 - l * e2s, cz1 + l * e2c);
+        (ec, es) = (e2c, e2s);
+    }
+    let odd = n % 2 == 1;
+    if odd {
+        // the last joint 2m = n - 1 (e stays e^{i (n-1) alpha})
+        sum_cy = sum_cy + cy;
+        sum_cz = sum_cz + cz;
+        sum_pc = sum_pc + ec;
+        sum_ps = sum_ps + es;
+        sum_yc = sum_yc + ec;
+        sum_ys = sum_ys + es;
+        x_p = x_p + (ec * cz - es * cy);
+        q_re = q_re + (ec * cy + es * cz);
+        q_im = q_im + (ec * cz - es * cy);
+        cy = cy - l * (es * ca + ec * sa);
+        cz = cz + l * (ec * ca - es * sa);
+    }
+    // the axis sums w and the moments sum_j u_j x c_j, with
+    // u x (0, cy, cz) = (u_y cz - u_z cy, -u_x cz, u_x cy)
+    let nf = k(n as f64);
+    let w = [
+        [nf * sb, cb * sum_pc, cb * sum_ps],
+        [
+            nf * yaw_x,
+            yaw_y * sum_yc - yaw_z * sum_ys,
+            yaw_y * sum_ys + yaw_z * sum_yc,
+        ],
+    ];
+    let mo = [
+        [cb * x_p, -sb * sum_cz, sb * sum_cy],
+        [yaw_y * q_im - yaw_z * q_re, -yaw_x * sum_cz, yaw_x * sum_cy],
+    ];
+    // G = R Rz(beta'); the columns [-(G w) x p - G mo; G w]
+    let [r0, r1, r2] = *r;
+    let g = [lin(r0, cb, r1, sb), lin_sub(r1, cb, r0, sb), r2];
+    let cols = [
+        joint_column(&g, w[0], mo[0], *p),
+        joint_column(&g, w[1], mo[1], *p),
+    ];
+    let [g0, g1, _] = g;
+    // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with m = n
+    // (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
+    let dp = lin(g1, cy, r2, cz);
+    *p = [p[0] + dp[0], p[1] + dp[1], p[2] + dp[2]];
+    let h1 = lin(g1, ec, r2, es);
+    let h2 = lin_sub(r2, ec, g1, es);
+    *r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];
+    if odd {
+        let [r0, r1, r2] = *r;
+        // R Ry(t1), then R Rx(t2)
+        let (r0, r2) = (lin_sub(r0, c1, r2, s1), lin(r0, s1, r2, c1));
+        *r = [r0, lin(r1, c2, r2, s2), lin_sub(r2, c2, r1, s2)];
+    }
+    cols
 }
 
 /// A rotation as its three columns, for turning columns in place.
@@ -581,11 +727,15 @@ mod tests {
                 })
                 .collect();
             let arm = Arm::new(segs, Frame::identity()).expect("a valid arm");
-            for c in 0..200 {
-                let scale = [1e-9, 0.01, 0.3, 2.0, 1e6][c % 5];
+            // (straight and nearly straight segments among the others, so
+            // a batch's lanes mix the two branches of the bend axis)
+            let (mut batch, mut expected) = (Vec::new(), Vec::new());
+            for c in 0..203 {
+                let scale = [1e-9, 0.01, 0.3, 2.0, 1e6, 0.0, 1e-160][c % 7];
                 let theta: Vec<[f64; 2]> = (0..n_seg)
                     .map(|_| [next() * scale, next() * scale])
                     .collect();
+                batch.extend_from_slice(&theta);
                 let (mut a, mut b, mut d) = (
                     vec![[0.0; 6]; arm.dof()],
                     vec![[0.0; 6]; arm.dof()],
@@ -598,8 +748,46 @@ mod tests {
                 assert_eq!(bits(&fd), bits(&fb), "frame, theta = {theta:?}");
                 assert_eq!(cb(&a), cb(&b), "columns, theta = {theta:?}");
                 assert_eq!(cb(&d), cb(&b), "columns, theta = {theta:?}");
+                expected.extend_from_slice(&b);
             }
+            // a batch, one configuration per lane
+            let (mut many, mut many_v) = (
+                vec![[0.0; 6]; expected.len()],
+                vec![[0.0; 6]; expected.len()],
+            );
+            arm.joint_jacobian_many(&batch, &mut many)
+                .expect("a valid batch");
+            arm.joint_jacobian_many_lanes::<V>(&batch, &mut many_v);
+            assert_eq!(cb(&many_v), cb(&expected), "batch lanes, {n_seg} segments");
+            assert_eq!(cb(&many), cb(&expected), "batch, {n_seg} segments");
         }
+    }
+
+    #[test]
+    fn joint_jacobian_many_checks_its_input() {
+        let arm = Arm::paper();
+        let mut cols = vec![[0.0; 6]; 20];
+        let err = arm.joint_jacobian_many(&[[0.0; 2]; 9], &mut cols);
+        let err = err.expect_err("an error").to_string();
+        assert!(
+            err.contains("theta") && err.contains("10") && err.contains('9'),
+            "{err}"
+        );
+        let err = arm.joint_jacobian_many(&[[0.0; 2]; 10], &mut cols[..15]);
+        let err = err.expect_err("an error").to_string();
+        assert!(err.contains("cols") && err.contains("15"), "{err}");
+        let mut theta = vec![[0.1; 2]; 10];
+        theta[7][1] = f64::NAN;
+        let err = arm
+            .joint_jacobian_many(&theta, &mut cols)
+            .expect_err("an error")
+            .to_string();
+        assert!(
+            err.contains("theta") && err.contains("15") && err.contains("NaN"),
+            "{err}"
+        );
+        arm.joint_jacobian_many(&[], &mut [])
+            .expect("nothing to do");
     }
 
     /// The joint Jacobian the long way: every axis of every joint by 3x3

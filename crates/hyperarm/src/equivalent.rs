@@ -288,7 +288,7 @@ impl<V: Real> Pose<V> {
 
 /// `a ka + b kb`, per component.
 #[inline(always)]
-fn lin<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
+pub(crate) fn lin<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
     [
         a[0] * ka + b[0] * kb,
         a[1] * ka + b[1] * kb,
@@ -298,7 +298,7 @@ fn lin<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
 
 /// `a ka - b kb`, per component.
 #[inline(always)]
-fn lin_sub<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
+pub(crate) fn lin_sub<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
     [
         a[0] * ka - b[0] * kb,
         a[1] * ka - b[1] * kb,
@@ -401,13 +401,15 @@ impl Arm {
         m
     }
 
-    /// Eq. 6 over [`Real`] lanes, with `q(k)` the k-th equivalent coordinate.
+    /// Eq. 6 over [`Real`] lanes, lane j the configuration at `q[j * dof..]`
+    /// (the gather written out here: a closure would not get the SIMD
+    /// target features of its caller).
     #[inline(always)]
-    fn fk_pose<T: Real>(&self, q: impl Fn(usize) -> T) -> Pose<T> {
+    fn fk_pose<T: Real>(&self, q: &[f64], dof: usize) -> Pose<T> {
         let mut f = Pose::splat(self.base());
         for (i, seg) in self.segments().iter().enumerate() {
-            let (sb, cb) = q(2 * i).sin_cos();
-            let s = sums::<T, false>(seg.subsegments, q(2 * i + 1));
+            let (sb, cb) = T::from_fn(|j| q[j * dof + 2 * i]).sin_cos();
+            let s = sums::<T, false>(seg.subsegments, T::from_fn(|j| q[j * dof + 2 * i + 1]));
             apply_segment(&mut f, T::splat(seg.link_length), sb, cb, &s);
         }
         f
@@ -452,8 +454,7 @@ impl Arm {
         let mut blocks = out.chunks_exact_mut(V::LANES);
         let mut qs = q.chunks_exact(dof * V::LANES);
         for (o, qb) in (&mut blocks).zip(&mut qs) {
-            self.fk_pose(|k| V::from_fn(|j| qb[j * dof + k]))
-                .frames_into(o);
+            self.fk_pose::<V>(qb, dof).frames_into(o);
         }
         let rest = qs.remainder().chunks_exact(dof);
         for (o, qi) in blocks.into_remainder().iter_mut().zip(rest) {
@@ -566,23 +567,9 @@ impl Arm {
                 let s = sums::<V, true>(seg.subsegments, at(2 * i + 1));
                 let (l, n) = (V::splat(seg.link_length), V::splat(seg.subsegments as f64));
                 let pair = jacobian_segment(&mut f, l, n, sb, cb, &s);
-                for (k, col) in pair.iter().enumerate() {
-                    let mut v = [[0.0; MAX_LANES]; 6];
-                    for (v, x) in v.iter_mut().zip(col) {
-                        x.store(v);
-                    }
-                    for (j, c) in c.chunks_exact_mut(dof).enumerate() {
-                        c[2 * i + k] = std::array::from_fn(|r| v[r][j]);
-                    }
-                }
+                store_lane_columns(c, dof, i, &pair);
             }
-            let mut pe = [[0.0; MAX_LANES]; 3];
-            for (v, x) in pe.iter_mut().zip(f.p) {
-                x.store(v);
-            }
-            for (j, c) in c.chunks_exact_mut(dof).enumerate() {
-                add_end_moments(c, [pe[0][j], pe[1][j], pe[2][j]]);
-            }
+            add_lane_end_moments(c, dof, f.p);
         }
         let rest = qs.remainder().chunks_exact(dof);
         for (c, qi) in blocks.into_remainder().chunks_exact_mut(dof).zip(rest) {
@@ -593,7 +580,7 @@ impl Arm {
 
 /// `a x b`.
 #[inline(always)]
-fn cross<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+pub(crate) fn cross<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -629,10 +616,43 @@ fn jacobian_segment<T: Real>(
     ]
 }
 
+/// Columns `2i` and `2i + 1` of the `V::LANES` configurations of `cols`
+/// (2N = `dof` columns each) from the lanes of `pair`.
+#[inline(always)]
+pub(crate) fn store_lane_columns<V: Real>(
+    cols: &mut [[f64; 6]],
+    dof: usize,
+    i: usize,
+    pair: &[[V; 6]; 2],
+) {
+    for (k, col) in pair.iter().enumerate() {
+        let mut v = [[0.0; MAX_LANES]; 6];
+        for (v, x) in v.iter_mut().zip(col) {
+            x.store(v);
+        }
+        for (j, c) in cols.chunks_exact_mut(dof).enumerate() {
+            c[2 * i + k] = std::array::from_fn(|r| v[r][j]);
+        }
+    }
+}
+
+/// [`add_end_moments`] for the `V::LANES` configurations of `cols` (2N =
+/// `dof` columns each), lane j's end point for the j-th.
+#[inline(always)]
+pub(crate) fn add_lane_end_moments<V: Real>(cols: &mut [[f64; 6]], dof: usize, pe: [V; 3]) {
+    let mut e = [[0.0; MAX_LANES]; 3];
+    for (v, x) in e.iter_mut().zip(pe) {
+        x.store(v);
+    }
+    for (j, c) in cols.chunks_exact_mut(dof).enumerate() {
+        add_end_moments(c, [e[0][j], e[1][j], e[2][j]]);
+    }
+}
+
 /// Adds `w x p_E` to the linear part of every column (`w` its angular part):
 /// the columns of [`jacobian_segment`] then are eqs. 7-12.
 #[inline(always)]
-fn add_end_moments(cols: &mut [[f64; 6]], pe: [f64; 3]) {
+pub(crate) fn add_end_moments(cols: &mut [[f64; 6]], pe: [f64; 3]) {
     for col in cols.iter_mut() {
         let v = cross([col[3], col[4], col[5]], pe);
         col[0] += v[0];

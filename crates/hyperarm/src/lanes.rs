@@ -49,6 +49,8 @@ pub trait Real:
     fn splat(x: f64) -> Self;
     /// `|self|`, per lane.
     fn abs(self) -> Self;
+    /// The square root, per lane (correctly rounded, as `f64::sqrt`).
+    fn sqrt(self) -> Self;
     /// `self < other`, per lane.
     fn lt(self, other: Self) -> Self::Mask;
     /// `self <= other`, per lane.
@@ -117,6 +119,10 @@ impl Real for f64 {
     #[inline(always)]
     fn abs(self) -> Self {
         f64::abs(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
     }
     #[inline(always)]
     fn lt(self, other: Self) -> bool {
@@ -379,6 +385,11 @@ mod avx2 {
             F64x4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
         }
         #[inline(always)]
+        fn sqrt(self) -> Self {
+            // SAFETY: AVX (module documentation)
+            F64x4(unsafe { _mm256_sqrt_pd(self.0) })
+        }
+        #[inline(always)]
         fn lt(self, other: Self) -> __m256d {
             // SAFETY: AVX (module documentation); false for NaN, like `<`
             unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, other.0) }
@@ -538,6 +549,11 @@ mod avx512 {
         fn abs(self) -> Self {
             // SAFETY: AVX-512F (module documentation); clears the sign bits
             F64x8(unsafe { _mm512_abs_pd(self.0) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            // SAFETY: AVX-512F (module documentation)
+            F64x8(unsafe { _mm512_sqrt_pd(self.0) })
         }
         #[inline(always)]
         fn lt(self, other: Self) -> __mmask8 {
