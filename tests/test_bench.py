@@ -81,7 +81,7 @@ def test_bench_ratios_targets_and_batches_are_finite(quick_run):
         assert t["target"] in text
     b = result["batch"]
     for where in ("one_core", "all_cores"):
-        for name in ("fk", "jacobian"):
+        for name in bench.BATCH_ROWS:
             assert math.isfinite(b[where][name]) and b[where][name] > 0
     assert "M/s" in text
 

@@ -63,6 +63,30 @@ pub fn run(data: &[u8]) {
             assert_eq!(bits(f), bits(&one), "fk_many differs from fk at q = {q:?}");
         }
     }
+    // the batch joint Jacobian likewise, from the same values read as pairs
+    let pairs_batch = pairs(&batch);
+    let mut jcols_many = vec![[0.0; 6]; k * m];
+    let jj = arm.joint_jacobian_many(&pairs_batch, &mut jcols_many);
+    typed(&jj);
+    // (valid whenever the batch FK was: then the values are finite pairs)
+    assert!(many.is_err() || jj.is_ok(), "joint_jacobian_many: {jj:?}");
+    if jj.is_ok() {
+        let mut one = vec![[0.0; 6]; m];
+        for (c, t) in jcols_many
+            .chunks_exact(m)
+            .zip(pairs_batch.chunks_exact(m / 2))
+        {
+            arm.joint_jacobian_into(t, &mut one);
+            let bits = |c: &[[f64; 6]]| -> Vec<u64> {
+                c.as_flattened().iter().map(|v| v.to_bits()).collect()
+            };
+            assert_eq!(
+                bits(c),
+                bits(&one),
+                "joint_jacobian_many differs at theta = {t:?}"
+            );
+        }
+    }
     // the batch Jacobian likewise
     let mut cols_many = vec![[0.0; 6]; k * m];
     let jmany = arm.jacobian_many(&batch, &mut cols_many);

@@ -11,7 +11,8 @@ angles):
   the whole paper scenario (approach + 101 nodes);
 - from Python: single calls of ``Arm.fk`` etc. (the call overhead above the
   Rust time), the paper scenario through :func:`hyperarm.tracking.track`,
-  batch throughput of ``Arm.fk`` / ``Arm.jacobian`` on one core and on all
+  batch throughput of ``Arm.fk`` / ``Arm.jacobian`` / ``Arm.joint_jacobian``
+  on one core and on all
   cores (configurations per second), and one resolved-rate step written in
   Python with hyperarm + numpy;
 - when Pinocchio is importable: the same arm loaded from hyperarm's own URDF
@@ -246,21 +247,34 @@ class PinocchioArm:
 # ---------------------------------------------------------------- batches
 
 
+# the batch entry points timed by _batch_worker, with their table labels
+BATCH_ROWS = {
+    "fk": "arm.fk(q), q (k, 2N)",
+    "jacobian": "arm.jacobian(q), q (k, 2N)",
+    "joint_jacobian": "arm.joint_jacobian(theta), theta (k, N, 2)",
+}
+
+
 def _batch_worker(k: int, repeats: int) -> dict[str, float]:
-    """Configurations per second of arm.fk and arm.jacobian on a (k, 2N) batch."""
+    """Configurations per second of the batch entry points of :data:`BATCH_ROWS`."""
     arm = Arm.paper()
     rng = np.random.default_rng(7)
     qs = np.tile(Q, (k, 1)) + rng.uniform(-0.05, 0.05, size=(k, Q.size))
+    thetas = arm.joint_angles(qs)
     out = {}
-    for name, fn in (("fk", arm.fk), ("jacobian", arm.jacobian)):
+    for name, fn, x in (
+        ("fk", arm.fk, qs),
+        ("jacobian", arm.jacobian, qs),
+        ("joint_jacobian", arm.joint_jacobian, thetas),
+    ):
         # one call of the full size first: it starts the thread pool and
         # maps the memory of the input copy and of the output, whose first
         # page faults are not what the batch costs
-        fn(qs)
+        fn(x)
         runs = []
         for _ in range(repeats):
             t0 = time.perf_counter()
-            fn(qs)
+            fn(x)
             runs.append(time.perf_counter() - t0)
         out[name] = k / float(statistics.median(runs))
     return out
@@ -378,6 +392,14 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
             None,
         ),
         ("joint_jacobian", "real-arm joint Jacobian 6 x 2N", "joint_jacobian", 50_000, None),
+        (
+            "joint_jacobian_many",
+            "real-arm joint Jacobian in a batch (Arm::joint_jacobian_many, SIMD lanes), "
+            "per configuration",
+            "joint_jacobian_many",
+            50_000,
+            None,
+        ),
         ("joint_angles", "mapping q -> theta (eq. 24 + roll)", "joint_angles", 100_000, None),
         ("equivalent", "mapping theta -> q", "equivalent", 100_000, None),
         (
@@ -523,6 +545,11 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
         ("fk_chain", "fk", "full chain from all angles / equivalent FK (Rust)"),
         ("joint_jacobian", "jacobian", "joint Jacobian / equivalent Jacobian (Rust)"),
         ("jacobian", "jacobian_many", "equivalent Jacobian one by one / in a batch (Rust)"),
+        (
+            "joint_jacobian",
+            "joint_jacobian_many",
+            "joint Jacobian one by one / in a batch (Rust)",
+        ),
         ("py_fk_dh", "py_fk", "arm.fk_chain_dh / arm.fk (Python)"),
         ("pin_mimic_fk", "py_fk", "Pinocchio FK nq=10 / arm.fk (Python)"),
         ("pin_full_fk", "py_fk", "Pinocchio FK nq=60 / arm.fk (Python)"),
@@ -553,7 +580,7 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
             }
         )
     if batches:
-        for name in ("fk", "jacobian"):
+        for name in BATCH_ROWS:
             out.append(
                 {
                     "label": f"batch {name}: all cores / one core",
@@ -647,9 +674,9 @@ def format_report(result: dict[str, Any]) -> str:
             "| batch | 1 core | all cores (" + str(b["threads_all"]) + ") |",
             "|---|---:|---:|",
         ]
-        for name in ("fk", "jacobian"):
+        for name, call in BATCH_ROWS.items():
             lines.append(
-                f"| arm.{name}(q), q (k, 2N) | {b['one_core'][name] / 1e6:.2f} M/s "
+                f"| {call} | {b['one_core'][name] / 1e6:.2f} M/s "
                 f"| {b['all_cores'][name] / 1e6:.2f} M/s |"
             )
     lines += ["", "| ratio | value |", "|---|---:|"]

@@ -14,7 +14,7 @@ use std::time::Instant;
 const Q: [f64; 10] = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
 
 /// The names `_bench` accepts.
-const NAMES: [&str; 15] = [
+const NAMES: [&str; 16] = [
     "sin_cos_std",
     "sin_cos",
     "equivalent_fk",
@@ -25,6 +25,7 @@ const NAMES: [&str; 15] = [
     "fk_joints",
     "jacobian",
     "joint_jacobian",
+    "joint_jacobian_many",
     "joint_angles",
     "equivalent",
     "tracking_step",
@@ -114,6 +115,16 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
         "joint_jacobian" => time(iterations, repeats, |_| {
             arm.joint_jacobian_into(black_box(&theta), black_box(&mut cols));
         }),
+        "joint_jacobian_many" => {
+            let thetas: Vec<[f64; 2]> = batch()
+                .chunks_exact(Q.len())
+                .flat_map(|q| arm.joint_angles(q).unwrap_or_default())
+                .collect();
+            let mut out = vec![[0.0; 6]; BATCH * arm.dof()];
+            per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
+                arm.joint_jacobian_many_unchecked(black_box(&thetas), black_box(&mut out));
+            }))
+        }
         "joint_angles" => time(iterations, repeats, |_| {
             arm.joint_angles_into(black_box(&Q), black_box(&mut th));
         }),

@@ -302,25 +302,30 @@ impl PyArm {
         Ok(pairs(&read_single(py, obj, name, &[self.n(), 2], what)?))
     }
 
-    /// [`map_configs`] for Jacobians: `f` fills the 2N columns of one
-    /// configuration (a scratch per chunk), written as (6, 2N) row-major.
+    /// [`map_configs_by_lanes`] for Jacobians: `many` is a core batch kernel
+    /// that fills the 2N columns of each configuration of a block (SIMD lanes
+    /// over the configurations), written as (6, 2N) row-major.
     fn map_jacobians<'py>(
         &self,
         py: Python<'py>,
         obj: &Bound<'py, PyAny>,
         spec: Configs<'_>,
-        f: impl Fn(&[f64], &mut [[f64; 6]]) + Sync,
+        many: impl Fn(&[f64], &mut [[f64; 6]]) + Sync,
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = self.arm.dof();
-        map_configs_with(
+        map_configs_by_lanes(
             py,
             obj,
             spec,
             &[6, m],
-            || vec![[0.0; 6]; m],
+            || vec![[0.0; 6]; LANE_BLOCK * m],
             |cols, i, o| {
-                f(i, cols);
-                write_jacobian(o, cols)
+                // one column per input value (2N of each)
+                let cols = &mut cols[..i.len()];
+                many(i, cols);
+                for (o, c) in o.chunks_exact_mut(6 * m).zip(cols.chunks_exact(m)) {
+                    write_jacobian(o, c);
+                }
             },
         )
     }
@@ -668,27 +673,16 @@ impl PyArm {
     /// d/d alpha_i; rows the linear velocity of the end point (m/s per
     /// rad/s), then the angular velocity (rad/s per rad/s), in the world frame.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        // blocks of configurations through the core's batch Jacobian (SIMD
-        // lanes)
-        let (arm, m) = (&self.arm, self.arm.dof());
-        map_configs_by_lanes(
-            py,
-            q,
-            Configs::q(&[m]),
-            &[6, m],
-            || vec![[0.0; 6]; LANE_BLOCK * m],
-            |cols, i, o| {
-                let cols = &mut cols[..i.len()];
-                arm.jacobian_many_unchecked(i, cols);
-                for (o, c) in o.chunks_exact_mut(6 * m).zip(cols.chunks_exact(m)) {
-                    write_jacobian(o, c);
-                }
-            },
-        )
+        let arm = &self.arm;
+        self.map_jacobians(py, q, Configs::q(&[arm.dof()]), |i, cols| {
+            arm.jacobian_many_unchecked(i, cols)
+        })
     }
 
     /// Jacobian of the real arm's end frame with respect to the active angles:
-    /// theta (N, 2) in rad -> (6, 2N); (k, N, 2) -> (k, 6, 2N). Columns
+    /// theta (N, 2) in rad -> (6, 2N); (k, N, 2) -> (k, 6, 2N), in SIMD lanes
+    /// on all cores with the GIL released, each bit for bit the single
+    /// call's. Columns
     /// d/d theta_i1, d/d theta_i2; rows linear (m/s per rad/s) then angular
     /// velocity, world frame. Regular at the straight pose.
     fn joint_jacobian<'py>(
@@ -698,7 +692,7 @@ impl PyArm {
     ) -> PyResult<Bound<'py, PyAny>> {
         let arm = &self.arm;
         self.map_jacobians(py, theta, Configs::theta(&[self.n(), 2]), |i, cols| {
-            arm.joint_jacobian_into(as_pairs(i), cols)
+            arm.joint_jacobian_many_unchecked(as_pairs(i), cols)
         })
     }
 

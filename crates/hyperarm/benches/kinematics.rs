@@ -53,6 +53,13 @@ fn kinematics(c: &mut Criterion) {
     g.bench_function("equivalent_jacobian_many_1024", |b| {
         b.iter(|| arm.jacobian_many_unchecked(black_box(&qs), black_box(&mut cols_many)))
     });
+    let thetas: Vec<[f64; 2]> = qs
+        .chunks_exact(Q.len())
+        .flat_map(|q| arm.joint_angles(q).expect("valid"))
+        .collect();
+    g.bench_function("joint_jacobian_many_1024", |b| {
+        b.iter(|| arm.joint_jacobian_many_unchecked(black_box(&thetas), black_box(&mut cols_many)))
+    });
     g.throughput(criterion::Throughput::Elements(1));
     g.bench_function("chain_fk_dh_traditional", |b| {
         b.iter(|| arm.fk_chain_dh(black_box(&angles)).expect("valid"))

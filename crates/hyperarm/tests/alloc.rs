@@ -34,6 +34,8 @@ fn kinematics_do_not_allocate() {
     let mut cols = vec![[0.0; 6]; arm.dof()];
     let mut th = vec![[0.0; 2]; arm.segment_count()];
     let mut q = vec![0.0; arm.dof()];
+    // nine configurations: a block of eight lanes and one by the single call
+    let theta_batch: Vec<[f64; 2]> = (0..9).flat_map(|_| theta.iter().copied()).collect();
     let cases: Vec<(
         &str,
         Box<dyn Fn(&mut [[f64; 6]], &mut [[f64; 2]], &mut [f64])>,
@@ -49,6 +51,14 @@ fn kinematics_do_not_allocate() {
                 let mut out = [hyperarm::Frame::identity(); 5];
                 arm.fk_many([Q; 5].as_flattened(), &mut out).unwrap();
                 sink(out)
+            }),
+        ),
+        (
+            "joint_jacobian_many",
+            Box::new(|_, _, _| {
+                let mut cols = [[0.0; 6]; 90];
+                arm.joint_jacobian_many(&theta_batch, &mut cols).unwrap();
+                sink(cols)
             }),
         ),
         (
