@@ -71,21 +71,10 @@ pub fn run(data: &[u8]) {
     // (valid whenever the batch FK was: then the values are finite pairs)
     assert!(many.is_err() || jj.is_ok(), "joint_jacobian_many: {jj:?}");
     if jj.is_ok() {
-        let mut one = vec![[0.0; 6]; m];
-        for (c, t) in jcols_many
-            .chunks_exact(m)
-            .zip(pairs_batch.chunks_exact(m / 2))
-        {
-            arm.joint_jacobian_into(t, &mut one);
-            let bits = |c: &[[f64; 6]]| -> Vec<u64> {
-                c.as_flattened().iter().map(|v| v.to_bits()).collect()
-            };
-            assert_eq!(
-                bits(c),
-                bits(&one),
-                "joint_jacobian_many differs at theta = {t:?}"
-            );
-        }
+        let t = pairs_batch.chunks_exact(m / 2).collect::<Vec<_>>();
+        columns_match(&jcols_many, m, "joint_jacobian_many", |c, one| {
+            arm.joint_jacobian_into(t[c], one)
+        });
     }
     // the batch Jacobian likewise
     let mut cols_many = vec![[0.0; 6]; k * m];
@@ -93,18 +82,10 @@ pub fn run(data: &[u8]) {
     typed(&jmany);
     assert_eq!(jmany.is_ok(), many.is_ok(), "jacobian_many: {jmany:?}");
     if jmany.is_ok() {
-        let mut one = vec![[0.0; 6]; m];
-        for (c, q) in cols_many.chunks_exact(m).zip(batch.chunks_exact(m)) {
-            arm.jacobian_into(q, &mut one);
-            let bits = |c: &[[f64; 6]]| -> Vec<u64> {
-                c.as_flattened().iter().map(|v| v.to_bits()).collect()
-            };
-            assert_eq!(
-                bits(c),
-                bits(&one),
-                "jacobian_many differs from jacobian at q = {q:?}"
-            );
-        }
+        let q = batch.chunks_exact(m).collect::<Vec<_>>();
+        columns_match(&cols_many, m, "jacobian_many", |c, one| {
+            arm.jacobian_into(q[c], one)
+        });
     }
     let jac = arm.jacobian(&x);
     let theta_r = arm.joint_angles(&x);
@@ -186,4 +167,20 @@ pub fn run(data: &[u8]) {
         d3 <= 1e-9 * scale,
         "round trip moved the end by {d3:e} m at {x:?}"
     );
+}
+
+/// Every configuration's `m` columns in `many` are bit for bit those of the
+/// single call `single(configuration, columns)`.
+fn columns_match(many: &[[f64; 6]], m: usize, what: &str, single: impl Fn(usize, &mut [[f64; 6]])) {
+    let mut one = vec![[0.0; 6]; m];
+    let bits =
+        |c: &[[f64; 6]]| -> Vec<u64> { c.as_flattened().iter().map(|v| v.to_bits()).collect() };
+    for (c, cols) in many.chunks_exact(m).enumerate() {
+        single(c, &mut one);
+        assert_eq!(
+            bits(cols),
+            bits(&one),
+            "{what} differs from the single call, configuration {c}"
+        );
+    }
 }
