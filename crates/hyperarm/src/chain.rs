@@ -525,18 +525,12 @@ fn joint_column<T: Real>(g: &[[T; 3]; 3], w: [T; 3], mo: [T; 3], p: [T; 3]) -> [
     ]
 }
 
-/// One segment of the joint walk (eqs. 22-23): from the rotation columns `r`
-/// and origin `p` of the frame before it and its active sines and cosines
-/// `[s1, c1, s2, c2]`, the two columns of its active angles without their
-/// `w x p_E` term ([`add_end_moments`]), and `r`, `p` moved to its end.
-///
-/// With `sin(alpha) (cos beta', sin beta') = (s2, s1 c2)`, `cos(alpha) = c1
-/// c2`, every pair of joints turns `Rz(beta') Rx(2 alpha) Rz(-beta')`, so in
-/// the frame `G = R_{i-1} Rz(beta')` the frame before joint 2m is `Rx(2m
-/// alpha) Rz(-beta')` and every link end is the equivalent one, `L sum_k
-/// Rx(k alpha) e_z`. The 2n axes of the segment are then two fixed vectors
-/// turned about x by multiples of alpha (one complex product per joint) and
-/// their moments 2-D cross products; the sums go to the world once.
+/// One segment of the joint walk (eqs. 22-23, the method at
+/// [`Arm::joint_jacobian_into`]): from the rotation columns `r` and origin
+/// `p` of the frame before it and its active sines and cosines `[s1, c1, s2,
+/// c2]`, the two columns of its active angles without their `w x p_E` term
+/// ([`add_end_moments`]), and `r`, `p` moved to its end; one configuration
+/// (`f64`) or one per SIMD lane.
 #[inline(always)]
 fn joint_segment<T: Real>(
     r: &mut [[T; 3]; 3],
