@@ -12,9 +12,8 @@ angles):
 - from Python: single calls of ``Arm.fk`` etc. (the call overhead above the
   Rust time), the paper scenario through :func:`hyperarm.tracking.track`,
   batch throughput of ``Arm.fk`` / ``Arm.jacobian`` / ``Arm.joint_jacobian``
-  on one core and on all
-  cores (configurations per second), and one resolved-rate step written in
-  Python with hyperarm + numpy;
+  on one core and on all cores (configurations per second), and one
+  resolved-rate step written in Python with hyperarm + numpy;
 - when Pinocchio is importable: the same arm loaded from hyperarm's own URDF
   (:func:`hyperarm.export.to_urdf`) with its mimic joints (nq = 10) and
   without (nq = 60): forward kinematics + frame placement, the frame

@@ -116,10 +116,11 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
             arm.joint_jacobian_into(black_box(&theta), black_box(&mut cols));
         }),
         "joint_jacobian_many" => {
-            let thetas: Vec<[f64; 2]> = batch()
+            let thetas = batch()
                 .chunks_exact(Q.len())
-                .flat_map(|q| arm.joint_angles(q).unwrap_or_default())
-                .collect();
+                .map(|q| arm.joint_angles(q).ok())
+                .collect::<Option<Vec<_>>>()?
+                .concat();
             let mut out = vec![[0.0; 6]; BATCH * arm.dof()];
             per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
                 arm.joint_jacobian_many_unchecked(black_box(&thetas), black_box(&mut out));

@@ -74,31 +74,6 @@ impl<'a> Configs<'a> {
     }
 }
 
-/// Reads `obj` as [`Configs`] (any layout and real dtype, checked shape and
-/// finiteness), maps `f` over its configurations into outputs of shape
-/// `out_core` ([`map_configs_by_lanes`]: the GIL released and in parallel
-/// for large batches, a scratch value made by `init` once per task, not once
-/// per configuration) and returns them as one array, `out_core` or `(k,
-/// *out_core)`. A panic becomes `InternalError`.
-pub(crate) fn map_configs_with<'py, S>(
-    py: Python<'py>,
-    obj: &Bound<'py, PyAny>,
-    spec: Configs<'_>,
-    out_core: &[usize],
-    init: impl Fn() -> S + Sync,
-    f: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
-) -> PyResult<Bound<'py, PyAny>> {
-    let in_len: usize = spec.core.iter().product();
-    let out_len: usize = out_core.iter().product();
-    map_configs_by_lanes(py, obj, spec, out_core, init, |s, i, o| {
-        if out_len > 0 {
-            for (i, o) in i.chunks_exact(in_len).zip(o.chunks_exact_mut(out_len)) {
-                f(s, i, o);
-            }
-        }
-    })
-}
-
 /// Configurations per call of `run` in [`map_configs_by_lanes`]: the most
 /// SIMD lanes of the core's batch kernels.
 const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
@@ -232,7 +207,8 @@ pub(crate) fn map_configs_by_lanes<'py, S>(
     })
 }
 
-/// [`map_configs_with`] without a scratch value.
+/// [`map_configs_by_lanes`] one configuration at a time: `f` maps one
+/// configuration's inputs to its outputs.
 pub(crate) fn map_configs<'py>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
@@ -240,7 +216,22 @@ pub(crate) fn map_configs<'py>(
     out_core: &[usize],
     f: impl Fn(&[f64], &mut [f64]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
-    map_configs_with(py, obj, spec, out_core, || (), |_, i, o| f(i, o))
+    let in_len: usize = spec.core.iter().product();
+    let out_len: usize = out_core.iter().product();
+    map_configs_by_lanes(
+        py,
+        obj,
+        spec,
+        out_core,
+        || (),
+        |_, i, o| {
+            if out_len > 0 {
+                for (i, o) in i.chunks_exact(in_len).zip(o.chunks_exact_mut(out_len)) {
+                    f(i, o);
+                }
+            }
+        },
+    )
 }
 
 /// The arm model: N segments of n_i subsegments (universal joint + link),

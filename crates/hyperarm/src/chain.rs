@@ -8,11 +8,11 @@
 //! a segment the angles of its first, active joint.
 
 use crate::equivalent::{
-    add_end_moments, add_lane_end_moments, cross, lin, lin_sub, store_lane_columns,
+    add_end_moments, add_lane_end_moments, cross, lin, lin_sub, store_lane_columns, Pose,
 };
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Frame};
-use crate::lanes::{simd_kernel, sin_cos_pairs, Real, MAX_LANES};
+use crate::lanes::{simd_kernel, sin_cos_pairs, strided, Real, MAX_LANES};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -369,7 +369,7 @@ impl Arm {
     /// cosines of up to `V::LANES` segments' active angles in one pass.
     #[inline(always)]
     fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
-        let (mut r, mut p) = base_pose::<f64>(self.base());
+        let mut f = Pose::splat(self.base());
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
         let mut sc = [[0.0; 4]; MAX_LANES];
         let mut block = 0..0;
@@ -378,12 +378,10 @@ impl Arm {
                 block = i..i + sin_cos_pairs::<V>(theta, i, &mut sc);
             }
             let (l, n) = (seg.link_length, seg.subsegments);
-            [cols[2 * i], cols[2 * i + 1]] =
-                joint_segment(&mut r, &mut p, l, n, sc[i - block.start]);
+            [cols[2 * i], cols[2 * i + 1]] = joint_segment(&mut f, l, n, sc[i - block.start]);
         }
-        add_end_moments(cols, p);
-        let c = |k: usize| Vector3::from(r[k]);
-        Frame::new(Matrix3::from_columns(&[c(0), c(1), c(2)]), p.into())
+        add_end_moments(cols, f.p);
+        f.frame()
     }
 
     /// [`Arm::joint_jacobian_into`] of many configurations: `theta` holds `k`
@@ -392,15 +390,8 @@ impl Arm {
     /// time in AVX-512 lanes, or four in AVX2 lanes, where the CPU has them;
     /// each lane gives the single call's numbers bit for bit.
     pub fn joint_jacobian_many(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Result<()> {
-        let (n, dof) = (self.segment_count(), self.dof());
-        if !cols.len().is_multiple_of(dof) {
-            return Err(Error::shape(
-                "cols",
-                format!("a multiple of 2N = {dof} columns"),
-                format!("{}", cols.len()),
-            ));
-        }
-        let k = cols.len() / dof;
+        let n = self.segment_count();
+        let k = self.batch_columns(cols.len())?;
         if theta.len() != k * n {
             return Err(Error::shape(
                 "theta",
@@ -427,30 +418,23 @@ impl Arm {
         let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
         let mut ts = theta.chunks_exact(n * V::LANES);
         for (c, tb) in (&mut blocks).zip(&mut ts) {
-            let (mut r, mut p) = base_pose::<V>(self.base());
+            // a configuration's N pairs are its 2N = dof values
+            let tb = tb.as_flattened();
+            let mut f = Pose::splat(self.base());
             for (i, seg) in self.segments().iter().enumerate() {
-                let (s1, c1) = V::from_fn(|j| tb[j * n + i][0]).sin_cos();
-                let (s2, c2) = V::from_fn(|j| tb[j * n + i][1]).sin_cos();
+                let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
+                let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
                 let (l, m) = (seg.link_length, seg.subsegments);
-                let pair = joint_segment(&mut r, &mut p, l, m, [s1, c1, s2, c2]);
+                let pair = joint_segment(&mut f, l, m, [s1, c1, s2, c2]);
                 store_lane_columns(c, dof, i, &pair);
             }
-            add_lane_end_moments(c, dof, p);
+            add_lane_end_moments(c, dof, f.p);
         }
         let rest = ts.remainder().chunks_exact(n);
         for (c, ti) in blocks.into_remainder().chunks_exact_mut(dof).zip(rest) {
             self.fk_joint_jacobian_into(ti, c);
         }
     }
-}
-
-/// The base frame's rotation columns and origin, in every lane.
-#[inline(always)]
-fn base_pose<T: Real>(base: &Frame) -> ([[T; 3]; 3], [T; 3]) {
-    let (m, b) = (&base.rotation, &base.translation);
-    let k = T::splat;
-    let c = |i: usize| [k(m[(0, i)]), k(m[(1, i)]), k(m[(2, i)])];
-    ([c(0), c(1), c(2)], [k(b[0]), k(b[1]), k(b[2])])
 }
 
 /// `(sin alpha, cos beta', sin beta')` of a segment from `(wx, wy) =
@@ -526,15 +510,13 @@ fn joint_column<T: Real>(g: &[[T; 3]; 3], w: [T; 3], mo: [T; 3], p: [T; 3]) -> [
 }
 
 /// One segment of the joint walk (eqs. 22-23, the method at
-/// [`Arm::joint_jacobian_into`]): from the rotation columns `r` and origin
-/// `p` of the frame before it and its active sines and cosines `[s1, c1, s2,
-/// c2]`, the two columns of its active angles without their `w x p_E` term
-/// ([`add_end_moments`]), and `r`, `p` moved to its end; one configuration
-/// (`f64`) or one per SIMD lane.
+/// [`Arm::joint_jacobian_into`]): from the frame `f` before it and its
+/// active sines and cosines `[s1, c1, s2, c2]`, the two columns of its
+/// active angles without their `w x p_E` term ([`add_end_moments`]), and
+/// `f` moved to its end; one configuration (`f64`) or one per SIMD lane.
 #[inline(always)]
 fn joint_segment<T: Real>(
-    r: &mut [[T; 3]; 3],
-    p: &mut [T; 3],
+    f: &mut Pose<T>,
     link_length: f64,
     n: usize,
     [s1, c1, s2, c2]: [T; 4],
@@ -612,25 +594,25 @@ fn joint_segment<T: Real>(
         [yaw_y * q_im - yaw_z * q_re, -yaw_x * sum_cz, yaw_x * sum_cy],
     ];
     // G = R Rz(beta'); the columns [-(G w) x p - G mo; G w]
-    let [r0, r1, r2] = *r;
+    let [r0, r1, r2] = f.r;
     let g = [lin(r0, cb, r1, sb), lin_sub(r1, cb, r0, sb), r2];
     let cols = [
-        joint_column(&g, w[0], mo[0], *p),
-        joint_column(&g, w[1], mo[1], *p),
+        joint_column(&g, w[0], mo[0], f.p),
+        joint_column(&g, w[1], mo[1], f.p),
     ];
     let [g0, g1, _] = g;
     // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with m = n
     // (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
     let dp = lin(g1, cy, r2, cz);
-    *p = [p[0] + dp[0], p[1] + dp[1], p[2] + dp[2]];
+    f.p = [f.p[0] + dp[0], f.p[1] + dp[1], f.p[2] + dp[2]];
     let h1 = lin(g1, ec, r2, es);
     let h2 = lin_sub(r2, ec, g1, es);
-    *r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];
+    f.r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];
     if odd {
-        let [r0, r1, r2] = *r;
+        let [r0, r1, r2] = f.r;
         // R Ry(t1), then R Rx(t2)
         let (r0, r2) = (lin_sub(r0, c1, r2, s1), lin(r0, s1, r2, c1));
-        *r = [r0, lin(r1, c2, r2, s2), lin_sub(r2, c2, r1, s2)];
+        f.r = [r0, lin(r1, c2, r2, s2), lin_sub(r2, c2, r1, s2)];
     }
     cols
 }

@@ -3,7 +3,7 @@
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
-use crate::lanes::{simd_kernel, Real, MAX_LANES};
+use crate::lanes::{simd_kernel, strided, Real, MAX_LANES};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -234,31 +234,31 @@ impl SegmentTerms {
 /// A frame as three rotation columns and a translation, one pose (`f64`) or
 /// one per SIMD lane.
 #[derive(Clone, Copy)]
-struct Pose<T> {
-    r: [[T; 3]; 3],
-    p: [T; 3],
+pub(crate) struct Pose<T> {
+    pub(crate) r: [[T; 3]; 3],
+    pub(crate) p: [T; 3],
 }
 
 impl<T: Real> Pose<T> {
+    /// `f` in every lane.
     #[inline(always)]
-    fn splat(f: &Frame) -> Self {
-        let m = &f.rotation;
-        let c = |i: usize, k: usize| T::splat(m[(i, k)]);
-        let p = &f.translation;
+    pub(crate) fn splat(f: &Frame) -> Self {
+        let (m, p) = (&f.rotation, &f.translation);
+        let k = T::splat;
         Pose {
             r: [
-                [c(0, 0), c(1, 0), c(2, 0)],
-                [c(0, 1), c(1, 1), c(2, 1)],
-                [c(0, 2), c(1, 2), c(2, 2)],
+                [k(m[(0, 0)]), k(m[(1, 0)]), k(m[(2, 0)])],
+                [k(m[(0, 1)]), k(m[(1, 1)]), k(m[(2, 1)])],
+                [k(m[(0, 2)]), k(m[(1, 2)]), k(m[(2, 2)])],
             ],
-            p: [T::splat(p[0]), T::splat(p[1]), T::splat(p[2])],
+            p: [k(p[0]), k(p[1]), k(p[2])],
         }
     }
 }
 
 impl Pose<f64> {
     #[inline(always)]
-    fn frame(&self) -> Frame {
+    pub(crate) fn frame(&self) -> Frame {
         let [c0, c1, c2] = self.r;
         Frame {
             rotation: Matrix3::from_columns(&[c0.into(), c1.into(), c2.into()]),
@@ -401,15 +401,13 @@ impl Arm {
         m
     }
 
-    /// Eq. 6 over [`Real`] lanes, lane j the configuration at `q[j * dof..]`
-    /// (the gather written out here: a closure would not get the SIMD
-    /// target features of its caller).
+    /// Eq. 6 over [`Real`] lanes, lane j the configuration at `q[j * dof..]`.
     #[inline(always)]
     fn fk_pose<T: Real>(&self, q: &[f64], dof: usize) -> Pose<T> {
         let mut f = Pose::splat(self.base());
         for (i, seg) in self.segments().iter().enumerate() {
-            let (sb, cb) = T::from_fn(|j| q[j * dof + 2 * i]).sin_cos();
-            let s = sums::<T, false>(seg.subsegments, T::from_fn(|j| q[j * dof + 2 * i + 1]));
+            let (sb, cb) = strided::<T>(q, dof, 2 * i).sin_cos();
+            let s = sums::<T, false>(seg.subsegments, strided(q, dof, 2 * i + 1));
             apply_segment(&mut f, T::splat(seg.link_length), sb, cb, &s);
         }
         f
@@ -424,6 +422,20 @@ impl Arm {
         self.check_batch(q, out.len())?;
         self.fk_many_unchecked(q, out);
         Ok(())
+    }
+
+    /// How many configurations `columns` batch Jacobian columns hold (2N
+    /// each), or the error of a batch entry point.
+    pub(crate) fn batch_columns(&self, columns: usize) -> Result<usize> {
+        let dof = self.dof();
+        if !columns.is_multiple_of(dof) {
+            return Err(Error::shape(
+                "cols",
+                format!("a multiple of 2N = {dof} columns"),
+                format!("{columns}"),
+            ));
+        }
+        Ok(columns / dof)
     }
 
     /// The checks of the batch entry points: `q` holds `k` configurations of
@@ -533,15 +545,7 @@ impl Arm {
     /// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; each
     /// lane gives the single call's numbers bit for bit.
     pub fn jacobian_many(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Result<()> {
-        let dof = self.dof();
-        if !cols.len().is_multiple_of(dof) {
-            return Err(Error::shape(
-                "cols",
-                format!("a multiple of 2N = {dof} columns"),
-                format!("{}", cols.len()),
-            ));
-        }
-        self.check_batch(q, cols.len() / dof)?;
+        self.check_batch(q, self.batch_columns(cols.len())?)?;
         self.jacobian_many_unchecked(q, cols);
         Ok(())
     }
@@ -560,11 +564,10 @@ impl Arm {
         let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
         let mut qs = q.chunks_exact(dof * V::LANES);
         for (c, qb) in (&mut blocks).zip(&mut qs) {
-            let at = |k: usize| V::from_fn(|j| qb[j * dof + k]);
             let mut f = Pose::splat(self.base());
             for (i, seg) in self.segments().iter().enumerate() {
-                let (sb, cb) = at(2 * i).sin_cos();
-                let s = sums::<V, true>(seg.subsegments, at(2 * i + 1));
+                let (sb, cb) = strided::<V>(qb, dof, 2 * i).sin_cos();
+                let s = sums::<V, true>(seg.subsegments, strided(qb, dof, 2 * i + 1));
                 let (l, n) = (V::splat(seg.link_length), V::splat(seg.subsegments as f64));
                 let pair = jacobian_segment(&mut f, l, n, sb, cb, &s);
                 store_lane_columns(c, dof, i, &pair);
@@ -609,10 +612,17 @@ fn jacobian_segment<T: Real>(
     let un = [u[0] * n, u[1] * n, u[2] * n];
     let mu = cross(un, f.p);
     let (jc, js) = (-s.j_cos_sum, s.j_sin_sum);
-    let c = |k: usize| (v[k] * jc - z[k] * js) * l - mu[k];
+    let c = lin_sub(v, jc, z, js);
     [
         [-m[0], -m[1], -m[2], z[0], z[1], z[2]],
-        [c(0), c(1), c(2), un[0], un[1], un[2]],
+        [
+            c[0] * l - mu[0],
+            c[1] * l - mu[1],
+            c[2] * l - mu[2],
+            un[0],
+            un[1],
+            un[2],
+        ],
     ]
 }
 

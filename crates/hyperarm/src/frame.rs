@@ -170,7 +170,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// [`sin_cos`] for `|x| < SINCOS_FAST_BELOW` in every lane, written once for
-/// one value and for four ([`Real`]).
+/// every lane width ([`Real`]).
 #[inline(always)]
 pub(crate) fn sin_cos_reduced<T: Real>(x: T) -> (T, T) {
     // pi/2 in three parts, the first two with trailing zero bits so that

@@ -1,11 +1,13 @@
 //! Lane-generic arithmetic for the hot loops.
 //!
-//! The sin/cos kernel, the closed-form segment sums of eq. 5 and the segment
-//! product of eq. 6 are written once over [`Real`]: `f64` (one value) or, on
-//! x86-64, `F64x4` (four values in an AVX2 register) and `F64x8` (eight in
-//! an AVX-512 register). The lanes hold configurations of a batch
-//! ([`Arm::fk_many`](crate::Arm::fk_many)) or segments of one arm (their
-//! sines, cosines and bend sums, before the sequential frame products). A
+//! The sin/cos kernel, the closed-form segment sums of eq. 5, the segment
+//! product of eq. 6, the Jacobian columns of eqs. 7-12 and the segment step
+//! of the joint walk (eqs. 22-23) are written once over [`Real`]: `f64` (one
+//! value) or, on x86-64, `F64x4` (four values in an AVX2 register) and
+//! `F64x8` (eight in an AVX-512 register). The lanes hold configurations of
+//! a batch ([`Arm::fk_many`](crate::Arm::fk_many) and the batch Jacobians)
+//! or segments of one arm (their sines, cosines and bend sums, before the
+//! sequential frame products). A
 //! lane does exactly the scalar operations in the same order (no fused
 //! multiply-add, no reassociation), so every width gives the scalar numbers
 //! bit for bit. Branches of the scalar code become per-lane selects; where
@@ -41,9 +43,7 @@ pub trait Real:
     /// branches lane 0 takes).
     #[inline(always)]
     fn from_pairs(q: &[f64]) -> (Self, Self) {
-        let m = q.len() / 2;
-        let at = |j: usize, k: usize| q[2 * if j < m { j } else { 0 } + k];
-        (Self::from_fn(|j| at(j, 0)), Self::from_fn(|j| at(j, 1)))
+        pairs_lane_by_lane(q)
     }
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
@@ -89,6 +89,23 @@ pub trait Real:
     /// `y = x 2/pi + 1.5 2^52` of a Cody-Waite reduction, whose low mantissa
     /// bits hold `q = round(x 2/pi)` (two's complement).
     fn quadrant(y: Self, s: Self, c: Self) -> (Self, Self);
+}
+
+/// [`Real::from_pairs`] one lane at a time.
+#[inline(always)]
+fn pairs_lane_by_lane<V: Real>(q: &[f64]) -> (V, V) {
+    let m = q.len() / 2;
+    let at = |j: usize, k: usize| q[2 * if j < m { j } else { 0 } + k];
+    (V::from_fn(|j| at(j, 0)), V::from_fn(|j| at(j, 1)))
+}
+
+/// Lane j of the result is `q[j * stride + k]`: coordinate k of the j-th of
+/// `V::LANES` configurations stored one after the other (a function, not a
+/// closure, in the lane kernels: a closure does not get the SIMD target
+/// features of the function it is used in).
+#[inline(always)]
+pub(crate) fn strided<V: Real>(q: &[f64], stride: usize, k: usize) -> V {
+    V::from_fn(|j| q[j * stride + k])
 }
 
 #[inline(always)]
@@ -356,10 +373,8 @@ mod avx2 {
         #[inline(always)]
         fn from_pairs(q: &[f64]) -> (Self, Self) {
             let Ok(q) = <&[f64; 8]>::try_from(q) else {
-                // fewer than four pairs: lane by lane
-                let m = q.len() / 2;
-                let at = |j: usize, k: usize| q[2 * if j < m { j } else { 0 } + k];
-                return (Self::from_fn(|j| at(j, 0)), Self::from_fn(|j| at(j, 1)));
+                // fewer than four pairs
+                return super::pairs_lane_by_lane(q);
             };
             // SAFETY: AVX2 (module documentation); q holds 8 values
             unsafe {

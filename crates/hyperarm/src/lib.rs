@@ -5,8 +5,9 @@
 //! - [`model`]: the arm (segments, subsegments, link lengths, limits, base).
 //! - [`chain`]: the real arm as a full chain of revolute axes (eqs. 1-3).
 //! - [`equivalent`]: the equivalent arm, eq. 5 in closed form, eq. 6, eqs. 7-12.
-//! - [`lanes`]: the kernels' number type, one `f64` or four in an AVX2
-//!   register (batch FK and the per-segment terms, bit for bit the scalar ones).
+//! - [`lanes`]: the kernels' number type, one `f64` or four (AVX2) or eight
+//!   (AVX-512) lanes: the batch FK and Jacobians and the per-segment terms,
+//!   bit for bit the scalar ones.
 //! - [`mapping`]: equivalent coordinates to real active angles (eqs. 20-24)
 //!   with the roll correction that makes the chain exact.
 //! - [`paths`]: the spatial arc of eqs. 25-27, lines and waypoints.
