@@ -218,8 +218,9 @@ pub struct ApproachOptions {
     /// Rate solver.
     pub solver: RateSolver,
     /// Restarts when the approach from the start pose fails (0..=1000): first
-    /// from the straight arm (if the start was another pose), then from
-    /// seeded pseudo-random poses within the limits of eq. 28. Resolved rates
+    /// from the straight arm (if the start was another pose and the straight
+    /// arm is within the limits), then from seeded pseudo-random poses within
+    /// the limits of eq. 28. Resolved rates
     /// with joint limits can stall in a local minimum with several joints at
     /// their limits; a restart finds another configuration for node 0. The
     /// approach path itself is not part of the result: the arm can move from
@@ -1510,11 +1511,18 @@ impl<'a> Tracker<'a> {
         let mut best_m = f64::INFINITY;
         let mut total = 0;
         let in_reach = (target.position - self.arm.base().translation).norm() <= self.arm.reach();
-        let straight = self
+        // the first restart is from the straight arm, unless the start was
+        // that already or the limits exclude it
+        let straight_first = self
             .options
             .start
             .as_ref()
-            .is_none_or(|s| s.iter().flatten().all(|v| *v == 0.0));
+            .is_some_and(|s| s.iter().flatten().any(|v| *v != 0.0))
+            && self
+                .arm
+                .segments()
+                .iter()
+                .all(|s| s.limits.contains([0.0, 0.0]));
         let mut rng = 0x0005_EED0_FA11_u64;
         let attempts = if in_reach {
             self.options.approach.restarts + 1
@@ -1527,7 +1535,7 @@ impl<'a> Tracker<'a> {
             } else {
                 for (t, s) in self.theta.iter_mut().zip(self.arm.segments()) {
                     for (k, v) in t.iter_mut().enumerate() {
-                        *v = if attempt == 1 && !straight {
+                        *v = if attempt == 1 && straight_first {
                             0.0
                         } else {
                             let u = splitmix(&mut rng);

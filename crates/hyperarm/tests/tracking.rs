@@ -10,7 +10,7 @@ use hyperarm::tracking::{
     angle_between, orientation_deviation, perpendicular_axis, track, ApproachOptions, Gains,
     Limits, RateSolver, SolverCoordinates, Task, TrackOptions, TrackResult, Tracker,
 };
-use hyperarm::{paper_arc, Arm, Error};
+use hyperarm::{paper_arc, Arm, Error, Frame, JointLimits, Segment};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
@@ -210,6 +210,66 @@ fn a_stalled_approach_is_reported_and_a_restart_recovers() {
     check_honest(&arm, &r, &opts);
     assert!(r.ok && r.approach_converged, "{:?}", r.failures);
     assert!(r.approach_restarts >= 1);
+}
+
+#[test]
+fn restarts_stay_within_limits_that_exclude_the_straight_arm() {
+    // (a fuzz finding) one segment whose first active angle is pinned at
+    // 83.9 deg: the straight arm is outside the limits, so the first restart
+    // must not start from it; with the tolerances this loose any state
+    // "converges" at once, and a restart from the straight arm left the
+    // node outside the limits
+    let limits = JointLimits {
+        lower: [1.4647058823529413, -1.347794118301895],
+        upper: [1.4647058823529413, 1.4646627909887264],
+    };
+    let seg = Segment {
+        subsegments: 1,
+        link_length: 0.9862264476102374,
+        limits,
+    };
+    let arm = Arm::new(vec![seg], Frame::identity()).unwrap();
+    let node = Node::new(
+        Vector3::new(
+            0.21619630753495017,
+            0.21619630753495017,
+            0.21619630753495017,
+        ),
+        Vector3::new(
+            0.16862745098039222,
+            -0.5344975491833168,
+            0.16862745098039222,
+        ),
+    )
+    .unwrap();
+    for coordinates in [SolverCoordinates::Equivalent, SolverCoordinates::Joint] {
+        // the approach from the start stalls (a huge damping); the first
+        // restart then "converges" wherever it starts (tolerances of pi)
+        let opts = TrackOptions {
+            coordinates,
+            task: Task::Full,
+            tol_pos: PI,
+            tol_dir: PI,
+            node_time: 2.0 * TrackOptions::default().dt,
+            stop_at_tolerance: true,
+            start: Some(vec![[1.4647058823529413, -0.9898176409771549]]),
+            approach: ApproachOptions {
+                max_iterations: 43,
+                solver: RateSolver::DampedLeastSquares { damping: PI },
+                restarts: 1,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let r = track(&arm, &[node], &opts).unwrap();
+        check_honest(&arm, &r, &opts);
+        let n = &r.nodes[0];
+        assert!(
+            n.within_limits,
+            "{coordinates:?}: {:?} ({:?})",
+            n.theta, r.failures
+        );
+    }
 }
 
 #[test]
