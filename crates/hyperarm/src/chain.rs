@@ -12,8 +12,8 @@ use crate::equivalent::{
 };
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Frame};
-use crate::lanes::{simd_kernel, sin_cos_pairs, strided, Real, MAX_LANES};
-use crate::model::Arm;
+use crate::lanes::{simd_kernel, strided, Real, MAX_LANES};
+use crate::model::{Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -365,20 +365,24 @@ impl Arm {
         ) -> Frame = fk_joint_jacobian_walk;
     }
 
-    /// The walk of [`Arm::fk_joint_jacobian_into`], with the sines and
-    /// cosines of up to `V::LANES` segments' active angles in one pass.
+    /// The walk of [`Arm::fk_joint_jacobian_into`]: the [`LocalSegment`]s of
+    /// up to `V::LANES` segments with as many joints in one pass, then each
+    /// placed on the frame before it.
     #[inline(always)]
     fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::splat(self.base());
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
-        let mut sc = [[0.0; 4]; MAX_LANES];
-        let mut block = 0..0;
-        for (i, seg) in segments.iter().enumerate() {
-            if !block.contains(&i) {
-                block = i..i + sin_cos_pairs::<V>(theta, i, &mut sc);
+        let mut lanes: LocalLanes = [[0.0; MAX_LANES]; LOCAL_VALUES];
+        let mut i = 0;
+        while i < segments.len() {
+            let m = local_segments::<V>(segments, theta, i, &mut lanes);
+            let odd = segments[i].subsegments % 2 == 1;
+            for j in 0..m {
+                let s = LocalSegment::of_values(std::array::from_fn(|v| lanes[v][j]));
+                let c = 2 * (i + j);
+                [cols[c], cols[c + 1]] = place_segment(&mut f, &s, odd);
             }
-            let (l, n) = (seg.link_length, seg.subsegments);
-            [cols[2 * i], cols[2 * i + 1]] = joint_segment(&mut f, l, n, sc[i - block.start]);
+            i += m;
         }
         add_end_moments(cols, f.p);
         f.frame()
@@ -424,8 +428,9 @@ impl Arm {
             for (i, seg) in self.segments().iter().enumerate() {
                 let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
                 let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
-                let (l, m) = (seg.link_length, seg.subsegments);
-                let pair = joint_segment(&mut f, l, m, [s1, c1, s2, c2]);
+                let (l, m) = (V::splat(seg.link_length), seg.subsegments);
+                let local = local_segment(l, m, [s1, c1, s2, c2]);
+                let pair = place_segment(&mut f, &local, m % 2 == 1);
                 store_lane_columns(c, dof, i, &pair);
             }
             add_lane_end_moments(c, dof, f.p);
@@ -481,6 +486,45 @@ fn bend_axis_lanes<T: Real>(wx: T, wy: T) -> (T, T, T) {
     )
 }
 
+/// The [`LocalSegment`]s of segment `i` of `theta` and of up to
+/// `V::LANES - 1` more after it that have as many joints, from one pass in
+/// `V` lanes, into `out`; returns how many. Bit for bit the scalar ones.
+#[inline(always)]
+fn local_segments<V: Real>(
+    segments: &[Segment],
+    theta: &[[f64; 2]],
+    i: usize,
+    out: &mut LocalLanes,
+) -> usize {
+    let n = segments[i].subsegments;
+    let m = segments[i..]
+        .iter()
+        .take(V::LANES)
+        .take_while(|s| s.subsegments == n)
+        .count();
+    if m == 1 {
+        // one segment: the scalar kernels (sin_cos skips the reduction of
+        // small angles)
+        let (s1, c1) = sin_cos(theta[i][0]);
+        let (s2, c2) = sin_cos(theta[i][1]);
+        let s = local_segment(segments[i].link_length, n, [s1, c1, s2, c2]);
+        for (o, v) in out.iter_mut().zip(s.values()) {
+            o[0] = v;
+        }
+        return 1;
+    }
+    // lanes j < m hold segments i + j, the others repeat segment i
+    let (t1, t2) = V::from_pairs(theta[i..i + m].as_flattened());
+    let (s1, c1) = t1.sin_cos();
+    let (s2, c2) = t2.sin_cos();
+    let l = V::from_fn(|j| segments[i + if j < m { j } else { 0 }].link_length);
+    let s = local_segment(l, n, [s1, c1, s2, c2]);
+    for (o, v) in out.iter_mut().zip(s.values()) {
+        v.store(o);
+    }
+    m
+}
+
 /// `G v` for the rotation columns `g`.
 #[inline(always)]
 fn turned<T: Real>(g: &[[T; 3]; 3], v: [T; 3]) -> [T; 3] {
@@ -509,18 +553,59 @@ fn joint_column<T: Real>(g: &[[T; 3]; 3], w: [T; 3], mo: [T; 3], p: [T; 3]) -> [
     ]
 }
 
-/// One segment of the joint walk (eqs. 22-23, the method at
-/// [`Arm::joint_jacobian_into`]): from the frame `f` before it and its
-/// active sines and cosines `[s1, c1, s2, c2]`, the two columns of its
-/// active angles without their `w x p_E` term ([`add_end_moments`]), and
-/// `f` moved to its end; one configuration (`f64`) or one per SIMD lane.
+/// The part of one segment of the joint walk (eqs. 22-23, the method at
+/// [`Arm::joint_jacobian_into`]) that does not depend on the frame before
+/// it: the roll `(cos beta', sin beta')`, the axis sums `w` and moments `mo`
+/// of its two active angles and its end point `(cy, cz)` and turn `e =
+/// e^{i m alpha}` in the frame `G = R Rz(beta')`; one segment (`f64`) or one
+/// per SIMD lane, so that the segments of one arm can share a pass.
+#[derive(Clone, Copy)]
+struct LocalSegment<T> {
+    cb: T,
+    sb: T,
+    w: [[T; 3]; 2],
+    mo: [[T; 3]; 2],
+    c: [T; 2],
+    e: [T; 2],
+    /// The active `[s1, c1, s2, c2]` (an odd segment ends with one more joint).
+    sc: [T; 4],
+}
+
+/// The number of values in a [`LocalSegment`].
+const LOCAL_VALUES: usize = 22;
+
+impl<T: Copy> LocalSegment<T> {
+    #[inline(always)]
+    fn values(&self) -> [T; LOCAL_VALUES] {
+        let ([w0, w1], [m0, m1]) = (self.w, self.mo);
+        let ([cy, cz], [ec, es], [s1, c1, s2, c2]) = (self.c, self.e, self.sc);
+        [
+            self.cb, self.sb, w0[0], w0[1], w0[2], w1[0], w1[1], w1[2], m0[0], m0[1], m0[2], m1[0],
+            m1[1], m1[2], cy, cz, ec, es, s1, c1, s2, c2,
+        ]
+    }
+
+    #[inline(always)]
+    fn of_values(v: [T; LOCAL_VALUES]) -> Self {
+        LocalSegment {
+            cb: v[0],
+            sb: v[1],
+            w: [[v[2], v[3], v[4]], [v[5], v[6], v[7]]],
+            mo: [[v[8], v[9], v[10]], [v[11], v[12], v[13]]],
+            c: [v[14], v[15]],
+            e: [v[16], v[17]],
+            sc: [v[18], v[19], v[20], v[21]],
+        }
+    }
+}
+
+/// [`LocalSegment`]s of the segments of one SIMD pass, value by value.
+type LocalLanes = [[f64; MAX_LANES]; LOCAL_VALUES];
+
+/// [`LocalSegment`] of a segment of `n` joints of link length `l` from its
+/// active sines and cosines `[s1, c1, s2, c2]`.
 #[inline(always)]
-fn joint_segment<T: Real>(
-    f: &mut Pose<T>,
-    link_length: f64,
-    n: usize,
-    [s1, c1, s2, c2]: [T; 4],
-) -> [[T; 6]; 2] {
+fn local_segment<T: Real>(l: T, n: usize, [s1, c1, s2, c2]: [T; 4]) -> LocalSegment<T> {
     let k = T::splat;
     let (sa, cb, sb) = bend_axis_lanes(s2, s1 * c2);
     let ca = c1 * c2;
@@ -531,7 +616,6 @@ fn joint_segment<T: Real>(
     // L Rx(k alpha) e_z = L i e^{i k alpha}.
     let yaw_x = cb * c1;
     let (yaw_y, yaw_z) = (-sb * c1, -s1);
-    let l = k(link_length);
     // by pairs of joints 2m, 2m+1: e = e^{i 2m alpha} turns the yaw axis of
     // both and the pitch axis of joint 2m (that of 2m + 1 is turned by
     // e^{i (2m+2) alpha}); c = (cy, cz) is the point of joint 2m. Sums over
@@ -563,8 +647,7 @@ fn joint_segment<T: Real>(
         (cy, cz) = (cy1 - l * e2s, cz1 + l * e2c);
         (ec, es) = (e2c, e2s);
     }
-    let odd = n % 2 == 1;
-    if odd {
+    if n % 2 == 1 {
         // the last joint 2m = n - 1 (e stays e^{i (n-1) alpha})
         sum_cy = sum_cy + cy;
         sum_cz = sum_cz + cz;
@@ -581,24 +664,41 @@ fn joint_segment<T: Real>(
     // the axis sums w and the moments sum_j u_j x c_j, with
     // u x (0, cy, cz) = (u_y cz - u_z cy, -u_x cz, u_x cy)
     let nf = k(n as f64);
-    let w = [
-        [nf * sb, cb * sum_pc, cb * sum_ps],
-        [
-            nf * yaw_x,
-            yaw_y * sum_yc - yaw_z * sum_ys,
-            yaw_y * sum_ys + yaw_z * sum_yc,
+    LocalSegment {
+        cb,
+        sb,
+        w: [
+            [nf * sb, cb * sum_pc, cb * sum_ps],
+            [
+                nf * yaw_x,
+                yaw_y * sum_yc - yaw_z * sum_ys,
+                yaw_y * sum_ys + yaw_z * sum_yc,
+            ],
         ],
-    ];
-    let mo = [
-        [cb * x_p, -sb * sum_cz, sb * sum_cy],
-        [yaw_y * q_im - yaw_z * q_re, -yaw_x * sum_cz, yaw_x * sum_cy],
-    ];
+        mo: [
+            [cb * x_p, -sb * sum_cz, sb * sum_cy],
+            [yaw_y * q_im - yaw_z * q_re, -yaw_x * sum_cz, yaw_x * sum_cy],
+        ],
+        c: [cy, cz],
+        e: [ec, es],
+        sc: [s1, c1, s2, c2],
+    }
+}
+
+/// The rest of one segment of the joint walk: from the frame `f` before
+/// it and its [`LocalSegment`], the two columns of its active angles
+/// without their `w x p_E` term ([`add_end_moments`]), and `f` moved to its
+/// end (`odd`: the segment has an odd number of joints).
+#[inline(always)]
+fn place_segment<T: Real>(f: &mut Pose<T>, s: &LocalSegment<T>, odd: bool) -> [[T; 6]; 2] {
+    let (cb, sb) = (s.cb, s.sb);
+    let ([cy, cz], [ec, es]) = (s.c, s.e);
     // G = R Rz(beta'); the columns [-(G w) x p - G mo; G w]
     let [r0, r1, r2] = f.r;
     let g = [lin(r0, cb, r1, sb), lin_sub(r1, cb, r0, sb), r2];
     let cols = [
-        joint_column(&g, w[0], mo[0], f.p),
-        joint_column(&g, w[1], mo[1], f.p),
+        joint_column(&g, s.w[0], s.mo[0], f.p),
+        joint_column(&g, s.w[1], s.mo[1], f.p),
     ];
     let [g0, g1, _] = g;
     // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with m = n
@@ -609,6 +709,7 @@ fn joint_segment<T: Real>(
     let h2 = lin_sub(r2, ec, g1, es);
     f.r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];
     if odd {
+        let [s1, c1, s2, c2] = s.sc;
         let [r0, r1, r2] = f.r;
         // R Ry(t1), then R Rx(t2)
         let (r0, r2) = (lin_sub(r0, c1, r2, s1), lin(r0, s1, r2, c1));
@@ -695,10 +796,12 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         for n_seg in 1..=10 {
+            // runs of segments with as many joints share a pass; their link
+            // lengths differ
             let segs = (0..n_seg)
                 .map(|i| Segment {
-                    subsegments: [6, 5, 1, 6, 12][i % 5],
-                    link_length: 0.1,
+                    subsegments: [6, 6, 6, 6, 6, 5, 5, 1, 12, 12][i],
+                    link_length: 0.1 + 0.013 * i as f64,
                     limits: JointLimits::symmetric(0.26),
                 })
                 .collect();
@@ -807,10 +910,12 @@ mod tests {
         cols
     }
 
+    /// Runs of three segments of n and n + 1 joints, the link lengths all
+    /// different.
     fn arm(segments: usize, n: usize) -> Arm {
         let segs = (0..segments)
             .map(|i| Segment {
-                subsegments: n + i % 2,
+                subsegments: n + (i / 3) % 2,
                 link_length: 0.1 + 0.01 * i as f64,
                 limits: JointLimits::symmetric(1.2),
             })
@@ -831,7 +936,7 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        for segments in [1, 2, 5] {
+        for segments in [1, 2, 5, 8] {
             for n in 1..=10 {
                 let arm = arm(segments, n);
                 for trial in 0..20 {

@@ -184,39 +184,6 @@ pub(crate) use avx2::F64x4;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx512::F64x8;
 
-/// `[sin a, cos a, sin b, cos b]` of each pair `(a, b)` of `pairs[i..]`, up
-/// to `V::LANES` of them (one pass of two `V` sin/cos), into `out`; returns
-/// how many. Bit for bit the scalar [`crate::frame::sin_cos`].
-#[inline(always)]
-pub(crate) fn sin_cos_pairs<V: Real>(
-    pairs: &[[f64; 2]],
-    i: usize,
-    out: &mut [[f64; 4]; MAX_LANES],
-) -> usize {
-    let m = (pairs.len() - i).min(V::LANES);
-    if m == 1 {
-        // one pair: the scalar kernel (which skips the reduction of small
-        // angles)
-        let (sa, ca) = crate::frame::sin_cos(pairs[i][0]);
-        let (sb, cb) = crate::frame::sin_cos(pairs[i][1]);
-        out[0] = [sa, ca, sb, cb];
-        return 1;
-    }
-    // lanes j < m hold pairs i + j, the others repeat pair i
-    let (a, b) = V::from_pairs(pairs[i..i + m].as_flattened());
-    let (sa, ca) = a.sin_cos();
-    let (sb, cb) = b.sin_cos();
-    let mut v = [[0.0; MAX_LANES]; 4];
-    sa.store(&mut v[0]);
-    ca.store(&mut v[1]);
-    sb.store(&mut v[2]);
-    cb.store(&mut v[3]);
-    for (j, o) in out.iter_mut().enumerate().take(m) {
-        *o = [v[0][j], v[1][j], v[2][j], v[3][j]];
-    }
-    m
-}
-
 /// The widest lanes this CPU runs the kernels in.
 #[cfg(target_arch = "x86_64")]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
