@@ -377,10 +377,9 @@ impl Arm {
         while i < segments.len() {
             let m = local_segments::<V>(segments, theta, i, &mut lanes);
             let odd = segments[i].subsegments % 2 == 1;
-            for j in 0..m {
+            for (j, pair) in cols[2 * i..2 * (i + m)].chunks_exact_mut(2).enumerate() {
                 let s = LocalSegment::of_values(std::array::from_fn(|v| lanes[v][j]));
-                let c = 2 * (i + j);
-                [cols[c], cols[c + 1]] = place_segment(&mut f, &s, odd);
+                [pair[0], pair[1]] = place_segment(&mut f, &s, odd);
             }
             i += m;
         }

@@ -74,6 +74,9 @@
 
 use crate::error::{check_finite, short, Error, Result};
 use crate::frame::{atan2, wrap_angle, Frame};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::{simd, F64x4, Simd};
+use crate::lanes::{strided, Real, MAX_LANES};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
 use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
@@ -748,14 +751,51 @@ impl TrackResult {
 }
 
 /// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
-/// (first `M` entries of each).
+/// (first `M` entries of each): the columns of `A` four rows at a time in
+/// AVX2 lanes where the CPU has them, the same numbers as one entry at a
+/// time (every entry is the same sum in the same order).
 #[inline(always)]
+#[allow(unsafe_code)]
 fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
-    let mut a = [[0.0; M]; M];
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        fn avx2<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
+            gram_lanes::<F64x4, M>(tcols, free)
+        }
+        if simd() != Simd::None {
+            // SAFETY: the CPU has AVX2 (detected; AVX-512F CPUs have it)
+            return unsafe { avx2::<M>(tcols, free) };
+        }
+    }
+    gram_lanes::<f64, M>(tcols, free)
+}
+
+/// [`gram`] with rows `b V::LANES ..` of column c of `A` in one `V`.
+#[inline(always)]
+fn gram_lanes<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
+    let blocks = M.div_ceil(V::LANES);
+    let mut acc = [[V::splat(0.0); 6]; 6];
+    let mut t8 = [0.0; 2 * MAX_LANES];
     for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
-        for r in 0..M {
-            for c in 0..=r {
-                a[r][c] += t[r] * t[c];
+        t8[..6].copy_from_slice(t);
+        for (b, row) in acc.iter_mut().enumerate().take(blocks) {
+            let tv = strided::<V>(&t8, 1, b * V::LANES);
+            for (a, &tc) in row.iter_mut().zip(&t[..M]) {
+                *a = *a + tv * V::splat(tc);
+            }
+        }
+    }
+    let mut a = [[0.0; M]; M];
+    let mut lane = [0.0; MAX_LANES];
+    for (b, row) in acc.iter().enumerate().take(blocks) {
+        for (c, v) in row.iter().enumerate().take(M) {
+            v.store(&mut lane);
+            for (j, &x) in lane.iter().enumerate().take(V::LANES) {
+                let r = b * V::LANES + j;
+                if r < M && c <= r {
+                    a[r][c] = x;
+                }
             }
         }
     }
@@ -2599,4 +2639,51 @@ pub fn track_with(
     redundancy: &Redundancy,
 ) -> Result<TrackResult> {
     Tracker::with_redundancy(arm, options.clone(), redundancy.clone())?.track(nodes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_simd_gram_gives_the_scalar_numbers_bit_for_bit() {
+        crate::lanes::for_each_width!(gram_lanes_match);
+    }
+
+    /// [`gram_lanes`] in `V` lanes against `A` entry by entry, for 5 and 6
+    /// rows, column counts 0 to 13 and every kind of free mask.
+    fn gram_lanes_match<V: Real>() {
+        let mut next = crate::lanes::test_numbers(0x5851_f42d_4c95_7f2d);
+        for k in 0..14 {
+            for trial in 0..20 {
+                let scale = [1.0, 1e-9, 1e6, 0.0][trial % 4];
+                let tcols: Vec<[f64; 6]> = (0..k)
+                    .map(|_| std::array::from_fn(|_| next() * scale))
+                    .collect();
+                let free: Vec<bool> = (0..k).map(|_| trial < 2 || next() > -0.2).collect();
+                check::<V, 5>(&tcols, &free);
+                check::<V, 6>(&tcols, &free);
+            }
+        }
+    }
+
+    fn check<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) {
+        let mut expected = [[0.0f64; M]; M];
+        for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
+            for r in 0..M {
+                for c in 0..=r {
+                    expected[r][c] += t[r] * t[c];
+                }
+            }
+        }
+        let bits = |a: &[[f64; M]; M]| {
+            a.as_flattened()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        let got = gram_lanes::<V, M>(tcols, free);
+        assert_eq!(bits(&got), bits(&expected), "{} lanes, M = {M}", V::LANES);
+        assert_eq!(bits(&gram::<M>(tcols, free)), bits(&expected), "M = {M}");
+    }
 }
