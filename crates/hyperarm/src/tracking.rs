@@ -150,7 +150,7 @@ pub enum RateSolver {
     PseudoInverse,
     /// Damped least squares with a constant damping `lambda` (>= 0, in the
     /// task's units: m for the position rows, rad for the angular rows):
-    /// `J^T (J J^T + lambda^2 I)^-1` by Cholesky (falls back to the
+    /// `J^T (J J^T + lambda^2 I)^-1` by an `L D L^T` factorization (falls back to the
     /// pseudo-inverse if `J J^T + lambda^2 I` is not positive definite, i.e.
     /// `lambda = 0` at a singularity).
     DampedLeastSquares {
@@ -802,45 +802,49 @@ fn gram_lanes<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f
     a
 }
 
-/// Solves `(A + d2 I) y = e` by Cholesky, `A` given by its lower triangle;
-/// `None` if `A + d2 I` is not numerically positive definite.
+/// Solves `(A + d2 I) y = e` by the factorization `L D L^T` (L unit lower
+/// triangular, D diagonal), `A` given by its lower triangle; `None` if `A +
+/// d2 I` is not numerically positive definite. As stable as Cholesky for a
+/// positive definite matrix, with one division and no square root per row
+/// on the chain of dependent operations.
 #[inline(always)]
-fn cholesky_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
-    // L L^T = A + d2 I, with the reciprocals of the diagonal of L
+fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
+    // ld[i][k] = L_ik D_k, l[i][k] = L_ik (k < i), inv[j] = 1 / D_j
+    let mut ld = [[0.0; M]; M];
     let mut l = [[0.0; M]; M];
     let mut inv = [0.0; M];
     for j in 0..M {
-        let mut s = a[j][j] + d2;
-        for v in &l[j][..j] {
-            s -= v * v;
-        }
-        if !(s > 0.0 && s.is_finite()) {
-            return None;
-        }
-        inv[j] = 1.0 / s.sqrt();
-        for i in j + 1..M {
-            let mut v = a[i][j];
-            for (x, y) in l[i][..j].iter().zip(&l[j][..j]) {
+        for i in j..M {
+            let mut v = if i == j { a[j][j] + d2 } else { a[i][j] };
+            for (x, y) in ld[i][..j].iter().zip(&l[j][..j]) {
                 v -= x * y;
             }
-            l[i][j] = v * inv[j];
+            ld[i][j] = v;
+        }
+        let dj = ld[j][j];
+        if !(dj > 0.0 && dj.is_finite()) {
+            return None;
+        }
+        inv[j] = 1.0 / dj;
+        for i in j + 1..M {
+            l[i][j] = ld[i][j] * inv[j];
         }
     }
-    // L z = e, then L^T y = z
+    // L z = e, D w = z, L^T y = w
     let mut y = [0.0; M];
     for i in 0..M {
         let mut v = e[i];
         for k in 0..i {
             v -= l[i][k] * y[k];
         }
-        y[i] = v * inv[i];
+        y[i] = v;
     }
     for i in (0..M).rev() {
-        let mut v = y[i];
+        let mut v = y[i] * inv[i];
         for k in i + 1..M {
             v -= l[k][i] * y[k];
         }
-        y[i] = v * inv[i];
+        y[i] = v;
     }
     Some(y)
 }
@@ -905,7 +909,7 @@ macro_rules! solve_rates {
             rate: &mut [f64],
         ) {
             // A as a matrix only for the eigen-decomposition (the pseudo-inverse,
-            // adaptive damping, or a Cholesky that failed)
+            // adaptive damping, or a factorization that failed)
             let a = || <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
             let rhs = <$vec>::from_fn(|r, _| e[r]);
             let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
@@ -940,7 +944,7 @@ macro_rules! solve_rates {
             let y = match *solver {
                 RateSolver::PseudoInverse => eig_solve(a(), None),
                 RateSolver::DampedLeastSquares { damping } => {
-                    match cholesky_solve::<$m>(g, damping * damping, e) {
+                    match ldl_solve::<$m>(g, damping * damping, e) {
                         Some(y) => <$vec>::from_fn(|r, _| y[r]),
                         None => eig_solve(a(), None),
                     }
@@ -2665,6 +2669,49 @@ mod tests {
                 check::<V, 6>(&tcols, &free);
             }
         }
+    }
+
+    #[test]
+    fn ldl_solve_matches_a_reference_solve() {
+        let mut next = crate::lanes::test_numbers(0x2545_f491_4f6c_dd1d);
+        for trial in 0..300 {
+            // A = sum of k outer products: rank k, singular for k < 5
+            let k = trial % 12;
+            let tcols: Vec<[f64; 6]> = (0..k).map(|_| std::array::from_fn(|_| next())).collect();
+            let free = vec![true; k];
+            let a = gram::<5>(&tcols, &free);
+            let d2 = [0.0, 1e-8, 1e-2, 1.0][trial % 4];
+            let e: [f64; 6] = std::array::from_fn(|_| next());
+            let m = Matrix5::from_fn(|r, c| a[r.max(c)][r.min(c)] + if r == c { d2 } else { 0.0 });
+            let rhs = Vector5::from_fn(|r, _| e[r]);
+            let Some(y) = ldl_solve::<5>(&a, d2, &e) else {
+                // only a singular matrix may be refused
+                assert!(k < 5 && d2 == 0.0, "trial {trial}: refused");
+                continue;
+            };
+            let ev = m.symmetric_eigenvalues();
+            if ev.min() < 1e-12 * ev.max() {
+                // numerically singular: any finite answer
+                assert!(y.iter().all(|v| v.is_finite()), "trial {trial}");
+                continue;
+            }
+            let cond = ev.max() / ev.min();
+            let reference = m.cholesky().expect("positive definite").solve(&rhs);
+            let y = Vector5::from_fn(|r, _| y[r]);
+            let err = (y - reference).norm() / reference.norm();
+            assert!(
+                err < 1e-15 * cond.max(1.0) * 10.0,
+                "trial {trial}: {err:e}, cond {cond:e}"
+            );
+        }
+        // not positive definite
+        let mut a = [[0.0; 5]; 5];
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] = if i == 3 { -1.0 } else { 1.0 };
+        }
+        assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
+        a[3][3] = f64::NAN;
+        assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
     }
 
     fn check<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) {
