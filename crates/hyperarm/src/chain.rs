@@ -8,11 +8,11 @@
 //! a segment the angles of its first, active joint.
 
 use crate::equivalent::{
-    add_end_moments, add_lane_end_moments, cross, lin, lin_sub, store_lane_columns, Pose,
+    add_end_moments, add_lane_end_moments, lin, lin_sub, store_lane_columns, Pose,
 };
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Frame};
-use crate::lanes::{simd_kernel, strided, Real, MAX_LANES};
+use crate::lanes::{simd_kernel, strided, Real, Vec3, MAX_LANES};
 use crate::model::{Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -370,7 +370,7 @@ impl Arm {
     /// placed on the frame before it.
     #[inline(always)]
     fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
-        let mut f = Pose::splat(self.base());
+        let mut f = Pose::<V::Packed3>::splat(self.base());
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
         let mut lanes: LocalLanes = [[0.0; MAX_LANES]; LOCAL_VALUES];
         let mut i = 0;
@@ -383,7 +383,7 @@ impl Arm {
             }
             i += m;
         }
-        add_end_moments(cols, f.p);
+        add_end_moments(cols, f.p.get());
         f.frame()
     }
 
@@ -526,30 +526,19 @@ fn local_segments<V: Real>(
 
 /// `G v` for the rotation columns `g`.
 #[inline(always)]
-fn turned<T: Real>(g: &[[T; 3]; 3], v: [T; 3]) -> [T; 3] {
+fn turned<W: Vec3>(g: &[W; 3], v: [W::S; 3]) -> W {
     let [g0, g1, g2] = g;
-    [
-        g0[0] * v[0] + g1[0] * v[1] + g2[0] * v[2],
-        g0[1] * v[0] + g1[1] * v[1] + g2[1] * v[2],
-        g0[2] * v[0] + g1[2] * v[1] + g2[2] * v[2],
-    ]
+    g0.scale(v[0]).add(g1.scale(v[1])).add(g2.scale(v[2]))
 }
 
 /// The column `[-(G w) x p - G mo; G w]` of an active angle whose axes sum to
 /// `w` with moments `mo` in the frame `G` at `p`.
 #[inline(always)]
-fn joint_column<T: Real>(g: &[[T; 3]; 3], w: [T; 3], mo: [T; 3], p: [T; 3]) -> [T; 6] {
+fn joint_column<W: Vec3>(g: &[W; 3], w: [W::S; 3], mo: [W::S; 3], p: W) -> [W::S; 6] {
     let wk = turned(g, w);
-    let m = cross(wk, p);
-    let gm = turned(g, mo);
-    [
-        -m[0] - gm[0],
-        -m[1] - gm[1],
-        -m[2] - gm[2],
-        wk[0],
-        wk[1],
-        wk[2],
-    ]
+    let [l0, l1, l2] = wk.cross(p).neg().sub(turned(g, mo)).get();
+    let [a0, a1, a2] = wk.get();
+    [l0, l1, l2, a0, a1, a2]
 }
 
 /// The part of one segment of the joint walk (eqs. 22-23, the method at
@@ -689,7 +678,7 @@ fn local_segment<T: Real>(l: T, n: usize, [s1, c1, s2, c2]: [T; 4]) -> LocalSegm
 /// without their `w x p_E` term ([`add_end_moments`]), and `f` moved to its
 /// end (`odd`: the segment has an odd number of joints).
 #[inline(always)]
-fn place_segment<T: Real>(f: &mut Pose<T>, s: &LocalSegment<T>, odd: bool) -> [[T; 6]; 2] {
+fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) -> [[W::S; 6]; 2] {
     let (cb, sb) = (s.cb, s.sb);
     let ([cy, cz], [ec, es]) = (s.c, s.e);
     // G = R Rz(beta'); the columns [-(G w) x p - G mo; G w]
@@ -702,8 +691,7 @@ fn place_segment<T: Real>(f: &mut Pose<T>, s: &LocalSegment<T>, odd: bool) -> [[
     let [g0, g1, _] = g;
     // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with m = n
     // (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
-    let dp = lin(g1, cy, r2, cz);
-    f.p = [f.p[0] + dp[0], f.p[1] + dp[1], f.p[2] + dp[2]];
+    f.p = f.p.add(lin(g1, cy, r2, cz));
     let h1 = lin(g1, ec, r2, es);
     let h2 = lin_sub(r2, ec, g1, es);
     f.r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];

@@ -3,7 +3,7 @@
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
-use crate::lanes::{simd_kernel, strided, Real, MAX_LANES};
+use crate::lanes::{simd_kernel, strided, Real, Vec3, MAX_LANES};
 use crate::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -231,43 +231,43 @@ impl SegmentTerms {
     }
 }
 
-/// A frame as three rotation columns and a translation, one pose (`f64`) or
-/// one per SIMD lane.
+/// A frame as three rotation columns and a translation ([`Vec3`]s): one
+/// pose (`[f64; 3]` or [`Real::Packed3`]) or one per SIMD lane (`[V; 3]`).
 #[derive(Clone, Copy)]
-pub(crate) struct Pose<T> {
-    pub(crate) r: [[T; 3]; 3],
-    pub(crate) p: [T; 3],
+pub(crate) struct Pose<W> {
+    pub(crate) r: [W; 3],
+    pub(crate) p: W,
 }
 
-impl<T: Real> Pose<T> {
+impl<W: Vec3> Pose<W> {
     /// `f` in every lane.
     #[inline(always)]
     pub(crate) fn splat(f: &Frame) -> Self {
         let (m, p) = (&f.rotation, &f.translation);
-        let k = T::splat;
+        let k = <W::S as Real>::splat;
         Pose {
             r: [
-                [k(m[(0, 0)]), k(m[(1, 0)]), k(m[(2, 0)])],
-                [k(m[(0, 1)]), k(m[(1, 1)]), k(m[(2, 1)])],
-                [k(m[(0, 2)]), k(m[(1, 2)]), k(m[(2, 2)])],
+                W::new([k(m[(0, 0)]), k(m[(1, 0)]), k(m[(2, 0)])]),
+                W::new([k(m[(0, 1)]), k(m[(1, 1)]), k(m[(2, 1)])]),
+                W::new([k(m[(0, 2)]), k(m[(1, 2)]), k(m[(2, 2)])]),
             ],
-            p: [k(p[0]), k(p[1]), k(p[2])],
+            p: W::new([k(p[0]), k(p[1]), k(p[2])]),
         }
     }
 }
 
-impl Pose<f64> {
+impl<W: Vec3<S = f64>> Pose<W> {
     #[inline(always)]
     pub(crate) fn frame(&self) -> Frame {
         let [c0, c1, c2] = self.r;
         Frame {
-            rotation: Matrix3::from_columns(&[c0.into(), c1.into(), c2.into()]),
-            translation: self.p.into(),
+            rotation: Matrix3::from_columns(&[c0.get().into(), c1.get().into(), c2.get().into()]),
+            translation: self.p.get().into(),
         }
     }
 }
 
-impl<V: Real> Pose<V> {
+impl<V: Real> Pose<[V; 3]> {
     /// The first `out.len()` (at most `V::LANES`) lanes as frames.
     #[inline(always)]
     fn frames_into(&self, out: &mut [Frame]) {
@@ -288,22 +288,14 @@ impl<V: Real> Pose<V> {
 
 /// `a ka + b kb`, per component.
 #[inline(always)]
-pub(crate) fn lin<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
-    [
-        a[0] * ka + b[0] * kb,
-        a[1] * ka + b[1] * kb,
-        a[2] * ka + b[2] * kb,
-    ]
+pub(crate) fn lin<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
+    a.scale(ka).add(b.scale(kb))
 }
 
 /// `a ka - b kb`, per component.
 #[inline(always)]
-pub(crate) fn lin_sub<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
-    [
-        a[0] * ka - b[0] * kb,
-        a[1] * ka - b[1] * kb,
-        a[2] * ka - b[2] * kb,
-    ]
+pub(crate) fn lin_sub<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
+    a.scale(ka).sub(b.scale(kb))
 }
 
 /// `f <- f * T_i` for the segment of eq. 5 without forming `T_i`: the
@@ -314,7 +306,13 @@ pub(crate) fn lin_sub<T: Real>(a: [T; 3], ka: T, b: [T; 3], kb: T) -> [T; 3] {
 /// Returns `f.rotation * Rot(z, beta)` (its columns 0 and 1; column 2 is the
 /// one of `f` before the call), which the Jacobian needs.
 #[inline(always)]
-fn apply_segment<T: Real>(f: &mut Pose<T>, l: T, sb: T, cb: T, s: &BendSums<T>) -> [[T; 3]; 2] {
+fn apply_segment<T: Real>(
+    f: &mut Pose<[T; 3]>,
+    l: T,
+    sb: T,
+    cb: T,
+    s: &BendSums<T>,
+) -> [[T; 3]; 2] {
     let [f0, f1, f2] = f.r;
     // G = R Rz(beta)
     let g0 = lin(f0, cb, f1, sb);
@@ -403,7 +401,7 @@ impl Arm {
 
     /// Eq. 6 over [`Real`] lanes, lane j the configuration at `q[j * dof..]`.
     #[inline(always)]
-    fn fk_pose<T: Real>(&self, q: &[f64], dof: usize) -> Pose<T> {
+    fn fk_pose<T: Real>(&self, q: &[f64], dof: usize) -> Pose<[T; 3]> {
         let mut f = Pose::splat(self.base());
         for (i, seg) in self.segments().iter().enumerate() {
             let (sb, cb) = strided::<T>(q, dof, 2 * i).sin_cos();
@@ -599,7 +597,7 @@ pub(crate) fn cross<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
 /// sin); n u]`.
 #[inline(always)]
 fn jacobian_segment<T: Real>(
-    f: &mut Pose<T>,
+    f: &mut Pose<[T; 3]>,
     l: T,
     n: T,
     sb: T,

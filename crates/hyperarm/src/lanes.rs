@@ -34,6 +34,9 @@ pub trait Real:
     type Mask: Copy;
     /// The number of lanes.
     const LANES: usize;
+    /// The 3-vectors of one frame in the kernels of this width: `[f64; 3]`,
+    /// or x, y, z in one AVX2 register ([`Vec3`]).
+    type Packed3: Vec3<S = f64>;
     /// The lanes `f(0), ..., f(LANES - 1)`.
     fn from_fn(f: impl Fn(usize) -> f64) -> Self;
     /// The lanes into `out[..LANES]`.
@@ -91,6 +94,67 @@ pub trait Real:
     fn quadrant(y: Self, s: Self, c: Self) -> (Self, Self);
 }
 
+/// A 3-vector of a frame in the kernels: `[T; 3]`, one [`Real`] per
+/// component (one frame, or one per lane of a batch), or, on x86-64, the
+/// components x, y, z of one frame in the lanes of one AVX2 register (the
+/// sequential frame products of one arm in a third of the instructions).
+/// Every operation is the same IEEE operation per component in both, so
+/// both give the same numbers bit for bit.
+pub trait Vec3: Copy {
+    /// The components' type.
+    type S: Real;
+    /// The vector of the components `c`.
+    fn new(c: [Self::S; 3]) -> Self;
+    /// The components.
+    fn get(self) -> [Self::S; 3];
+    /// `self + o`.
+    fn add(self, o: Self) -> Self;
+    /// `self - o`.
+    fn sub(self, o: Self) -> Self;
+    /// `-self`.
+    fn neg(self) -> Self;
+    /// `self k`.
+    fn scale(self, k: Self::S) -> Self;
+    /// `self x o`: `(a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0)`.
+    fn cross(self, o: Self) -> Self;
+}
+
+impl<T: Real> Vec3 for [T; 3] {
+    type S = T;
+    #[inline(always)]
+    fn new(c: [T; 3]) -> Self {
+        c
+    }
+    #[inline(always)]
+    fn get(self) -> [T; 3] {
+        self
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        [self[0] + o[0], self[1] + o[1], self[2] + o[2]]
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        [self[0] - o[0], self[1] - o[1], self[2] - o[2]]
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        [-self[0], -self[1], -self[2]]
+    }
+    #[inline(always)]
+    fn scale(self, k: T) -> Self {
+        [self[0] * k, self[1] * k, self[2] * k]
+    }
+    #[inline(always)]
+    fn cross(self, o: Self) -> Self {
+        [
+            self[1] * o[2] - self[2] * o[1],
+            self[2] * o[0] - self[0] * o[2],
+            self[0] * o[1] - self[1] * o[0],
+        ]
+    }
+}
+
 /// [`Real::from_pairs`] one lane at a time.
 #[inline(always)]
 fn pairs_lane_by_lane<V: Real>(q: &[f64]) -> (V, V) {
@@ -121,6 +185,7 @@ fn quadrant_scalar(y: f64, s: f64, c: f64) -> (f64, f64) {
 impl Real for f64 {
     type Mask = bool;
     const LANES: usize = 1;
+    type Packed3 = [f64; 3];
     #[inline(always)]
     fn from_fn(f: impl Fn(usize) -> f64) -> Self {
         f(0)
@@ -180,7 +245,7 @@ impl Real for f64 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub(crate) use avx2::F64x4;
+pub(crate) use avx2::{F64x4, P3};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx512::F64x8;
 
@@ -296,7 +361,7 @@ macro_rules! lane_ops {
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod avx2 {
-    use super::{Real, MAX_LANES};
+    use super::{Real, Vec3, MAX_LANES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -323,10 +388,61 @@ mod avx2 {
         }
     }
 
+    /// A 3-vector in the lanes 0-2 of an AVX2 register ([`Vec3`]); lane 3
+    /// is zero or what the operations made of zeros, and never moves into
+    /// the others.
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct P3(__m256d);
+
+    impl Vec3 for P3 {
+        type S = f64;
+        #[inline(always)]
+        fn new([x, y, z]: [f64; 3]) -> Self {
+            // SAFETY: AVX (module documentation)
+            P3(unsafe { _mm256_set_pd(0.0, z, y, x) })
+        }
+        #[inline(always)]
+        fn get(self) -> [f64; 3] {
+            let mut a = [0.0; 4];
+            // SAFETY: AVX (module documentation); a holds 4 values
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+            [a[0], a[1], a[2]]
+        }
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            P3((F64x4(self.0) + F64x4(o.0)).0)
+        }
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            P3((F64x4(self.0) - F64x4(o.0)).0)
+        }
+        #[inline(always)]
+        fn neg(self) -> Self {
+            P3((-F64x4(self.0)).0)
+        }
+        #[inline(always)]
+        fn scale(self, k: f64) -> Self {
+            P3((F64x4(self.0) * F64x4::splat(k)).0)
+        }
+        #[inline(always)]
+        fn cross(self, o: Self) -> Self {
+            // SAFETY: AVX2 (module documentation). Lanes (1, 2, 0, 3) and
+            // (2, 0, 1, 3): a.yzx b.zxy - a.zxy b.yzx
+            unsafe {
+                let a_yzx = F64x4(_mm256_permute4x64_pd::<0b11_00_10_01>(self.0));
+                let a_zxy = F64x4(_mm256_permute4x64_pd::<0b11_01_00_10>(self.0));
+                let b_yzx = F64x4(_mm256_permute4x64_pd::<0b11_00_10_01>(o.0));
+                let b_zxy = F64x4(_mm256_permute4x64_pd::<0b11_01_00_10>(o.0));
+                P3((a_yzx * b_zxy - a_zxy * b_yzx).0)
+            }
+        }
+    }
+
     impl Real for F64x4 {
         /// All ones in a true lane, zeros in a false one.
         type Mask = __m256d;
         const LANES: usize = LANES;
+        type Packed3 = P3;
         #[inline(always)]
         fn from_fn(f: impl Fn(usize) -> f64) -> Self {
             // SAFETY: AVX (module documentation)
@@ -471,6 +587,7 @@ mod avx512 {
         /// One bit per lane.
         type Mask = __mmask8;
         const LANES: usize = 8;
+        type Packed3 = super::P3;
         #[inline(always)]
         fn from_fn(f: impl Fn(usize) -> f64) -> Self {
             // SAFETY: AVX-512F (module documentation)
