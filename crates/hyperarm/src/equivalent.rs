@@ -306,19 +306,19 @@ pub(crate) fn lin_sub<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
 /// Returns `f.rotation * Rot(z, beta)` (its columns 0 and 1; column 2 is the
 /// one of `f` before the call), which the Jacobian needs.
 #[inline(always)]
-fn apply_segment<T: Real>(
-    f: &mut Pose<[T; 3]>,
-    l: T,
-    sb: T,
-    cb: T,
-    s: &BendSums<T>,
-) -> [[T; 3]; 2] {
+fn apply_segment<W: Vec3>(
+    f: &mut Pose<W>,
+    l: W::S,
+    sb: W::S,
+    cb: W::S,
+    s: &BendSums<W::S>,
+) -> [W; 2] {
     let [f0, f1, f2] = f.r;
     // G = R Rz(beta)
     let g0 = lin(f0, cb, f1, sb);
     let g1 = lin_sub(f1, cb, f0, sb);
     let dp = lin_sub(f2, s.cos_sum, g1, s.sin_sum);
-    f.p = [f.p[0] + dp[0] * l, f.p[1] + dp[1] * l, f.p[2] + dp[2] * l];
+    f.p = f.p.add(dp.scale(l));
     // R' = G Rx(n alpha)
     let (sn, cn) = (s.sin_n, s.cos_n);
     f.r = [g0, lin(g1, cn, f2, sn), lin_sub(f2, cn, g1, sn)];
@@ -353,7 +353,7 @@ impl Arm {
     /// Eq. 6 from the terms of [`Arm::segment_terms`].
     #[inline(always)]
     fn fk_terms<V: Real>(&self, q: &[f64]) -> Frame {
-        let mut f = Pose::splat(self.base());
+        let mut f = Pose::<V::Packed3>::splat(self.base());
         let segs = self.segments();
         let mut t = SegmentTerms::ZERO;
         let mut i = 0;
@@ -476,7 +476,7 @@ impl Arm {
     pub fn segment_frames(&self, q: &[f64]) -> Result<Vec<Frame>> {
         self.check_q_fast(q)?;
         let mut out = Vec::with_capacity(self.segment_count() + 1);
-        let mut f = Pose::splat(self.base());
+        let mut f = Pose::<[f64; 3]>::splat(self.base());
         out.push(f.frame());
         for (seg, qi) in self.segments().iter().zip(q.chunks_exact(2)) {
             let (sb, cb) = sin_cos(qi[0]);
@@ -519,7 +519,7 @@ impl Arm {
     /// Eqs. 6-12 from the terms of [`Arm::segment_terms`].
     #[inline(always)]
     fn fk_jacobian_terms<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
-        let mut f = Pose::splat(self.base());
+        let mut f = Pose::<V::Packed3>::splat(self.base());
         let segs = self.segments();
         let mut t = SegmentTerms::ZERO;
         let mut i0 = 0;
@@ -533,7 +533,7 @@ impl Arm {
             }
             i0 += m;
         }
-        add_end_moments(cols, f.p);
+        add_end_moments(cols, f.p.get());
         f.frame()
     }
 
@@ -596,32 +596,24 @@ pub(crate) fn cross<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
 /// the bend column is `[n u x (p_E - p_i) + L R' (0, -sum j cos, -sum j
 /// sin); n u]`.
 #[inline(always)]
-fn jacobian_segment<T: Real>(
-    f: &mut Pose<[T; 3]>,
-    l: T,
-    n: T,
-    sb: T,
-    cb: T,
-    s: &BendSums<T>,
-) -> [[T; 6]; 2] {
+fn jacobian_segment<W: Vec3>(
+    f: &mut Pose<W>,
+    l: W::S,
+    n: W::S,
+    sb: W::S,
+    cb: W::S,
+    s: &BendSums<W::S>,
+) -> [[W::S; 6]; 2] {
     let z = f.r[2];
-    let m = cross(z, f.p);
+    let m = z.cross(f.p).neg();
     let [u, v] = apply_segment(f, l, sb, cb, s);
-    let un = [u[0] * n, u[1] * n, u[2] * n];
-    let mu = cross(un, f.p);
+    let un = u.scale(n);
+    let mu = un.cross(f.p);
     let (jc, js) = (-s.j_cos_sum, s.j_sin_sum);
-    let c = lin_sub(v, jc, z, js);
-    [
-        [-m[0], -m[1], -m[2], z[0], z[1], z[2]],
-        [
-            c[0] * l - mu[0],
-            c[1] * l - mu[1],
-            c[2] * l - mu[2],
-            un[0],
-            un[1],
-            un[2],
-        ],
-    ]
+    let c = lin_sub(v, jc, z, js).scale(l).sub(mu);
+    let ([m0, m1, m2], [z0, z1, z2]) = (m.get(), z.get());
+    let ([c0, c1, c2], [u0, u1, u2]) = (c.get(), un.get());
+    [[m0, m1, m2, z0, z1, z2], [c0, c1, c2, u0, u1, u2]]
 }
 
 /// Columns `2i` and `2i + 1` of the `V::LANES` configurations of `cols`
