@@ -13,7 +13,7 @@ use crate::equivalent::{
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Frame};
 use crate::lanes::{simd_kernel, strided, Real, Vec3, MAX_LANES};
-use crate::model::{Arm, Segment};
+use crate::model::{equal_run, Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -495,12 +495,7 @@ fn local_segments<V: Real>(
     i: usize,
     out: &mut LocalLanes,
 ) -> usize {
-    let n = segments[i].subsegments;
-    let m = segments[i..]
-        .iter()
-        .take(V::LANES)
-        .take_while(|s| s.subsegments == n)
-        .count();
+    let (n, m) = (segments[i].subsegments, equal_run(segments, i, V::LANES));
     if m == 1 {
         // one segment: the scalar kernels (sin_cos skips the reduction of
         // small angles)

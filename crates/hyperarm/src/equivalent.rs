@@ -4,7 +4,7 @@
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
 use crate::lanes::{simd_kernel, strided, Real, Vec3, MAX_LANES};
-use crate::model::Arm;
+use crate::model::{equal_run, Arm};
 use nalgebra::{Matrix3, Vector3};
 
 /// Below this value of `n * alpha / 2` the Dirichlet ratio and its derivative
@@ -379,12 +379,7 @@ impl Arm {
         out: &mut SegmentTerms,
     ) -> usize {
         let segs = self.segments();
-        let n = segs[i].subsegments;
-        let m = segs[i..]
-            .iter()
-            .take(V::LANES)
-            .take_while(|s| s.subsegments == n)
-            .count();
+        let (n, m) = (segs[i].subsegments, equal_run(segs, i, V::LANES));
         if m == 1 {
             // one segment: the scalar kernels (which skip the reduction of
             // small angles)

@@ -80,6 +80,18 @@ pub struct Segment {
     pub limits: JointLimits,
 }
 
+/// How many segments of `segments[i..]`, at most `max`, have as many
+/// subsegments as segment `i`: the segments one SIMD pass of the kernels
+/// can share.
+pub(crate) fn equal_run(segments: &[Segment], i: usize, max: usize) -> usize {
+    let n = segments[i].subsegments;
+    segments[i..]
+        .iter()
+        .take(max)
+        .take_while(|s| s.subsegments == n)
+        .count()
+}
+
 impl Segment {
     /// The segment of the paper's prototype: 6 subsegments, 0.1 m, +-15 deg.
     pub fn paper() -> Self {
