@@ -362,7 +362,7 @@ impl Arm {
             &self,
             theta: &[[f64; 2]],
             cols: &mut [[f64; 6]],
-        ) -> Frame = fk_joint_jacobian_walk;
+        ) -> Frame = fk_joint_jacobian_walk, wide;
     }
 
     /// The walk of [`Arm::fk_joint_jacobian_into`]: the [`LocalSegment`]s of

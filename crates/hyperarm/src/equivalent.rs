@@ -347,7 +347,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::fk`] without the input checks (`q.len() == 2N` is still required).
         #[inline]
-        pub fn fk_unchecked(&self, q: &[f64]) -> Frame = fk_terms;
+        pub fn fk_unchecked(&self, q: &[f64]) -> Frame = fk_terms, wide;
     }
 
     /// Eq. 6 from the terms of [`Arm::segment_terms`].
@@ -508,7 +508,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::fk_unchecked`] and [`Arm::jacobian_into`] in the one pass they
         /// share (eqs. 6-12): returns the end frame and writes the 2N columns.
-        pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame = fk_jacobian_terms;
+        pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame = fk_jacobian_terms, wide;
     }
 
     /// Eqs. 6-12 from the terms of [`Arm::segment_terms`].
