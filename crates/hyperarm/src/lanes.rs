@@ -6,8 +6,9 @@
 //! value) or, on x86-64, `F64x4` (four values in an AVX2 register) and
 //! `F64x8` (eight in an AVX-512 register). The lanes hold configurations of
 //! a batch ([`Arm::fk_many`](crate::Arm::fk_many) and the batch Jacobians)
-//! or segments of one arm (their sines, cosines and bend sums, before the
-//! sequential frame products). A
+//! or segments of one arm (their sines, cosines and bend sums, or the
+//! joint walk's segment terms, before the sequential frame products, whose
+//! 3-vectors are [`Vec3`]s). A
 //! lane does exactly the scalar operations in the same order (no fused
 //! multiply-add, no reassociation), so every width gives the scalar numbers
 //! bit for bit. Branches of the scalar code become per-lane selects; where
@@ -97,7 +98,7 @@ pub trait Real:
 /// A 3-vector of a frame in the kernels: `[T; 3]`, one [`Real`] per
 /// component (one frame, or one per lane of a batch), or, on x86-64, the
 /// components x, y, z of one frame in the lanes of one AVX2 register (the
-/// sequential frame products of one arm in a third of the instructions).
+/// sequential frame products of one arm in fewer instructions).
 /// Every operation is the same IEEE operation per component in both, so
 /// both give the same numbers bit for bit.
 pub trait Vec3: Copy {
@@ -389,8 +390,8 @@ mod avx2 {
     }
 
     /// A 3-vector in the lanes 0-2 of an AVX2 register ([`Vec3`]); lane 3
-    /// is zero or what the operations made of zeros, and never moves into
-    /// the others.
+    /// starts at zero, holds whatever the operations make of it, and never
+    /// moves into lanes 0-2.
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct P3(__m256d);
 
