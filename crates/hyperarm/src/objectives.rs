@@ -186,6 +186,8 @@ pub struct Manipulability {
     y: Vec<Vector6<f64>>,
     /// Angular columns `w_m` (unprojected).
     w: Vec<Vector3<f64>>,
+    /// The joint walk's columns, for the value alone.
+    cols: Vec<[f64; 6]>,
 }
 
 impl Manipulability {
@@ -203,6 +205,7 @@ impl Manipulability {
             a: vec![Vector6::zeros(); dof],
             y: vec![Vector6::zeros(); dof],
             w: vec![Vector3::zeros(); dof],
+            cols: vec![[0.0; 6]; dof],
         }
     }
 
@@ -236,11 +239,42 @@ impl Manipulability {
         (f.translation, f.rotation.column(2).into_owned())
     }
 
+    /// `A`'s angular rows projected across the end axis `a` (the columns
+    /// `self.a` hold `[J_v; J_w]` on entry), then `G = A A^T + u u^T` and
+    /// `w = sqrt(det G)`.
+    fn pointing_gram(&mut self, a: &Vector3<f64>) -> (Matrix6<f64>, f64) {
+        let mut g = Matrix6::zeros();
+        for col in &mut self.a {
+            let w = Vector3::new(col[3], col[4], col[5]);
+            let wp = w - a * a.dot(&w);
+            for r in 0..3 {
+                col[3 + r] = wp[r];
+            }
+            g += *col * col.transpose();
+        }
+        let u = Vector6::new(0.0, 0.0, 0.0, a[0], a[1], a[2]);
+        g += u * u.transpose();
+        (g, g.determinant().max(0.0).sqrt())
+    }
+
     /// The manipulability `w` at `theta` (N pairs, not checked), and, with
     /// `grad`, the gradient of `ln w` (2N values) computed with `G`
     /// regularised by `1e-12 trace(G)` so that it stays finite at a
     /// singularity (`w = 0`, e.g. the straight arm).
+    ///
+    /// The value alone comes from the real arm's joint Jacobian of
+    /// [`Arm::fk_joint_jacobian_into`] (one pass, a sixth of the cost); with
+    /// the gradient, from the axes of the full chain the gradient needs. The
+    /// two agree to rounding.
     pub fn evaluate(&mut self, arm: &Arm, theta: &[[f64; 2]], grad: Option<&mut [f64]>) -> f64 {
+        let Some(grad) = grad else {
+            let f = arm.fk_joint_jacobian_into(theta, &mut self.cols);
+            let a = f.z_axis();
+            for (am, c) in self.a.iter_mut().zip(&self.cols) {
+                *am = Vector6::from_column_slice(c);
+            }
+            return self.pointing_gram(&a).1;
+        };
         let dof = self.dof;
         let (pe, a) = self.walk(arm, theta);
         let axes = self.z.len();
@@ -257,23 +291,12 @@ impl Manipulability {
                 self.a[m][r] += v[r];
             }
         }
-        for m in 0..dof {
-            let wp = self.w[m] - a * a.dot(&self.w[m]);
+        for (am, w) in self.a.iter_mut().zip(&self.w) {
             for r in 0..3 {
-                self.a[m][3 + r] = wp[r];
+                am[3 + r] = w[r];
             }
         }
-        let mut g = Matrix6::zeros();
-        for col in &self.a {
-            g += col * col.transpose();
-        }
-        let u = Vector6::new(0.0, 0.0, 0.0, a[0], a[1], a[2]);
-        g += u * u.transpose();
-        let det = g.determinant();
-        let value = det.max(0.0).sqrt();
-        let Some(grad) = grad else {
-            return value;
-        };
+        let (g, value) = self.pointing_gram(&a);
         let mut gr = g;
         let eps = 1e-12 * g.trace();
         for r in 0..6 {

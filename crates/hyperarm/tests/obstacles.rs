@@ -8,8 +8,8 @@ use common::*;
 use hyperarm::objectives::{joint_limit_gradient, joint_limit_value, Objectives};
 use hyperarm::obstacles::{closest_segment_segment, LinkGeometry, MAX_OBSTACLES};
 use hyperarm::{
-    paper_arc, track_with, Arm, Avoidance, Error, Obstacle, Redundancy, SolverCoordinates,
-    TrackOptions,
+    paper_arc, track_with, Arm, Avoidance, Error, Frame, JointLimits, Obstacle, Redundancy,
+    Segment, SolverCoordinates, TrackOptions,
 };
 use nalgebra::Vector3;
 
@@ -389,6 +389,54 @@ fn manipulability_is_the_product_of_the_pointing_singular_values() {
     // the straight arm is singular (no motion along its axis)
     let (w0, g0) = arm.manipulability(&[[0.0; 2]; 5]).unwrap();
     assert!(w0 < 1e-6 && g0.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn the_manipulability_value_alone_is_the_one_with_the_gradient() {
+    // the value alone comes from the joint walk, with the gradient from the
+    // full chain's axes; also on an arm of mixed segments
+    let mixed = Arm::new(
+        vec![
+            Segment {
+                subsegments: 6,
+                link_length: 0.1,
+                limits: JointLimits::symmetric(0.4),
+            },
+            Segment {
+                subsegments: 5,
+                link_length: 0.07,
+                limits: JointLimits::symmetric(0.4),
+            },
+            Segment {
+                subsegments: 5,
+                link_length: 0.12,
+                limits: JointLimits::symmetric(0.4),
+            },
+            Segment {
+                subsegments: 1,
+                link_length: 0.2,
+                limits: JointLimits::symmetric(0.4),
+            },
+        ],
+        Frame::identity(),
+    )
+    .unwrap();
+    let mut rng = Rng(9);
+    for arm in [Arm::paper(), mixed] {
+        let n = arm.segment_count();
+        for trial in 0..50 {
+            let theta = random_theta(&mut rng, n, [0.3, 0.01, 1e-6][trial % 3]);
+            let (w, _) = arm.manipulability(&theta).unwrap();
+            let v = arm
+                .objective_values(&theta, None, None)
+                .unwrap()
+                .manipulability;
+            assert!(
+                (w - v).abs() <= 1e-9 * w + 1e-15,
+                "{v} vs {w}, theta = {theta:?}"
+            );
+        }
+    }
 }
 
 #[test]
