@@ -410,7 +410,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::joint_jacobian_many`] without the checks (`theta.len() * 2 ==
         /// cols.len()` is still required: configurations beyond it are left out).
-        pub fn joint_jacobian_many_unchecked(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> () = joint_jacobian_many_lanes, wide;
+        pub fn joint_jacobian_many_unchecked(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) = joint_jacobian_many_lanes, wide;
     }
 
     /// [`Arm::joint_jacobian_many_unchecked`] `V::LANES` configurations at a

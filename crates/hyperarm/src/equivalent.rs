@@ -448,7 +448,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::fk_many`] without the checks (`q.len() == out.len() * 2N` is
         /// still required: configurations beyond it are left out).
-        pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) -> () = fk_many_lanes, wide;
+        pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) = fk_many_lanes, wide;
     }
 
     /// [`Arm::fk_many_unchecked`] `V::LANES` configurations at a time, the
@@ -546,7 +546,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::jacobian_many`] without the checks (`q.len() == cols.len()`
         /// is still required: configurations beyond it are left out).
-        pub fn jacobian_many_unchecked(&self, q: &[f64], cols: &mut [[f64; 6]]) -> () = jacobian_many_lanes, wide;
+        pub fn jacobian_many_unchecked(&self, q: &[f64], cols: &mut [[f64; 6]]) = jacobian_many_lanes, wide;
     }
 
     /// [`Arm::jacobian_many_unchecked`] `V::LANES` configurations at a time,

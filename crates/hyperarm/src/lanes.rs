@@ -14,7 +14,8 @@
 //! bit for bit. Branches of the scalar code become per-lane selects; where
 //! they depend on the data, both sides run only when the lanes disagree.
 //!
-//! The widest kernels the CPU has are chosen at run time ([`simd_kernel!`]).
+//! The widest kernels the CPU has are chosen at run time (the crate-private
+//! `simd_kernel!` macro).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -287,32 +288,32 @@ pub(crate) fn simd() -> Simd {
 macro_rules! simd_kernel {
     (
         $(#[$meta:meta])*
-        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty = $generic:ident;
+        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)? = $generic:ident;
     ) => {
-        $crate::lanes::simd_kernel!(@ false $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) -> $ret = $generic);
+        $crate::lanes::simd_kernel!(@ false $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? = $generic);
     };
     (
         $(#[$meta:meta])*
-        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty = $generic:ident, wide;
+        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)? = $generic:ident, wide;
     ) => {
-        $crate::lanes::simd_kernel!(@ true $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) -> $ret = $generic);
+        $crate::lanes::simd_kernel!(@ true $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? = $generic);
     };
     (
         @ $wide:literal
         $(#[$meta:meta])*
-        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)*) -> $ret:ty = $generic:ident
+        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)*) $(-> $ret:ty)? = $generic:ident
     ) => {
         $(#[$meta])*
         #[allow(unsafe_code)]
-        $vis fn $name(&self $(, $arg: $ty)*) -> $ret {
+        $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx512f")]
-                fn avx512(arm: &Arm $(, $arg: $ty)*) -> $ret {
+                fn avx512(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? {
                     arm.$generic::<$crate::lanes::F64x8>($($arg),*)
                 }
                 #[target_feature(enable = "avx2")]
-                fn avx2(arm: &Arm $(, $arg: $ty)*) -> $ret {
+                fn avx2(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? {
                     arm.$generic::<$crate::lanes::F64x4>($($arg),*)
                 }
                 match $crate::lanes::simd() {
