@@ -277,14 +277,14 @@ pub(crate) fn simd() -> Simd {
     }
 }
 
-/// `fn name(&self, args) -> R` on [`Arm`](crate::Arm) running
-/// `self.generic::<V>(args)` with the widest lanes `V` this CPU has: `F64x4`
-/// in a function compiled for AVX2, else `f64`; with `wide`, `F64x8` in one
-/// compiled for AVX-512F first. All give the same numbers.
+/// `fn name(&self, args) -> R` (`-> R` optional) on [`Arm`](crate::Arm)
+/// running `self.generic::<V>(args)` with the widest lanes `V` this CPU
+/// has: `F64x4` in a function compiled for AVX2, else `f64`; with `wide`,
+/// `F64x8` in one compiled for AVX-512F first. All give the same numbers.
 ///
-/// Eight lanes pay for batches of configurations only: for the lanes over
-/// the segments of one arm (5 on the paper's) the 4-lane kernels measured
-/// faster here, so those are not `wide`.
+/// The batches and, since the frame products of one arm run on packed
+/// 3-vectors, the kernels of one arm (the paper's 5 segments in one pass)
+/// are `wide`: both measured faster with eight lanes here.
 macro_rules! simd_kernel {
     (
         $(#[$meta:meta])*
