@@ -12,7 +12,8 @@ use crate::equivalent::{
 };
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Frame};
-use crate::lanes::{simd_kernel, strided, Real, Vec3, MAX_LANES};
+use crate::lanes::{simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
+use crate::mapping::hypot1;
 use crate::model::{equal_run, Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -362,7 +363,7 @@ impl Arm {
             &self,
             theta: &[[f64; 2]],
             cols: &mut [[f64; 6]],
-        ) -> Frame = fk_joint_jacobian_walk, wide;
+        ) -> Frame = fk_joint_jacobian_walk;
     }
 
     /// The walk of [`Arm::fk_joint_jacobian_into`]: the [`LocalSegment`]s of
@@ -372,13 +373,13 @@ impl Arm {
     fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::<V::Packed3>::splat(self.base());
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
-        let mut lanes: LocalLanes = [[0.0; MAX_LANES]; LOCAL_VALUES];
+        let mut lanes = PassLanes::<LOCAL_VALUES>::ZERO;
         let mut i = 0;
         while i < segments.len() {
             let m = local_segments::<V>(segments, theta, i, &mut lanes);
             let odd = segments[i].subsegments % 2 == 1;
             for (j, pair) in cols[2 * i..2 * (i + m)].chunks_exact_mut(2).enumerate() {
-                let s = LocalSegment::of_values(std::array::from_fn(|v| lanes[v][j]));
+                let s = LocalSegment::of_values(lanes.lane(j));
                 [pair[0], pair[1]] = place_segment(&mut f, &s, odd);
             }
             i += m;
@@ -410,7 +411,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::joint_jacobian_many`] without the checks (`theta.len() * 2 ==
         /// cols.len()` is still required: configurations beyond it are left out).
-        pub fn joint_jacobian_many_unchecked(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) = joint_jacobian_many_lanes, wide;
+        pub fn joint_jacobian_many_unchecked(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) = joint_jacobian_many_lanes;
     }
 
     /// [`Arm::joint_jacobian_many_unchecked`] `V::LANES` configurations at a
@@ -446,12 +447,7 @@ impl Arm {
 /// inverse trigonometric call; straight (`alpha = 0`): `beta' = 0`.
 #[inline(always)]
 fn bend_axis(wx: f64, wy: f64) -> (f64, f64, f64) {
-    let sa2 = wx * wx + wy * wy;
-    let sa = if sa2 > 1e-300 {
-        sa2.sqrt()
-    } else {
-        wx.hypot(wy)
-    };
+    let sa = hypot1(wx, wy);
     let (cb, sb) = if sa > 1e-300 {
         let inv = 1.0 / sa;
         (wx * inv, wy * inv)
@@ -493,7 +489,7 @@ fn local_segments<V: Real>(
     segments: &[Segment],
     theta: &[[f64; 2]],
     i: usize,
-    out: &mut LocalLanes,
+    out: &mut PassLanes<LOCAL_VALUES>,
 ) -> usize {
     let (n, m) = (segments[i].subsegments, equal_run(segments, i, V::LANES));
     if m == 1 {
@@ -501,10 +497,7 @@ fn local_segments<V: Real>(
         // small angles)
         let (s1, c1) = sin_cos(theta[i][0]);
         let (s2, c2) = sin_cos(theta[i][1]);
-        let s = local_segment(segments[i].link_length, n, [s1, c1, s2, c2]);
-        for (o, v) in out.iter_mut().zip(s.values()) {
-            o[0] = v;
-        }
+        out.store(local_segment(segments[i].link_length, n, [s1, c1, s2, c2]).values());
         return 1;
     }
     // lanes j < m hold segments i + j, the others repeat segment i
@@ -512,10 +505,7 @@ fn local_segments<V: Real>(
     let (s1, c1) = t1.sin_cos();
     let (s2, c2) = t2.sin_cos();
     let l = V::from_fn(|j| segments[i + if j < m { j } else { 0 }].link_length);
-    let s = local_segment(l, n, [s1, c1, s2, c2]);
-    for (o, v) in out.iter_mut().zip(s.values()) {
-        v.store(o);
-    }
+    out.store(local_segment(l, n, [s1, c1, s2, c2]).values());
     m
 }
 
@@ -581,9 +571,6 @@ impl<T: Copy> LocalSegment<T> {
         }
     }
 }
-
-/// [`LocalSegment`]s of the segments of one SIMD pass, value by value.
-type LocalLanes = [[f64; MAX_LANES]; LOCAL_VALUES];
 
 /// [`LocalSegment`] of a segment of `n` joints of link length `l` from its
 /// active sines and cosines `[s1, c1, s2, c2]`.

@@ -3,7 +3,7 @@
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
-use crate::lanes::{simd_kernel, strided, Real, Vec3, MAX_LANES};
+use crate::lanes::{simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
 use crate::model::{equal_run, Arm};
 use nalgebra::{Matrix3, Vector3};
 
@@ -176,59 +176,39 @@ fn segment_transform_sc(l: f64, sb: f64, cb: f64, s: &BendSums) -> Frame {
     }
 }
 
-/// What up to [`MAX_LANES`] segments contribute to eqs. 6-12, entry `j` for
-/// the j-th: `sin beta`, `cos beta` and the sums of its bends (one array
-/// per term, so that the lanes of a SIMD pass are stored as they are).
-#[derive(Clone, Copy)]
-struct SegmentTerms {
-    sb: [f64; MAX_LANES],
-    cb: [f64; MAX_LANES],
-    sums: BendSums<[f64; MAX_LANES]>,
+/// The number of terms a segment contributes to eqs. 6-12 ([`terms`]).
+const TERMS: usize = 8;
+
+/// What a segment contributes to eqs. 6-12: `sin beta`, `cos beta` and the
+/// sums of its bends, as the values of a [`PassLanes`].
+#[inline(always)]
+fn terms<T: Copy>(sb: T, cb: T, s: &BendSums<T>) -> [T; TERMS] {
+    [
+        sb,
+        cb,
+        s.sin_sum,
+        s.cos_sum,
+        s.j_cos_sum,
+        s.j_sin_sum,
+        s.sin_n,
+        s.cos_n,
+    ]
 }
 
-impl SegmentTerms {
-    const ZERO: SegmentTerms = SegmentTerms {
-        sb: [0.0; MAX_LANES],
-        cb: [0.0; MAX_LANES],
-        sums: BendSums {
-            sin_sum: [0.0; MAX_LANES],
-            cos_sum: [0.0; MAX_LANES],
-            j_cos_sum: [0.0; MAX_LANES],
-            j_sin_sum: [0.0; MAX_LANES],
-            sin_n: [0.0; MAX_LANES],
-            cos_n: [0.0; MAX_LANES],
-        },
+/// [`terms`] back to `(sin beta, cos beta, sums)`.
+#[inline(always)]
+fn of_terms(
+    [sb, cb, sin_sum, cos_sum, j_cos_sum, j_sin_sum, sin_n, cos_n]: [f64; TERMS],
+) -> (f64, f64, BendSums) {
+    let sums = BendSums {
+        sin_sum,
+        cos_sum,
+        j_cos_sum,
+        j_sin_sum,
+        sin_n,
+        cos_n,
     };
-
-    /// Stores `sin beta`, `cos beta` and the sums of `V::LANES` segments
-    /// (one segment for `f64`) in the first entries.
-    #[inline(always)]
-    fn store<V: Real>(&mut self, sb: V, cb: V, s: &BendSums<V>) {
-        sb.store(&mut self.sb);
-        cb.store(&mut self.cb);
-        let t = &mut self.sums;
-        s.sin_sum.store(&mut t.sin_sum);
-        s.cos_sum.store(&mut t.cos_sum);
-        s.j_cos_sum.store(&mut t.j_cos_sum);
-        s.j_sin_sum.store(&mut t.j_sin_sum);
-        s.sin_n.store(&mut t.sin_n);
-        s.cos_n.store(&mut t.cos_n);
-    }
-
-    /// Entry `j`: `sin beta`, `cos beta` and the sums.
-    #[inline(always)]
-    fn get(&self, j: usize) -> (f64, f64, BendSums) {
-        let t = &self.sums;
-        let sums = BendSums {
-            sin_sum: t.sin_sum[j],
-            cos_sum: t.cos_sum[j],
-            j_cos_sum: t.j_cos_sum[j],
-            j_sin_sum: t.j_sin_sum[j],
-            sin_n: t.sin_n[j],
-            cos_n: t.cos_n[j],
-        };
-        (self.sb[j], self.cb[j], sums)
-    }
+    (sb, cb, sums)
 }
 
 /// A frame as three rotation columns and a translation ([`Vec3`]s): one
@@ -347,7 +327,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::fk`] without the input checks (`q.len() == 2N` is still required).
         #[inline]
-        pub fn fk_unchecked(&self, q: &[f64]) -> Frame = fk_terms, wide;
+        pub fn fk_unchecked(&self, q: &[f64]) -> Frame = fk_terms;
     }
 
     /// Eq. 6 from the terms of [`Arm::segment_terms`].
@@ -355,12 +335,12 @@ impl Arm {
     fn fk_terms<V: Real>(&self, q: &[f64]) -> Frame {
         let mut f = Pose::<V::Packed3>::splat(self.base());
         let segs = self.segments();
-        let mut t = SegmentTerms::ZERO;
+        let mut t = PassLanes::<TERMS>::ZERO;
         let mut i = 0;
         while i < segs.len() {
             let m = self.segment_terms::<false, V>(q, i, &mut t);
             for (j, seg) in segs[i..i + m].iter().enumerate() {
-                let (sb, cb, s) = t.get(j);
+                let (sb, cb, s) = of_terms(t.lane(j));
                 apply_segment(&mut f, seg.link_length, sb, cb, &s);
             }
             i += m;
@@ -376,7 +356,7 @@ impl Arm {
         &self,
         q: &[f64],
         i: usize,
-        out: &mut SegmentTerms,
+        out: &mut PassLanes<TERMS>,
     ) -> usize {
         let segs = self.segments();
         let (n, m) = (segs[i].subsegments, equal_run(segs, i, V::LANES));
@@ -384,13 +364,13 @@ impl Arm {
             // one segment: the scalar kernels (which skip the reduction of
             // small angles)
             let (sb, cb) = sin_cos(q[2 * i]);
-            out.store(sb, cb, &sums::<f64, DERIV>(n, q[2 * i + 1]));
+            out.store(terms(sb, cb, &sums::<f64, DERIV>(n, q[2 * i + 1])));
             return 1;
         }
         // lanes j < m hold segments i + j, the others repeat segment i
         let (beta, alpha) = V::from_pairs(&q[2 * i..2 * (i + m)]);
         let (sb, cb) = beta.sin_cos();
-        out.store(sb, cb, &sums::<V, DERIV>(n, alpha));
+        out.store(terms(sb, cb, &sums::<V, DERIV>(n, alpha)));
         m
     }
 
@@ -448,7 +428,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::fk_many`] without the checks (`q.len() == out.len() * 2N` is
         /// still required: configurations beyond it are left out).
-        pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) = fk_many_lanes, wide;
+        pub fn fk_many_unchecked(&self, q: &[f64], out: &mut [Frame]) = fk_many_lanes;
     }
 
     /// [`Arm::fk_many_unchecked`] `V::LANES` configurations at a time, the
@@ -508,7 +488,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::fk_unchecked`] and [`Arm::jacobian_into`] in the one pass they
         /// share (eqs. 6-12): returns the end frame and writes the 2N columns.
-        pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame = fk_jacobian_terms, wide;
+        pub fn fk_jacobian_into(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame = fk_jacobian_terms;
     }
 
     /// Eqs. 6-12 from the terms of [`Arm::segment_terms`].
@@ -516,13 +496,13 @@ impl Arm {
     fn fk_jacobian_terms<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::<V::Packed3>::splat(self.base());
         let segs = self.segments();
-        let mut t = SegmentTerms::ZERO;
+        let mut t = PassLanes::<TERMS>::ZERO;
         let mut i0 = 0;
         while i0 < segs.len() {
             let m = self.segment_terms::<true, V>(q, i0, &mut t);
             for j in 0..m {
                 let (l, n) = (segs[i0 + j].link_length, segs[i0 + j].subsegments as f64);
-                let (sb, cb, s) = t.get(j);
+                let (sb, cb, s) = of_terms(t.lane(j));
                 let i = i0 + j;
                 [cols[2 * i], cols[2 * i + 1]] = jacobian_segment(&mut f, l, n, sb, cb, &s);
             }
@@ -546,7 +526,7 @@ impl Arm {
     simd_kernel! {
         /// [`Arm::jacobian_many`] without the checks (`q.len() == cols.len()`
         /// is still required: configurations beyond it are left out).
-        pub fn jacobian_many_unchecked(&self, q: &[f64], cols: &mut [[f64; 6]]) = jacobian_many_lanes, wide;
+        pub fn jacobian_many_unchecked(&self, q: &[f64], cols: &mut [[f64; 6]]) = jacobian_many_lanes;
     }
 
     /// [`Arm::jacobian_many_unchecked`] `V::LANES` configurations at a time,
@@ -572,16 +552,6 @@ impl Arm {
             self.fk_jacobian_into(qi, c);
         }
     }
-}
-
-/// `a x b`.
-#[inline(always)]
-pub(crate) fn cross<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// The two columns of segment i (eqs. 7-12) without their `w x p_E` term,
@@ -649,7 +619,7 @@ pub(crate) fn add_lane_end_moments<V: Real>(cols: &mut [[f64; 6]], dof: usize, p
 #[inline(always)]
 pub(crate) fn add_end_moments(cols: &mut [[f64; 6]], pe: [f64; 3]) {
     for col in cols.iter_mut() {
-        let v = cross([col[3], col[4], col[5]], pe);
+        let v = [col[3], col[4], col[5]].cross(pe);
         col[0] += v[0];
         col[1] += v[1];
         col[2] += v[2];

@@ -157,6 +157,30 @@ impl<T: Real> Vec3 for [T; 3] {
     }
 }
 
+/// The `K` values of a SIMD pass over the segments of one arm, stored value
+/// by value as the lanes come, for the serial part that follows to read
+/// segment (lane) by segment.
+#[derive(Clone, Copy)]
+pub(crate) struct PassLanes<const K: usize>([[f64; MAX_LANES]; K]);
+
+impl<const K: usize> PassLanes<K> {
+    pub(crate) const ZERO: Self = PassLanes([[0.0; MAX_LANES]; K]);
+
+    /// Stores the lanes of the `K` values `v` (one segment for `f64`).
+    #[inline(always)]
+    pub(crate) fn store<V: Real>(&mut self, v: [V; K]) {
+        for (o, x) in self.0.iter_mut().zip(v) {
+            x.store(o);
+        }
+    }
+
+    /// The `K` values of lane `j`.
+    #[inline(always)]
+    pub(crate) fn lane(&self, j: usize) -> [f64; K] {
+        std::array::from_fn(|k| self.0[k][j])
+    }
+}
+
 /// [`Real::from_pairs`] one lane at a time.
 #[inline(always)]
 fn pairs_lane_by_lane<V: Real>(q: &[f64]) -> (V, V) {
@@ -279,29 +303,16 @@ pub(crate) fn simd() -> Simd {
 
 /// `fn name(&self, args) -> R` (`-> R` optional) on [`Arm`](crate::Arm)
 /// running `self.generic::<V>(args)` with the widest lanes `V` this CPU
-/// has: `F64x4` in a function compiled for AVX2, else `f64`; with `wide`,
-/// `F64x8` in one compiled for AVX-512F first. All give the same numbers.
+/// has: `F64x8` in a function compiled for AVX-512F, else `F64x4` in one
+/// compiled for AVX2, else `f64`. All give the same numbers.
 ///
-/// The batches and, since the frame products of one arm run on packed
-/// 3-vectors, the kernels of one arm (the paper's 5 segments in one pass)
-/// are `wide`: both measured faster with eight lanes here.
+/// Eight lanes measured faster here both for the batches and, since the
+/// frame products of one arm run on packed 3-vectors, for the kernels of
+/// one arm (the paper's 5 segments in one pass).
 macro_rules! simd_kernel {
     (
         $(#[$meta:meta])*
         $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)? = $generic:ident;
-    ) => {
-        $crate::lanes::simd_kernel!(@ false $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? = $generic);
-    };
-    (
-        $(#[$meta:meta])*
-        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)? = $generic:ident, wide;
-    ) => {
-        $crate::lanes::simd_kernel!(@ true $(#[$meta])* $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? = $generic);
-    };
-    (
-        @ $wide:literal
-        $(#[$meta:meta])*
-        $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)*) $(-> $ret:ty)? = $generic:ident
     ) => {
         $(#[$meta])*
         #[allow(unsafe_code)]
@@ -318,11 +329,9 @@ macro_rules! simd_kernel {
                 }
                 match $crate::lanes::simd() {
                     // SAFETY: the CPU has AVX-512F (detected)
-                    $crate::lanes::Simd::Avx512 if $wide => return unsafe { avx512(self $(, $arg)*) },
-                    // SAFETY: the CPU has AVX2 (detected; AVX-512F CPUs have it)
-                    $crate::lanes::Simd::Avx512 | $crate::lanes::Simd::Avx2 => {
-                        return unsafe { avx2(self $(, $arg)*) }
-                    }
+                    $crate::lanes::Simd::Avx512 => return unsafe { avx512(self $(, $arg)*) },
+                    // SAFETY: the CPU has AVX2 (detected)
+                    $crate::lanes::Simd::Avx2 => return unsafe { avx2(self $(, $arg)*) },
                     $crate::lanes::Simd::None => {}
                 }
             }

@@ -42,7 +42,7 @@ fn active_angles_sc(sb: f64, cb: f64, sa: f64, ca: f64) -> [f64; 2] {
 /// root of the sum of squares, which neither overflows nor loses accuracy
 /// unless both are below 1e-150, where `f64::hypot` takes over.
 #[inline(always)]
-fn hypot1(a: f64, b: f64) -> f64 {
+pub(crate) fn hypot1(a: f64, b: f64) -> f64 {
     let s = a * a + b * b;
     if s > 1e-300 {
         s.sqrt()

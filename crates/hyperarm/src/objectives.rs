@@ -263,7 +263,8 @@ impl Manipulability {
     /// singularity (`w = 0`, e.g. the straight arm).
     ///
     /// The value alone comes from the real arm's joint Jacobian of
-    /// [`Arm::fk_joint_jacobian_into`] (one pass, a sixth of the cost); with
+    /// [`Arm::fk_joint_jacobian_into`] (one pass, about a third of the
+    /// instructions); with
     /// the gradient, from the axes of the full chain the gradient needs. The
     /// two agree to rounding.
     pub fn evaluate(&mut self, arm: &Arm, theta: &[[f64; 2]], grad: Option<&mut [f64]>) -> f64 {
