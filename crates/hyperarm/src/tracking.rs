@@ -809,50 +809,78 @@ fn gram_lanes<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f
 /// on the chain of dependent operations.
 #[inline(always)]
 fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
-    // ld[i][k] = L_ik D_k, l[i][k] = L_ik (k < i), inv[j] = 1 / D_j
+    // ld[i][k] = L_ik D_k, l[i][k] = L_ik (k < i), inv[j] = 1 / D_j; every
+    // loop has a constant trip count (the ones below the triangle skipped
+    // by their condition) and no early exit, so that it unrolls to
+    // straight-line code
     let mut ld = [[0.0; M]; M];
     let mut l = [[0.0; M]; M];
     let mut inv = [0.0; M];
+    let mut positive = true;
     for j in 0..M {
-        for i in j..M {
-            let mut v = if i == j { a[j][j] + d2 } else { a[i][j] };
-            for (x, y) in ld[i][..j].iter().zip(&l[j][..j]) {
-                v -= x * y;
+        for i in 0..M {
+            if i >= j {
+                let mut v = if i == j { a[j][j] + d2 } else { a[i][j] };
+                for k in 0..M {
+                    if k < j {
+                        v -= ld[i][k] * l[j][k];
+                    }
+                }
+                ld[i][j] = v;
             }
-            ld[i][j] = v;
         }
         let dj = ld[j][j];
-        if !(dj > 0.0 && dj.is_finite()) {
-            return None;
-        }
+        positive &= dj > 0.0 && dj < f64::INFINITY;
         inv[j] = 1.0 / dj;
-        for i in j + 1..M {
-            l[i][j] = ld[i][j] * inv[j];
+        for i in 0..M {
+            if i > j {
+                l[i][j] = ld[i][j] * inv[j];
+            }
         }
+    }
+    if !positive {
+        return None;
     }
     // L z = e, D w = z, L^T y = w
     let mut y = [0.0; M];
     for i in 0..M {
         let mut v = e[i];
-        for k in 0..i {
-            v -= l[i][k] * y[k];
+        for k in 0..M {
+            if k < i {
+                v -= l[i][k] * y[k];
+            }
         }
         y[i] = v;
     }
     for i in (0..M).rev() {
         let mut v = y[i] * inv[i];
-        for k in i + 1..M {
-            v -= l[k][i] * y[k];
+        for k in 0..M {
+            if k > i {
+                v -= l[k][i] * y[k];
+            }
         }
         y[i] = v;
     }
     Some(y)
 }
 
-/// `solve_gram5` / `solve_gram6`: the rates from `A`, the task columns, the
-/// free mask, the task velocity and the solver.
-type GramSolve<const M: usize> =
-    fn(&[[f64; M]; M], &[[f64; 6]], &[bool], &[f64; 6], &RateSolver, &mut [f64]);
+/// `solve_gram5` / `solve_gram6`: `y` of `(A + damping) y = e` from `A`, the
+/// task velocity and the solver.
+type GramSolve<const M: usize> = fn(&[[f64; M]; M], &[f64; 6], &RateSolver) -> [f64; M];
+
+/// The rate `t . y` of a free task column `t` from the solve's `y`.
+#[inline(always)]
+fn rate_of<const M: usize>(t: &[f64; 6], y: &[f64; M]) -> f64 {
+    (0..M).map(|i| t[i] * y[i]).sum()
+}
+
+/// The rates `rate_k = tcol_k . y` of the free columns (0 for fixed ones).
+#[inline(always)]
+fn rates_of<const M: usize>(y: &[f64; M], tcols: &[[f64; 6]], free: &[bool], rate: &mut [f64]) {
+    for ((r, t), f) in rate.iter_mut().zip(tcols).zip(free) {
+        *r = if *f { rate_of(t, y) } else { 0.0 };
+    }
+}
 
 /// The task columns projected into the null space of orthonormal rows `basis`
 /// (each of `tcols.len()` entries): `J P = J - sum_u (J u) u^T`, into `pcols`.
@@ -886,8 +914,8 @@ fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
 
 /// Solves `(A + damping) y = e` for the task Jacobian columns `tcols` (first
 /// `$m` entries used, columns with `free[k] == false` left out) and writes the
-/// rates `rate_k = tcol_k . y` (0 for fixed columns). `$gname` takes `A`
-/// ([`gram`] of the free columns) from the caller.
+/// rates `rate_k = tcol_k . y` (0 for fixed columns). `$gname` gives `y` from
+/// `A` ([`gram`] of the free columns).
 macro_rules! solve_rates {
     ($name:ident, $gname:ident, $mat:ty, $vec:ty, $m:expr) => {
         fn $name(
@@ -897,17 +925,12 @@ macro_rules! solve_rates {
             solver: &RateSolver,
             rate: &mut [f64],
         ) {
-            $gname(&gram::<$m>(tcols, free), tcols, free, e, solver, rate)
+            let y = $gname(&gram::<$m>(tcols, free), e, solver);
+            rates_of(&y, tcols, free, rate);
         }
 
-        fn $gname(
-            g: &[[f64; $m]; $m],
-            tcols: &[[f64; 6]],
-            free: &[bool],
-            e: &[f64; 6],
-            solver: &RateSolver,
-            rate: &mut [f64],
-        ) {
+        #[inline(always)]
+        fn $gname(g: &[[f64; $m]; $m], e: &[f64; 6], solver: &RateSolver) -> [f64; $m] {
             // A as a matrix only for the eigen-decomposition (the pseudo-inverse,
             // adaptive damping, or a factorization that failed)
             let a = || <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
@@ -944,23 +967,17 @@ macro_rules! solve_rates {
             let y = match *solver {
                 RateSolver::PseudoInverse => eig_solve(a(), None),
                 RateSolver::DampedLeastSquares { damping } => {
-                    match ldl_solve::<$m>(g, damping * damping, e) {
-                        Some(y) => <$vec>::from_fn(|r, _| y[r]),
-                        None => eig_solve(a(), None),
+                    if let Some(y) = ldl_solve::<$m>(g, damping * damping, e) {
+                        return y;
                     }
+                    eig_solve(a(), None)
                 }
                 RateSolver::AdaptiveDamping {
                     max_damping,
                     threshold,
                 } => eig_solve(a(), Some((max_damping, threshold))),
             };
-            for ((r, t), f) in rate.iter_mut().zip(tcols).zip(free) {
-                *r = if *f {
-                    (0..$m).map(|i| t[i] * y[i]).sum()
-                } else {
-                    0.0
-                };
-            }
+            std::array::from_fn(|i| y[i])
         }
     };
 }
@@ -982,6 +999,10 @@ pub struct Tracker<'a> {
     q: Vec<f64>,
     rate: Vec<f64>,
     free: Vec<bool>,
+    /// The free mask the last [`Tracker::solve_saturating`] ended with.
+    guess_free: Vec<bool>,
+    /// The coordinates at a limit in this step (capacity 2N).
+    at_limit: Vec<usize>,
     /// Equivalent coordinates with exact limits: `d theta / d q` (2N x 2N, row
     /// major), orthonormal rows spanning the gradients of the saturated real
     /// angles, projected task columns, and scratch for the differences.
@@ -1062,6 +1083,8 @@ impl<'a> Tracker<'a> {
             q: vec![0.0; dof],
             rate: vec![0.0; dof],
             free: vec![true; dof],
+            guess_free: vec![true; dof],
+            at_limit: Vec::with_capacity(dof),
             dtheta: vec![0.0; dof * dof],
             basis: vec![0.0; dof * dof],
             pcols: vec![[0.0; 6]; dof],
@@ -1254,6 +1277,25 @@ impl<'a> Tracker<'a> {
             self.update_redundant(x, target, phase);
             return;
         }
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2")]
+            fn avx2(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
+                t.update_paper(x, target, phase)
+            }
+            if simd() != Simd::None {
+                // SAFETY: the CPU has AVX2 (detected; AVX-512F CPUs have it)
+                #[allow(unsafe_code)]
+                return unsafe { avx2(self, x, target, phase) };
+            }
+        }
+        self.update_paper(x, target, phase)
+    }
+
+    /// [`Tracker::update`] without secondary objectives or obstacles: the
+    /// paper's loop.
+    #[inline(always)]
+    fn update_paper(&mut self, x: &mut [f64], target: &Node, phase: &Phase) {
         let e = self.task_rows(target, phase);
         self.free.fill(true);
         self.update_plain(x, e, phase);
@@ -1262,6 +1304,7 @@ impl<'a> Tracker<'a> {
     /// The task columns and the desired task velocity `K_p [dp; dO]` (eqs.
     /// 13-16), in the task's rows, from the frame, Jacobian and direction
     /// deviation of the last [`Tracker::evaluate`].
+    #[inline(always)]
     fn task_rows(&mut self, target: &Node, phase: &Phase) -> [f64; 6] {
         let a_e = self.frame.z_axis();
         let dp = (target.position - self.frame.translation) * phase.gains.position;
@@ -1286,6 +1329,7 @@ impl<'a> Tracker<'a> {
 
     /// The rest of [`Tracker::update`] without secondary objectives or
     /// obstacles: the paper's loop.
+    #[inline(always)]
     fn update_plain(&mut self, x: &mut [f64], e: [f64; 6], phase: &Phase) {
         match self.options.task {
             Task::Pointing => self.solve_saturating::<5>(x, &e, phase, solve_gram5),
@@ -1303,6 +1347,15 @@ impl<'a> Tracker<'a> {
     /// The rates of [`Tracker::update_plain`]: solved with every column, then,
     /// while a coordinate at its limit is driven further out, re-solved
     /// without it (its column's share taken out of `A`, not `A` rebuilt).
+    /// Only the rates of the coordinates at a limit are needed before the
+    /// last pass.
+    ///
+    /// The first pass most often fixes the very columns the last step ended
+    /// with fixed. Their re-solve is therefore made beside the first solve,
+    /// before that one's rates are known (two independent chains of
+    /// operations, which the CPU runs together), and used when the first
+    /// pass fixes exactly them: the same numbers as without the guess.
+    #[inline(always)]
     fn solve_saturating<const M: usize>(
         &mut self,
         x: &[f64],
@@ -1311,43 +1364,71 @@ impl<'a> Tracker<'a> {
         solve: GramSolve<M>,
     ) {
         let mut a = gram::<M>(&self.tcols, &self.free);
-        let passes = if self.saturable {
-            self.free.len() + 1
-        } else {
-            1
-        };
-        for _ in 0..passes {
-            solve(
-                &a,
-                &self.tcols,
-                &self.free,
-                e,
-                &phase.solver,
-                &mut self.rate,
-            );
-            if !self.saturable {
-                break;
-            }
-            let mut changed = false;
+        let mut y = solve(&a, e, &phase.solver);
+        if self.saturable {
+            self.at_limit.clear();
             let bounds = self.lower.iter().zip(&self.upper);
-            for ((((f, &r), &xk), (&lo, &hi)), t) in self
-                .free
-                .iter_mut()
-                .zip(&self.rate)
-                .zip(x.iter())
-                .zip(bounds)
-                .zip(&self.tcols)
-            {
-                if *f && ((xk >= hi && r > 0.0) || (xk <= lo && r < 0.0)) {
-                    *f = false;
-                    gram_remove(&mut a, t);
+            for (k, (&xk, (&lo, &hi))) in x.iter().zip(bounds).enumerate() {
+                if xk >= hi || xk <= lo {
+                    self.at_limit.push(k);
+                }
+            }
+            // the guess only if its fixed columns are at a limit still
+            let guessed = self.guess_free.contains(&false)
+                && (self.guess_free.iter().zip(x.iter()).enumerate())
+                    .all(|(k, (&f, &xk))| f || xk >= self.upper[k] || xk <= self.lower[k]);
+            let y_guess = if guessed {
+                // the columns in the order the first pass takes them out
+                let mut a_guess = a;
+                for (t, _) in self
+                    .tcols
+                    .iter()
+                    .zip(&self.guess_free)
+                    .filter(|(_, f)| !**f)
+                {
+                    gram_remove(&mut a_guess, t);
+                }
+                solve(&a_guess, e, &phase.solver)
+            } else {
+                y
+            };
+            // at most one pass per coordinate, each checked
+            let mut pass = 1;
+            while self.fix_saturated(x, &y, &mut a) && pass <= self.free.len() {
+                y = if pass == 1 && guessed && self.free == self.guess_free {
+                    y_guess
+                } else {
+                    solve(&a, e, &phase.solver)
+                };
+                pass += 1;
+            }
+            self.guess_free.copy_from_slice(&self.free);
+        }
+        rates_of(&y, &self.tcols, &self.free, &mut self.rate);
+    }
+
+    /// One pass of [`Tracker::solve_saturating`]: fixes the free coordinates
+    /// at a limit that the rates of the solve's `y` drive further out, taking
+    /// their columns out of `a`; whether there were any.
+    #[inline(always)]
+    fn fix_saturated<const M: usize>(
+        &mut self,
+        x: &[f64],
+        y: &[f64; M],
+        a: &mut [[f64; M]; M],
+    ) -> bool {
+        let mut changed = false;
+        for &k in &self.at_limit {
+            if self.free[k] {
+                let r = rate_of(&self.tcols[k], y);
+                if (x[k] >= self.upper[k] && r > 0.0) || (x[k] <= self.lower[k] && r < 0.0) {
+                    self.free[k] = false;
+                    gram_remove(a, &self.tcols[k]);
                     changed = true;
                 }
             }
-            if !changed {
-                break;
-            }
         }
+        changed
     }
 
     /// Equivalent coordinates with exact limits: the real active angles are
@@ -2712,6 +2793,136 @@ mod tests {
         assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
         a[3][3] = f64::NAN;
         assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
+        a[3][3] = f64::INFINITY;
+        assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
+    }
+
+    /// The rates of the paper's loop the long way: every rate computed in
+    /// every pass, every coordinate checked, no guess.
+    fn reference_rates(t: &mut Tracker<'_>, x: &[f64], node: &Node) -> Vec<f64> {
+        t.evaluate(x, node);
+        let phase = t.tracking_phase();
+        let e = t.task_rows(node, &phase);
+        match t.options.task {
+            Task::Pointing => reference_passes::<5>(t, x, &e, &phase, solve_gram5),
+            Task::Full => reference_passes::<6>(t, x, &e, &phase, solve_gram6),
+        }
+    }
+
+    fn reference_passes<const M: usize>(
+        t: &Tracker<'_>,
+        x: &[f64],
+        e: &[f64; 6],
+        phase: &Phase,
+        solve: GramSolve<M>,
+    ) -> Vec<f64> {
+        let dof = x.len();
+        let mut free = vec![true; dof];
+        let mut rate = vec![0.0; dof];
+        let mut a = gram::<M>(&t.tcols, &free);
+        for _ in 0..=dof {
+            rates_of(&solve(&a, e, &phase.solver), &t.tcols, &free, &mut rate);
+            let mut changed = false;
+            for k in 0..dof {
+                let out =
+                    (x[k] >= t.upper[k] && rate[k] > 0.0) || (x[k] <= t.lower[k] && rate[k] < 0.0);
+                if free[k] && out {
+                    free[k] = false;
+                    gram_remove(&mut a, &t.tcols[k]);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        rate
+    }
+
+    /// One step of `t` from `x` towards `node` against [`reference_rates`]
+    /// bit for bit, and the same step from other guesses of the fixed set (none; every
+    /// coordinate at a limit fixed; `t`'s own with its first fixed coordinate
+    /// free): the same numbers bit for bit. Leaves `t` and `x` stepped.
+    fn check_saturating_step(t: &mut Tracker<'_>, x: &mut [f64], node: &Node, what: &str) {
+        let dof = x.len();
+        let reference = reference_rates(&mut t.clone(), x, node);
+        let own = t.guess_free.clone();
+        let all: Vec<bool> = (0..dof)
+            .map(|k| x[k] < t.upper[k] && x[k] > t.lower[k])
+            .collect();
+        let mut fewer = own.clone();
+        if let Some(k) = fewer.iter().position(|f| !f) {
+            fewer[k] = true;
+        }
+        let bits = |v: &[f64]| v.iter().map(|r| r.to_bits()).collect::<Vec<_>>();
+        let mut steps = Vec::new();
+        for g in [vec![true; dof], all, fewer] {
+            let mut tg = t.clone();
+            tg.guess_free = g;
+            let mut xg = x.to_vec();
+            tg.step(&mut xg, node).expect("valid state");
+            steps.push((bits(&xg), bits(&tg.rate)));
+        }
+        t.step(x, node).expect("valid state");
+        for s in &steps {
+            assert!(
+                *s == (bits(x), bits(&t.rate)),
+                "{what}: another guess, other numbers"
+            );
+        }
+        assert_eq!(
+            bits(&t.rate),
+            bits(&reference),
+            "{what}: not the long way's rates"
+        );
+    }
+
+    #[test]
+    fn the_saturating_solve_is_the_long_way_whatever_the_guess() {
+        let arm = Arm::paper();
+        let nodes = crate::paper_arc();
+        for task in [Task::Pointing, Task::Full] {
+            let options = TrackOptions {
+                task,
+                ..TrackOptions::default()
+            };
+            let mut t = Tracker::new(&arm, options).expect("valid options");
+            let mut x = t.initial_state();
+            t.approach(&mut x, &nodes[0]).expect("valid state");
+            let (mut saturated, mut guessed) = (0, 0);
+            for i in 0..1500 {
+                let node = &nodes[(i / 100) % nodes.len()];
+                let own = t.guess_free.clone();
+                check_saturating_step(&mut t, &mut x, node, &format!("{task:?}, step {i}"));
+                if t.free.contains(&false) {
+                    saturated += 1;
+                }
+                if own.contains(&false) && own == t.free {
+                    guessed += 1;
+                }
+            }
+            // the loop does saturate, and the guess is mostly right
+            assert!(
+                saturated > 500 && guessed > 400,
+                "{task:?}: {saturated} {guessed}"
+            );
+            // states with many coordinates at a limit, some driven inwards
+            let mut next = crate::lanes::test_numbers(0x0005_eed0_fa11);
+            for trial in 0..300 {
+                for (xk, (&lo, &hi)) in x.iter_mut().zip(t.lower.iter().zip(&t.upper)) {
+                    let u = next();
+                    *xk = if u < -0.3 {
+                        lo
+                    } else if u > 0.3 {
+                        hi
+                    } else {
+                        0.5 * (lo + hi) + u * (hi - lo)
+                    };
+                }
+                let node = &nodes[(trial * 7) % nodes.len()];
+                check_saturating_step(&mut t, &mut x, node, &format!("{task:?}, trial {trial}"));
+            }
+        }
     }
 
     fn check<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) {
