@@ -75,7 +75,7 @@
 use crate::error::{check_finite, short, Error, Result};
 use crate::frame::{atan2, wrap_angle, Frame};
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{simd, F64x4, Simd};
+use crate::lanes::{simd, F64x4, F64x8, Simd};
 use crate::lanes::{strided, Real, MAX_LANES};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
@@ -751,21 +751,29 @@ impl TrackResult {
 }
 
 /// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
-/// (first `M` entries of each): the columns of `A` four rows at a time in
-/// AVX2 lanes where the CPU has them, the same numbers as one entry at a
-/// time (every entry is the same sum in the same order).
+/// (first `M` entries of each): the columns of `A` eight rows at a time in
+/// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; the same
+/// numbers as one entry at a time (every entry is the same sum in the same
+/// order).
 #[inline(always)]
 #[allow(unsafe_code)]
 fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
     #[cfg(target_arch = "x86_64")]
     {
+        #[target_feature(enable = "avx512f")]
+        fn avx512<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
+            gram_lanes::<F64x8, M>(tcols, free)
+        }
         #[target_feature(enable = "avx2")]
         fn avx2<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
             gram_lanes::<F64x4, M>(tcols, free)
         }
-        if simd() != Simd::None {
-            // SAFETY: the CPU has AVX2 (detected; AVX-512F CPUs have it)
-            return unsafe { avx2::<M>(tcols, free) };
+        match simd() {
+            // SAFETY: the CPU has AVX-512F (detected)
+            Simd::Avx512 => return unsafe { avx512::<M>(tcols, free) },
+            // SAFETY: the CPU has AVX2 (detected)
+            Simd::Avx2 => return unsafe { avx2::<M>(tcols, free) },
+            Simd::None => {}
         }
     }
     gram_lanes::<f64, M>(tcols, free)
@@ -1277,16 +1285,25 @@ impl<'a> Tracker<'a> {
             self.update_redundant(x, target, phase);
             return;
         }
+        // the paper's loop compiled for the widest instructions the CPU has
+        // (the same operations: Rust fuses no multiply-add by itself)
         #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
         {
+            #[target_feature(enable = "avx512f")]
+            fn avx512(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
+                t.update_paper(x, target, phase)
+            }
             #[target_feature(enable = "avx2")]
             fn avx2(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
                 t.update_paper(x, target, phase)
             }
-            if simd() != Simd::None {
-                // SAFETY: the CPU has AVX2 (detected; AVX-512F CPUs have it)
-                #[allow(unsafe_code)]
-                return unsafe { avx2(self, x, target, phase) };
+            match simd() {
+                // SAFETY: the CPU has AVX-512F (detected)
+                Simd::Avx512 => return unsafe { avx512(self, x, target, phase) },
+                // SAFETY: the CPU has AVX2 (detected)
+                Simd::Avx2 => return unsafe { avx2(self, x, target, phase) },
+                Simd::None => {}
             }
         }
         self.update_paper(x, target, phase)
