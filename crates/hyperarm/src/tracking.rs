@@ -1007,8 +1007,6 @@ pub struct Tracker<'a> {
     q: Vec<f64>,
     rate: Vec<f64>,
     free: Vec<bool>,
-    /// The free mask the last [`Tracker::solve_saturating`] ended with.
-    guess_free: Vec<bool>,
     /// The coordinates at a limit in this step (capacity 2N).
     at_limit: Vec<usize>,
     /// Equivalent coordinates with exact limits: `d theta / d q` (2N x 2N, row
@@ -1091,7 +1089,6 @@ impl<'a> Tracker<'a> {
             q: vec![0.0; dof],
             rate: vec![0.0; dof],
             free: vec![true; dof],
-            guess_free: vec![true; dof],
             at_limit: Vec::with_capacity(dof),
             dtheta: vec![0.0; dof * dof],
             basis: vec![0.0; dof * dof],
@@ -1364,14 +1361,8 @@ impl<'a> Tracker<'a> {
     /// The rates of [`Tracker::update_plain`]: solved with every column, then,
     /// while a coordinate at its limit is driven further out, re-solved
     /// without it (its column's share taken out of `A`, not `A` rebuilt).
-    /// Only the rates of the coordinates at a limit are needed before the
-    /// last pass.
-    ///
-    /// The first pass most often fixes the very columns the last step ended
-    /// with fixed. Their re-solve is therefore made beside the first solve,
-    /// before that one's rates are known (two independent chains of
-    /// operations, which the CPU runs together), and used when the first
-    /// pass fixes exactly them: the same numbers as without the guess.
+    /// Before the last pass only the rates of the coordinates at a limit are
+    /// needed, and only they are computed.
     #[inline(always)]
     fn solve_saturating<const M: usize>(
         &mut self,
@@ -1390,36 +1381,12 @@ impl<'a> Tracker<'a> {
                     self.at_limit.push(k);
                 }
             }
-            // the guess only if its fixed columns are at a limit still
-            let guessed = self.guess_free.contains(&false)
-                && (self.guess_free.iter().zip(x.iter()).enumerate())
-                    .all(|(k, (&f, &xk))| f || xk >= self.upper[k] || xk <= self.lower[k]);
-            let y_guess = if guessed {
-                // the columns in the order the first pass takes them out
-                let mut a_guess = a;
-                for (t, _) in self
-                    .tcols
-                    .iter()
-                    .zip(&self.guess_free)
-                    .filter(|(_, f)| !**f)
-                {
-                    gram_remove(&mut a_guess, t);
-                }
-                solve(&a_guess, e, &phase.solver)
-            } else {
-                y
-            };
             // at most one pass per coordinate, each checked
             let mut pass = 1;
             while self.fix_saturated(x, &y, &mut a) && pass <= self.free.len() {
-                y = if pass == 1 && guessed && self.free == self.guess_free {
-                    y_guess
-                } else {
-                    solve(&a, e, &phase.solver)
-                };
+                y = solve(&a, e, &phase.solver);
                 pass += 1;
             }
-            self.guess_free.copy_from_slice(&self.free);
         }
         rates_of(&y, &self.tcols, &self.free, &mut self.rate);
     }
@@ -2856,37 +2823,12 @@ mod tests {
         rate
     }
 
-    /// One step of `t` from `x` towards `node` against [`reference_rates`]
-    /// bit for bit, and the same step from other guesses of the fixed set (none; every
-    /// coordinate at a limit fixed; `t`'s own with its first fixed coordinate
-    /// free): the same numbers bit for bit. Leaves `t` and `x` stepped.
+    /// One step of `t` from `x` towards `node`: its rates are those of
+    /// [`reference_rates`] bit for bit. Leaves `t` and `x` stepped.
     fn check_saturating_step(t: &mut Tracker<'_>, x: &mut [f64], node: &Node, what: &str) {
-        let dof = x.len();
         let reference = reference_rates(&mut t.clone(), x, node);
-        let own = t.guess_free.clone();
-        let all: Vec<bool> = (0..dof)
-            .map(|k| x[k] < t.upper[k] && x[k] > t.lower[k])
-            .collect();
-        let mut fewer = own.clone();
-        if let Some(k) = fewer.iter().position(|f| !f) {
-            fewer[k] = true;
-        }
-        let bits = |v: &[f64]| v.iter().map(|r| r.to_bits()).collect::<Vec<_>>();
-        let mut steps = Vec::new();
-        for g in [vec![true; dof], all, fewer] {
-            let mut tg = t.clone();
-            tg.guess_free = g;
-            let mut xg = x.to_vec();
-            tg.step(&mut xg, node).expect("valid state");
-            steps.push((bits(&xg), bits(&tg.rate)));
-        }
         t.step(x, node).expect("valid state");
-        for s in &steps {
-            assert!(
-                *s == (bits(x), bits(&t.rate)),
-                "{what}: another guess, other numbers"
-            );
-        }
+        let bits = |v: &[f64]| v.iter().map(|r| r.to_bits()).collect::<Vec<_>>();
         assert_eq!(
             bits(&t.rate),
             bits(&reference),
@@ -2895,7 +2837,7 @@ mod tests {
     }
 
     #[test]
-    fn the_saturating_solve_is_the_long_way_whatever_the_guess() {
+    fn the_saturating_solve_is_the_long_way() {
         let arm = Arm::paper();
         let nodes = crate::paper_arc();
         for task in [Task::Pointing, Task::Full] {
@@ -2906,23 +2848,16 @@ mod tests {
             let mut t = Tracker::new(&arm, options).expect("valid options");
             let mut x = t.initial_state();
             t.approach(&mut x, &nodes[0]).expect("valid state");
-            let (mut saturated, mut guessed) = (0, 0);
+            let mut saturated = 0;
             for i in 0..1500 {
                 let node = &nodes[(i / 100) % nodes.len()];
-                let own = t.guess_free.clone();
                 check_saturating_step(&mut t, &mut x, node, &format!("{task:?}, step {i}"));
                 if t.free.contains(&false) {
                     saturated += 1;
                 }
-                if own.contains(&false) && own == t.free {
-                    guessed += 1;
-                }
             }
-            // the loop does saturate, and the guess is mostly right
-            assert!(
-                saturated > 500 && guessed > 400,
-                "{task:?}: {saturated} {guessed}"
-            );
+            // the loop does saturate
+            assert!(saturated > 500, "{task:?}: {saturated}");
             // states with many coordinates at a limit, some driven inwards
             let mut next = crate::lanes::test_numbers(0x0005_eed0_fa11);
             for trial in 0..300 {
