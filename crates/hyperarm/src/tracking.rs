@@ -2782,7 +2782,7 @@ mod tests {
     }
 
     /// The rates of the paper's loop the long way: every rate computed in
-    /// every pass, every coordinate checked, no guess.
+    /// every pass, every coordinate checked.
     fn reference_rates(t: &mut Tracker<'_>, x: &[f64], node: &Node) -> Vec<f64> {
         t.evaluate(x, node);
         let phase = t.tracking_phase();
