@@ -11,7 +11,7 @@ use crate::equivalent::{
     add_end_moments, add_lane_end_moments, lin, lin_sub, store_lane_columns, Pose,
 };
 use crate::error::{check_finite, check_vector, Error, Result};
-use crate::frame::{sin_cos, Frame};
+use crate::frame::{sin_cos, Cols, Frame};
 use crate::lanes::{simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
 use crate::mapping::hypot1;
 use crate::model::{equal_run, Arm, Segment};
@@ -685,55 +685,6 @@ fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) ->
         f.r = [r0, lin(r1, c2, r2, s2), lin_sub(r2, c2, r1, s2)];
     }
     cols
-}
-
-/// A rotation as its three columns, for turning columns in place.
-#[derive(Clone, Copy)]
-struct Cols([Vector3<f64>; 3]);
-
-impl Cols {
-    #[inline(always)]
-    fn of(m: &Matrix3<f64>) -> Self {
-        Cols([
-            m.column(0).into_owned(),
-            m.column(1).into_owned(),
-            m.column(2).into_owned(),
-        ])
-    }
-
-    #[inline(always)]
-    fn matrix(&self) -> Matrix3<f64> {
-        Matrix3::from_columns(&self.0)
-    }
-
-    /// `R <- R R_j(a) R_j(b)` for joint `j` of a segment, its two axes' sines
-    /// and cosines in chain order: y then x for even `j`, x then y for odd.
-    #[inline(always)]
-    fn turn_joint(&mut self, j: usize, a: (f64, f64), b: (f64, f64)) {
-        if j.is_multiple_of(2) {
-            self.turn_y(a.0, a.1);
-            self.turn_x(b.0, b.1);
-        } else {
-            self.turn_x(a.0, a.1);
-            self.turn_y(b.0, b.1);
-        }
-    }
-
-    /// `R <- R Rot(y, angle)` from its sine and cosine.
-    #[inline(always)]
-    fn turn_y(&mut self, s: f64, c: f64) {
-        let (r0, r2) = (self.0[0], self.0[2]);
-        self.0[0] = r0 * c - r2 * s;
-        self.0[2] = r0 * s + r2 * c;
-    }
-
-    /// `R <- R Rot(x, angle)` from its sine and cosine.
-    #[inline(always)]
-    fn turn_x(&mut self, s: f64, c: f64) {
-        let (r1, r2) = (self.0[1], self.0[2]);
-        self.0[1] = r1 * c + r2 * s;
-        self.0[2] = r2 * c - r1 * s;
-    }
 }
 
 #[cfg(test)]

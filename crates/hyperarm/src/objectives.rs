@@ -38,6 +38,7 @@
 //! and suffix sums of `z_j x r_j`, one gradient costs O(axes * 2N).
 
 use crate::error::{Error, Result};
+use crate::frame::Cols;
 use crate::model::Arm;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
@@ -212,31 +213,35 @@ impl Manipulability {
     /// The axes of the full chain at `theta` (not checked); returns the end
     /// position and end axis.
     fn walk(&mut self, arm: &Arm, theta: &[[f64; 2]]) -> (Vector3<f64>, Vector3<f64>) {
-        let mut f = *arm.base();
+        // every axis turns two columns of the running rotation
+        let mut r = Cols::of(&arm.base().rotation);
+        let mut p = arm.base().translation;
         let mut n = 0;
         for (i, (seg, t)) in arm.segments().iter().zip(theta).enumerate() {
             let (s1, c1) = t[0].sin_cos();
             let (s2, c2) = t[1].sin_cos();
-            let ry = crate::frame::rot_y_sc(s1, c1);
-            let rx = crate::frame::rot_x_sc(s2, c2);
             for j in 0..seg.subsegments {
-                let c = f.translation;
+                // (column, active angle, pitch) of the joint's two axes
                 let (first, second) = if j % 2 == 0 {
-                    ((1, 2 * i, ry), (0, 2 * i + 1, rx))
+                    ((1, 2 * i, true), (0, 2 * i + 1, false))
                 } else {
-                    ((0, 2 * i + 1, rx), (1, 2 * i, ry))
+                    ((0, 2 * i + 1, false), (1, 2 * i, true))
                 };
-                for (col, m, r) in [first, second] {
-                    self.z[n] = f.rotation.column(col).into_owned();
-                    self.c[n] = c;
+                for (col, m, pitch) in [first, second] {
+                    self.z[n] = r.0[col];
+                    self.c[n] = p;
                     self.s[n] = m;
                     n += 1;
-                    f.rotation *= r;
+                    if pitch {
+                        r.turn_y(s1, c1);
+                    } else {
+                        r.turn_x(s2, c2);
+                    }
                 }
-                f.translation += f.rotation.column(2) * seg.link_length;
+                p += r.0[2] * seg.link_length;
             }
         }
-        (f.translation, f.rotation.column(2).into_owned())
+        (p, r.0[2])
     }
 
     /// `A`'s angular rows projected across the end axis `a` (the columns

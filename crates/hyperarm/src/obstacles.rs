@@ -28,6 +28,7 @@
 //! `W = sum z_j` and `M = sum z_j x c_j`, so `d x / d theta_m = W x x - M`.
 
 use crate::error::{check_finite, Error, Result};
+use crate::frame::Cols;
 use crate::model::Arm;
 use nalgebra::Vector3;
 
@@ -551,18 +552,26 @@ pub struct LinkGeometry {
     dof: usize,
     /// Joint centres: the base, then every link end (1 + sum(n_i) points).
     points: Vec<Vector3<f64>>,
-    /// `[W, M]` per link k and active angle m (index `k * dof + m`).
+    /// `[W, M]` per link k and active angle m (index `k * dof + m`); zero for
+    /// the angles of the segments after link k's.
     sums: Vec<[Vector3<f64>; 2]>,
+    /// Per link, how many of its active angles move it: `2 (i + 1)` for a
+    /// link of segment i (the entries of `sums` after them stay zero).
+    moved_by: Vec<usize>,
 }
 
 impl LinkGeometry {
     /// Buffers for `arm`.
     pub fn new(arm: &Arm) -> Self {
         let links = arm.axis_count() / 2;
+        let moved_by = (arm.segments().iter().enumerate())
+            .flat_map(|(i, s)| std::iter::repeat_n(2 * (i + 1), s.subsegments))
+            .collect();
         LinkGeometry {
             dof: arm.dof(),
             points: vec![Vector3::zeros(); links + 1],
             sums: vec![[Vector3::zeros(); 2]; links * arm.dof()],
+            moved_by,
         }
     }
 
@@ -585,43 +594,44 @@ impl LinkGeometry {
     /// checked), with the axis convention of [`crate::chain`].
     pub fn update(&mut self, arm: &Arm, theta: &[[f64; 2]]) {
         let dof = self.dof;
-        let mut f = *arm.base();
-        self.points[0] = f.translation;
+        let mut r = Cols::of(&arm.base().rotation);
+        let mut p = arm.base().translation;
+        self.points[0] = p;
         let mut link = 0;
         // running sums live in the link rows: row `link` starts as a copy of
-        // row `link - 1`, then adds joint `link`'s two axes.
+        // row `link - 1` (the entries of the angles that move it; the others
+        // stay zero), then adds joint `link`'s two axes. Every axis turns two
+        // columns of the running rotation.
         for (i, (seg, t)) in arm.segments().iter().zip(theta).enumerate() {
             let (s1, c1) = t[0].sin_cos();
             let (s2, c2) = t[1].sin_cos();
-            let ry = crate::frame::rot_y_sc(s1, c1);
-            let rx = crate::frame::rot_x_sc(s2, c2);
+            let moved = 2 * (i + 1);
             for j in 0..seg.subsegments {
                 let (prev, row) = self.sums.split_at_mut(link * dof);
-                let row = &mut row[..dof];
+                let row = &mut row[..moved];
                 if link == 0 {
                     row.fill([Vector3::zeros(); 2]);
                 } else {
-                    row.copy_from_slice(&prev[(link - 1) * dof..]);
+                    row.copy_from_slice(&prev[(link - 1) * dof..][..moved]);
                 }
-                let c = f.translation;
                 let mut add = |m: usize, a: Vector3<f64>| {
                     row[m][0] += a;
-                    row[m][1] += a.cross(&c);
+                    row[m][1] += a.cross(&p);
                 };
                 if j % 2 == 0 {
-                    add(2 * i, f.rotation.column(1).into_owned());
-                    f.rotation *= ry;
-                    add(2 * i + 1, f.rotation.column(0).into_owned());
-                    f.rotation *= rx;
+                    add(2 * i, r.0[1]);
+                    r.turn_y(s1, c1);
+                    add(2 * i + 1, r.0[0]);
+                    r.turn_x(s2, c2);
                 } else {
-                    add(2 * i + 1, f.rotation.column(0).into_owned());
-                    f.rotation *= rx;
-                    add(2 * i, f.rotation.column(1).into_owned());
-                    f.rotation *= ry;
+                    add(2 * i + 1, r.0[0]);
+                    r.turn_x(s2, c2);
+                    add(2 * i, r.0[1]);
+                    r.turn_y(s1, c1);
                 }
-                f.translation += f.rotation.column(2) * seg.link_length;
+                p += r.0[2] * seg.link_length;
                 link += 1;
-                self.points[link] = f.translation;
+                self.points[link] = p;
             }
         }
     }
@@ -642,7 +652,8 @@ impl LinkGeometry {
         let mut top = 0.0f64;
         for k in 0..self.links() {
             let x = &self.points[k + 1];
-            let row = &self.sums[k * self.dof..(k + 1) * self.dof];
+            // the angles that do not move link k add zeros
+            let row = &self.sums[k * self.dof..][..self.moved_by[k]];
             let mut v = Vector3::zeros();
             for ([w, m], r) in row.iter().zip(rate) {
                 v += (w.cross(x) - m) * *r;

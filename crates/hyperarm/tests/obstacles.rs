@@ -275,6 +275,38 @@ fn links_are_the_full_chain_joint_centres() {
 }
 
 #[test]
+fn the_largest_point_speed_is_that_of_the_fastest_joint_centre() {
+    let mut rng = Rng(23);
+    for (n, m) in [(5, 6), (3, 5), (4, 3), (1, 1)] {
+        let arm = uniform_arm(n, m, 0.1);
+        // one geometry for every configuration: nothing of the last one stays
+        let mut g = LinkGeometry::new(&arm);
+        for trial in 0..5 {
+            let theta = random_theta(&mut rng, n, 15f64.to_radians());
+            let rate: Vec<f64> = (0..2 * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            g.update(&arm, &theta);
+            // the joint centres' speeds by central differences along the rates
+            let h = 1e-7;
+            let moved = |s: f64| -> Vec<[f64; 2]> {
+                (theta.iter().zip(rate.chunks_exact(2)))
+                    .map(|(t, r)| [t[0] + s * r[0], t[1] + s * r[1]])
+                    .collect()
+            };
+            let fp = arm.joint_frames(&moved(h)).unwrap();
+            let fm = arm.joint_frames(&moved(-h)).unwrap();
+            let expected = (fp.iter().zip(&fm))
+                .map(|(a, b)| ((a.translation - b.translation) / (2.0 * h)).norm())
+                .fold(0.0, f64::max);
+            let got = g.max_point_speed(&rate);
+            assert!(
+                (got - expected).abs() < 1e-6 * expected.max(1e-3),
+                "{n}x{m} trial {trial}: {got} vs {expected}"
+            );
+        }
+    }
+}
+
+#[test]
 fn clearance_gradients_match_central_differences() {
     let mut rng = Rng(5);
     let arm = Arm::paper();
