@@ -7,12 +7,12 @@
 //! layout of Fig. 2), then the link `Trans(z, L_i)`. Eq. 1 gives every joint of
 //! a segment the angles of its first, active joint.
 
-use crate::equivalent::{
-    add_end_moments, add_lane_end_moments, lin, lin_sub, store_lane_columns, Pose,
-};
+use crate::equivalent::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Cols, Frame};
-use crate::lanes::{simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
+use crate::lanes::{
+    lin, lin_sub, simd_kernel, strided, turn_x, turn_y, PassLanes, Real, Vec3, MAX_LANES,
+};
 use crate::mapping::hypot1;
 use crate::model::{equal_run, Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
@@ -263,7 +263,7 @@ impl Arm {
             for j in 0..seg.subsegments {
                 r.turn_joint(j, sin_cos(angles[k]), sin_cos(angles[k + 1]));
                 k += 2;
-                f.translation += r.0[2] * seg.link_length;
+                f.translation += r.col(2) * seg.link_length;
                 f.rotation = r.matrix();
                 visit(i, j, &f);
             }
@@ -290,7 +290,7 @@ impl Arm {
                 } else {
                     r.turn_joint(j, (s2, c2), (s1, c1));
                 }
-                p += r.0[2] * l;
+                p += r.col(2) * l;
             }
         }
         Frame::new(r.matrix(), p)
@@ -678,11 +678,10 @@ fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) ->
     let h2 = lin_sub(r2, ec, g1, es);
     f.r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];
     if odd {
-        let [s1, c1, s2, c2] = s.sc;
-        let [r0, r1, r2] = f.r;
         // R Ry(t1), then R Rx(t2)
-        let (r0, r2) = (lin_sub(r0, c1, r2, s1), lin(r0, s1, r2, c1));
-        f.r = [r0, lin(r1, c2, r2, s2), lin_sub(r2, c2, r1, s2)];
+        let [s1, c1, s2, c2] = s.sc;
+        turn_y(&mut f.r, s1, c1);
+        turn_x(&mut f.r, s2, c2);
     }
     cols
 }

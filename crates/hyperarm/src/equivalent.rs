@@ -3,7 +3,7 @@
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::{sin_cos, wrap_angle, Frame};
-use crate::lanes::{simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
+use crate::lanes::{lin, lin_sub, simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
 use crate::model::{equal_run, Arm};
 use nalgebra::{Matrix3, Vector3};
 
@@ -264,18 +264,6 @@ impl<V: Real> Pose<[V; 3]> {
             };
         }
     }
-}
-
-/// `a ka + b kb`, per component.
-#[inline(always)]
-pub(crate) fn lin<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
-    a.scale(ka).add(b.scale(kb))
-}
-
-/// `a ka - b kb`, per component.
-#[inline(always)]
-pub(crate) fn lin_sub<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
-    a.scale(ka).sub(b.scale(kb))
 }
 
 /// `f <- f * T_i` for the segment of eq. 5 without forming `T_i`: the

@@ -306,23 +306,27 @@ fn atan_positive(t: f64) -> f64 {
     ATANHI[id] - ((x * (s1 + s2) - ATANLO[id]) - x)
 }
 
-/// A rotation as its three columns, for turning columns in place.
+/// A rotation as its three columns, for turning columns in place (the
+/// column turns of the kernels, [`crate::lanes::turn_x`] and
+/// [`crate::lanes::turn_y`]).
 #[derive(Clone, Copy)]
-pub(crate) struct Cols(pub(crate) [Vector3<f64>; 3]);
+pub(crate) struct Cols([[f64; 3]; 3]);
 
 impl Cols {
     #[inline(always)]
     pub(crate) fn of(m: &Matrix3<f64>) -> Self {
-        Cols([
-            m.column(0).into_owned(),
-            m.column(1).into_owned(),
-            m.column(2).into_owned(),
-        ])
+        Cols(std::array::from_fn(|k| m.column(k).into_owned().into()))
     }
 
     #[inline(always)]
     pub(crate) fn matrix(&self) -> Matrix3<f64> {
-        Matrix3::from_columns(&self.0)
+        Matrix3::from_columns(&self.0.map(Vector3::from))
+    }
+
+    /// Column `k`.
+    #[inline(always)]
+    pub(crate) fn col(&self, k: usize) -> Vector3<f64> {
+        self.0[k].into()
     }
 
     /// `R <- R R_j(a) R_j(b)` for joint `j` of a segment, its two axes' sines
@@ -341,17 +345,13 @@ impl Cols {
     /// `R <- R Rot(y, angle)` from its sine and cosine.
     #[inline(always)]
     pub(crate) fn turn_y(&mut self, s: f64, c: f64) {
-        let (r0, r2) = (self.0[0], self.0[2]);
-        self.0[0] = r0 * c - r2 * s;
-        self.0[2] = r0 * s + r2 * c;
+        crate::lanes::turn_y(&mut self.0, s, c);
     }
 
     /// `R <- R Rot(x, angle)` from its sine and cosine.
     #[inline(always)]
     pub(crate) fn turn_x(&mut self, s: f64, c: f64) {
-        let (r1, r2) = (self.0[1], self.0[2]);
-        self.0[1] = r1 * c + r2 * s;
-        self.0[2] = r2 * c - r1 * s;
+        crate::lanes::turn_x(&mut self.0, s, c);
     }
 }
 

@@ -157,6 +157,36 @@ impl<T: Real> Vec3 for [T; 3] {
     }
 }
 
+/// `a ka + b kb`, per component.
+#[inline(always)]
+pub(crate) fn lin<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
+    a.scale(ka).add(b.scale(kb))
+}
+
+/// `a ka - b kb`, per component.
+#[inline(always)]
+pub(crate) fn lin_sub<W: Vec3>(a: W, ka: W::S, b: W, kb: W::S) -> W {
+    a.scale(ka).sub(b.scale(kb))
+}
+
+/// `R <- R Rot(y, angle)` for the columns `r` of `R`, from the angle's sine
+/// and cosine (two columns turned, 4 products per component).
+#[inline(always)]
+pub(crate) fn turn_y<W: Vec3>(r: &mut [W; 3], s: W::S, c: W::S) {
+    let [r0, _, r2] = *r;
+    r[0] = lin_sub(r0, c, r2, s);
+    r[2] = lin(r0, s, r2, c);
+}
+
+/// `R <- R Rot(x, angle)` for the columns `r` of `R`, from the angle's sine
+/// and cosine.
+#[inline(always)]
+pub(crate) fn turn_x<W: Vec3>(r: &mut [W; 3], s: W::S, c: W::S) {
+    let [_, r1, r2] = *r;
+    r[1] = lin(r1, c, r2, s);
+    r[2] = lin_sub(r2, c, r1, s);
+}
+
 /// The `K` values of a SIMD pass over the segments of one arm, stored value
 /// by value as the lanes come, for the serial part that follows to read
 /// segment (lane) by segment.

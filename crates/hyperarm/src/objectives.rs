@@ -228,7 +228,7 @@ impl Manipulability {
                     ((0, 2 * i + 1, false), (1, 2 * i, true))
                 };
                 for (col, m, pitch) in [first, second] {
-                    self.z[n] = r.0[col];
+                    self.z[n] = r.col(col);
                     self.c[n] = p;
                     self.s[n] = m;
                     n += 1;
@@ -238,10 +238,10 @@ impl Manipulability {
                         r.turn_x(s2, c2);
                     }
                 }
-                p += r.0[2] * seg.link_length;
+                p += r.col(2) * seg.link_length;
             }
         }
-        (p, r.0[2])
+        (p, r.col(2))
     }
 
     /// `A`'s angular rows projected across the end axis `a` (the columns

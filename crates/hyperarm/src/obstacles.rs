@@ -619,17 +619,17 @@ impl LinkGeometry {
                     row[m][1] += a.cross(&p);
                 };
                 if j % 2 == 0 {
-                    add(2 * i, r.0[1]);
+                    add(2 * i, r.col(1));
                     r.turn_y(s1, c1);
-                    add(2 * i + 1, r.0[0]);
+                    add(2 * i + 1, r.col(0));
                     r.turn_x(s2, c2);
                 } else {
-                    add(2 * i + 1, r.0[0]);
+                    add(2 * i + 1, r.col(0));
                     r.turn_x(s2, c2);
-                    add(2 * i, r.0[1]);
+                    add(2 * i, r.col(1));
                     r.turn_y(s1, c1);
                 }
-                p += r.0[2] * seg.link_length;
+                p += r.col(2) * seg.link_length;
                 link += 1;
                 self.points[link] = p;
             }
