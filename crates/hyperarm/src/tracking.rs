@@ -1009,6 +1009,9 @@ pub struct Tracker<'a> {
     free: Vec<bool>,
     /// The coordinates at a limit in this step (capacity 2N).
     at_limit: Vec<usize>,
+    /// The coordinate the last saturating solve took out, if it took out
+    /// exactly one ([`Tracker::solve_saturating`]).
+    last_fixed: Option<usize>,
     /// Equivalent coordinates with exact limits: `d theta / d q` (2N x 2N, row
     /// major), orthonormal rows spanning the gradients of the saturated real
     /// angles, projected task columns, and scratch for the differences.
@@ -1090,6 +1093,7 @@ impl<'a> Tracker<'a> {
             rate: vec![0.0; dof],
             free: vec![true; dof],
             at_limit: Vec::with_capacity(dof),
+            last_fixed: None,
             dtheta: vec![0.0; dof * dof],
             basis: vec![0.0; dof * dof],
             pcols: vec![[0.0; 6]; dof],
@@ -1363,6 +1367,11 @@ impl<'a> Tracker<'a> {
     /// without it (its column's share taken out of `A`, not `A` rebuilt).
     /// Before the last pass only the rates of the coordinates at a limit are
     /// needed, and only they are computed.
+    ///
+    /// When the only coordinate at a limit is the one the last step took out
+    /// (8,531 of the 10,384 steps of the paper scenario), the solve without
+    /// it comes first, and the one with every column only if that coordinate
+    /// turns out to be released ([`Tracker::driven_out`]).
     #[inline(always)]
     fn solve_saturating<const M: usize>(
         &mut self,
@@ -1372,23 +1381,55 @@ impl<'a> Tracker<'a> {
         solve: GramSolve<M>,
     ) {
         let mut a = gram::<M>(&self.tcols, &self.free);
-        let mut y = solve(&a, e, &phase.solver);
-        if self.saturable {
-            self.at_limit.clear();
-            let bounds = self.lower.iter().zip(&self.upper);
-            for (k, (&xk, (&lo, &hi))) in x.iter().zip(bounds).enumerate() {
-                if xk >= hi || xk <= lo {
-                    self.at_limit.push(k);
-                }
-            }
-            // at most one pass per coordinate, each checked
-            let mut pass = 1;
-            while self.fix_saturated(x, &y, &mut a) && pass <= self.free.len() {
-                y = solve(&a, e, &phase.solver);
-                pass += 1;
+        if !self.saturable {
+            let y = solve(&a, e, &phase.solver);
+            rates_of(&y, &self.tcols, &self.free, &mut self.rate);
+            return;
+        }
+        self.at_limit.clear();
+        let bounds = self.lower.iter().zip(&self.upper);
+        for (k, (&xk, (&lo, &hi))) in x.iter().zip(bounds).enumerate() {
+            if xk >= hi || xk <= lo {
+                self.at_limit.push(k);
             }
         }
+        let damped =
+            matches!(phase.solver, RateSolver::DampedLeastSquares { damping } if damping > 0.0);
+        if let (true, &[k], Some(last)) = (damped, self.at_limit.as_slice(), self.last_fixed) {
+            if k == last {
+                let mut a_k = a;
+                gram_remove(&mut a_k, &self.tcols[k]);
+                let y = solve(&a_k, e, &phase.solver);
+                if self.driven_out(x, k, rate_of(&self.tcols[k], &y)) {
+                    self.free[k] = false;
+                    rates_of(&y, &self.tcols, &self.free, &mut self.rate);
+                    return;
+                }
+            }
+        }
+        let mut y = solve(&a, e, &phase.solver);
+        // at most one pass per coordinate, each checked
+        let mut pass = 1;
+        while self.fix_saturated(x, &y, &mut a) && pass <= self.free.len() {
+            y = solve(&a, e, &phase.solver);
+            pass += 1;
+        }
+        let mut fixed = self.at_limit.iter().filter(|&&k| !self.free[k]);
+        self.last_fixed = match (fixed.next(), fixed.next()) {
+            (Some(&k), None) => Some(k),
+            _ => None,
+        };
         rates_of(&y, &self.tcols, &self.free, &mut self.rate);
+    }
+
+    /// Whether the solve with every column would take coordinate `k` (the
+    /// only one at a limit) out, from `r`, its rate in the solve without
+    /// it: by Sherman-Morrison, with `B = A - t t^T + d2 I` (positive
+    /// definite) and `u = B^-1 t`, the rate with every column is `t . y =
+    /// r / (1 + t . u)`, `t . u >= 0`: the same sign as `r`.
+    #[inline(always)]
+    fn driven_out(&self, x: &[f64], k: usize, r: f64) -> bool {
+        (x[k] >= self.upper[k] && r > 0.0) || (x[k] <= self.lower[k] && r < 0.0)
     }
 
     /// One pass of [`Tracker::solve_saturating`]: fixes the free coordinates
@@ -1403,13 +1444,10 @@ impl<'a> Tracker<'a> {
     ) -> bool {
         let mut changed = false;
         for &k in &self.at_limit {
-            if self.free[k] {
-                let r = rate_of(&self.tcols[k], y);
-                if (x[k] >= self.upper[k] && r > 0.0) || (x[k] <= self.lower[k] && r < 0.0) {
-                    self.free[k] = false;
-                    gram_remove(a, &self.tcols[k]);
-                    changed = true;
-                }
+            if self.free[k] && self.driven_out(x, k, rate_of(&self.tcols[k], y)) {
+                self.free[k] = false;
+                gram_remove(a, &self.tcols[k]);
+                changed = true;
             }
         }
         changed
@@ -2874,6 +2912,38 @@ mod tests {
                 let node = &nodes[(trial * 7) % nodes.len()];
                 check_saturating_step(&mut t, &mut x, node, &format!("{task:?}, trial {trial}"));
             }
+            // one coordinate at a limit, taken out in the last step: the
+            // solve without it first, kept if the coordinate is still driven
+            // out, else the long way
+            let (mut kept, mut released) = (0, 0);
+            for trial in 0..300 {
+                let k = trial % x.len();
+                for (xk, (&lo, &hi)) in x.iter_mut().zip(t.lower.iter().zip(&t.upper)) {
+                    *xk = 0.5 * (lo + hi) + 0.4 * next() * (hi - lo);
+                }
+                x[k] = if trial % 3 == 0 {
+                    t.lower[k]
+                } else {
+                    t.upper[k]
+                };
+                t.last_fixed = Some(k);
+                let node = &nodes[(trial * 13) % nodes.len()];
+                check_saturating_step(
+                    &mut t,
+                    &mut x,
+                    node,
+                    &format!("{task:?}, one at a limit, trial {trial}"),
+                );
+                if t.free[k] {
+                    released += 1;
+                } else {
+                    kept += 1;
+                }
+            }
+            assert!(
+                kept > 50 && released > 50,
+                "{task:?}: {kept} kept, {released} released"
+            );
         }
     }
 
