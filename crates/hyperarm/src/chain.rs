@@ -10,9 +10,7 @@
 use crate::equivalent::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
 use crate::error::{check_finite, check_vector, Error, Result};
 use crate::frame::{sin_cos, Cols, Frame};
-use crate::lanes::{
-    lin, lin_sub, simd_kernel, strided, turn_x, turn_y, PassLanes, Real, Vec3, MAX_LANES,
-};
+use crate::lanes::{simd_kernel, strided, turn_x, turn_y, PassLanes, Real, Vec3, MAX_LANES};
 use crate::mapping::hypot1;
 use crate::model::{equal_run, Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
@@ -513,7 +511,7 @@ fn local_segments<V: Real>(
 #[inline(always)]
 fn turned<W: Vec3>(g: &[W; 3], v: [W::S; 3]) -> W {
     let [g0, g1, g2] = g;
-    g0.scale(v[0]).add(g1.scale(v[1])).add(g2.scale(v[2]))
+    g2.mul_add(v[2], g1.mul_add(v[1], g0.scale(v[0])))
 }
 
 /// The column `[-(G w) x p - G mo; G w]` of an active angle whose axes sum to
@@ -600,21 +598,22 @@ fn local_segment<T: Real>(l: T, n: usize, [s1, c1, s2, c2]: [T; 4]) -> LocalSegm
     let (mut sum_yc, mut sum_ys) = (zero, zero);
     let mut x_p = zero;
     let (mut q_re, mut q_im) = (zero, zero);
+    let (nsa, nl, two) = (-sa, -l, k(2.0));
     for _ in 0..n / 2 {
-        let (e1c, e1s) = (ec * ca - es * sa, es * ca + ec * sa);
-        let (cy1, cz1) = (cy - l * e1s, cz + l * e1c);
-        let (e2c, e2s) = (e1c * ca - e1s * sa, e1s * ca + e1c * sa);
+        let (e1c, e1s) = (es.mul_add(nsa, ec * ca), ec.mul_add(sa, es * ca));
+        let (cy1, cz1) = (e1s.mul_add(nl, cy), e1c.mul_add(l, cz));
+        let (e2c, e2s) = (e1s.mul_add(nsa, e1c * ca), e1c.mul_add(sa, e1s * ca));
         let (dy, dz) = (cy + cy1, cz + cz1);
         sum_cy = sum_cy + dy;
         sum_cz = sum_cz + dz;
         sum_pc = sum_pc + (ec + e2c);
         sum_ps = sum_ps + (es + e2s);
-        sum_yc = sum_yc + k(2.0) * ec;
-        sum_ys = sum_ys + k(2.0) * es;
+        sum_yc = ec.mul_add(two, sum_yc);
+        sum_ys = es.mul_add(two, sum_ys);
         x_p = x_p + ((ec * cz - es * cy) + (e2c * cz1 - e2s * cy1));
-        q_re = q_re + (ec * dy + es * dz);
+        q_re = q_re + es.mul_add(dz, ec * dy);
         q_im = q_im + (ec * dz - es * dy);
-        (cy, cz) = (cy1 - l * e2s, cz1 + l * e2c);
+        (cy, cz) = (e2s.mul_add(nl, cy1), e2c.mul_add(l, cz1));
         (ec, es) = (e2c, e2s);
     }
     if n % 2 == 1 {
@@ -665,7 +664,11 @@ fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) ->
     let ([cy, cz], [ec, es]) = (s.c, s.e);
     // G = R Rz(beta'); the columns [-(G w) x p - G mo; G w]
     let [r0, r1, r2] = f.r;
-    let g = [lin(r0, cb, r1, sb), lin_sub(r1, cb, r0, sb), r2];
+    let g = [
+        r1.mul_add(sb, r0.scale(cb)),
+        r0.mul_add(-sb, r1.scale(cb)),
+        r2,
+    ];
     let cols = [
         joint_column(&g, s.w[0], s.mo[0], f.p),
         joint_column(&g, s.w[1], s.mo[1], f.p),
@@ -673,10 +676,14 @@ fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) ->
     let [g0, g1, _] = g;
     // the segment end: p + G c_n, R = G Rx(m alpha) Rz(-beta') with m = n
     // (n even), or that with m = n - 1 times Ry(t1) Rx(t2) (n odd)
-    f.p = f.p.add(lin(g1, cy, r2, cz));
-    let h1 = lin(g1, ec, r2, es);
-    let h2 = lin_sub(r2, ec, g1, es);
-    f.r = [lin_sub(g0, cb, h1, sb), lin(g0, sb, h1, cb), h2];
+    f.p = g1.mul_add(cy, r2.mul_add(cz, f.p));
+    let h1 = r2.mul_add(es, g1.scale(ec));
+    let h2 = g1.mul_add(-es, r2.scale(ec));
+    f.r = [
+        h1.mul_add(-sb, g0.scale(cb)),
+        h1.mul_add(cb, g0.scale(sb)),
+        h2,
+    ];
     if odd {
         // R Ry(t1), then R Rx(t2)
         let [s1, c1, s2, c2] = s.sc;

@@ -9,13 +9,17 @@
 //! or segments of one arm (their sines, cosines and bend sums, or the
 //! joint walk's segment terms, before the sequential frame products, whose
 //! 3-vectors are [`Vec3`]s). A
-//! lane does exactly the scalar operations in the same order (no fused
-//! multiply-add, no reassociation), so every width gives the scalar numbers
-//! bit for bit. Branches of the scalar code become per-lane selects; where
-//! they depend on the data, both sides run only when the lanes disagree.
+//! lane does exactly the scalar operations in the same order (no
+//! reassociation; a multiply-add is fused only where the kernel says so,
+//! [`Real::mul_add`], and then on every width), so every width gives the
+//! scalar numbers bit for bit. Branches of the scalar code become per-lane
+//! selects; where they depend on the data, both sides run only when the
+//! lanes disagree.
 //!
 //! The widest kernels the CPU has are chosen at run time (the crate-private
-//! `simd_kernel!` macro).
+//! `simd_kernel!` and `fused_fn!` macros): AVX-512F, else AVX2 with FMA, else
+//! scalar code, whose `f64::mul_add` is then the C library's (correctly
+//! rounded, so the same numbers, only slower).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -56,6 +60,9 @@ pub trait Real:
     fn abs(self) -> Self;
     /// The square root, per lane (correctly rounded, as `f64::sqrt`).
     fn sqrt(self) -> Self;
+    /// `self a + b` rounded once (fused multiply-add, as `f64::mul_add`),
+    /// per lane.
+    fn mul_add(self, a: Self, b: Self) -> Self;
     /// `self < other`, per lane.
     fn lt(self, other: Self) -> Self::Mask;
     /// `self <= other`, per lane.
@@ -117,6 +124,8 @@ pub trait Vec3: Copy {
     fn neg(self) -> Self;
     /// `self k`.
     fn scale(self, k: Self::S) -> Self;
+    /// `self k + o`, each component rounded once ([`Real::mul_add`]).
+    fn mul_add(self, k: Self::S, o: Self) -> Self;
     /// `self x o`: `(a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0)`.
     fn cross(self, o: Self) -> Self;
 }
@@ -146,6 +155,14 @@ impl<T: Real> Vec3 for [T; 3] {
     #[inline(always)]
     fn scale(self, k: T) -> Self {
         [self[0] * k, self[1] * k, self[2] * k]
+    }
+    #[inline(always)]
+    fn mul_add(self, k: T, o: Self) -> Self {
+        [
+            self[0].mul_add(k, o[0]),
+            self[1].mul_add(k, o[1]),
+            self[2].mul_add(k, o[2]),
+        ]
     }
     #[inline(always)]
     fn cross(self, o: Self) -> Self {
@@ -263,6 +280,10 @@ impl Real for f64 {
         f64::sqrt(self)
     }
     #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, b)
+    }
+    #[inline(always)]
     fn lt(self, other: Self) -> bool {
         self < other
     }
@@ -311,7 +332,7 @@ pub(crate) use avx512::F64x8;
 pub(crate) enum Simd {
     /// Eight lanes (AVX-512F).
     Avx512,
-    /// Four lanes (AVX2).
+    /// Four lanes (AVX2 and FMA).
     Avx2,
     /// One (scalar).
     None,
@@ -324,7 +345,7 @@ pub(crate) enum Simd {
 pub(crate) fn simd() -> Simd {
     if is_x86_feature_detected!("avx512f") {
         Simd::Avx512
-    } else if is_x86_feature_detected!("avx2") {
+    } else if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
         Simd::Avx2
     } else {
         Simd::None
@@ -334,7 +355,7 @@ pub(crate) fn simd() -> Simd {
 /// `fn name(&self, args) -> R` (`-> R` optional) on [`Arm`](crate::Arm)
 /// running `self.generic::<V>(args)` with the widest lanes `V` this CPU
 /// has: `F64x8` in a function compiled for AVX-512F, else `F64x4` in one
-/// compiled for AVX2, else `f64`. All give the same numbers.
+/// compiled for AVX2 and FMA, else `f64`. All give the same numbers.
 ///
 /// Eight lanes measured faster here both for the batches and, since the
 /// frame products of one arm run on packed 3-vectors, for the kernels of
@@ -353,7 +374,7 @@ macro_rules! simd_kernel {
                 fn avx512(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? {
                     arm.$generic::<$crate::lanes::F64x8>($($arg),*)
                 }
-                #[target_feature(enable = "avx2")]
+                #[target_feature(enable = "avx2,fma")]
                 fn avx2(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? {
                     arm.$generic::<$crate::lanes::F64x4>($($arg),*)
                 }
@@ -370,6 +391,44 @@ macro_rules! simd_kernel {
     };
 }
 pub(crate) use simd_kernel;
+
+/// `fn name(args) -> R { body }` with the body compiled for AVX-512F, or for
+/// AVX2 + FMA, where the CPU has them (else as it is): for scalar code whose
+/// fused multiply-adds ([`Real::mul_add`]) are then one instruction each, not
+/// a call into the C library. The same numbers on every path.
+macro_rules! fused_fn {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+    ) => {
+        $(#[$meta])*
+        #[allow(unsafe_code)]
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            fn body($($arg: $ty),*) $(-> $ret)? $body
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f")]
+                fn avx512($($arg: $ty),*) $(-> $ret)? {
+                    body($($arg),*)
+                }
+                #[target_feature(enable = "avx2,fma")]
+                fn avx2($($arg: $ty),*) $(-> $ret)? {
+                    body($($arg),*)
+                }
+                match $crate::lanes::simd() {
+                    // SAFETY: the CPU has AVX-512F (detected)
+                    $crate::lanes::Simd::Avx512 => return unsafe { avx512($($arg),*) },
+                    // SAFETY: the CPU has AVX2 and FMA (detected)
+                    $crate::lanes::Simd::Avx2 => return unsafe { avx2($($arg),*) },
+                    $crate::lanes::Simd::None => {}
+                }
+            }
+            body($($arg),*)
+        }
+    };
+}
+pub(crate) use fused_fn;
 
 /// `+ - * /` of a lane type `$t(register)` by its intrinsics.
 #[cfg(target_arch = "x86_64")]
@@ -395,10 +454,10 @@ macro_rules! lane_ops {
 
 /// Four lanes in one AVX2 register.
 ///
-/// Safety: every method runs AVX/AVX2 instructions, so an `F64x4` may only
-/// exist on a CPU that has them. The type is crate-private and only made in
-/// code reached after [`simd`] found AVX2 (the functions of [`simd_kernel!`]
-/// and the tests, which check first).
+/// Safety: every method runs AVX/AVX2 or FMA instructions, so an `F64x4`
+/// may only exist on a CPU that has them. The type is crate-private and only
+/// made in code reached after [`simd`] found AVX2 and FMA (the functions of
+/// [`simd_kernel!`] and the tests, which check first).
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod avx2 {
@@ -466,6 +525,10 @@ mod avx2 {
             P3((F64x4(self.0) * F64x4::splat(k)).0)
         }
         #[inline(always)]
+        fn mul_add(self, k: f64, o: Self) -> Self {
+            P3(F64x4(self.0).mul_add(F64x4::splat(k), F64x4(o.0)).0)
+        }
+        #[inline(always)]
         fn cross(self, o: Self) -> Self {
             // SAFETY: AVX2 (module documentation). Lanes (1, 2, 0, 3) and
             // (2, 0, 1, 3): a.yzx b.zxy - a.zxy b.yzx
@@ -527,6 +590,11 @@ mod avx2 {
         fn sqrt(self) -> Self {
             // SAFETY: AVX (module documentation)
             F64x4(unsafe { _mm256_sqrt_pd(self.0) })
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            // SAFETY: FMA (module documentation)
+            F64x4(unsafe { _mm256_fmadd_pd(self.0, a.0, b.0) })
         }
         #[inline(always)]
         fn lt(self, other: Self) -> __m256d {
@@ -696,6 +764,11 @@ mod avx512 {
             F64x8(unsafe { _mm512_sqrt_pd(self.0) })
         }
         #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            // SAFETY: AVX-512F (module documentation)
+            F64x8(unsafe { _mm512_fmadd_pd(self.0, a.0, b.0) })
+        }
+        #[inline(always)]
         fn lt(self, other: Self) -> __mmask8 {
             // SAFETY: AVX-512F (module documentation); false for NaN, like `<`
             unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, other.0) }
@@ -752,7 +825,7 @@ macro_rules! for_each_width {
     ($f:ident) => {{
         #[cfg(target_arch = "x86_64")]
         {
-            if is_x86_feature_detected!("avx2") {
+            if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
                 $f::<$crate::lanes::F64x4>();
             }
             if is_x86_feature_detected!("avx512f") {

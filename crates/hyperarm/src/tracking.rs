@@ -75,7 +75,7 @@
 use crate::error::{check_finite, short, Error, Result};
 use crate::frame::{atan2, wrap_angle, Frame};
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{simd, F64x4, F64x8, Simd};
+use crate::lanes::{fused_fn, simd, F64x4, F64x8, Simd};
 use crate::lanes::{strided, Real, MAX_LANES};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
@@ -753,8 +753,8 @@ impl TrackResult {
 /// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
 /// (first `M` entries of each): the columns of `A` eight rows at a time in
 /// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; the same
-/// numbers as one entry at a time (every entry is the same sum in the same
-/// order).
+/// numbers as one entry at a time (every entry is the same fused
+/// multiply-adds in the same order).
 #[inline(always)]
 #[allow(unsafe_code)]
 fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
@@ -764,7 +764,7 @@ fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
         fn avx512<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
             gram_lanes::<F64x8, M>(tcols, free)
         }
-        #[target_feature(enable = "avx2")]
+        #[target_feature(enable = "avx2,fma")]
         fn avx2<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
             gram_lanes::<F64x4, M>(tcols, free)
         }
@@ -790,7 +790,7 @@ fn gram_lanes<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f
         for (b, row) in acc.iter_mut().enumerate().take(blocks) {
             let tv = strided::<V>(&t8, 1, b * V::LANES);
             for (a, &tc) in row.iter_mut().zip(&t[..M]) {
-                *a = *a + tv * V::splat(tc);
+                *a = tv.mul_add(V::splat(tc), *a);
             }
         }
     }
@@ -821,8 +821,8 @@ fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option
     // loop has a constant trip count (the ones below the triangle skipped
     // by their condition) and no early exit, so that it unrolls to
     // straight-line code
-    let mut ld = [[0.0; M]; M];
-    let mut l = [[0.0; M]; M];
+    let mut ld = [[0.0f64; M]; M];
+    let mut l = [[0.0f64; M]; M];
     let mut inv = [0.0; M];
     let mut positive = true;
     for j in 0..M {
@@ -831,7 +831,7 @@ fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option
                 let mut v = if i == j { a[j][j] + d2 } else { a[i][j] };
                 for k in 0..M {
                     if k < j {
-                        v -= ld[i][k] * l[j][k];
+                        v = (-ld[i][k]).mul_add(l[j][k], v);
                     }
                 }
                 ld[i][j] = v;
@@ -855,16 +855,16 @@ fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option
         let mut v = e[i];
         for k in 0..M {
             if k < i {
-                v -= l[i][k] * y[k];
+                v = (-l[i][k]).mul_add(y[k], v);
             }
         }
         y[i] = v;
     }
     for i in (0..M).rev() {
         let mut v = y[i] * inv[i];
-        for k in 0..M {
+        for k in (0..M).rev() {
             if k > i {
-                v -= l[k][i] * y[k];
+                v = (-l[k][i]).mul_add(y[k], v);
             }
         }
         y[i] = v;
@@ -879,7 +879,7 @@ type GramSolve<const M: usize> = fn(&[[f64; M]; M], &[f64; 6], &RateSolver) -> [
 /// The rate `t . y` of a free task column `t` from the solve's `y`.
 #[inline(always)]
 fn rate_of<const M: usize>(t: &[f64; 6], y: &[f64; M]) -> f64 {
-    (0..M).map(|i| t[i] * y[i]).sum()
+    (1..M).fold(t[0] * y[0], |s, i| t[i].mul_add(y[i], s))
 }
 
 /// The rates `rate_k = tcol_k . y` of the free columns (0 for fixed ones).
@@ -915,7 +915,7 @@ fn project_columns(tcols: &[[f64; 6]], basis: &[f64], pcols: &mut [[f64; 6]]) {
 fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
     for r in 0..M {
         for c in 0..=r {
-            a[r][c] -= t[r] * t[c];
+            a[r][c] = (-t[r]).mul_add(t[c], a[r][c]);
         }
     }
 }
@@ -926,15 +926,17 @@ fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
 /// `A` ([`gram`] of the free columns).
 macro_rules! solve_rates {
     ($name:ident, $gname:ident, $mat:ty, $vec:ty, $m:expr) => {
-        fn $name(
-            tcols: &[[f64; 6]],
-            free: &[bool],
-            e: &[f64; 6],
-            solver: &RateSolver,
-            rate: &mut [f64],
-        ) {
-            let y = $gname(&gram::<$m>(tcols, free), e, solver);
-            rates_of(&y, tcols, free, rate);
+        fused_fn! {
+            fn $name(
+                tcols: &[[f64; 6]],
+                free: &[bool],
+                e: &[f64; 6],
+                solver: &RateSolver,
+                rate: &mut [f64],
+            ) {
+                let y = $gname(&gram::<$m>(tcols, free), e, solver);
+                rates_of(&y, tcols, free, rate);
+            }
         }
 
         #[inline(always)]
@@ -1287,7 +1289,7 @@ impl<'a> Tracker<'a> {
             return;
         }
         // the paper's loop compiled for the widest instructions the CPU has
-        // (the same operations: Rust fuses no multiply-add by itself)
+        // (the same operations; its `mul_add`s become FMA instructions)
         #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
         {
@@ -1295,7 +1297,7 @@ impl<'a> Tracker<'a> {
             fn avx512(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
                 t.update_paper(x, target, phase)
             }
-            #[target_feature(enable = "avx2")]
+            #[target_feature(enable = "avx2,fma")]
             fn avx2(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
                 t.update_paper(x, target, phase)
             }
@@ -2952,7 +2954,7 @@ mod tests {
         for (t, _) in tcols.iter().zip(free).filter(|(_, f)| **f) {
             for r in 0..M {
                 for c in 0..=r {
-                    expected[r][c] += t[r] * t[c];
+                    expected[r][c] = t[r].mul_add(t[c], expected[r][c]);
                 }
             }
         }
