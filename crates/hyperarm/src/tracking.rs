@@ -4,7 +4,7 @@
 //! Per Euler step (eq. 19) of length `dt`:
 //! 1. the end frame of the equivalent arm by the closed-form model (eq. 6),
 //! 2. the deviations `dp = p_t - p_e` (eq. 14) and
-//!    `dO = (a_e x a_t) / |a_e x a_t| phi` (eqs. 15-16, [`orientation_deviation`]),
+//!    `dO = (a_e x a_t) / |a_e x a_t| phi` (eqs. 15-16, [`direction_deviation`]),
 //! 3. the desired end velocity `K_p [dp; dO]` (eq. 13),
 //! 4. the rates `J^+ K_p [dp; dO]` (eqs. 17-18) by the pseudo-inverse or by
 //!    damped least squares ([`RateSolver`]),
@@ -604,16 +604,33 @@ pub fn perpendicular_axis(a: &Vector3<f64>) -> Vector3<f64> {
 /// [`perpendicular_axis`]`(a_e)` is used. Never NaN for finite input; `phi`
 /// is [`angle_between`]`(a_e, a_t)` in every case.
 pub fn orientation_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    (direction_deviation(a_e, a_t), angle_between(a_e, a_t))
+}
+
+/// The vector `dO` of [`orientation_deviation`] alone (what the tracking
+/// step needs; its angle is the step's error, computed only when asked for).
+///
+/// Below 2^-9 rad (`tan^2 phi < 2^-18`, `a_e . a_t > 0`), `phi / |a_e x
+/// a_t|` is `atan(t) / (t d)` with `t = tan phi = s / d`: the odd series of
+/// atan to `t^5` over `t d`, whose first term left out (`t^6 / 7`, relative)
+/// is below 2^-56, so neither the square root nor atan2 is needed.
+pub fn direction_deviation(a_e: &Vector3<f64>, a_t: &Vector3<f64>) -> Vector3<f64> {
+    const SMALL_TAN2: f64 = 1.0 / 262_144.0; // 2^-18
     let c = a_e.cross(a_t);
-    let s = c.norm();
+    let n2 = c.norm_squared();
     let d = a_e.dot(a_t);
-    let phi = atan2(s, d);
+    if d > 0.0 && n2 < SMALL_TAN2 * (d * d) {
+        let r = 1.0 / d;
+        let z = n2 * (r * r);
+        return c * (r * (1.0 + z * (z * 0.2 - 1.0 / 3.0)));
+    }
+    let s = n2.sqrt();
     if s > 1e-300 && s.is_finite() {
-        (c * (phi / s), phi)
+        c * (atan2(s, d) / s)
     } else if d < 0.0 {
-        (perpendicular_axis(a_e) * PI, phi)
+        perpendicular_axis(a_e) * PI
     } else {
-        (Vector3::zeros(), phi)
+        Vector3::zeros()
     }
 }
 
@@ -1222,9 +1239,10 @@ impl<'a> Tracker<'a> {
     /// walk of [`Arm::fk_joint_jacobian_into`] (its end position and end axis
     /// are those of the equivalent arm, eqs. 22-23; the active angles stay in
     /// `self.theta`); [`SolverCoordinates::Equivalent`]: eqs. 6-12,
-    /// [`Arm::fk_jacobian_into`]. The direction deviation (eqs. 15-16) is kept
-    /// too: its angle is the error, its vector the task's rows.
-    fn evaluate(&mut self, x: &[f64], target: &Node) -> StepErrors {
+    /// [`Arm::fk_jacobian_into`]. The vector of the direction deviation (eqs.
+    /// 15-16, the task's rows) is kept too; the errors are
+    /// [`Tracker::errors`].
+    fn evaluate(&mut self, x: &[f64], target: &Node) {
         self.frame = match self.options.coordinates {
             SolverCoordinates::Joint => {
                 self.load_theta(x);
@@ -1232,18 +1250,23 @@ impl<'a> Tracker<'a> {
             }
             SolverCoordinates::Equivalent => self.arm.fk_jacobian_into(x, &mut self.cols),
         };
-        let (d_o, phi) = orientation_deviation(&self.frame.z_axis(), &target.direction);
-        self.d_o = d_o;
+        self.d_o = direction_deviation(&self.frame.z_axis(), &target.direction);
+    }
+
+    /// The errors of the frame of the last [`Tracker::evaluate`] against
+    /// `target`.
+    fn errors(&self, target: &Node) -> StepErrors {
         StepErrors {
             pos_err: (target.position - self.frame.translation).norm(),
-            dir_err: phi,
+            dir_err: angle_between(&self.frame.z_axis(), &target.direction),
         }
     }
 
     /// The model errors of state `x` against `target`, no step.
     pub fn measure(&mut self, x: &[f64], target: &Node) -> Result<StepErrors> {
         self.check_state(x)?;
-        Ok(self.evaluate(x, target))
+        self.evaluate(x, target);
+        Ok(self.errors(target))
     }
 
     /// One Euler step of eq. 19 towards `target` with the tracking gains,
@@ -1254,7 +1277,8 @@ impl<'a> Tracker<'a> {
     pub fn step(&mut self, x: &mut [f64], target: &Node) -> Result<StepErrors> {
         self.check_state(x)?;
         let phase = self.tracking_phase();
-        let e = self.evaluate(x, target);
+        self.evaluate(x, target);
+        let e = self.errors(target);
         self.update(x, target, &phase);
         Ok(e)
     }
@@ -1622,7 +1646,8 @@ impl<'a> Tracker<'a> {
             if budget.step() {
                 return (k, false);
             }
-            let e = self.evaluate(x, target);
+            self.evaluate(x, target);
+            let e = self.errors(target);
             if e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td {
                 return (k, true);
             }
@@ -1638,7 +1663,8 @@ impl<'a> Tracker<'a> {
                 return (k + 1, false);
             }
         }
-        let e = self.evaluate(x, target);
+        self.evaluate(x, target);
+        let e = self.errors(target);
         let n = self.options.approach.max_iterations;
         (n, e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td)
     }
@@ -1706,7 +1732,8 @@ impl<'a> Tracker<'a> {
                 return (total, false, attempt);
             }
             if x.iter().all(|v| v.is_finite()) {
-                let e = self.evaluate(x, target);
+                self.evaluate(x, target);
+                let e = self.errors(target);
                 let m = (e.pos_err / tp).max(e.dir_err / td);
                 if m < best_m {
                     best_m = m;
@@ -1785,12 +1812,12 @@ impl<'a> Tracker<'a> {
                     return Err(budget.error(i, nodes.len()));
                 }
                 self.null_scale = if k < objective_steps { 1.0 } else { 0.0 };
-                let e = self.evaluate(&x, target);
-                if opts.stop_at_tolerance
-                    && e.pos_err <= 0.5 * opts.tol_pos
-                    && e.dir_err <= 0.5 * opts.tol_dir
-                {
-                    break;
+                self.evaluate(&x, target);
+                if opts.stop_at_tolerance {
+                    let e = self.errors(target);
+                    if e.pos_err <= 0.5 * opts.tol_pos && e.dir_err <= 0.5 * opts.tol_dir {
+                        break;
+                    }
                 }
                 self.update(&mut x, target, &phase);
                 iterations += 1;

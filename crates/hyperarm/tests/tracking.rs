@@ -7,8 +7,9 @@ use common::*;
 use hyperarm::paths::{self, arc, line, rodrigues, waypoints, Arc, DirectionRule, Node, MAX_NODES};
 use hyperarm::timing::{resample, Profile};
 use hyperarm::tracking::{
-    angle_between, orientation_deviation, perpendicular_axis, track, ApproachOptions, Gains,
-    Limits, RateSolver, SolverCoordinates, Task, TrackOptions, TrackResult, Tracker,
+    angle_between, direction_deviation, orientation_deviation, perpendicular_axis, track,
+    ApproachOptions, Gains, Limits, RateSolver, SolverCoordinates, Task, TrackOptions, TrackResult,
+    Tracker,
 };
 use hyperarm::{paper_arc, Arm, Error, Frame, JointLimits, Segment};
 use nalgebra::Vector3;
@@ -505,6 +506,43 @@ fn orientation_deviation_is_robust() {
         let p = perpendicular_axis(&v);
         assert!((p.norm() - 1.0).abs() < 1e-15 && p.dot(&v).abs() < 1e-15);
     }
+}
+
+/// Below 2^-9 rad the deviation vector comes from a series instead of atan2:
+/// within a few ulps of `(a_e x a_t) atan2(s, d) / s`, on both sides of the
+/// switch, and its length is the angle.
+#[test]
+fn the_small_angle_deviation_is_the_atan2_one() {
+    let mut rng = Rng(17);
+    let mut worst: f64 = 0.0;
+    for i in 0..4000 {
+        let a = Vector3::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        )
+        .normalize();
+        // angles from 1e-12 rad to 0.02 rad (the switch is at 2^-9 = 0.00195)
+        let phi = 10f64.powf(-12.0 + 10.3 * (i as f64 / 4000.0));
+        let b = rodrigues(&perpendicular_axis(&a), phi) * a;
+        let c = a.cross(&b);
+        let s = c.norm();
+        let reference = c * (s.atan2(a.dot(&b)) / s);
+        let d = direction_deviation(&a, &b);
+        let rel = (d - reference).norm() / reference.norm();
+        worst = worst.max(rel);
+        assert!(rel < 1e-15, "phi {phi:e}: {d} vs {reference} ({rel:e})");
+        let (d2, angle) = orientation_deviation(&a, &b);
+        assert_eq!(d2, d);
+        assert_eq!(angle, angle_between(&a, &b));
+        let len = (d.norm() - angle).abs() / angle;
+        assert!(
+            len < 1e-15,
+            "phi {phi:e}: |dO| {} vs {angle} ({len:e})",
+            d.norm()
+        );
+    }
+    assert!(worst > 0.0);
 }
 
 // ------------------------------------------------------------------ eq. 29
