@@ -74,9 +74,9 @@
 
 use crate::error::{check_finite, short, Error, Result};
 use crate::frame::{atan2, wrap_angle, Frame};
+use crate::lanes::{fused_fn, strided, Real, MAX_LANES};
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{fused_fn, simd, F64x4, F64x8, Simd};
-use crate::lanes::{strided, Real, MAX_LANES};
+use crate::lanes::{simd, F64x4, F64x8, Simd};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
 use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
