@@ -492,12 +492,7 @@ fn orientation_deviation_is_robust() {
     // opposite, any direction: perpendicular to a_e, length pi, deterministic
     let mut rng = Rng(3);
     for _ in 0..100 {
-        let v = Vector3::new(
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-        )
-        .normalize();
+        let v = rng.unit_vector();
         let (d, phi) = orientation_deviation(&v, &-v);
         assert!((phi - PI).abs() < 1e-15);
         assert!(d.iter().all(|x| x.is_finite()));
@@ -516,12 +511,7 @@ fn the_small_angle_deviation_is_the_atan2_one() {
     let mut rng = Rng(17);
     let mut worst: f64 = 0.0;
     for i in 0..4000 {
-        let a = Vector3::new(
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-        )
-        .normalize();
+        let a = rng.unit_vector();
         // angles from 1e-12 rad to 0.02 rad (the switch is at 2^-9 = 0.00195)
         let phi = 10f64.powf(-12.0 + 10.3 * (i as f64 / 4000.0));
         let b = rodrigues(&perpendicular_axis(&a), phi) * a;

@@ -18,6 +18,15 @@ impl Rng {
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
     }
+    /// A unit vector from a point of the cube [-1, 1)^3.
+    pub fn unit_vector(&mut self) -> nalgebra::Vector3<f64> {
+        nalgebra::Vector3::new(
+            self.uniform(-1.0, 1.0),
+            self.uniform(-1.0, 1.0),
+            self.uniform(-1.0, 1.0),
+        )
+        .normalize()
+    }
 }
 
 pub fn uniform_arm(segments: usize, subsegments: usize, link: f64) -> Arm {
