@@ -1029,7 +1029,8 @@ pub struct Tracker<'a> {
     /// The coordinates at a limit in this step (capacity 2N).
     at_limit: Vec<usize>,
     /// The coordinate the last saturating solve took out, if it took out
-    /// exactly one ([`Tracker::solve_saturating`]).
+    /// exactly one ([`Tracker::solve_saturating`]; reset by
+    /// [`Tracker::track`]).
     last_fixed: Option<usize>,
     /// Equivalent coordinates with exact limits: `d theta / d q` (2N x 2N, row
     /// major), orthonormal rows spanning the gradients of the saturated real
@@ -1753,6 +1754,8 @@ impl<'a> Tracker<'a> {
     pub fn track(&mut self, nodes: &[Node]) -> Result<TrackResult> {
         let mut budget = Budget::new(self.options.time_limit);
         let nodes = check_nodes(nodes)?;
+        // a run depends on its inputs only, not on an earlier one's last step
+        self.last_fixed = None;
         let opts = self.options.clone();
         let arm = self.arm;
         let phase = self.tracking_phase();
