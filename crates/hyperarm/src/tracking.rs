@@ -1012,6 +1012,14 @@ macro_rules! solve_rates {
 solve_rates!(solve_rates5, solve_gram5, Matrix5<f64>, Vector5<f64>, 5);
 solve_rates!(solve_rates6, solve_gram6, Matrix6<f64>, Vector6<f64>, 6);
 
+fused_fn! {
+    /// [`Tracker::update_paper`] compiled for the widest instructions the CPU
+    /// has (the same operations; its `mul_add`s become FMA instructions).
+    fn update_paper_fused(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
+        t.update_paper(x, target, phase)
+    }
+}
+
 /// The resolved-rate loop with its buffers, for one arm and one set of
 /// options. Build it once; [`Tracker::step`] then runs without allocating.
 #[derive(Debug, Clone)]
@@ -1313,28 +1321,7 @@ impl<'a> Tracker<'a> {
             self.update_redundant(x, target, phase);
             return;
         }
-        // the paper's loop compiled for the widest instructions the CPU has
-        // (the same operations; its `mul_add`s become FMA instructions)
-        #[cfg(target_arch = "x86_64")]
-        #[allow(unsafe_code)]
-        {
-            #[target_feature(enable = "avx512f")]
-            fn avx512(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
-                t.update_paper(x, target, phase)
-            }
-            #[target_feature(enable = "avx2,fma")]
-            fn avx2(t: &mut Tracker<'_>, x: &mut [f64], target: &Node, phase: &Phase) {
-                t.update_paper(x, target, phase)
-            }
-            match simd() {
-                // SAFETY: the CPU has AVX-512F (detected)
-                Simd::Avx512 => return unsafe { avx512(self, x, target, phase) },
-                // SAFETY: the CPU has AVX2 (detected)
-                Simd::Avx2 => return unsafe { avx2(self, x, target, phase) },
-                Simd::None => {}
-            }
-        }
-        self.update_paper(x, target, phase)
+        update_paper_fused(self, x, target, phase)
     }
 
     /// [`Tracker::update`] without secondary objectives or obstacles: the
@@ -1422,16 +1409,22 @@ impl<'a> Tracker<'a> {
         }
         let damped =
             matches!(phase.solver, RateSolver::DampedLeastSquares { damping } if damping > 0.0);
-        if let (true, &[k], Some(last)) = (damped, self.at_limit.as_slice(), self.last_fixed) {
-            if k == last {
-                let mut a_k = a;
-                gram_remove(&mut a_k, &self.tcols[k]);
-                let y = solve(&a_k, e, &phase.solver);
-                if self.driven_out(x, k, rate_of(&self.tcols[k], &y)) {
-                    self.free[k] = false;
-                    rates_of(&y, &self.tcols, &self.free, &mut self.rate);
-                    return;
-                }
+        let guess = match self.at_limit.as_slice() {
+            &[k] if damped && self.last_fixed == Some(k) => Some(k),
+            _ => None,
+        };
+        if let Some(k) = guess {
+            // by Sherman-Morrison, with `B = A - t t^T + d2 I` (positive
+            // definite) and `u = B^-1 t`, the rate of k with every column is
+            // `r / (1 + t . u)`, `t . u >= 0`, where `r` is its rate without
+            // it: the same sign, so the same decision as the long way
+            let mut a_k = a;
+            gram_remove(&mut a_k, &self.tcols[k]);
+            let y = solve(&a_k, e, &phase.solver);
+            if self.driven_out(x, k, rate_of(&self.tcols[k], &y)) {
+                self.free[k] = false;
+                rates_of(&y, &self.tcols, &self.free, &mut self.rate);
+                return;
             }
         }
         let mut y = solve(&a, e, &phase.solver);
@@ -1449,11 +1442,8 @@ impl<'a> Tracker<'a> {
         rates_of(&y, &self.tcols, &self.free, &mut self.rate);
     }
 
-    /// Whether the solve with every column would take coordinate `k` (the
-    /// only one at a limit) out, from `r`, its rate in the solve without
-    /// it: by Sherman-Morrison, with `B = A - t t^T + d2 I` (positive
-    /// definite) and `u = B^-1 t`, the rate with every column is `t . y =
-    /// r / (1 + t . u)`, `t . u >= 0`: the same sign as `r`.
+    /// Whether the rate `r` drives coordinate `k`, at one of its limits,
+    /// further out.
     #[inline(always)]
     fn driven_out(&self, x: &[f64], k: usize, r: f64) -> bool {
         (x[k] >= self.upper[k] && r > 0.0) || (x[k] <= self.lower[k] && r < 0.0)
