@@ -34,8 +34,15 @@
 //!   before i, and `z_i x (z_j x r_j)` for j = i and after;
 //! - `d a / d theta_m = w_m x a` with `w_m` the angular column m.
 //!
-//! Summed over the axes driven by each active angle with prefix sums of `z_j`
-//! and suffix sums of `z_j x r_j`, one gradient costs O(axes * 2N).
+//! Each term of `sum_k y_k . dA_k/dtheta_m` is linear in one `z_j` or one
+//! `z_j x r_j` of an axis j of angle m, so the sums swap: with, per axis i
+//! (`y = y_{s(i)}`, `y_v`, `y_w` its linear and angular parts,
+//! `Q_i = y_v x z_i`),
+//! `P_i = z_i x (r_i x y_v) + r_i x Q_i + z_i x P y_w`,
+//! `d ln w / d theta_m = sum_{j: s(j) = m} (z_j . sum_{i > j} P_i +
+//! (z_j x r_j) . sum_{i <= j} Q_i) - (w_m x a) . V`,
+//! `V = sum_k (y_wk (a . w_k) + w_k (a . y_wk))`: one suffix and one prefix
+//! sum over the axes, so one gradient costs O(axes + 2N).
 
 use crate::error::{Error, Result};
 use crate::frame::Cols;
@@ -178,10 +185,8 @@ pub struct Manipulability {
     z: Vec<Vector3<f64>>,
     c: Vec<Vector3<f64>>,
     s: Vec<usize>,
-    /// Suffix sums `sum_{j >= i, s(j) = m} z_j x r_j`, index `i * dof + m`.
-    suffix: Vec<Vector3<f64>>,
-    /// Running prefix sums of `z_j` per active angle.
-    prefix: Vec<Vector3<f64>>,
+    /// Per axis: `z_i x r_i`.
+    zr: Vec<Vector3<f64>>,
     /// Columns of A (6 rows) and `y = G^-1 A`.
     a: Vec<Vector6<f64>>,
     y: Vec<Vector6<f64>>,
@@ -201,8 +206,7 @@ impl Manipulability {
             z: vec![Vector3::zeros(); axes],
             c: vec![Vector3::zeros(); axes],
             s: vec![0; axes],
-            suffix: vec![Vector3::zeros(); axes * dof],
-            prefix: vec![Vector3::zeros(); dof],
+            zr: vec![Vector3::zeros(); axes],
             a: vec![Vector6::zeros(); dof],
             y: vec![Vector6::zeros(); dof],
             w: vec![Vector3::zeros(); dof],
@@ -292,6 +296,7 @@ impl Manipulability {
         for i in 0..axes {
             let m = self.s[i];
             let v = self.z[i].cross(&(pe - self.c[i]));
+            self.zr[i] = v;
             self.w[m] += self.z[i];
             for r in 0..3 {
                 self.a[m][r] += v[r];
@@ -315,46 +320,37 @@ impl Manipulability {
         for m in 0..dof {
             self.y[m] = ch.solve(&self.a[m]);
         }
-        // suffix sums of z_j x r_j per active angle: row i = row i+1 + axis i
-        for i in (0..axes).rev() {
-            let zr = self.z[i].cross(&(pe - self.c[i]));
-            if i + 1 < axes {
-                let (row, below) = self.suffix[i * dof..].split_at_mut(dof);
-                row.copy_from_slice(&below[..dof]);
-            } else {
-                self.suffix[i * dof..].fill(Vector3::zeros());
-            }
-            self.suffix[i * dof + self.s[i]] += zr;
-        }
+        // the linear and angular parts of y of the angle of axis i, and Q_i
+        let parts = |y: &Vector6<f64>, z: &Vector3<f64>| {
+            let yv = Vector3::new(y[0], y[1], y[2]);
+            let yw = Vector3::new(y[3], y[4], y[5]);
+            (yv, yw, yv.cross(z))
+        };
         grad.fill(0.0);
-        self.prefix.fill(Vector3::zeros());
-        for i in 0..axes {
-            let k = self.s[i];
-            let zi = self.z[i];
-            let ri = pe - self.c[i];
-            let yk = self.y[k];
-            let yv = Vector3::new(yk[0], yk[1], yk[2]);
-            let yw = Vector3::new(yk[3], yk[4], yk[5]);
+        // (z_j x r_j) . sum_{i <= j} Q_i
+        let mut q_sum = Vector3::zeros();
+        for j in 0..axes {
+            let (_, _, q) = parts(&self.y[self.s[j]], &self.z[j]);
+            q_sum += q;
+            grad[self.s[j]] += self.zr[j].dot(&q_sum);
+        }
+        // z_j . sum_{i > j} P_i
+        let mut p_sum = Vector3::zeros();
+        for j in (0..axes).rev() {
+            let (zj, rj) = (self.z[j], pe - self.c[j]);
+            grad[self.s[j]] += zj.dot(&p_sum);
+            let (yv, yw, q) = parts(&self.y[self.s[j]], &zj);
             let pyw = yw - a * a.dot(&yw);
-            for (m, gm) in grad.iter_mut().enumerate() {
-                let zm = self.prefix[m];
-                let sm = self.suffix[i * dof + m];
-                let zz = zm.cross(&zi);
-                let dv = zz.cross(&ri) + zi.cross(&(zm.cross(&ri))) + zi.cross(&sm);
-                *gm += yv.dot(&dv) + pyw.dot(&zz);
-            }
-            self.prefix[self.s[i]] += zi;
+            p_sum += zj.cross(&rj.cross(&yv)) + rj.cross(&q) + zj.cross(&pyw);
         }
         // the change of the projector: dP = -(da a^T + a da^T), da = w_m x a
-        for (m, gm) in grad.iter_mut().enumerate() {
-            let da = self.w[m].cross(&a);
-            for k in 0..dof {
-                let yk = self.y[k];
-                let yw = Vector3::new(yk[3], yk[4], yk[5]);
-                let wk = self.w[k];
-                let dpw = -(da * a.dot(&wk) + a * da.dot(&wk));
-                *gm += yw.dot(&dpw);
-            }
+        let mut v = Vector3::zeros();
+        for (y, wk) in self.y.iter().zip(&self.w) {
+            let yw = Vector3::new(y[3], y[4], y[5]);
+            v += yw * a.dot(wk) + wk * a.dot(&yw);
+        }
+        for (gm, wm) in grad.iter_mut().zip(&self.w) {
+            *gm -= wm.cross(&a).dot(&v);
         }
         value
     }

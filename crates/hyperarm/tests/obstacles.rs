@@ -377,18 +377,25 @@ fn manipulability_gradient_matches_central_differences() {
             let theta = random_theta(&mut rng, n, 15f64.to_radians());
             let (w, g) = arm.manipulability(&theta).unwrap();
             assert!(w > 0.0);
-            let h = 1e-6;
-            for k in 0..2 * n {
+            let central = |k: usize, h: f64| {
                 let mut tp = theta.clone();
                 let mut tm = theta.clone();
                 tp[k / 2][k % 2] += h;
                 tm[k / 2][k % 2] -= h;
-                let fd = (arm.manipulability(&tp).unwrap().0 - arm.manipulability(&tm).unwrap().0)
-                    / (2.0 * h);
+                (arm.manipulability(&tp).unwrap().0 - arm.manipulability(&tm).unwrap().0)
+                    / (2.0 * h)
+            };
+            let scale = g.iter().fold(w, |m, v| m.max(v.abs()));
+            for (k, &gk) in g.iter().enumerate() {
+                // Richardson's extrapolation of two central differences
+                // (error O(h^4) + rounding); the analytic gradient's
+                // regularisation of G (1e-12 of its trace) leaves about 1e-9
+                // of the scale at these poses
+                let h = 1e-3;
+                let fd = (4.0 * central(k, h / 2.0) - central(k, h)) / 3.0;
                 assert!(
-                    (fd - g[k]).abs() <= 1e-6 * w.max(1.0),
-                    "{n}x{m} theta {k}: {fd} vs {}",
-                    g[k]
+                    (fd - gk).abs() <= 1e-8 * scale,
+                    "{n}x{m} theta {k}: {fd} vs {gk}"
                 );
             }
         }
