@@ -92,6 +92,12 @@ pub const MAX_ITERATIONS: usize = 10_000_000;
 /// as zero by the pseudo-inverse (singular values below `1e-7` of the largest).
 pub const PINV_TOLERANCE: f64 = 1e-14;
 
+/// The null-space projection of the objectives solves with `J_f J_f^T`
+/// factored when its least eigenvalue is shown above this fraction of its
+/// trace (a condition number below 1e8, where the factorization and the
+/// eigen-decomposition agree to rounding), else by the eigen-decomposition.
+const DIRECT_PROJECTION: f64 = 1e-8;
+
 /// Tolerance (rad) of the joint-limit checks of the results: a real active
 /// angle counts as within its limit up to this much beyond it (round-off of
 /// the mapping).
@@ -827,13 +833,21 @@ fn gram_lanes<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f
     a
 }
 
-/// Solves `(A + d2 I) y = e` by the factorization `L D L^T` (L unit lower
-/// triangular, D diagonal), `A` given by its lower triangle; `None` if `A +
-/// d2 I` is not numerically positive definite. As stable as Cholesky for a
+/// The factorization `A + d2 I = L D L^T` (L unit lower triangular, D
+/// diagonal) of [`ldl_factor`].
+struct Ldl<const M: usize> {
+    /// `L_ik` below the diagonal.
+    l: [[f64; M]; M],
+    /// `1 / D_j`.
+    inv: [f64; M],
+}
+
+/// Factors `A + d2 I = L D L^T`, `A` given by its lower triangle; `None` if
+/// it is not numerically positive definite. As stable as Cholesky for a
 /// positive definite matrix, with one division and no square root per row
 /// on the chain of dependent operations.
 #[inline(always)]
-fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
+fn ldl_factor<const M: usize>(a: &[[f64; M]; M], d2: f64) -> Option<Ldl<M>> {
     // ld[i][k] = L_ik D_k, l[i][k] = L_ik (k < i), inv[j] = 1 / D_j; every
     // loop has a constant trip count (the ones below the triangle skipped
     // by their condition) and no early exit, so that it unrolls to
@@ -863,30 +877,61 @@ fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option
             }
         }
     }
-    if !positive {
-        return None;
-    }
-    // L z = e, D w = z, L^T y = w
-    let mut y = [0.0; M];
-    for i in 0..M {
-        let mut v = e[i];
-        for k in 0..M {
-            if k < i {
-                v = (-l[i][k]).mul_add(y[k], v);
+    positive.then_some(Ldl { l, inv })
+}
+
+impl<const M: usize> Ldl<M> {
+    /// `y` of `L D L^T y = e` (the first `M` entries of `e`).
+    #[inline(always)]
+    fn solve(&self, e: &[f64; 6]) -> [f64; M] {
+        let (l, inv) = (&self.l, &self.inv);
+        // L z = e, D w = z, L^T y = w
+        let mut y = [0.0; M];
+        for i in 0..M {
+            let mut v = e[i];
+            for k in 0..M {
+                if k < i {
+                    v = (-l[i][k]).mul_add(y[k], v);
+                }
             }
+            y[i] = v;
         }
-        y[i] = v;
-    }
-    for i in (0..M).rev() {
-        let mut v = y[i] * inv[i];
-        for k in (0..M).rev() {
-            if k > i {
-                v = (-l[k][i]).mul_add(y[k], v);
+        for i in (0..M).rev() {
+            let mut v = y[i] * inv[i];
+            for k in (0..M).rev() {
+                if k > i {
+                    v = (-l[k][i]).mul_add(y[k], v);
+                }
             }
+            y[i] = v;
         }
-        y[i] = v;
+        y
     }
-    Some(y)
+
+    /// A lower bound of the smallest eigenvalue of `L D L^T`: `min D /
+    /// |L^-1|_F^2`, from `|(L D L^T)^-1|_2 <= |L^-1|_2^2 / min D`.
+    fn least_eigenvalue_bound(&self) -> f64 {
+        // column j of X = L^-1 (unit lower triangular) solves L x = e_j:
+        // x_i = -sum_{j <= k < i} L_ik x_k below the diagonal
+        let mut frob = 0.0;
+        for j in 0..M {
+            let mut x = [0.0f64; M];
+            x[j] = 1.0;
+            for i in j + 1..M {
+                x[i] = -(j..i).map(|k| self.l[i][k] * x[k]).sum::<f64>();
+            }
+            frob += x.iter().map(|v| v * v).sum::<f64>();
+        }
+        let inv_max = self.inv.iter().fold(0.0f64, |m, &v| m.max(v));
+        1.0 / (inv_max * frob)
+    }
+}
+
+/// Solves `(A + d2 I) y = e` by [`ldl_factor`], `A` given by its lower
+/// triangle; `None` if `A + d2 I` is not numerically positive definite.
+#[inline(always)]
+fn ldl_solve<const M: usize>(a: &[[f64; M]; M], d2: f64, e: &[f64; 6]) -> Option<[f64; M]> {
+    ldl_factor(a, d2).map(|f| f.solve(e))
 }
 
 /// `solve_gram5` / `solve_gram6`: `y` of `(A + damping) y = e` from `A`, the
@@ -2380,46 +2425,52 @@ impl RedState {
 
 /// `z -= (J_f)^+ J_f z` for the task columns `tcols` (first `$m` rows,
 /// columns with `free[k] == false` left out, their `z` set to 0): the exact
-/// projection of `z` onto the null space of the task, by the
-/// eigen-decomposition of `J_f J_f^T` (eigenvalues below
-/// [`PINV_TOLERANCE`] times the largest dropped).
+/// projection of `z` onto the null space of the task, with `(J_f J_f^T)^+`
+/// (eigenvalues below [`PINV_TOLERANCE`] times the largest dropped). Where
+/// [`Ldl::least_eigenvalue_bound`] shows every eigenvalue above
+/// [`DIRECT_PROJECTION`] times the trace (so above the tolerance: the
+/// pseudo-inverse is the inverse), by the factorization of [`ldl_factor`];
+/// else by the eigen-decomposition.
 macro_rules! project_out {
     ($name:ident, $mat:ty, $vec:ty, $m:expr) => {
-        fn $name(tcols: &[[f64; 6]], free: &[bool], z: &mut [f64]) {
-            let mut a = <$mat>::zeros();
-            let mut v = <$vec>::zeros();
-            for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
-                if !*f {
-                    *zk = 0.0;
-                    continue;
-                }
-                for r in 0..$m {
-                    v[r] += t[r] * *zk;
-                    for c in 0..=r {
-                        a[(r, c)] += t[r] * t[c];
+        fused_fn! {
+            fn $name(tcols: &[[f64; 6]], free: &[bool], z: &mut [f64]) {
+                let mut v = [0.0; 6];
+                for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
+                    if !*f {
+                        *zk = 0.0;
+                        continue;
+                    }
+                    for r in 0..$m {
+                        v[r] = t[r].mul_add(*zk, v[r]);
                     }
                 }
-            }
-            for r in 0..$m {
-                for c in 0..r {
-                    a[(c, r)] = a[(r, c)];
-                }
-            }
-            let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
-                return;
-            };
-            let mu = &eig.eigenvalues;
-            let cut = PINV_TOLERANCE * mu.max().max(0.0);
-            let mut y = <$vec>::zeros();
-            for i in 0..$m {
-                if mu[i] > cut && mu[i] > 0.0 {
-                    let e = eig.eigenvectors.column(i);
-                    y += e * (e.dot(&v) / mu[i]);
-                }
-            }
-            for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
-                if *f {
-                    *zk -= (0..$m).map(|i| t[i] * y[i]).sum::<f64>();
+                let g = gram::<$m>(tcols, free);
+                let trace: f64 = (0..$m).map(|r| g[r][r]).sum();
+                let y = match ldl_factor(&g, 0.0) {
+                    Some(f) if f.least_eigenvalue_bound() > DIRECT_PROJECTION * trace => f.solve(&v),
+                    _ => {
+                        let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
+                        let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
+                            return;
+                        };
+                        let mu = &eig.eigenvalues;
+                        let cut = PINV_TOLERANCE * mu.max().max(0.0);
+                        let rhs = <$vec>::from_fn(|r, _| v[r]);
+                        let mut y = <$vec>::zeros();
+                        for i in 0..$m {
+                            if mu[i] > cut && mu[i] > 0.0 {
+                                let e = eig.eigenvectors.column(i);
+                                y += e * (e.dot(&rhs) / mu[i]);
+                            }
+                        }
+                        std::array::from_fn(|i| y[i])
+                    }
+                };
+                for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
+                    if *f {
+                        *zk -= rate_of(t, &y);
+                    }
                 }
             }
         }
@@ -2839,6 +2890,109 @@ mod tests {
         assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
         a[3][3] = f64::INFINITY;
         assert!(ldl_solve::<5>(&a, 0.0, &[1.0; 6]).is_none());
+    }
+
+    #[test]
+    fn the_least_eigenvalue_bound_is_below_the_least_eigenvalue() {
+        let mut next = crate::lanes::test_numbers(0x9e6c_63d0_676a_9a99);
+        for trial in 0..400 {
+            let k = 5 + trial % 8;
+            // columns of very different sizes: condition numbers up to ~1e12
+            let tcols: Vec<[f64; 6]> = (0..k)
+                .map(|j| std::array::from_fn(|_| next() * 10f64.powi(-(j as i32 % 7))))
+                .collect();
+            let a = gram::<5>(&tcols, &vec![true; k]);
+            let m = Matrix5::from_fn(|r, c| a[r.max(c)][r.min(c)]);
+            let least = m.symmetric_eigenvalues().min();
+            let Some(f) = ldl_factor(&a, 0.0) else {
+                continue;
+            };
+            let bound = f.least_eigenvalue_bound();
+            assert!(
+                bound > 0.0 && bound <= least * (1.0 + 1e-6),
+                "trial {trial}: {bound:e} > {least:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_null_space_projection_is_the_pseudo_inverse_one() {
+        // both ways of project_out (the factorization where the bound
+        // allows it, else the eigen-decomposition) against z - J^+ J z by
+        // the SVD, on full-rank, ill-conditioned and rank-deficient columns
+        let mut next = crate::lanes::test_numbers(0x4f1b_bdcb_3b4d_1a2b);
+        let (mut direct, mut eigen) = (0, 0);
+        for trial in 0..600 {
+            let k = trial % 13;
+            let spread = [0, 2, 9][trial % 3];
+            let tcols: Vec<[f64; 6]> = (0..k)
+                .map(|j| {
+                    std::array::from_fn(|_| next() * 10f64.powi(-((j % 5) as i32 * spread / 4)))
+                })
+                .collect();
+            let free: Vec<bool> = (0..k).map(|_| trial % 4 == 0 || next() > -0.3).collect();
+            let z0: Vec<f64> = (0..k).map(|_| next()).collect();
+            for m in [5, 6] {
+                let mut z = z0.clone();
+                if m == 5 {
+                    project_out5(&tcols, &free, &mut z);
+                } else {
+                    project_out6(&tcols, &free, &mut z);
+                }
+                let cols: Vec<usize> = (0..k).filter(|&j| free[j]).collect();
+                if cols.is_empty() {
+                    assert!(z.iter().all(|&v| v == 0.0), "trial {trial}");
+                    continue;
+                }
+                let j = nalgebra::DMatrix::from_fn(m, cols.len(), |r, c| tcols[cols[c]][r]);
+                let zf = nalgebra::DVector::from_fn(cols.len(), |i, _| z0[cols[i]]);
+                let svd = j.clone().svd(true, true);
+                let smax = svd.singular_values.max();
+                let cut = 1e-7 * smax;
+                let smin = svd
+                    .singular_values
+                    .iter()
+                    .copied()
+                    .filter(|&v| v > cut)
+                    .fold(smax, f64::min);
+                let want = &zf - &svd.pseudo_inverse(cut).expect("svd") * (&j * &zf);
+                let (g5, g6) = (gram::<5>(&tcols, &free), gram::<6>(&tcols, &free));
+                let trace: f64 = (0..m).map(|r| g6[r][r]).sum();
+                let bound = match m {
+                    5 => ldl_factor(&g5, 0.0).map(|f| f.least_eigenvalue_bound()),
+                    _ => ldl_factor(&g6, 0.0).map(|f| f.least_eigenvalue_bound()),
+                };
+                let by_ldl = bound.is_some_and(|b| b > DIRECT_PROJECTION * trace);
+                if by_ldl {
+                    direct += 1;
+                } else {
+                    eigen += 1;
+                }
+                // the rounding of either way: about eps times the condition
+                // number of J J^T
+                let size = z0.iter().map(|v| v.abs()).sum::<f64>().max(1.0);
+                let tol = 1e-13 * (1.0 + (smax / smin).powi(2)) * size;
+                for (i, &c) in cols.iter().enumerate() {
+                    assert!(
+                        (z[c] - want[i]).abs() <= tol,
+                        "trial {trial}, {m} rows, column {c}: {} vs {} ({})",
+                        z[c],
+                        want[i],
+                        if by_ldl { "factorization" } else { "eigen" }
+                    );
+                }
+                for (j, &f) in free.iter().enumerate() {
+                    if !f {
+                        assert_eq!(z[j], 0.0, "trial {trial}: a fixed column's rate");
+                    }
+                }
+            }
+        }
+        // both ways are exercised
+        assert!(
+            direct > 100 && eigen > 100,
+            "{direct} by factorization, {eigen} by eigen"
+        );
     }
 
     /// The rates of the paper's loop the long way: every rate computed in
