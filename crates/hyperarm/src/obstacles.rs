@@ -543,35 +543,50 @@ pub fn validate_obstacles(obstacles: &[Obstacle]) -> Result<()> {
     Ok(())
 }
 
-/// The links of the real arm for one configuration: the joint centres and,
-/// per link and active angle, the prefix sums that give the velocity of any
-/// point of the link. Build once per arm ([`LinkGeometry::new`]); then
+/// The links of the real arm for one configuration: the joint centres and
+/// the two axes of every joint, from which the velocity of any point of a
+/// link follows (the axes of joints 0..=k, through their centres, move link
+/// k). Build once per arm ([`LinkGeometry::new`]); then
 /// [`LinkGeometry::update`] does not allocate.
 #[derive(Debug, Clone)]
 pub struct LinkGeometry {
     dof: usize,
     /// Joint centres: the base, then every link end (1 + sum(n_i) points).
     points: Vec<Vector3<f64>>,
-    /// `[W, M]` per link k and active angle m (index `k * dof + m`); zero for
-    /// the angles of the segments after link k's.
-    sums: Vec<[Vector3<f64>; 2]>,
-    /// Per link, how many of its active angles move it: `2 (i + 1)` for a
-    /// link of segment i (the entries of `sums` after them stay zero).
-    moved_by: Vec<usize>,
+    /// Per joint k (at `points[k]`, the start of link k): the axes of its
+    /// pitch and yaw, driven by the active angles `2 i` and `2 i + 1` of its
+    /// segment i.
+    axes: Vec<[Vector3<f64>; 2]>,
+    /// Per joint: its segment.
+    segment: Vec<usize>,
+    /// Per active angle m: the sum over its joints of the chain's length
+    /// from the joint to the end, the longest lever of each
+    /// ([`LinkGeometry::point_speed_bound`]).
+    lever: Vec<f64>,
 }
 
 impl LinkGeometry {
     /// Buffers for `arm`.
     pub fn new(arm: &Arm) -> Self {
         let links = arm.axis_count() / 2;
-        let moved_by = (arm.segments().iter().enumerate())
-            .flat_map(|(i, s)| std::iter::repeat_n(2 * (i + 1), s.subsegments))
+        let segment = (arm.segments().iter().enumerate())
+            .flat_map(|(i, s)| std::iter::repeat_n(i, s.subsegments))
             .collect();
+        let mut lever = vec![0.0; arm.dof()];
+        let mut beyond = 0.0;
+        for (i, s) in arm.segments().iter().enumerate().rev() {
+            for _ in 0..s.subsegments {
+                beyond += s.link_length;
+                lever[2 * i] += beyond;
+                lever[2 * i + 1] += beyond;
+            }
+        }
         LinkGeometry {
             dof: arm.dof(),
             points: vec![Vector3::zeros(); links + 1],
-            sums: vec![[Vector3::zeros(); 2]; links * arm.dof()],
-            moved_by,
+            axes: vec![[Vector3::zeros(); 2]; links],
+            segment,
+            lever,
         }
     }
 
@@ -593,40 +608,25 @@ impl LinkGeometry {
     /// Walks the full chain at the active angles `theta` (N pairs, not
     /// checked), with the axis convention of [`crate::chain`].
     pub fn update(&mut self, arm: &Arm, theta: &[[f64; 2]]) {
-        let dof = self.dof;
+        // every axis turns two columns of the running rotation
         let mut r = Cols::of(&arm.base().rotation);
         let mut p = arm.base().translation;
         self.points[0] = p;
         let mut link = 0;
-        // running sums live in the link rows: row `link` starts as a copy of
-        // row `link - 1` (the entries of the angles that move it; the others
-        // stay zero), then adds joint `link`'s two axes. Every axis turns two
-        // columns of the running rotation.
-        for (i, (seg, t)) in arm.segments().iter().zip(theta).enumerate() {
+        for (seg, t) in arm.segments().iter().zip(theta) {
             let (s1, c1) = t[0].sin_cos();
             let (s2, c2) = t[1].sin_cos();
-            let moved = 2 * (i + 1);
             for j in 0..seg.subsegments {
-                let (prev, row) = self.sums.split_at_mut(link * dof);
-                let row = &mut row[..moved];
-                if link == 0 {
-                    row.fill([Vector3::zeros(); 2]);
-                } else {
-                    row.copy_from_slice(&prev[(link - 1) * dof..][..moved]);
-                }
-                let mut add = |m: usize, a: Vector3<f64>| {
-                    row[m][0] += a;
-                    row[m][1] += a.cross(&p);
-                };
+                let axes = &mut self.axes[link];
                 if j % 2 == 0 {
-                    add(2 * i, r.col(1));
+                    axes[0] = r.col(1);
                     r.turn_y(s1, c1);
-                    add(2 * i + 1, r.col(0));
+                    axes[1] = r.col(0);
                     r.turn_x(s2, c2);
                 } else {
-                    add(2 * i + 1, r.col(0));
+                    axes[1] = r.col(0);
                     r.turn_x(s2, c2);
-                    add(2 * i, r.col(1));
+                    axes[0] = r.col(1);
                     r.turn_y(s1, c1);
                 }
                 p += r.col(2) * seg.link_length;
@@ -637,39 +637,55 @@ impl LinkGeometry {
     }
 
     /// The gradient of a distance whose closest point `x` lies on link `k`,
-    /// with unit gradient `normal` at `x`: `out_m = normal . (W_m x x - M_m)`.
+    /// with unit gradient `normal` at `x`: `out_m = normal . sum_j (z_j x (x
+    /// - c_j))` over the axes j of angle m up to joint k (`z_j` through
+    /// `c_j`).
     pub fn gradient(&self, k: usize, x: &Vector3<f64>, normal: &Vector3<f64>, out: &mut [f64]) {
-        let row = &self.sums[k * self.dof..(k + 1) * self.dof];
-        for (o, [w, m]) in out.iter_mut().zip(row) {
-            *o = normal.dot(&(w.cross(x) - m));
+        out[..self.dof].fill(0.0);
+        for j in 0..=k {
+            // normal . (z x d) = z . (d x normal)
+            let c = (x - self.points[j]).cross(normal);
+            let (m, [pitch, yaw]) = (2 * self.segment[j], &self.axes[j]);
+            out[m] += pitch.dot(&c);
+            out[m + 1] += yaw.dot(&c);
         }
     }
 
     /// The largest speed of a point of the arm (m/s) under the active-angle
     /// rates `rate` (2N): the speeds are affine along a link, so the largest
-    /// is at a joint centre.
+    /// is at a joint centre. A point `x` moved by joints 0..=k has the
+    /// velocity `w_k x x - m_k` with the running sums `w_k = sum_j rate_j
+    /// z_j` and `m_k = sum_j rate_j z_j x c_j` over their axes.
     pub fn max_point_speed(&self, rate: &[f64]) -> f64 {
-        let mut top = 0.0f64;
-        for k in 0..self.links() {
-            let x = &self.points[k + 1];
-            // the angles that do not move link k add zeros
-            let row = &self.sums[k * self.dof..][..self.moved_by[k]];
-            let mut v = Vector3::zeros();
-            for ([w, m], r) in row.iter().zip(rate) {
-                v += (w.cross(x) - m) * *r;
-            }
-            top = top.max(v.norm());
+        let mut top2 = 0.0f64;
+        let (mut w, mut m) = (Vector3::zeros(), Vector3::zeros());
+        for (k, ([pitch, yaw], &i)) in self.axes.iter().zip(&self.segment).enumerate() {
+            let turn = pitch * rate[2 * i] + yaw * rate[2 * i + 1];
+            w += turn;
+            m += turn.cross(&self.points[k]);
+            top2 = top2.max((w.cross(&self.points[k + 1]) - m).norm_squared());
         }
-        top
+        top2.sqrt()
+    }
+
+    /// An upper bound of [`LinkGeometry::max_point_speed`] that needs no
+    /// configuration: `sum_m |rate_m| lever_m`, since a unit axis moves a
+    /// point at most as fast as the chain's length from the axis to it.
+    pub fn point_speed_bound(&self, rate: &[f64]) -> f64 {
+        rate.iter().zip(&self.lever).map(|(r, l)| r.abs() * l).sum()
     }
 
     /// The velocity Jacobian of a point `x` of link `k` (3 x 2N, one column
     /// per active angle).
     pub fn point_jacobian(&self, k: usize, x: &Vector3<f64>) -> Vec<Vector3<f64>> {
-        self.sums[k * self.dof..(k + 1) * self.dof]
-            .iter()
-            .map(|[w, m]| w.cross(x) - m)
-            .collect()
+        let mut cols = vec![Vector3::zeros(); self.dof];
+        for j in 0..=k {
+            let d = x - self.points[j];
+            let (m, [pitch, yaw]) = (2 * self.segment[j], &self.axes[j]);
+            cols[m] += pitch.cross(&d);
+            cols[m + 1] += yaw.cross(&d);
+        }
+        cols
     }
 
     /// The clearance of link `k` to `obstacle` with links of `link_radius`.

@@ -2325,10 +2325,13 @@ impl RedState {
             if top > MAX_JOINT_STEP {
                 k = MAX_JOINT_STEP / top;
             }
-            let reach = self.geom.max_point_speed(rate) * dt * k;
             let band = 0.5 * self.spec.avoidance.activation;
-            if reach > band {
-                k *= band / reach;
+            // the walk's speeds only where the bound does not settle it
+            if self.geom.point_speed_bound(rate) * dt * k > band {
+                let reach = self.geom.max_point_speed(rate) * dt * k;
+                if reach > band {
+                    k *= band / reach;
+                }
             }
         }
         k

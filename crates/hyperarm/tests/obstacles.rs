@@ -302,6 +302,21 @@ fn the_largest_point_speed_is_that_of_the_fastest_joint_centre() {
                 (got - expected).abs() < 1e-6 * expected.max(1e-3),
                 "{n}x{m} trial {trial}: {got} vs {expected}"
             );
+            // the bound that needs no configuration is above it
+            let bound = g.point_speed_bound(&rate);
+            assert!(bound >= got, "{n}x{m} trial {trial}: bound {bound} < {got}");
+        }
+        // and met by the straight arm turning one pitch angle (parallel
+        // axes, every joint's lever reaching the end along the arm)
+        g.update(&arm, &vec![[0.0; 2]; n]);
+        for i in 0..n {
+            let mut rate = vec![0.0; 2 * n];
+            rate[2 * i] = 0.7;
+            let (got, bound) = (g.max_point_speed(&rate), g.point_speed_bound(&rate));
+            assert!(
+                (bound - got).abs() < 1e-12 * bound,
+                "{n}x{m} segment {i}: {bound} vs {got}"
+            );
         }
     }
 }
