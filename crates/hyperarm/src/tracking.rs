@@ -2116,7 +2116,12 @@ impl Redundancy {
 struct RedState {
     spec: Redundancy,
     objectives_on: bool,
+    /// The links at the state (at `geom_at`, if `geom_valid`) and at the
+    /// trial step; an accepted trial's become the state's.
     geom: LinkGeometry,
+    geom_at: Vec<[f64; 2]>,
+    geom_valid: bool,
+    trial_geom: LinkGeometry,
     manip: Manipulability,
     /// Null-space rates of the objectives, scratch for gradients.
     z: Vec<f64>,
@@ -2162,6 +2167,9 @@ impl RedState {
         RedState {
             objectives_on: spec.objectives.is_active(),
             geom: LinkGeometry::new(arm),
+            geom_at: vec![[0.0; 2]; arm.segment_count()],
+            geom_valid: false,
+            trial_geom: LinkGeometry::new(arm),
             manip: Manipulability::new(arm),
             z: vec![0.0; dof],
             grad: vec![0.0; dof],
@@ -2254,7 +2262,14 @@ impl RedState {
         let dof = self.z.len();
         let av = self.spec.avoidance;
         let hold = av.clearance + av.margin;
-        self.geom.update(arm, theta);
+        // the links of an accepted trial step are those of the state
+        let (at, now) = (self.geom_at.as_flattened(), theta.as_flattened());
+        let same = at.iter().zip(now).all(|(a, b)| a.to_bits() == b.to_bits());
+        if !(self.geom_valid && same) {
+            self.geom.update(arm, theta);
+            self.geom_at.copy_from_slice(theta);
+            self.geom_valid = true;
+        }
         for k in 0..self.geom.links() {
             let (p0, p1) = self.geom.link(k);
             let (mid, half) = ((p0 + p1) * 0.5, 0.5 * (p1 - p0).norm());
@@ -2369,12 +2384,12 @@ impl RedState {
     /// distances of the candidates that fail go to `cand_new` (others: inf).
     fn keeps_clearance(&mut self, arm: &Arm) -> bool {
         let av = self.spec.avoidance;
-        self.geom.update(arm, &self.trial);
+        self.trial_geom.update(arm, &self.trial);
         let mut ok = true;
         // the candidates are in link-major order, as the pairs below
         let mut next = 0;
-        for k in 0..self.geom.links() {
-            let (p0, p1) = self.geom.link(k);
+        for k in 0..self.trial_geom.links() {
+            let (p0, p1) = self.trial_geom.link(k);
             let (mid, half) = ((p0 + p1) * 0.5, 0.5 * (p1 - p0).norm());
             for (j, o) in self.spec.obstacles.iter().enumerate() {
                 let mut need = av.clearance;
@@ -2390,7 +2405,7 @@ impl RedState {
                 if (mid - bc).norm() - half - br - av.link_radius >= need {
                     continue;
                 }
-                let d = self.geom.contact(k, o, av.link_radius).distance;
+                let d = self.trial_geom.contact(k, o, av.link_radius).distance;
                 if d < need {
                     ok = false;
                     if let Some(c) = slot {
@@ -2400,6 +2415,13 @@ impl RedState {
             }
         }
         ok
+    }
+
+    /// The trial step was taken: its links are the state's.
+    fn accept_trial(&mut self) {
+        std::mem::swap(&mut self.geom, &mut self.trial_geom);
+        self.geom_at.copy_from_slice(&self.trial);
+        self.geom_valid = true;
     }
 
     /// After a step of `h * rate` that failed [`RedState::keeps_clearance`]:
@@ -2527,6 +2549,7 @@ impl Tracker<'_> {
                 self.apply_limits(red.trial.as_flattened_mut());
                 if red.keeps_clearance(self.arm) {
                     x.copy_from_slice(red.trial.as_flattened());
+                    red.accept_trial();
                     self.red = Some(red);
                     return;
                 }
