@@ -2,12 +2,18 @@
 //! (eqs. 13-19: equivalent FK, chain-rule Jacobian, damped least squares,
 //! update, exact limits) and the whole paper scenario (approach from the
 //! straight arm + 101 nodes of the arc of eq. 27, 100 steps each), with
-//! `TrackOptions::default()`.
+//! `TrackOptions::default()`; and the same scenario beyond the paper, with a
+//! secondary objective or an obstacle (`track_with`, docs/redundancy.md).
 //!
 //! `cargo bench -p hyperarm --bench tracking`. Kept short (2 shared cores).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hyperarm::{paper_arc, track, Arm, SolverCoordinates, TrackOptions, Tracker};
+use hyperarm::nalgebra::Vector3;
+use hyperarm::objectives::Objectives;
+use hyperarm::{
+    paper_arc, track, track_with, Arm, Obstacle, Redundancy, SolverCoordinates, TrackOptions,
+    Tracker,
+};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -50,6 +56,40 @@ fn tracking(c: &mut Criterion) {
     g.bench_function("paper_scenario", |b| {
         b.iter(|| track(&arm, black_box(&nodes), &options).expect("valid nodes"))
     });
+    let objective = |o: Objectives| Redundancy {
+        objectives: o,
+        ..Default::default()
+    };
+    for (name, redundancy) in [
+        (
+            "manipulability_objective",
+            objective(Objectives {
+                manipulability: 0.5,
+                ..Default::default()
+            }),
+        ),
+        (
+            "joint_limit_objective",
+            objective(Objectives {
+                joint_limits: 0.5,
+                ..Default::default()
+            }),
+        ),
+        (
+            "sphere_obstacle",
+            Redundancy {
+                obstacles: vec![Obstacle::Sphere {
+                    center: Vector3::new(0.25, 0.05, 0.25),
+                    radius: 0.05,
+                }],
+                ..Default::default()
+            },
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| track_with(&arm, black_box(&nodes), &options, &redundancy).expect("valid"))
+        });
+    }
     g.finish();
 }
 
