@@ -38,7 +38,8 @@
 //! `z_j x r_j` of an axis j of angle m, so the sums swap: with, per axis i
 //! (`y = y_{s(i)}`, `y_v`, `y_w` its linear and angular parts,
 //! `Q_i = y_v x z_i`),
-//! `P_i = z_i x (r_i x y_v) + r_i x Q_i + z_i x P y_w`,
+//! `P_i = z_i x (r_i x y_v) + r_i x Q_i + z_i x P y_w
+//! = r_i (z_i . y_v) - z_i (r_i . y_v) + z_i x P y_w`,
 //! `d ln w / d theta_m = sum_{j: s(j) = m} (z_j . sum_{i > j} P_i +
 //! (z_j x r_j) . sum_{i <= j} Q_i) - (w_m x a) . V`,
 //! `V = sum_k (y_wk (a . w_k) + w_k (a . y_wk))`: one suffix and one prefix
@@ -339,9 +340,10 @@ impl Manipulability {
         for j in (0..axes).rev() {
             let (zj, rj) = (self.z[j], pe - self.c[j]);
             grad[self.s[j]] += zj.dot(&p_sum);
-            let (yv, yw, q) = parts(&self.y[self.s[j]], &zj);
+            let (yv, yw, _) = parts(&self.y[self.s[j]], &zj);
             let pyw = yw - a * a.dot(&yw);
-            p_sum += zj.cross(&rj.cross(&yv)) + rj.cross(&q) + zj.cross(&pyw);
+            // z x (r x y_v) + r x (y_v x z) = r (z . y_v) - z (r . y_v)
+            p_sum += rj * zj.dot(&yv) - zj * rj.dot(&yv) + zj.cross(&pyw);
         }
         // the change of the projector: dP = -(da a^T + a da^T), da = w_m x a
         let mut v = Vector3::zeros();
