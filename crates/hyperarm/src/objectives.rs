@@ -321,18 +321,19 @@ impl Manipulability {
         for m in 0..dof {
             self.y[m] = ch.solve(&self.a[m]);
         }
-        // the linear and angular parts of y of the angle of axis i, and Q_i
-        let parts = |y: &Vector6<f64>, z: &Vector3<f64>| {
-            let yv = Vector3::new(y[0], y[1], y[2]);
-            let yw = Vector3::new(y[3], y[4], y[5]);
-            (yv, yw, yv.cross(z))
+        // the linear and angular parts of y_m
+        let parts = |y: &Vector6<f64>| {
+            (
+                Vector3::new(y[0], y[1], y[2]),
+                Vector3::new(y[3], y[4], y[5]),
+            )
         };
         grad.fill(0.0);
         // (z_j x r_j) . sum_{i <= j} Q_i
         let mut q_sum = Vector3::zeros();
         for j in 0..axes {
-            let (_, _, q) = parts(&self.y[self.s[j]], &self.z[j]);
-            q_sum += q;
+            let (yv, _) = parts(&self.y[self.s[j]]);
+            q_sum += yv.cross(&self.z[j]);
             grad[self.s[j]] += self.zr[j].dot(&q_sum);
         }
         // z_j . sum_{i > j} P_i
@@ -340,7 +341,7 @@ impl Manipulability {
         for j in (0..axes).rev() {
             let (zj, rj) = (self.z[j], pe - self.c[j]);
             grad[self.s[j]] += zj.dot(&p_sum);
-            let (yv, yw, _) = parts(&self.y[self.s[j]], &zj);
+            let (yv, yw) = parts(&self.y[self.s[j]]);
             let pyw = yw - a * a.dot(&yw);
             // z x (r x y_v) + r x (y_v x z) = r (z . y_v) - z (r . y_v)
             p_sum += rj * zj.dot(&yv) - zj * rj.dot(&yv) + zj.cross(&pyw);
@@ -348,7 +349,7 @@ impl Manipulability {
         // the change of the projector: dP = -(da a^T + a da^T), da = w_m x a
         let mut v = Vector3::zeros();
         for (y, wk) in self.y.iter().zip(&self.w) {
-            let yw = Vector3::new(y[3], y[4], y[5]);
+            let (_, yw) = parts(y);
             v += yw * a.dot(wk) + wk * a.dot(&yw);
         }
         for (gm, wm) in grad.iter_mut().zip(&self.w) {
