@@ -386,6 +386,31 @@ impl Arm {
         f.frame()
     }
 
+    simd_kernel! {
+        /// `[sin theta_i1, cos theta_i1, sin theta_i2, cos theta_i2]` of the
+        /// active pairs `theta` into `out` (as many as both hold), the
+        /// segments `V::LANES` at a time: the sines and cosines of the full
+        /// chain's walks (every joint of a segment turns by its two angles).
+        pub(crate) fn active_sin_cos_into(&self, theta: &[[f64; 2]], out: &mut [[f64; 4]]) = active_sin_cos_lanes;
+    }
+
+    #[inline(always)]
+    fn active_sin_cos_lanes<V: Real>(&self, theta: &[[f64; 2]], out: &mut [[f64; 4]]) {
+        let n = theta.len().min(out.len());
+        for (t, o) in theta[..n].chunks(V::LANES).zip(out.chunks_mut(V::LANES)) {
+            let (t1, t2) = V::from_pairs(t.as_flattened());
+            let (s1, c1) = t1.sin_cos();
+            let (s2, c2) = t2.sin_cos();
+            let mut v = [[0.0; MAX_LANES]; 4];
+            for (x, l) in [s1, c1, s2, c2].into_iter().zip(&mut v) {
+                x.store(l);
+            }
+            for (j, o) in o.iter_mut().enumerate() {
+                *o = [v[0][j], v[1][j], v[2][j], v[3][j]];
+            }
+        }
+    }
+
     /// [`Arm::joint_jacobian_into`] of many configurations: `theta` holds `k`
     /// configurations of N active pairs one after the other, `cols` gets
     /// their 2N columns each (`k * 2N` columns). Eight configurations at a

@@ -195,6 +195,8 @@ pub struct Manipulability {
     w: Vec<Vector3<f64>>,
     /// The joint walk's columns, for the value alone.
     cols: Vec<[f64; 6]>,
+    /// The active angles' `[s1, c1, s2, c2]` per segment.
+    sc: Vec<[f64; 4]>,
 }
 
 impl Manipulability {
@@ -212,6 +214,7 @@ impl Manipulability {
             y: vec![Vector6::zeros(); dof],
             w: vec![Vector3::zeros(); dof],
             cols: vec![[0.0; 6]; dof],
+            sc: vec![[0.0; 4]; arm.segment_count()],
         }
     }
 
@@ -222,9 +225,13 @@ impl Manipulability {
         let mut r = Cols::of(&arm.base().rotation);
         let mut p = arm.base().translation;
         let mut n = 0;
-        for (i, (seg, t)) in arm.segments().iter().zip(theta).enumerate() {
-            let (s1, c1) = t[0].sin_cos();
-            let (s2, c2) = t[1].sin_cos();
+        arm.active_sin_cos_into(theta, &mut self.sc);
+        for (i, (seg, &[s1, c1, s2, c2])) in arm
+            .segments()
+            .iter()
+            .zip(&self.sc[..theta.len().min(self.sc.len())])
+            .enumerate()
+        {
             for j in 0..seg.subsegments {
                 // (column, active angle, pitch) of the joint's two axes
                 let (first, second) = if j % 2 == 0 {

@@ -559,6 +559,8 @@ pub struct LinkGeometry {
     axes: Vec<[Vector3<f64>; 2]>,
     /// Per joint: its segment.
     segment: Vec<usize>,
+    /// The active angles' `[s1, c1, s2, c2]` per segment.
+    sc: Vec<[f64; 4]>,
     /// Per active angle m: the sum over its joints of the chain's length
     /// from the joint to the end, the longest lever of each
     /// ([`LinkGeometry::point_speed_bound`]).
@@ -586,6 +588,7 @@ impl LinkGeometry {
             points: vec![Vector3::zeros(); links + 1],
             axes: vec![[Vector3::zeros(); 2]; links],
             segment,
+            sc: vec![[0.0; 4]; arm.segment_count()],
             lever,
         }
     }
@@ -613,9 +616,12 @@ impl LinkGeometry {
         let mut p = arm.base().translation;
         self.points[0] = p;
         let mut link = 0;
-        for (seg, t) in arm.segments().iter().zip(theta) {
-            let (s1, c1) = t[0].sin_cos();
-            let (s2, c2) = t[1].sin_cos();
+        arm.active_sin_cos_into(theta, &mut self.sc);
+        for (seg, &[s1, c1, s2, c2]) in arm
+            .segments()
+            .iter()
+            .zip(&self.sc[..theta.len().min(self.sc.len())])
+        {
             for j in 0..seg.subsegments {
                 let axes = &mut self.axes[link];
                 if j % 2 == 0 {
