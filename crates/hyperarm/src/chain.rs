@@ -725,6 +725,33 @@ mod tests {
     use crate::model::{JointLimits, Segment};
 
     #[test]
+    fn the_active_sines_and_cosines_are_each_angles() {
+        crate::lanes::for_each_width!(active_sin_cos_lanes_match);
+    }
+
+    /// [`Arm::active_sin_cos_lanes`] in `V` lanes for 1 to 12 segments (whole
+    /// and partial blocks), against the standard library's to 1 ulp.
+    fn active_sin_cos_lanes_match<V: Real>() {
+        let mut next = crate::lanes::test_numbers(0x2f8c_11d3_5a07_e4b1);
+        for segments in 1..=12 {
+            let a = arm(segments, 3);
+            let theta: Vec<[f64; 2]> = (0..segments).map(|_| [next() * 2.0, next()]).collect();
+            let mut out = vec![[f64::NAN; 4]; segments];
+            a.active_sin_cos_lanes::<V>(&theta, &mut out);
+            for (t, o) in theta.iter().zip(&out) {
+                let (s1, c1) = t[0].sin_cos();
+                let (s2, c2) = t[1].sin_cos();
+                for (got, want) in o.iter().zip([s1, c1, s2, c2]) {
+                    assert!(
+                        (got - want).abs() <= f64::EPSILON,
+                        "{segments}: {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_simd_joint_walk_gives_the_scalar_numbers_bit_for_bit() {
         crate::lanes::for_each_width!(joint_walk_lanes);
     }
