@@ -24,8 +24,8 @@
 //! `d clearance / d theta_m = n . (d x / d theta_m)`, and the point `x` on link
 //! k moves with every axis of joints 0..=k: by eq. 1,
 //! `d x / d theta_m = sum over those axes j driven by theta_m of z_j x (x - c_j)`
-//! (axis direction `z_j`, joint centre `c_j`), kept as the prefix sums
-//! `W = sum z_j` and `M = sum z_j x c_j`, so `d x / d theta_m = W x x - M`.
+//! (axis direction `z_j`, joint centre `c_j`), summed over the joints up to
+//! link k from the axes and centres [`LinkGeometry`] keeps per joint.
 
 use crate::error::{check_finite, Error, Result};
 use crate::frame::Cols;
