@@ -47,7 +47,9 @@
 
 use crate::error::{Error, Result};
 use crate::frame::Cols;
+use crate::lanes::fused_fn;
 use crate::model::Arm;
+use crate::tracking::ldl_factor;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Weights of the secondary objectives (each >= 0, finite; 0 is off).
@@ -316,17 +318,9 @@ impl Manipulability {
             }
         }
         let (g, value) = self.pointing_gram(&a);
-        let mut gr = g;
-        let eps = 1e-12 * g.trace();
-        for r in 0..6 {
-            gr[(r, r)] += eps;
-        }
-        let Some(ch) = gr.cholesky() else {
+        if !solve_columns(&g, 1e-12 * g.trace(), &self.a, &mut self.y) {
             grad.fill(0.0);
             return value;
-        };
-        for m in 0..dof {
-            self.y[m] = ch.solve(&self.a[m]);
         }
         // the linear and angular parts of y_m
         let parts = |y: &Vector6<f64>| {
@@ -363,6 +357,23 @@ impl Manipulability {
             *gm -= wm.cross(&a).dot(&v);
         }
         value
+    }
+}
+
+fused_fn! {
+    /// `y_m = (G + eps I)^-1 A_m` for the columns `a` into `y`, by
+    /// [`ldl_factor`] compiled for the widest instructions the CPU has;
+    /// false if `G + eps I` is not numerically positive definite.
+    fn solve_columns(g: &Matrix6<f64>, eps: f64, a: &[Vector6<f64>], y: &mut [Vector6<f64>]) -> bool {
+        let lower: [[f64; 6]; 6] = std::array::from_fn(|r| std::array::from_fn(|c| g[(r, c)]));
+        let Some(f) = ldl_factor(&lower, eps) else {
+            return false;
+        };
+        for (ym, am) in y.iter_mut().zip(a) {
+            let e: [f64; 6] = std::array::from_fn(|r| am[r]);
+            *ym = Vector6::from(f.solve(&e));
+        }
+        true
     }
 }
 

@@ -835,7 +835,7 @@ fn gram_lanes<V: Real, const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f
 
 /// The factorization `A + d2 I = L D L^T` (L unit lower triangular, D
 /// diagonal) of [`ldl_factor`].
-struct Ldl<const M: usize> {
+pub(crate) struct Ldl<const M: usize> {
     /// `L_ik` below the diagonal.
     l: [[f64; M]; M],
     /// `1 / D_j`.
@@ -847,7 +847,7 @@ struct Ldl<const M: usize> {
 /// positive definite matrix, with one division and no square root per row
 /// on the chain of dependent operations.
 #[inline(always)]
-fn ldl_factor<const M: usize>(a: &[[f64; M]; M], d2: f64) -> Option<Ldl<M>> {
+pub(crate) fn ldl_factor<const M: usize>(a: &[[f64; M]; M], d2: f64) -> Option<Ldl<M>> {
     // ld[i][k] = L_ik D_k, l[i][k] = L_ik (k < i), inv[j] = 1 / D_j; every
     // loop has a constant trip count (the ones below the triangle skipped
     // by their condition) and no early exit, so that it unrolls to
@@ -883,7 +883,7 @@ fn ldl_factor<const M: usize>(a: &[[f64; M]; M], d2: f64) -> Option<Ldl<M>> {
 impl<const M: usize> Ldl<M> {
     /// `y` of `L D L^T y = e` (the first `M` entries of `e`).
     #[inline(always)]
-    fn solve(&self, e: &[f64; 6]) -> [f64; M] {
+    pub(crate) fn solve(&self, e: &[f64; 6]) -> [f64; M] {
         let (l, inv) = (&self.l, &self.inv);
         // L z = e, D w = z, L^T y = w
         let mut y = [0.0; M];
