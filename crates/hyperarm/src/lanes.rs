@@ -366,65 +366,59 @@ macro_rules! simd_kernel {
         $vis:vis fn $name:ident(&self $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)? = $generic:ident;
     ) => {
         $(#[$meta])*
-        #[allow(unsafe_code)]
         $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? {
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx512f")]
-                fn avx512(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? {
-                    arm.$generic::<$crate::lanes::F64x8>($($arg),*)
-                }
-                #[target_feature(enable = "avx2,fma")]
-                fn avx2(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? {
-                    arm.$generic::<$crate::lanes::F64x4>($($arg),*)
-                }
-                match $crate::lanes::simd() {
-                    // SAFETY: the CPU has AVX-512F (detected)
-                    $crate::lanes::Simd::Avx512 => return unsafe { avx512(self $(, $arg)*) },
-                    // SAFETY: the CPU has AVX2 (detected)
-                    $crate::lanes::Simd::Avx2 => return unsafe { avx2(self $(, $arg)*) },
-                    $crate::lanes::Simd::None => {}
+            $crate::lanes::fused_fn! {
+                #[inline(always)]
+                fn widest(arm: &Arm $(, $arg: $ty)*) $(-> $ret)? [V] {
+                    arm.$generic::<V>($($arg),*)
                 }
             }
-            self.$generic::<f64>($($arg),*)
+            widest(self $(, $arg)*)
         }
     };
 }
 pub(crate) use simd_kernel;
 
-/// `fn name(args) -> R { body }` with the body compiled for AVX-512F, or for
-/// AVX2 + FMA, where the CPU has them (else as it is): for scalar code whose
-/// fused multiply-adds ([`Real::mul_add`]) are then one instruction each, not
-/// a call into the C library. The same numbers on every path.
+/// `fn name(args) -> R { body }` (`<const M: usize>` optional) with the
+/// body compiled for AVX-512F, or for AVX2 + FMA, where the CPU has them
+/// (else as it is): for scalar code whose fused multiply-adds
+/// ([`Real::mul_add`]) are then one instruction each, not a call into the C
+/// library. With `[V]` after the signature, `V` names the lanes of each
+/// path in the body: `F64x8`, `F64x4`, `f64` ([`simd_kernel!`]). The same
+/// numbers on every path.
 macro_rules! fused_fn {
     (
         $(#[$meta:meta])*
-        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+        $vis:vis fn $name:ident $(<const $c:ident: usize>)? ($($arg:ident: $ty:ty),* $(,)?)
+            $(-> $ret:ty)? $([$lanes:ident])? $body:block
     ) => {
         $(#[$meta])*
         #[allow(unsafe_code)]
-        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
-            #[inline(always)]
-            fn body($($arg: $ty),*) $(-> $ret)? $body
+        $vis fn $name $(<const $c: usize>)? ($($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx512f")]
-                fn avx512($($arg: $ty),*) $(-> $ret)? {
-                    body($($arg),*)
+                fn avx512 $(<const $c: usize>)? ($($arg: $ty),*) $(-> $ret)? {
+                    $(type $lanes = $crate::lanes::F64x8;)?
+                    $body
                 }
                 #[target_feature(enable = "avx2,fma")]
-                fn avx2($($arg: $ty),*) $(-> $ret)? {
-                    body($($arg),*)
+                fn avx2 $(<const $c: usize>)? ($($arg: $ty),*) $(-> $ret)? {
+                    $(type $lanes = $crate::lanes::F64x4;)?
+                    $body
                 }
                 match $crate::lanes::simd() {
                     // SAFETY: the CPU has AVX-512F (detected)
-                    $crate::lanes::Simd::Avx512 => return unsafe { avx512($($arg),*) },
+                    $crate::lanes::Simd::Avx512 => {
+                        return unsafe { avx512::<$($c)?>($($arg),*) };
+                    }
                     // SAFETY: the CPU has AVX2 and FMA (detected)
-                    $crate::lanes::Simd::Avx2 => return unsafe { avx2($($arg),*) },
+                    $crate::lanes::Simd::Avx2 => return unsafe { avx2::<$($c)?>($($arg),*) },
                     $crate::lanes::Simd::None => {}
                 }
             }
-            body($($arg),*)
+            $(type $lanes = f64;)?
+            $body
         }
     };
 }

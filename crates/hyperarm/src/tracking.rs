@@ -75,8 +75,6 @@
 use crate::error::{check_finite, short, Error, Result};
 use crate::frame::{atan2, wrap_angle, Frame};
 use crate::lanes::{fused_fn, strided, Real, MAX_LANES};
-#[cfg(target_arch = "x86_64")]
-use crate::lanes::{simd, F64x4, F64x8, Simd};
 use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
 use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
@@ -773,33 +771,16 @@ impl TrackResult {
     }
 }
 
-/// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
-/// (first `M` entries of each): the columns of `A` eight rows at a time in
-/// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; the same
-/// numbers as one entry at a time (every entry is the same fused
-/// multiply-adds in the same order).
-#[inline(always)]
-#[allow(unsafe_code)]
-fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx512f")]
-        fn avx512<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
-            gram_lanes::<F64x8, M>(tcols, free)
-        }
-        #[target_feature(enable = "avx2,fma")]
-        fn avx2<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] {
-            gram_lanes::<F64x4, M>(tcols, free)
-        }
-        match simd() {
-            // SAFETY: the CPU has AVX-512F (detected)
-            Simd::Avx512 => return unsafe { avx512::<M>(tcols, free) },
-            // SAFETY: the CPU has AVX2 (detected)
-            Simd::Avx2 => return unsafe { avx2::<M>(tcols, free) },
-            Simd::None => {}
-        }
+fused_fn! {
+    /// The lower triangle of `A = sum_k t_k t_k^T` over the free task columns
+    /// (first `M` entries of each): the columns of `A` eight rows at a time in
+    /// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; the same
+    /// numbers as one entry at a time (every entry is the same fused
+    /// multiply-adds in the same order).
+    #[inline(always)]
+    fn gram<const M: usize>(tcols: &[[f64; 6]], free: &[bool]) -> [[f64; M]; M] [V] {
+        gram_lanes::<V, M>(tcols, free)
     }
-    gram_lanes::<f64, M>(tcols, free)
 }
 
 /// [`gram`] with rows `b V::LANES ..` of column c of `A` in one `V`.
@@ -1316,11 +1297,16 @@ impl<'a> Tracker<'a> {
         }
     }
 
+    /// [`Tracker::evaluate`], then [`Tracker::errors`].
+    fn evaluate_errors(&mut self, x: &[f64], target: &Node) -> StepErrors {
+        self.evaluate(x, target);
+        self.errors(target)
+    }
+
     /// The model errors of state `x` against `target`, no step.
     pub fn measure(&mut self, x: &[f64], target: &Node) -> Result<StepErrors> {
         self.check_state(x)?;
-        self.evaluate(x, target);
-        Ok(self.errors(target))
+        Ok(self.evaluate_errors(x, target))
     }
 
     /// One Euler step of eq. 19 towards `target` with the tracking gains,
@@ -1331,8 +1317,7 @@ impl<'a> Tracker<'a> {
     pub fn step(&mut self, x: &mut [f64], target: &Node) -> Result<StepErrors> {
         self.check_state(x)?;
         let phase = self.tracking_phase();
-        self.evaluate(x, target);
-        let e = self.errors(target);
+        let e = self.evaluate_errors(x, target);
         self.update(x, target, &phase);
         Ok(e)
     }
@@ -1682,8 +1667,7 @@ impl<'a> Tracker<'a> {
             if budget.step() {
                 return (k, false);
             }
-            self.evaluate(x, target);
-            let e = self.errors(target);
+            let e = self.evaluate_errors(x, target);
             if e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td {
                 return (k, true);
             }
@@ -1699,8 +1683,7 @@ impl<'a> Tracker<'a> {
                 return (k + 1, false);
             }
         }
-        self.evaluate(x, target);
-        let e = self.errors(target);
+        let e = self.evaluate_errors(x, target);
         let n = self.options.approach.max_iterations;
         (n, e.pos_err <= 0.5 * tp && e.dir_err <= 0.5 * td)
     }
@@ -1768,8 +1751,7 @@ impl<'a> Tracker<'a> {
                 return (total, false, attempt);
             }
             if x.iter().all(|v| v.is_finite()) {
-                self.evaluate(x, target);
-                let e = self.errors(target);
+                let e = self.evaluate_errors(x, target);
                 let m = (e.pos_err / tp).max(e.dir_err / td);
                 if m < best_m {
                     best_m = m;
