@@ -162,6 +162,48 @@ def test_array_layouts_give_correct_results(arm, rng):
     np.testing.assert_array_equal(arm.fk(np.zeros(10, dtype=np.int64)), arm.fk(np.zeros(10)))
 
 
+@pytest.mark.parametrize("segments", [5, 40])  # 2N = 10 or 80 values (past the stack buffer)
+def test_single_configurations_in_every_layout(segments, rng):
+    """One configuration goes through a read without allocation when it is a
+    C-contiguous float64 array of the exact shape, else through the general
+    read: every layout gives the batch's values bit for bit, in a fresh
+    C-contiguous float64 array that the caller owns."""
+    arm = ha.Arm(segments=segments, subsegments=3)
+    q = random_q(rng, segments, k=3)
+    theta = arm.joint_angles(q)
+    angles = np.repeat(theta, 3, axis=1).reshape(3, -1)  # DH order: each pair n times
+    calls = [
+        (arm.fk, q),
+        (arm.jacobian, q),
+        (arm.joint_angles, q),
+        (arm.fk_joints, theta),
+        (arm.joint_jacobian, theta),
+        (arm.equivalent, theta),
+        (arm.fk_chain, angles),
+    ]
+    for f, batch in calls:
+        want = f(batch)
+        one = batch[1]
+        strided = np.zeros(one.shape + (2,))
+        strided[..., 0] = one
+        readonly = one.copy()
+        readonly.setflags(write=False)
+        layouts = [one, np.ascontiguousarray(one), strided[..., 0], readonly, one.tolist()]
+        if one.ndim == 2:
+            layouts.append(np.asfortranarray(one))
+        for x in layouts:
+            got = f(x)
+            np.testing.assert_array_equal(got, want[1], err_msg=f.__name__)
+            assert got.dtype == np.float64 and got.flags.c_contiguous and got.flags.writeable
+        a, b = f(one), f(one)
+        a[...] = 7.0  # two calls never share a buffer
+        np.testing.assert_array_equal(b, want[1])
+        bad = one.copy()
+        bad.flat[-1] = np.nan
+        with pytest.raises(ha.NonFiniteError, match=r"\[" + str(bad.shape[-1] - 1) + r"\] must be"):
+            f(bad)
+
+
 @pytest.mark.parametrize(
     "call, cls, fragment",
     [

@@ -3,10 +3,11 @@
 
 use hyperarm::{Error, Frame};
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods, ToPyArray};
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyAnyMethods;
+use std::mem::MaybeUninit;
 
 /// Raises the `hyperarm.errors` class `class` with `message`.
 pub fn raise(py: Python<'_>, class: &str, message: String) -> PyErr {
@@ -86,6 +87,32 @@ impl Input {
             .replace('[', "(")
             .replace(']', if self.shape.len() == 1 { ",)" } else { ")" })
     }
+}
+
+/// The most values [`read_one`] copies into its buffer.
+pub const ONE_MAX: usize = 64;
+
+/// The fast path of [`read`] for the commonest call, one configuration: a
+/// C-contiguous float64 array of exactly the shape `core`, at most
+/// [`ONE_MAX`] values, all finite, copied into `buf` (on the caller's stack)
+/// without allocating. `None` for anything else, which then goes through
+/// [`read`] and its checks.
+pub fn read_one<'b>(
+    obj: &Bound<'_, PyAny>,
+    core: &[usize],
+    buf: &'b mut [f64; ONE_MAX],
+) -> Option<&'b [f64]> {
+    let arr = obj.cast::<PyArrayDyn<f64>>().ok()?;
+    if arr.shape() != core || !arr.is_c_contiguous() || arr.len() > ONE_MAX {
+        return None;
+    }
+    #[allow(unsafe_code)]
+    // SAFETY: the GIL is held and no Python code runs while the slice is
+    // copied, so nothing can resize or write the array meanwhile.
+    let values = unsafe { arr.as_slice() }.ok()?;
+    let one = &mut buf[..values.len()];
+    one.copy_from_slice(values);
+    all_finite(one).then_some(one)
 }
 
 /// Reads `obj` as a float64 array. Accepts float and integer arrays of any
@@ -237,19 +264,87 @@ pub fn output<'py>(
     data: Vec<f64>,
     shape: Vec<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let arr = ArrayD::from_shape_vec(IxDyn(&shape), data).map_err(|e| {
+    let internal = |what: String| {
         raise(
             py,
             "InternalError",
-            format!("internal error in hyperarm: {e}; please report this as a bug"),
+            format!("internal error in hyperarm: {what}; please report this as a bug"),
         )
-    })?;
-    if arr.len() <= SMALL_OUTPUT {
+    };
+    if shape.iter().product::<usize>() != data.len() {
+        let what = format!("{} values for the shape {shape:?}", data.len());
+        return Err(internal(what));
+    }
+    if data.len() <= SMALL_OUTPUT {
         // one numpy allocation and a copy, instead of a numpy array over a
         // Python-owned container of the Rust vector
-        Ok(arr.to_pyarray(py).into_any())
-    } else {
-        Ok(arr.into_pyarray(py).into_any())
+        #[allow(unsafe_code)]
+        // SAFETY: the copy writes every entry (the lengths are equal)
+        return Ok(unsafe {
+            new_array_with(py, &shape, false, |o| {
+                for (o, &v) in o.iter_mut().zip(&data) {
+                    o.write(v);
+                }
+            })
+        });
+    }
+    let arr = ArrayD::from_shape_vec(IxDyn(&shape), data).map_err(|e| internal(e.to_string()))?;
+    Ok(arr.into_pyarray(py).into_any())
+}
+
+/// A new C-contiguous float64 numpy array of `shape` whose entries `fill`
+/// writes, with the GIL released when `detach`, before Python can see it.
+/// The array comes from numpy's allocator uninitialised: no zero-fill first
+/// (a 25.6 MB memset for 200,000 frames), no copy after, and numpy's
+/// huge-page hint for large arrays (first touching a 96 MB batch of
+/// Jacobians in 4 KiB pages took longer than computing it).
+///
+/// # Safety
+/// `fill` must write every entry of the slice it is given.
+#[allow(unsafe_code)]
+pub unsafe fn new_array_with<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    detach: bool,
+    fill: impl FnOnce(&mut [MaybeUninit<f64>]) + Send,
+) -> Bound<'py, PyAny> {
+    let len: usize = shape.iter().product();
+    // SAFETY: `arr.data()` points to `len` C-contiguous f64 (nothing to
+    // drop, MaybeUninit<f64> has f64's layout) that nothing else refers to
+    // until the array is returned, after `fill` (the caller's promise) has
+    // written them all.
+    unsafe {
+        let arr = PyArrayDyn::<f64>::new(py, IxDyn(shape), false);
+        if len > 0 {
+            let out = std::slice::from_raw_parts_mut(arr.data().cast::<MaybeUninit<f64>>(), len);
+            if detach {
+                py.detach(|| fill(out));
+            } else {
+                fill(out);
+            }
+        }
+        arr.into_any()
+    }
+}
+
+/// A new zero-filled C-contiguous float64 numpy array of `shape`, then
+/// written by `fill` (with the GIL released when `detach`).
+pub fn new_array<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    detach: bool,
+    fill: impl FnOnce(&mut [f64]) + Send,
+) -> Bound<'py, PyAny> {
+    #[allow(unsafe_code)]
+    // SAFETY: every entry is written with zero before `fill` sees it, so the
+    // cast to initialised f64 is sound.
+    unsafe {
+        new_array_with(py, shape, detach, |o| {
+            for v in o.iter_mut() {
+                v.write(0.0);
+            }
+            fill(&mut *(o as *mut [MaybeUninit<f64>] as *mut [f64]));
+        })
     }
 }
 

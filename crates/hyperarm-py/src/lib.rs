@@ -11,7 +11,6 @@ use convert::{
     batch_shape, guard, output, read, read_frame, write_frame, write_jacobian, IntoPyResult,
 };
 use hyperarm::{Arm, Frame, JointLimits, Segment};
-use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
@@ -116,12 +115,8 @@ fn fill_by_blocks<S>(
         );
 }
 
-/// A new C-contiguous float64 array of `shape` (`data` holds its
-/// configurations) filled by [`fill_by_blocks`] with the GIL released. The
-/// array comes from numpy's allocator uninitialised: no zero-fill first (a
-/// 25.6 MB memset for 200,000 frames), no copy after, and numpy's huge-page
-/// hint for large arrays (first touching a 96 MB batch of Jacobians in 4 KiB
-/// pages took longer than computing it).
+/// A new array of `shape` (`data` holds its configurations) filled by
+/// [`fill_by_blocks`] with the GIL released ([`convert::new_array_with`]).
 fn par_fill_array<'py, S>(
     py: Python<'py>,
     shape: &[usize],
@@ -130,20 +125,13 @@ fn par_fill_array<'py, S>(
     init: impl Fn() -> S + Sync,
     block: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> Bound<'py, PyAny> {
-    let len: usize = shape.iter().product();
     #[allow(unsafe_code)]
-    // SAFETY: the elements are f64 (nothing to drop) and are all written by
-    // fill_by_blocks (which panics, before any is read, if the sizes do not
-    // pair every slot with its configuration) before the array is returned
-    // to Python; `arr.data()` points to `len` C-contiguous elements that
-    // nothing else refers to yet, and MaybeUninit<f64> has f64's layout.
+    // SAFETY: fill_by_blocks writes every slot (it panics, before any is
+    // read, if the sizes do not pair every slot with its configuration).
     unsafe {
-        let arr = PyArrayDyn::<f64>::new(py, numpy::ndarray::IxDyn(shape), false);
-        if len > 0 {
-            let out = std::slice::from_raw_parts_mut(arr.data().cast::<MaybeUninit<f64>>(), len);
-            py.detach(|| fill_by_blocks(out, data, sizes, &init, &block));
-        }
-        arr.into_any()
+        convert::new_array_with(py, shape, true, |out| {
+            fill_by_blocks(out, data, sizes, &init, &block)
+        })
     }
 }
 
@@ -166,44 +154,45 @@ pub(crate) fn map_configs_by_lanes<'py, S>(
     run: impl Fn(&mut S, &[f64], &mut [f64]) + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(py, || {
-        let input = read(py, obj, spec.name)?;
-        let batch = convert::batch_shape_only(py, &input, spec.name, spec.core, spec.what)?;
         let in_len: usize = spec.core.iter().product();
         let out_len: usize = out_core.iter().product();
+        let mut buf = [0.0; convert::ONE_MAX];
+        if let Some(one) = convert::read_one(obj, spec.core, &mut buf) {
+            // a single configuration: no allocation but the result's
+            return Ok(convert::new_array(py, out_core, false, |out| {
+                run(&mut init(), one, out)
+            }));
+        }
+        let input = read(py, obj, spec.name)?;
+        let batch = convert::batch_shape_only(py, &input, spec.name, spec.core, spec.what)?;
         let k = input.data.len().checked_div(in_len).unwrap_or(0);
-        let out = if in_len == 0 || k < PARALLEL_FROM {
+        let shape = with_shape(batch, out_core);
+        if in_len == 0 || k < PARALLEL_FROM {
             convert::check_finite_input(py, &input, spec.name)?;
-            let mut out = vec![0.0; k * out_len];
-            let serial = |out: &mut [f64]| {
-                let mut scratch = init();
-                let blocks = input.data.chunks(LANE_BLOCK * in_len.max(1));
-                for (i, o) in blocks.zip(out.chunks_mut(LANE_BLOCK * out_len.max(1))) {
-                    run(&mut scratch, i, o);
+            let detach = k >= DETACH_FROM;
+            return Ok(convert::new_array(py, &shape, detach, |out| {
+                if in_len > 0 && out_len > 0 {
+                    let mut scratch = init();
+                    let blocks = input.data.chunks(LANE_BLOCK * in_len);
+                    for (i, o) in blocks.zip(out.chunks_mut(LANE_BLOCK * out_len)) {
+                        run(&mut scratch, i, o);
+                    }
                 }
-            };
-            if k >= DETACH_FROM {
-                py.detach(|| serial(&mut out));
-            } else if k > 0 && in_len > 0 {
-                serial(&mut out);
+            }));
+        }
+        let bad = AtomicBool::new(false);
+        let sizes = (in_len, out_len);
+        let out = par_fill_array(py, &shape, &input.data, sizes, &init, |s, i, o| {
+            if convert::all_finite(i) {
+                run(s, i, o);
+            } else {
+                bad.store(true, Ordering::Relaxed);
             }
-            out
-        } else {
-            let bad = AtomicBool::new(false);
-            let shape = with_shape(batch, out_core);
-            let sizes = (in_len, out_len);
-            let out = par_fill_array(py, &shape, &input.data, sizes, &init, |s, i, o| {
-                if convert::all_finite(i) {
-                    run(s, i, o);
-                } else {
-                    bad.store(true, Ordering::Relaxed);
-                }
-            });
-            if bad.load(Ordering::Relaxed) {
-                convert::check_finite_input(py, &input, spec.name)?;
-            }
-            return Ok(out);
-        };
-        output(py, out, with_shape(batch, out_core))
+        });
+        if bad.load(Ordering::Relaxed) {
+            convert::check_finite_input(py, &input, spec.name)?;
+        }
+        Ok(out)
     })
 }
 
