@@ -16,7 +16,7 @@ from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DH_DTYPE, Arm
 from .errors import *  # noqa: F403
 from .errors import __all__ as _errors_all
-from .tracking import TrackResult, track
+from .tracking import Tracker, TrackResult, track
 
 __all__ = [
     "Arm",
@@ -24,6 +24,7 @@ __all__ = [
     "MAX_SEGMENTS",
     "MAX_SUBSEGMENTS",
     "TrackResult",
+    "Tracker",
     "__version__",
     "paths",
     "track",

@@ -22,7 +22,7 @@ from .errors import InvalidParameterError
 from .paths import Path, paper_arc
 from .redundancy import AVOIDANCE_DEFAULTS, OBJECTIVES
 
-__all__ = ["track", "TrackResult", "Failure", "DEFAULTS", "TRAJECTORY_COLUMNS"]
+__all__ = ["track", "Tracker", "TrackResult", "Failure", "DEFAULTS", "TRAJECTORY_COLUMNS"]
 
 #: Defaults of :func:`track` (the paper scenario; see docs/tracking.md).
 DEFAULTS: dict[str, Any] = {
@@ -400,22 +400,8 @@ def track(
         raise InvalidParameterError(
             f"path must be a hyperarm.paths.Path (arc, line, waypoints), got {type(path).__name__}"
         )
-    unknown = sorted(set(options) - set(_core.TRACK_OPTIONS))
-    if unknown:
-        raise InvalidParameterError(
-            f"{unknown[0]} is not a tracking option; expected one of {sorted(_core.TRACK_OPTIONS)}"
-        )
-    merged = {**DEFAULTS, **{k: v for k, v in options.items() if v is not None}}
-    if merged.get("solver") != "adaptive":
-        merged.pop("max_damping", None)
-        merged.pop("threshold", None)
-    if obstacles is not None and not isinstance(obstacles, (list, tuple)):
-        raise InvalidParameterError(f"obstacles must be a list of dicts, got {obstacles!r}")
-    obstacles = [dict(o) if isinstance(o, dict) else o for o in obstacles] if obstacles else []
-    if objectives is not None and not isinstance(objectives, dict):
-        raise InvalidParameterError(f"objectives must be a dict, got {objectives!r}")
-    if avoidance is not None and not isinstance(avoidance, dict):
-        raise InvalidParameterError(f"avoidance must be a dict, got {avoidance!r}")
+    merged = _merged_options(options)
+    obstacles = _checked_redundancy(objectives, obstacles, avoidance)
     t0 = time.perf_counter()
     r = _core.track(
         arm,
@@ -479,6 +465,85 @@ def track(
         if r["clearance_obstacle"] is None
         else np.asarray(r["clearance_obstacle"], dtype=np.int64),
     )
+
+
+def _merged_options(options: dict[str, Any]) -> dict[str, Any]:
+    """The options of :func:`track` over :data:`DEFAULTS`; an unknown one is an error."""
+    unknown = sorted(set(options) - set(_core.TRACK_OPTIONS))
+    if unknown:
+        raise InvalidParameterError(
+            f"{unknown[0]} is not a tracking option; expected one of {sorted(_core.TRACK_OPTIONS)}"
+        )
+    merged = {**DEFAULTS, **{k: v for k, v in options.items() if v is not None}}
+    if merged.get("solver") != "adaptive":
+        merged.pop("max_damping", None)
+        merged.pop("threshold", None)
+    return merged
+
+
+def _checked_redundancy(objectives: Any, obstacles: Any, avoidance: Any) -> list[Any]:
+    """Checks the container types of :func:`track`'s ``objectives``,
+    ``obstacles`` and ``avoidance``; returns the obstacles as a list of dicts."""
+    if obstacles is not None and not isinstance(obstacles, (list, tuple)):
+        raise InvalidParameterError(f"obstacles must be a list of dicts, got {obstacles!r}")
+    if objectives is not None and not isinstance(objectives, dict):
+        raise InvalidParameterError(f"objectives must be a dict, got {objectives!r}")
+    if avoidance is not None and not isinstance(avoidance, dict):
+        raise InvalidParameterError(f"avoidance must be a dict, got {avoidance!r}")
+    return [dict(o) if isinstance(o, dict) else o for o in obstacles] if obstacles else []
+
+
+class Tracker(_core.Tracker):
+    """The resolved-rate loop of :func:`track` one step at a time, for control
+    loops written in Python: each :meth:`step` runs in the Rust core (about a
+    microsecond on the paper's arm), with buffers kept from step to step.
+
+    ``Tracker(arm=None, *, objectives=None, obstacles=None, avoidance=None,
+    **options)`` takes the options of :func:`track` (default the paper's:
+    active-joint coordinates, the pointing task, damped least squares with
+    lambda = 1e-4, the exact joint limits, K_p = 100 1/s, dt = 1 ms) and its
+    secondary objectives and obstacles. A state ``x`` (2N,) is in the
+    solver's ``coordinates``: theta flattened for ``"joint"``, q = [beta_1,
+    alpha_1, ...] for ``"equivalent"`` (rad); :meth:`theta` and :meth:`q`
+    convert it.
+
+    - ``initial_state()``: the option ``start`` (default the straight arm)
+    - ``approach(x, position, direction)``: the approach of :func:`track`,
+      returns ``(x, steps, converged)``
+    - ``step(x, position, direction)``: one Euler step of eq. 19 towards the
+      target (m, a direction normalised), returns the next state;
+      ``last_errors`` holds ``(position error m, direction error rad)`` at ``x``
+    - ``measure(x, position, direction)``: those errors without a step
+
+    >>> import hyperarm as ha
+    >>> tr = ha.Tracker(ha.Arm.paper())
+    >>> p, a = ha.paths.paper_arc().positions, ha.paths.paper_arc().directions
+    >>> x, steps, ok = tr.approach(tr.initial_state(), p[0], a[0])
+    >>> for _ in range(100):
+    ...     x = tr.step(x, p[1], a[1])
+    >>> bool(tr.measure(x, p[1], a[1])[0] < 1e-6), tr.theta(x).shape
+    (True, (5, 2))
+    """
+
+    __slots__ = ()
+
+    def __new__(
+        cls,
+        arm: Optional[Arm] = None,
+        *,
+        objectives: Optional[dict[str, Any]] = None,
+        obstacles: Optional[list[dict[str, Any]]] = None,
+        avoidance: Optional[dict[str, Any]] = None,
+        **options: Any,
+    ) -> "Tracker":
+        arm = Arm.paper() if arm is None else arm
+        if not isinstance(arm, _core.Arm):
+            raise InvalidParameterError(f"arm must be a hyperarm.Arm, got {type(arm).__name__}")
+        merged = _merged_options(options)
+        obstacles = _checked_redundancy(objectives, obstacles, avoidance)
+        return super().__new__(
+            cls, arm, merged, objectives or None, obstacles or None, avoidance or None
+        )
 
 
 _OBJECTIVE_NAMES = OBJECTIVES

@@ -5,6 +5,7 @@
 mod bench;
 mod cables;
 mod convert;
+mod tracker;
 mod tracking;
 
 use convert::{
@@ -14,6 +15,7 @@ use hyperarm::{Arm, Frame, JointLimits, Segment};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::mem::MaybeUninit;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -773,6 +775,24 @@ impl PyArm {
     }
 }
 
+/// [`read_single`] of one configuration of shape `core`, copied into `buf`
+/// without allocating when it takes [`convert::read_one`]'s fast path.
+pub(crate) fn read_single_into<'b>(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    core: &[usize],
+    what: &str,
+    buf: &'b mut [f64; convert::ONE_MAX],
+) -> PyResult<Cow<'b, [f64]>> {
+    match convert::read_one(obj, core, buf) {
+        Some(one) => Ok(Cow::Borrowed(one)),
+        None => Ok(Cow::Owned(read_single(py, obj, name, core, what)?)),
+    }
+}
+
+/// One configuration of shape `core` from `obj` (any array-like; checked
+/// shape and finiteness; a batch is a `ShapeError`).
 pub(crate) fn read_single(
     py: Python<'_>,
     obj: &Bound<'_, PyAny>,
@@ -826,6 +846,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyArm>()?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     tracking::register(m)?;
+    tracker::register(m)?;
     bench::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;

@@ -236,8 +236,28 @@ fn iterations(py: Python<'_>, key: &str, v: i64) -> PyResult<usize> {
     Ok(v as usize)
 }
 
+/// Secondary objectives, obstacles and avoidance settings from their Python
+/// forms (see `hyperarm.track`).
+pub(crate) fn redundancy_from_py(
+    py: Python<'_>,
+    arm: &PyArm,
+    objectives: Option<&Bound<'_, PyDict>>,
+    obstacles: Option<&Bound<'_, PyAny>>,
+    avoidance: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Redundancy> {
+    Ok(Redundancy {
+        objectives: objectives_from_py(py, arm, objectives)?,
+        obstacles: obstacles_from_py(py, obstacles)?,
+        avoidance: avoidance_from_py(py, avoidance)?,
+    })
+}
+
 /// Track options from a dict of Python names (see `hyperarm.track`).
-fn options_from_py(py: Python<'_>, arm: &PyArm, d: &Bound<'_, PyDict>) -> PyResult<TrackOptions> {
+pub(crate) fn options_from_py(
+    py: Python<'_>,
+    arm: &PyArm,
+    d: &Bound<'_, PyDict>,
+) -> PyResult<TrackOptions> {
     for key in d.keys() {
         let k: String = key.extract()?;
         if !OPTION_KEYS.contains(&k.as_str()) {
@@ -627,11 +647,7 @@ fn track<'py>(
             .collect::<Result<_, _>>()
             .py_err(py)?;
         let opts = options_from_py(py, a, options)?;
-        let red = Redundancy {
-            objectives: objectives_from_py(py, a, objectives)?,
-            obstacles: obstacles_from_py(py, obstacles)?,
-            avoidance: avoidance_from_py(py, avoidance)?,
-        };
+        let red = redundancy_from_py(py, a, objectives, obstacles, avoidance)?;
         let arm_model = &a.arm;
         let r = py
             .detach(|| tracking::track_with(arm_model, &nodes, &opts, &red))

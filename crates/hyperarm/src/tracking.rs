@@ -1199,6 +1199,20 @@ impl<'a> Tracker<'a> {
         Ok(())
     }
 
+    /// Turns the secondary objectives on or off for the following steps (on
+    /// from [`Tracker::new`]). [`Tracker::track`] turns them off for the
+    /// approach and on for the first [`OBJECTIVE_FRACTION`] of each node's
+    /// steps; obstacles are avoided either way.
+    pub fn set_objectives_active(&mut self, on: bool) {
+        self.null_scale = if on { 1.0 } else { 0.0 };
+    }
+
+    /// Whether the secondary objectives act in the following steps
+    /// ([`Tracker::set_objectives_active`]).
+    pub fn objectives_active(&self) -> bool {
+        self.null_scale != 0.0
+    }
+
     /// The options.
     pub fn options(&self) -> &TrackOptions {
         &self.options
