@@ -47,7 +47,15 @@ RUST_ROWS = [
     "step",
     "scenario",
 ]
-PYTHON_ROWS = ["py_fk", "py_fk_dh", "py_jacobian", "py_joint_jacobian", "py_step", "py_scenario"]
+PYTHON_ROWS = [
+    "py_fk",
+    "py_fk_dh",
+    "py_jacobian",
+    "py_joint_jacobian",
+    "py_step",
+    "py_tracker_step",
+    "py_scenario",
+]
 
 
 def test_bench_table_has_every_row_with_finite_positive_times(quick_run):

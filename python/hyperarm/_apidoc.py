@@ -284,6 +284,7 @@ def generate() -> tuple[str, list[str]]:
     consts = _constant_docs(tracking)
     w.constant("hyperarm.tracking.DEFAULTS", tracking.DEFAULTS, consts.get("DEFAULTS"))
     w.cls("hyperarm.TrackResult", hyperarm.TrackResult, fields=True)
+    w.cls("hyperarm.Tracker", hyperarm.Tracker)
     w.cls("hyperarm.tracking.Failure", tracking.Failure, members=[], fields=True)
     w.constant(
         "hyperarm.tracking.TRAJECTORY_COLUMNS",

@@ -57,7 +57,10 @@ TARGETS: list[tuple[str, str]] = [
     ("step_rust", "one tracking step < 1 us in Rust"),
     ("scenario_python", "the paper scenario < 5 ms from Python"),
     ("fk_overhead", "a single arm.fk(q) call < 1 us of overhead above Rust"),
-    ("step_vs_pinocchio", "one resolved-rate step >= 20x faster than Pinocchio + numpy"),
+    (
+        "step_vs_pinocchio",
+        "one resolved-rate step from Python >= 20x faster than Pinocchio + numpy",
+    ),
     ("batch_fk", "batch FK >= 10 M configurations/s on all cores"),
 ]
 
@@ -170,6 +173,27 @@ def hyperarm_python_step(arm: Arm, solve: Callable = _dls) -> Callable[[], None]
         jac = arm.joint_jacobian(theta)
         e = STEP_GAIN * np.concatenate((p_t - t[:3, 3], _deviation(t[:3, 2], a_t)))
         theta = theta + (solve(jac, e) * STEP_DT).reshape(theta.shape)
+
+    return step
+
+
+def hyperarm_tracker_step(arm: Arm) -> Callable[[], None]:
+    """One step of the paper's loop from Python, :meth:`hyperarm.Tracker.step`:
+    100 steps towards each node of the paper arc in turn after the approach
+    to the first, as the Rust row ``tracking_step`` times it."""
+    from .paths import paper_arc  # noqa: PLC0415
+    from .tracking import Tracker  # noqa: PLC0415
+
+    arc = paper_arc()
+    nodes = list(zip(arc.positions, arc.directions))
+    tracker = Tracker(arm)
+    x, _, _ = tracker.approach(tracker.initial_state(), *nodes[0])
+    i = 0
+
+    def step() -> None:
+        nonlocal x, i
+        x = tracker.step(x, *nodes[(i // 100) % len(nodes)])
+        i += 1
 
     return step
 
@@ -469,6 +493,12 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
         "Python",
         time_python(hyperarm_python_step(arm), n(10_000), repeats),
     )
+    row(
+        "py_tracker_step",
+        "one tracking step from Python: hyperarm.Tracker.step",
+        "Python",
+        time_python(hyperarm_tracker_step(arm), n(50_000), repeats),
+    )
     from .tracking import track  # noqa: PLC0415
 
     row(
@@ -562,6 +592,12 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
         ("pin_step_dls", "step", "Pinocchio+numpy DLS step / hyperarm tracking step (Rust)"),
         ("pin_step_pinv", "step", "Pinocchio+numpy pinv step / hyperarm tracking step (Rust)"),
         ("pin_step_dls", "py_step", "Pinocchio+numpy DLS step / hyperarm+numpy DLS step"),
+        (
+            "pin_step_dls",
+            "py_tracker_step",
+            "Pinocchio+numpy DLS step / hyperarm.Tracker.step (Python)",
+        ),
+        ("py_tracker_step", "step", "hyperarm.Tracker.step (Python) / tracking step (Rust)"),
         ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
     ]
     out = [
@@ -612,11 +648,18 @@ def evaluate_targets(
     meas["scenario_python"] = (None if v is None else v / 1e6, "ms", None if v is None else v < 5e6)
     v = by["py_fk"] - by["fk"] if "py_fk" in by and "fk" in by else None
     meas["fk_overhead"] = (None if v is None else v / 1e3, "us", None if v is None else v < 1e3)
-    r = ratio("pin_step_dls", "step")
-    r2 = ratio("pin_step_pinv", "step")
+    # from Python: hyperarm.Tracker.step against the same kind of step
+    # written with Pinocchio + numpy (DLS, and the pseudo-inverse)
+    r = ratio("pin_step_dls", "py_tracker_step")
+    r2 = ratio("pin_step_pinv", "py_tracker_step")
+    rust = ratio("pin_step_dls", "step")
     meas["step_vs_pinocchio"] = (
         r,
-        "x (DLS; pinv: " + ("n/a" if r2 is None else f"{r2:.1f}x") + ")",
+        "x (DLS; pinv: "
+        + ("n/a" if r2 is None else f"{r2:.1f}x")
+        + "; the step in Rust: "
+        + ("n/a" if rust is None else f"{rust:.1f}x")
+        + ")",
         None if r is None else r >= 20,
     )
     v = batches["all_cores"]["fk"] if batches else None

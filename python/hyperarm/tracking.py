@@ -508,12 +508,16 @@ class Tracker(_core.Tracker):
     convert it.
 
     - ``initial_state()``: the option ``start`` (default the straight arm)
-    - ``approach(x, position, direction)``: the approach of :func:`track`,
-      returns ``(x, steps, converged)``
+    - ``approach(x, position, direction)``: the approach of :func:`track`
+      (without its restarts from other poses), returns ``(x, steps, converged)``
     - ``step(x, position, direction)``: one Euler step of eq. 19 towards the
       target (m, a direction normalised), returns the next state;
       ``last_errors`` holds ``(position error m, direction error rad)`` at ``x``
     - ``measure(x, position, direction)``: those errors without a step
+    - ``objectives_active``, ``set_motion_reference(x)``: :func:`track` turns
+      the objectives off for the approach and on for the first half of each
+      node's steps, and sets the motion reference at each node's start; a
+      loop with the same schedule gives its node angles bit for bit
 
     >>> import hyperarm as ha
     >>> tr = ha.Tracker(ha.Arm.paper())
@@ -535,7 +539,7 @@ class Tracker(_core.Tracker):
         obstacles: Optional[list[dict[str, Any]]] = None,
         avoidance: Optional[dict[str, Any]] = None,
         **options: Any,
-    ) -> "Tracker":
+    ) -> Tracker:
         arm = Arm.paper() if arm is None else arm
         if not isinstance(arm, _core.Arm):
             raise InvalidParameterError(f"arm must be a hyperarm.Arm, got {type(arm).__name__}")
