@@ -428,3 +428,44 @@ fn a_step_with_objectives_and_obstacles_does_not_allocate() {
         assert!(*e < 1e-3, "node {i}: {e}");
     }
 }
+
+/// `Tracker::step` with `track_with`'s schedule (the objectives off for the
+/// approach and on for the first `OBJECTIVE_FRACTION` of each node's steps,
+/// the motion reference at each node's start) gives its node angles bit for
+/// bit: what a control loop written over the step API relies on.
+#[test]
+fn a_loop_of_steps_with_the_schedule_is_track_bit_for_bit() {
+    use hyperarm::tracking::OBJECTIVE_FRACTION;
+    let arm = Arm::paper();
+    let nodes = arc21();
+    let red = Redundancy {
+        obstacles: vec![Obstacle::Sphere {
+            center: Vector3::new(0.25, 0.05, 0.25),
+            radius: 0.05,
+        }],
+        ..with_objectives(Objectives {
+            joint_limits: 1.0,
+            motion: 0.5,
+            ..Default::default()
+        })
+    };
+    let options = TrackOptions::default();
+    let want = track_with(&arm, &nodes, &options, &red).unwrap();
+    let mut tr = Tracker::with_redundancy(&arm, options.clone(), red).unwrap();
+    assert!(tr.objectives_active());
+    let mut x = tr.initial_state();
+    tr.set_motion_reference(&x).unwrap();
+    tr.set_objectives_active(false);
+    let (steps, converged) = tr.approach(&mut x, &nodes[0]).unwrap();
+    assert_eq!((steps, converged), (want.approach_iterations, true));
+    let per_node = options.steps_per_node();
+    let on = (OBJECTIVE_FRACTION * per_node as f64).ceil() as usize;
+    for (node, r) in nodes.iter().zip(&want.nodes) {
+        tr.set_motion_reference(&x).unwrap();
+        for k in 0..per_node {
+            tr.set_objectives_active(k < on);
+            tr.step(&mut x, node).unwrap();
+        }
+        assert_eq!(tr.theta_of(&x).unwrap(), r.theta);
+    }
+}
