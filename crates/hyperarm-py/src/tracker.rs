@@ -85,6 +85,20 @@ impl PyTracker {
         self.lp.with_dependent_mut(|_, t| f(t, state))
     }
 
+    /// [`PyTracker::with_state`] with the target node of `(position,
+    /// direction)`, under [`guard`].
+    fn with_target<T>(
+        &mut self,
+        py: Python<'_>,
+        [x, position, direction]: [&Bound<'_, PyAny>; 3],
+        f: impl FnOnce(&mut Tracker<'_>, &mut [f64], &Node) -> PyResult<T>,
+    ) -> PyResult<T> {
+        guard(py, || {
+            let node = node_of(py, position, direction)?;
+            self.with_state(py, x, |t, x| f(t, x, &node))
+        })
+    }
+
     /// The state `x` as a new array.
     fn state_out<'py>(py: Python<'py>, x: &[f64]) -> Bound<'py, PyAny> {
         convert::new_array(py, &[x.len()], false, |o| o.copy_from_slice(x))
@@ -182,15 +196,12 @@ impl PyTracker {
         position: &Bound<'py, PyAny>,
         direction: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(py, || {
-            let node = node_of(py, position, direction)?;
-            let (out, e) = self.with_state(py, x, |t, x| {
-                let e = t.step(x, &node).py_err(py)?;
-                Ok((Self::state_out(py, x), e))
-            })?;
-            self.last = Some(e);
-            Ok(out)
-        })
+        let (out, e) = self.with_target(py, [x, position, direction], |t, x, node| {
+            let e = t.step(x, node).py_err(py)?;
+            Ok((Self::state_out(py, x), e))
+        })?;
+        self.last = Some(e);
+        Ok(out)
     }
 
     /// The approach of `hyperarm.track` from the state `x` to the target:
@@ -205,12 +216,9 @@ impl PyTracker {
         position: &Bound<'py, PyAny>,
         direction: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyAny>, usize, bool)> {
-        guard(py, || {
-            let node = node_of(py, position, direction)?;
-            self.with_state(py, x, |t, x| {
-                let (steps, ok) = py.detach(|| t.approach(x, &node)).py_err(py)?;
-                Ok((Self::state_out(py, x), steps, ok))
-            })
+        self.with_target(py, [x, position, direction], |t, x, node| {
+            let (steps, ok) = py.detach(|| t.approach(x, node)).py_err(py)?;
+            Ok((Self::state_out(py, x), steps, ok))
         })
     }
 
@@ -223,11 +231,10 @@ impl PyTracker {
         position: &Bound<'_, PyAny>,
         direction: &Bound<'_, PyAny>,
     ) -> PyResult<(f64, f64)> {
-        guard(py, || {
-            let node = node_of(py, position, direction)?;
-            let e = self.with_state(py, x, |t, x| t.measure(x, &node).py_err(py))?;
-            Ok((e.pos_err, e.dir_err))
-        })
+        let e = self.with_target(py, [x, position, direction], |t, x, node| {
+            t.measure(x, node).py_err(py)
+        })?;
+        Ok((e.pos_err, e.dir_err))
     }
 
     /// The real active angles theta (N, 2) of the state `x`, in rad.
