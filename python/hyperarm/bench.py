@@ -20,8 +20,9 @@ angles):
   Jacobian, and one resolved-rate step in Python with Pinocchio + numpy
   (pseudo-inverse and damped least squares).
 
-Every number is the median of repeated runs (``repeats`` x ``number`` calls);
-every ratio is between numbers of the same run. Nothing here asserts a time:
+Every number is the median of repeated runs (``repeats`` x ``number`` calls),
+timed in interleaved rounds (each round runs every row once); every ratio is
+between numbers of the same run. Nothing here asserts a time:
 the machine may be shared and noisy (see docs/performance.md).
 """
 
@@ -68,20 +69,33 @@ TARGETS: list[tuple[str, str]] = [
 # ---------------------------------------------------------------- timing
 
 
-def time_python(fn: Callable[[], Any], number: int, repeats: int) -> float:
-    """Median over ``repeats`` of the mean time of ``number`` calls of ``fn`` (ns)."""
-    runs = []
-    for _ in range(repeats):
+def python_timer(fn: Callable[[], Any], number: int) -> Callable[[], float]:
+    """One repeat: the mean time of ``number`` calls of ``fn`` from Python (ns)."""
+
+    def once() -> float:
         t0 = time.perf_counter_ns()
         for _ in range(number):
             fn()
-        runs.append((time.perf_counter_ns() - t0) / number)
-    return float(statistics.median(runs))
+        return (time.perf_counter_ns() - t0) / number
+
+    return once
 
 
-def time_rust(name: str, number: int, repeats: int) -> float:
-    """Median of :func:`_core._bench` (the core loop ``name`` timed in Rust, ns per call)."""
-    return float(statistics.median(_core._bench(name, number, repeats)))
+def rust_timer(name: str, number: int) -> Callable[[], float]:
+    """One repeat: :func:`_core._bench`, the core loop ``name`` timed in Rust (ns per call)."""
+    return lambda: float(_core._bench(name, number, 1)[0])
+
+
+def time_in_rounds(timers: list[Callable[[], float]], repeats: int) -> list[float]:
+    """The median of ``repeats`` repeats of each timer, run in interleaved
+    rounds (every timer once per round): a change of the machine's load during
+    the run then reaches every row alike, and the ratios between rows stay
+    those of the same moments."""
+    runs: list[list[float]] = [[] for _ in timers]
+    for _ in range(repeats):
+        for timer, r in zip(timers, runs):
+            r.append(timer())
+    return [float(statistics.median(r)) for r in runs]
 
 
 # ---------------------------------------------------------------- machine
@@ -368,8 +382,11 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
     angles = arm.expand(theta)
     rows: list[dict[str, Any]] = []
 
-    def row(key, label, where, ns, products=None):
-        rows.append({"key": key, "label": label, "where": where, "ns": ns, "products": products})
+    timers: list[Callable[[], float]] = []
+
+    def row(key, label, where, timer, products=None):
+        rows.append({"key": key, "label": label, "where": where, "ns": None, "products": products})
+        timers.append(timer)
 
     eq_products = f"{2 * big_n} (2N)"
     chain_products = f"{2 * big_n * sub_n} (2Nn)"
@@ -435,69 +452,69 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
         ("scenario", "paper scenario: approach + 101 nodes", "paper_scenario", 20, None),
     ]
     for key, label, name, count, products in rust_rows:
-        row(key, label, "Rust", time_rust(name, n(count), repeats), products)
+        row(key, label, "Rust", rust_timer(name, n(count)), products)
     # Python
     row(
         "py_fk",
         "arm.fk(q)",
         "Python",
-        time_python(lambda: arm.fk(Q), n(50_000), repeats),
+        python_timer(lambda: arm.fk(Q), n(50_000)),
         eq_products,
     )
     row(
         "py_floor_getter",
         "floor: a property of the compiled Arm (arm.reach)",
         "Python",
-        time_python(lambda: arm.reach, n(50_000), repeats),
+        python_timer(lambda: arm.reach, n(50_000)),
     )
     row(
         "py_floor_numpy",
         "floor: np.empty((4, 4)), numpy's own array creation",
         "Python",
-        time_python(lambda: np.empty((4, 4)), n(50_000), repeats),
+        python_timer(lambda: np.empty((4, 4)), n(50_000)),
     )
     row(
         "py_fk_dh",
         "arm.fk_chain_dh(angles)",
         "Python",
-        time_python(lambda: arm.fk_chain_dh(angles), n(10_000), repeats),
+        python_timer(lambda: arm.fk_chain_dh(angles), n(10_000)),
         chain_products,
     )
     row(
         "py_fk_joints",
         "arm.fk_joints(theta)",
         "Python",
-        time_python(lambda: arm.fk_joints(theta), n(30_000), repeats),
+        python_timer(lambda: arm.fk_joints(theta), n(30_000)),
     )
     row(
         "py_jacobian",
         "arm.jacobian(q)",
         "Python",
-        time_python(lambda: arm.jacobian(Q), n(30_000), repeats),
+        python_timer(lambda: arm.jacobian(Q), n(30_000)),
     )
     row(
         "py_joint_jacobian",
         "arm.joint_jacobian(theta)",
         "Python",
-        time_python(lambda: arm.joint_jacobian(theta), n(30_000), repeats),
+        python_timer(lambda: arm.joint_jacobian(theta), n(30_000)),
     )
     row(
         "py_joint_angles",
         "arm.joint_angles(q)",
         "Python",
-        time_python(lambda: arm.joint_angles(Q), n(30_000), repeats),
+        python_timer(lambda: arm.joint_angles(Q), n(30_000)),
     )
     row(
         "py_step",
         "resolved-rate step in Python, hyperarm + numpy DLS",
         "Python",
-        time_python(hyperarm_python_step(arm), n(10_000), repeats),
+        python_timer(hyperarm_python_step(arm), n(10_000)),
     )
     row(
         "py_tracker_step",
         "one tracking step from Python: hyperarm.Tracker.step",
         "Python",
-        time_python(hyperarm_tracker_step(arm), n(50_000), repeats),
+        python_timer(hyperarm_tracker_step(arm), n(50_000)),
     )
     from .tracking import track  # noqa: PLC0415
 
@@ -505,9 +522,9 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
         "py_scenario",
         "paper scenario: hyperarm.tracking.track()",
         "Python",
-        time_python(track, max(1, n(10)), repeats),
+        python_timer(track, max(1, n(10))),
     )
-    # Pinocchio
+    # Pinocchio (loaded before the rounds; the URDF files are read at load time)
     if pinocchio and _pinocchio() is not None:
         with tempfile.TemporaryDirectory() as folder:
             for mimic, tag in ((True, "mimic"), (False, "full")):
@@ -523,7 +540,9 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
                         ("pin_step_pinv", "resolved-rate step + numpy pinv", pa.step(_pinv), 5_000),
                     ]
                 for key, label, fn, count in timed:
-                    row(key, f"{what}: {label}", "Python", time_python(fn, n(count), repeats))
+                    row(key, f"{what}: {label}", "Python", python_timer(fn, n(count)))
+    for r, ns in zip(rows, time_in_rounds(timers, repeats)):
+        r["ns"] = ns
     by = {r["key"]: r["ns"] for r in rows}
     # batches
     batches: dict[str, Any] = {}
