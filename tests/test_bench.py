@@ -200,3 +200,11 @@ def test_fast_trig_kernels_match_numpy(rng):
     for q in qs:
         t = big.joint_angles(q)
         assert np.abs(big.fk(q)[:3, 3] - big.fk_chain_dh(big.expand(t))[:3, 3]).max() <= TOL
+
+
+def test_rows_are_timed_in_interleaved_rounds():
+    calls = []
+    timers = [lambda k=k: calls.append(k) or float(10 * k + len(calls)) for k in range(3)]
+    # each timer's repeats: k=0 -> 1, 4, 7; k=1 -> 12, 15, 18; k=2 -> 23, 26, 29
+    assert bench.time_in_rounds(timers, 3) == [4.0, 15.0, 26.0]
+    assert calls == [0, 1, 2] * 3

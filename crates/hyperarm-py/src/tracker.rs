@@ -62,7 +62,8 @@ impl PyTracker {
         self.lp.borrow_owner().dof()
     }
 
-    /// Reads a state `x` (2N,) into `buf` and calls `f` with the tracker and it.
+    /// Reads a state `x` (2N,) and calls `f` with the tracker and a copy of
+    /// the state to update.
     fn with_state<T>(
         &mut self,
         py: Python<'_>,
