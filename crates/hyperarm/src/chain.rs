@@ -8,7 +8,7 @@
 //! a segment the angles of its first, active joint.
 
 use crate::equivalent::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
-use crate::error::{check_finite, check_vector, Error, Result};
+use crate::error::{check_vector, Result};
 use crate::frame::{sin_cos, Cols, Frame};
 use crate::lanes::{simd_kernel, strided, turn_x, turn_y, PassLanes, Real, Vec3, MAX_LANES};
 use crate::mapping::hypot1;
@@ -417,16 +417,8 @@ impl Arm {
     /// time in AVX-512 lanes, or four in AVX2 lanes, where the CPU has them;
     /// each lane gives the single call's numbers bit for bit.
     pub fn joint_jacobian_many(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Result<()> {
-        let n = self.segment_count();
         let k = self.batch_columns(cols.len())?;
-        if theta.len() != k * n {
-            return Err(Error::shape(
-                "theta",
-                format!("{} pairs ({k} configurations of N = {n})", k * n),
-                format!("{}", theta.len()),
-            ));
-        }
-        check_finite("theta", theta.as_flattened())?;
+        self.check_batch("theta", theta.as_flattened(), k)?;
         self.joint_jacobian_many_unchecked(theta, cols);
         Ok(())
     }
@@ -826,8 +818,9 @@ mod tests {
         let mut cols = vec![[0.0; 6]; 20];
         let err = arm.joint_jacobian_many(&[[0.0; 2]; 9], &mut cols);
         let err = err.expect_err("an error").to_string();
+        // theta flattened: 2 configurations of 10 values, 18 given
         assert!(
-            err.contains("theta") && err.contains("10") && err.contains('9'),
+            err.contains("theta") && err.contains("20 values") && err.contains("got 18"),
             "{err}"
         );
         let err = arm.joint_jacobian_many(&[[0.0; 2]; 10], &mut cols[..15]);

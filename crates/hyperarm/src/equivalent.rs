@@ -380,7 +380,7 @@ impl Arm {
     /// AVX2 lanes, where the CPU has them; each lane gives the single call's
     /// numbers bit for bit.
     pub fn fk_many(&self, q: &[f64], out: &mut [Frame]) -> Result<()> {
-        self.check_batch(q, out.len())?;
+        self.check_batch("q", q, out.len())?;
         self.fk_many_unchecked(q, out);
         Ok(())
     }
@@ -399,18 +399,19 @@ impl Arm {
         Ok(columns / dof)
     }
 
-    /// The checks of the batch entry points: `q` holds `k` configurations of
-    /// finite values.
-    fn check_batch(&self, q: &[f64], k: usize) -> Result<()> {
+    /// The checks of the batch entry points: `values` (the argument `name`,
+    /// `q` or the active pairs `theta` flattened) holds `k` configurations
+    /// of 2N finite values.
+    pub(crate) fn check_batch(&self, name: &str, values: &[f64], k: usize) -> Result<()> {
         let dof = self.dof();
-        if q.len() != k * dof {
+        if values.len() != k * dof {
             return Err(Error::shape(
-                "q",
+                name,
                 format!("{} values ({k} configurations of 2N = {dof})", k * dof),
-                format!("{}", q.len()),
+                format!("{}", values.len()),
             ));
         }
-        check_finite("q", q)
+        check_finite(name, values)
     }
 
     simd_kernel! {
@@ -506,7 +507,7 @@ impl Arm {
     /// AVX-512 lanes, or four in AVX2 lanes, where the CPU has them; each
     /// lane gives the single call's numbers bit for bit.
     pub fn jacobian_many(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Result<()> {
-        self.check_batch(q, self.batch_columns(cols.len())?)?;
+        self.check_batch("q", q, self.batch_columns(cols.len())?)?;
         self.jacobian_many_unchecked(q, cols);
         Ok(())
     }
