@@ -146,7 +146,9 @@ fn par_fill_array<'py, S>(
 /// in parallel ([`par_fill_array`]), each block checking its own inputs for
 /// finiteness (in cache; a bad entry is reported by its index after the
 /// run); smaller ones serially, with the GIL released from [`DETACH_FROM`]
-/// on. A panic becomes `InternalError`.
+/// on; one configuration in a C-contiguous float64 array through
+/// [`convert::read_one`], without allocating but for the result. The result
+/// is written straight into numpy's array. A panic becomes `InternalError`.
 pub(crate) fn map_configs_by_lanes<'py, S>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
