@@ -1961,6 +1961,13 @@ impl<'a> Tracker<'a> {
                 if at_limit > 0 {
                     why += &format!(" ({at_limit} active angles at their limits)");
                 }
+                let blocked = self.red.as_ref().is_some_and(|r| r.blocked_steps > 0);
+                if at_limit == 0 && !blocked {
+                    why += &format!(
+                        " (no limit or obstacle held it back: a node_time longer than {} s gives each node more steps)",
+                        opts.node_time
+                    );
+                }
                 if let (Some(r), Some(s)) = (self.red.as_ref(), &spec) {
                     if let (true, Some(c)) = (r.blocked_steps > 0, r.blocked_closest) {
                         why += &format!(

@@ -719,7 +719,10 @@ fn line_and_waypoints() {
     // 5 cm and 20 deg between nodes: 0.1 s at K_p = 100 leaves 1.4e-6 m;
     // twice the time per node reaches the default tolerance
     let r = track(&arm, &path, &TrackOptions::default()).unwrap();
-    assert!(!r.ok && r.failures[0].reason.contains("not reached in 100 steps"));
+    let why = &r.failures[0].reason;
+    assert!(!r.ok && why.contains("not reached in 100 steps"), "{why}");
+    // nothing held the node back, so the reason says what would reach it
+    assert!(why.contains("a node_time longer than 0.1 s"), "{why}");
     let slower = TrackOptions {
         node_time: 0.2,
         ..Default::default()
