@@ -1943,6 +1943,7 @@ impl<'a> Tracker<'a> {
             }
             if !reached {
                 // the approach only matters if node 0 is missed in the end
+                let approach_missed = approach_failed.is_some();
                 reasons.extend(approach_failed);
                 let mut why = format!("not reached in {iterations} steps:");
                 if pos_err > opts.tol_pos {
@@ -1962,7 +1963,7 @@ impl<'a> Tracker<'a> {
                     why += &format!(" ({at_limit} active angles at their limits)");
                 }
                 let blocked = self.red.as_ref().is_some_and(|r| r.blocked_steps > 0);
-                if at_limit == 0 && !blocked {
+                if at_limit == 0 && !blocked && !approach_missed && dist <= reach {
                     why += &format!(
                         " (no limit or obstacle held it back: a node_time longer than {} s gives each node more steps)",
                         opts.node_time

@@ -432,6 +432,8 @@ fn target_out_of_reach_fails_clearly_and_quickly() {
     let f = r.failures.iter().find(|f| f.node == 1).unwrap();
     assert!(f.reason.contains("out of reach"), "{}", f.reason);
     assert!(f.reason.contains("> arm reach 3.000000 m"), "{}", f.reason);
+    // no advice of a longer node_time for a target no time reaches
+    assert!(!f.reason.contains("node_time"), "{}", f.reason);
     assert!(f.pos_err > 0.5);
     assert!(f.to_string().starts_with("node 1: position error"));
     assert!(!r.nodes[1].reached);
