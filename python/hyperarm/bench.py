@@ -716,8 +716,8 @@ def format_report(result: dict[str, Any]) -> str:
         + ("" if load is None else f", load average {load:.2f}"),
         f"versions: hyperarm {m['hyperarm']}, Python {m['python']}, numpy {m['numpy']}, "
         f"pinocchio {m['pinocchio'] or 'not installed'}; {m['platform']}",
-        f"medians of {s['repeats']} runs of N calls each{' (--quick)' if s['quick'] else ''}; "
-        "ratios from this run",
+        f"medians of {s['repeats']} runs of N calls each{' (--quick)' if s['quick'] else ''}, "
+        "in interleaved rounds; ratios from this run",
         "",
         "| what | where | median | 4x4 products |",
         "|---|---|---:|---|",
