@@ -56,6 +56,7 @@ def test_state_conversions_errors_and_properties():
     arm = ha.Arm.paper()
     tr = ha.Tracker(arm)
     assert tr.arm is arm and tr.coordinates == "joint" and tr.dt == 1e-3
+    assert repr(tr) == f"Tracker({arm!r}, coordinates='joint', dt=0.001)"
     assert tr.last_errors is None and tr.objectives_active
     x = tr.initial_state()
     np.testing.assert_array_equal(x, np.zeros(10))  # the straight arm

@@ -549,6 +549,9 @@ class Tracker(_core.Tracker):
             cls, arm, merged, objectives or None, obstacles or None, avoidance or None
         )
 
+    def __repr__(self) -> str:
+        return f"Tracker({self.arm!r}, coordinates={self.coordinates!r}, dt={self.dt!r})"
+
 
 _OBJECTIVE_NAMES = OBJECTIVES
 _AVOIDANCE_DEFAULTS = AVOIDANCE_DEFAULTS
