@@ -495,8 +495,9 @@ def _checked_redundancy(objectives: Any, obstacles: Any, avoidance: Any) -> list
 
 class Tracker(_core.Tracker):
     """The resolved-rate loop of :func:`track` one step at a time, for control
-    loops written in Python: each :meth:`step` runs in the Rust core (about a
-    microsecond on the paper's arm), with buffers kept from step to step.
+    loops written in Python: each :meth:`step` runs in the Rust core (1-2 us
+    per call from Python on the paper's arm), with buffers kept from step to
+    step.
 
     ``Tracker(arm=None, *, objectives=None, obstacles=None, avoidance=None,
     **options)`` takes the options of :func:`track` (default the paper's:
