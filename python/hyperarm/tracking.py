@@ -503,7 +503,9 @@ class Tracker(_core.Tracker):
     **options)`` takes the options of :func:`track` (default the paper's:
     active-joint coordinates, the pointing task, damped least squares with
     lambda = 1e-4, the exact joint limits, K_p = 100 1/s, dt = 1 ms) and its
-    secondary objectives and obstacles. A state ``x`` (2N,) is in the
+    secondary objectives and obstacles (``node_time``, ``stop_at_tolerance``
+    and ``time_limit`` are :func:`track`'s schedule: the loop's caller
+    decides when to step). A state ``x`` (2N,) is in the
     solver's ``coordinates``: theta flattened for ``"joint"``, q = [beta_1,
     alpha_1, ...] for ``"equivalent"`` (rad); :meth:`theta` and :meth:`q`
     convert it.
