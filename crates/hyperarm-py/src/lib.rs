@@ -15,7 +15,6 @@ use hyperarm::{Arm, Frame, JointLimits, Segment};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
-use std::borrow::Cow;
 use std::mem::MaybeUninit;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -778,19 +777,20 @@ impl PyArm {
 }
 
 /// [`read_single`] of one configuration of shape `core`, copied into `buf`
-/// without allocating when it takes [`convert::read_one`]'s fast path.
+/// without allocating when it takes [`convert::read_one`]'s fast path, else
+/// read into `owned`; the values, to update in place if need be.
 pub(crate) fn read_single_into<'b>(
     py: Python<'_>,
     obj: &Bound<'_, PyAny>,
-    name: &str,
-    core: &[usize],
-    what: &str,
+    (name, core, what): (&str, &[usize], &str),
     buf: &'b mut [f64; convert::ONE_MAX],
-) -> PyResult<Cow<'b, [f64]>> {
-    match convert::read_one(obj, core, buf) {
-        Some(one) => Ok(Cow::Borrowed(one)),
-        None => Ok(Cow::Owned(read_single(py, obj, name, core, what)?)),
+    owned: &'b mut Vec<f64>,
+) -> PyResult<&'b mut [f64]> {
+    if convert::read_one(obj, core, buf).is_some() {
+        return Ok(&mut buf[..core.iter().product::<usize>()]);
     }
+    *owned = read_single(py, obj, name, core, what)?;
+    Ok(owned)
 }
 
 /// One configuration of shape `core` from `obj` (any array-like; checked

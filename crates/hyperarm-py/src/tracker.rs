@@ -4,7 +4,7 @@
 
 use crate::convert::{self, guard, output, IntoPyResult};
 use crate::tracking::{options_from_py, redundancy_from_py};
-use crate::{read_single, read_single_into, PyArm};
+use crate::{read_single_into, PyArm};
 use hyperarm::nalgebra::Vector3;
 use hyperarm::paths::Node;
 use hyperarm::tracking::{SolverCoordinates, StepErrors, Tracker};
@@ -40,11 +40,12 @@ fn node_of(
     position: &Bound<'_, PyAny>,
     direction: &Bound<'_, PyAny>,
 ) -> PyResult<Node> {
-    let mut buf = [0.0; convert::ONE_MAX];
-    let p = read_single_into(py, position, "position", &[3], "a point, m", &mut buf)?;
-    let p = Vector3::from_column_slice(&p);
-    let d = read_single_into(py, direction, "direction", &[3], "a direction", &mut buf)?;
-    let d = Vector3::from_column_slice(&d);
+    let (mut buf, mut owned) = ([0.0; convert::ONE_MAX], Vec::new());
+    let spec = ("position", &[3][..], "a point, m");
+    let p = Vector3::from_column_slice(read_single_into(py, position, spec, &mut buf, &mut owned)?);
+    let spec = ("direction", &[3][..], "a direction");
+    let d =
+        Vector3::from_column_slice(read_single_into(py, direction, spec, &mut buf, &mut owned)?);
     Node::new(p, d)
         .map_err(|e| match e {
             Error::InvalidParameter { field, value, rule } => Error::InvalidParameter {
@@ -75,14 +76,8 @@ impl PyTracker {
             SolverCoordinates::Joint => "the state: theta flattened, rad",
             SolverCoordinates::Equivalent => "the state: q = [beta_1, alpha_1, ...], rad",
         };
-        let mut buf = [0.0; convert::ONE_MAX];
-        let mut owned;
-        let state = if convert::read_one(x, &[dof], &mut buf).is_some() {
-            &mut buf[..dof]
-        } else {
-            owned = read_single(py, x, "x", &[dof], what)?;
-            &mut owned[..]
-        };
+        let (mut buf, mut owned) = ([0.0; convert::ONE_MAX], Vec::new());
+        let state = read_single_into(py, x, ("x", &[dof], what), &mut buf, &mut owned)?;
         self.lp.with_dependent_mut(|_, t| f(t, state))
     }
 

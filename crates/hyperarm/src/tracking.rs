@@ -968,7 +968,7 @@ fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
 /// rates `rate_k = tcol_k . y` (0 for fixed columns). `$gname` gives `y` from
 /// `A` ([`gram`] of the free columns).
 macro_rules! solve_rates {
-    ($name:ident, $gname:ident, $mat:ty, $vec:ty, $m:expr) => {
+    ($name:ident, $gname:ident, $ename:ident, $mat:ty, $vec:ty, $m:expr) => {
         fused_fn! {
             fn $name(
                 tcols: &[[f64; 6]],
@@ -984,59 +984,72 @@ macro_rules! solve_rates {
 
         #[inline(always)]
         fn $gname(g: &[[f64; $m]; $m], e: &[f64; 6], solver: &RateSolver) -> [f64; $m] {
-            // A as a matrix only for the eigen-decomposition (the pseudo-inverse,
-            // adaptive damping, or a factorization that failed)
-            let a = || <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
-            let rhs = <$vec>::from_fn(|r, _| e[r]);
-            let eig_solve = |a: $mat, damping2: Option<(f64, f64)>| -> $vec {
-                // damping2 = Some((max_damping, threshold)): adaptive damping
-                let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
-                    return <$vec>::zeros();
-                };
-                let mu = &eig.eigenvalues;
-                let mu_max = mu.max().max(0.0);
-                let l2 = match damping2 {
-                    Some((lmax, thr)) => {
-                        let smin = mu.min().max(0.0).sqrt();
-                        if smin < thr {
-                            lmax * lmax * (1.0 - (smin / thr).powi(2))
-                        } else {
-                            0.0
-                        }
-                    }
-                    None => 0.0,
-                };
-                let cut = PINV_TOLERANCE * mu_max;
-                let mut y = <$vec>::zeros();
-                for i in 0..$m {
-                    let d = mu[i] + l2;
-                    if d > cut && d > 0.0 {
-                        let v = eig.eigenvectors.column(i);
-                        y += v * (v.dot(&rhs) / d);
-                    }
-                }
-                y
-            };
-            let y = match *solver {
-                RateSolver::PseudoInverse => eig_solve(a(), None),
+            match *solver {
+                RateSolver::PseudoInverse => $ename(g, e, None),
                 RateSolver::DampedLeastSquares { damping } => {
-                    if let Some(y) = ldl_solve::<$m>(g, damping * damping, e) {
-                        return y;
-                    }
-                    eig_solve(a(), None)
+                    ldl_solve::<$m>(g, damping * damping, e).unwrap_or_else(|| $ename(g, e, None))
                 }
                 RateSolver::AdaptiveDamping {
                     max_damping,
                     threshold,
-                } => eig_solve(a(), Some((max_damping, threshold))),
+                } => $ename(g, e, Some((max_damping, threshold))),
+            }
+        }
+
+        /// `y` of `A y = e` (first `$m` entries of `e`) by the
+        /// eigen-decomposition of `A`, given by its lower triangle `g`: the
+        /// pseudo-inverse (eigenvalues below [`PINV_TOLERANCE`] times the
+        /// largest dropped), or with `damping2 = Some((max_damping,
+        /// threshold))` adaptive damping. Zeros if the decomposition fails.
+        fn $ename(g: &[[f64; $m]; $m], e: &[f64; 6], damping2: Option<(f64, f64)>) -> [f64; $m] {
+            let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
+            let rhs = <$vec>::from_fn(|r, _| e[r]);
+            let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
+                return [0.0; $m];
             };
+            let mu = &eig.eigenvalues;
+            let mu_max = mu.max().max(0.0);
+            let l2 = match damping2 {
+                Some((lmax, thr)) => {
+                    let smin = mu.min().max(0.0).sqrt();
+                    if smin < thr {
+                        lmax * lmax * (1.0 - (smin / thr).powi(2))
+                    } else {
+                        0.0
+                    }
+                }
+                None => 0.0,
+            };
+            let cut = PINV_TOLERANCE * mu_max;
+            let mut y = <$vec>::zeros();
+            for i in 0..$m {
+                let d = mu[i] + l2;
+                if d > cut && d > 0.0 {
+                    let v = eig.eigenvectors.column(i);
+                    y += v * (v.dot(&rhs) / d);
+                }
+            }
             std::array::from_fn(|i| y[i])
         }
     };
 }
 
-solve_rates!(solve_rates5, solve_gram5, Matrix5<f64>, Vector5<f64>, 5);
-solve_rates!(solve_rates6, solve_gram6, Matrix6<f64>, Vector6<f64>, 6);
+solve_rates!(
+    solve_rates5,
+    solve_gram5,
+    eig_solve5,
+    Matrix5<f64>,
+    Vector5<f64>,
+    5
+);
+solve_rates!(
+    solve_rates6,
+    solve_gram6,
+    eig_solve6,
+    Matrix6<f64>,
+    Vector6<f64>,
+    6
+);
 
 fused_fn! {
     /// [`Tracker::update_paper`] compiled for the widest instructions the CPU
@@ -2459,9 +2472,10 @@ impl RedState {
 /// [`Ldl::least_eigenvalue_bound`] shows every eigenvalue above
 /// [`DIRECT_PROJECTION`] times the trace (so above the tolerance: the
 /// pseudo-inverse is the inverse), by the factorization of [`ldl_factor`];
-/// else by the eigen-decomposition.
+/// else by the eigen-decomposition of the rate solvers (`eig_solve5`,
+/// `eig_solve6`).
 macro_rules! project_out {
-    ($name:ident, $mat:ty, $vec:ty, $m:expr) => {
+    ($name:ident, $ename:ident, $m:expr) => {
         fused_fn! {
             fn $name(tcols: &[[f64; 6]], free: &[bool], z: &mut [f64]) {
                 let mut v = [0.0; 6];
@@ -2478,23 +2492,7 @@ macro_rules! project_out {
                 let trace: f64 = (0..$m).map(|r| g[r][r]).sum();
                 let y = match ldl_factor(&g, 0.0) {
                     Some(f) if f.least_eigenvalue_bound() > DIRECT_PROJECTION * trace => f.solve(&v),
-                    _ => {
-                        let a = <$mat>::from_fn(|r, c| g[r.max(c)][r.min(c)]);
-                        let Some(eig) = SymmetricEigen::try_new(a, f64::EPSILON, 10_000) else {
-                            return;
-                        };
-                        let mu = &eig.eigenvalues;
-                        let cut = PINV_TOLERANCE * mu.max().max(0.0);
-                        let rhs = <$vec>::from_fn(|r, _| v[r]);
-                        let mut y = <$vec>::zeros();
-                        for i in 0..$m {
-                            if mu[i] > cut && mu[i] > 0.0 {
-                                let e = eig.eigenvectors.column(i);
-                                y += e * (e.dot(&rhs) / mu[i]);
-                            }
-                        }
-                        std::array::from_fn(|i| y[i])
-                    }
+                    _ => $ename(&g, &v, None),
                 };
                 for ((t, f), zk) in tcols.iter().zip(free).zip(z.iter_mut()) {
                     if *f {
@@ -2506,8 +2504,8 @@ macro_rules! project_out {
     };
 }
 
-project_out!(project_out5, Matrix5<f64>, Vector5<f64>, 5);
-project_out!(project_out6, Matrix6<f64>, Vector6<f64>, 6);
+project_out!(project_out5, eig_solve5, 5);
+project_out!(project_out6, eig_solve6, 6);
 
 impl Tracker<'_> {
     /// One step with secondary objectives and obstacle constraints, by
