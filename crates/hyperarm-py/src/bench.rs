@@ -81,7 +81,7 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
             black_box(black_box(x).sin_cos());
         }),
         "sin_cos" => time(iterations, repeats, |_| {
-            black_box(hyperarm::frame::sin_cos(black_box(x)));
+            black_box(hyperarm::math::trig::sin_cos(black_box(x)));
         }),
         "equivalent_fk" => time(iterations, repeats, |_| {
             black_box(arm.fk_unchecked(black_box(&Q)));

@@ -76,7 +76,7 @@ impl<'a> Configs<'a> {
 
 /// Configurations per call of `run` in [`map_configs_by_lanes`]: the most
 /// SIMD lanes of the core's batch kernels.
-const LANE_BLOCK: usize = hyperarm::lanes::MAX_LANES;
+const LANE_BLOCK: usize = hyperarm::math::simd::MAX_LANES;
 
 /// Writes the outputs of the configurations of `data` (`in_len` values
 /// each, an output `out_len`) into `out`, every slot of it, in parallel:

@@ -31,7 +31,7 @@ fn kinematics(c: &mut Criterion) {
     let x = 0.734_f64;
     g.bench_function("sin_cos_std", |b| b.iter(|| black_box(x).sin_cos()));
     g.bench_function("sin_cos_fused", |b| {
-        b.iter(|| hyperarm::frame::sin_cos(black_box(x)))
+        b.iter(|| hyperarm::math::trig::sin_cos(black_box(x)))
     });
     g.bench_function("equivalent_fk", |b| {
         b.iter(|| arm.fk_unchecked(black_box(&Q)))

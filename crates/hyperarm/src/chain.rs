@@ -9,9 +9,9 @@
 
 use crate::equivalent::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
 use crate::error::{check_vector, Result};
-use crate::frame::{sin_cos, Cols, Frame};
-use crate::lanes::{simd_kernel, strided, turn_x, turn_y, PassLanes, Real, Vec3, MAX_LANES};
-use crate::mapping::hypot1;
+use crate::frame::{Cols, Frame};
+use crate::math::simd::{simd_kernel, strided, turn_x, turn_y, Lanes, PassLanes, Vec3, MAX_LANES};
+use crate::math::trig::{hypot1, sin_cos};
 use crate::model::{equal_run, Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -368,7 +368,7 @@ impl Arm {
     /// up to `V::LANES` segments with as many joints in one pass, then each
     /// placed on the frame before it.
     #[inline(always)]
-    fn fk_joint_jacobian_walk<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
+    fn fk_joint_jacobian_walk<V: Lanes>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::<V::Packed3>::splat(self.base());
         let segments = &self.segments()[..self.segment_count().min(theta.len())];
         let mut lanes = PassLanes::<LOCAL_VALUES>::ZERO;
@@ -395,7 +395,7 @@ impl Arm {
     }
 
     #[inline(always)]
-    fn active_sin_cos_lanes<V: Real>(&self, theta: &[[f64; 2]], out: &mut [[f64; 4]]) {
+    fn active_sin_cos_lanes<V: Lanes>(&self, theta: &[[f64; 2]], out: &mut [[f64; 4]]) {
         let n = theta.len().min(out.len());
         for (t, o) in theta[..n].chunks(V::LANES).zip(out.chunks_mut(V::LANES)) {
             let (t1, t2) = V::from_pairs(t.as_flattened());
@@ -432,7 +432,7 @@ impl Arm {
     /// [`Arm::joint_jacobian_many_unchecked`] `V::LANES` configurations at a
     /// time, the last `k mod V::LANES` by the single call.
     #[inline(always)]
-    fn joint_jacobian_many_lanes<V: Real>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) {
+    fn joint_jacobian_many_lanes<V: Lanes>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) {
         let (n, dof) = (self.segment_count(), self.dof());
         let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
         let mut ts = theta.chunks_exact(n * V::LANES);
@@ -478,7 +478,7 @@ fn bend_axis(wx: f64, wy: f64) -> (f64, f64, f64) {
 /// [`bend_axis`] per lane: one square root and one division for all lanes
 /// when none is (nearly) straight, else lane by lane.
 #[inline(always)]
-fn bend_axis_lanes<T: Real>(wx: T, wy: T) -> (T, T, T) {
+fn bend_axis_lanes<T: Lanes>(wx: T, wy: T) -> (T, T, T) {
     let sa2 = wx * wx + wy * wy;
     if T::all(T::splat(1e-300).lt(sa2)) {
         let sa = sa2.sqrt();
@@ -500,7 +500,7 @@ fn bend_axis_lanes<T: Real>(wx: T, wy: T) -> (T, T, T) {
 /// `V::LANES - 1` more after it that have as many joints, from one pass in
 /// `V` lanes, into `out`; returns how many. Bit for bit the scalar ones.
 #[inline(always)]
-fn local_segments<V: Real>(
+fn local_segments<V: Lanes>(
     segments: &[Segment],
     theta: &[[f64; 2]],
     i: usize,
@@ -590,7 +590,7 @@ impl<T: Copy> LocalSegment<T> {
 /// [`LocalSegment`] of a segment of `n` joints of link length `l` from its
 /// active sines and cosines `[s1, c1, s2, c2]`.
 #[inline(always)]
-fn local_segment<T: Real>(l: T, n: usize, [s1, c1, s2, c2]: [T; 4]) -> LocalSegment<T> {
+fn local_segment<T: Lanes>(l: T, n: usize, [s1, c1, s2, c2]: [T; 4]) -> LocalSegment<T> {
     let k = T::splat;
     let (sa, cb, sb) = bend_axis_lanes(s2, s1 * c2);
     let ca = c1 * c2;
@@ -718,13 +718,13 @@ mod tests {
 
     #[test]
     fn the_active_sines_and_cosines_are_each_angles() {
-        crate::lanes::for_each_width!(active_sin_cos_lanes_match);
+        crate::math::simd::for_each_width!(active_sin_cos_lanes_match);
     }
 
     /// [`Arm::active_sin_cos_lanes`] in `V` lanes for 1 to 12 segments (whole
     /// and partial blocks), against the standard library's to 1 ulp.
-    fn active_sin_cos_lanes_match<V: Real>() {
-        let mut next = crate::lanes::test_numbers(0x2f8c_11d3_5a07_e4b1);
+    fn active_sin_cos_lanes_match<V: Lanes>() {
+        let mut next = crate::math::simd::test_numbers(0x2f8c_11d3_5a07_e4b1);
         for segments in 1..=12 {
             let a = arm(segments, 3);
             let theta: Vec<[f64; 2]> = (0..segments).map(|_| [next() * 2.0, next()]).collect();
@@ -745,13 +745,13 @@ mod tests {
 
     #[test]
     fn the_simd_joint_walk_gives_the_scalar_numbers_bit_for_bit() {
-        crate::lanes::for_each_width!(joint_walk_lanes);
+        crate::math::simd::for_each_width!(joint_walk_lanes);
     }
 
     /// The walk with the sines and cosines in `V` lanes, and the public
     /// entry point (the widest lanes), against the scalar walk.
-    fn joint_walk_lanes<V: Real>() {
-        let mut next = crate::lanes::test_numbers(0x9e37_79b9_7f4a_7c15);
+    fn joint_walk_lanes<V: Lanes>() {
+        let mut next = crate::math::simd::test_numbers(0x9e37_79b9_7f4a_7c15);
         let bits = |f: &Frame| {
             f.rotation
                 .iter()

@@ -2,8 +2,9 @@
 //! a roll `beta_i` and n_i equal bends `alpha_i` (eq. 4), in closed form.
 
 use crate::error::{check_finite, Error, Result};
-use crate::frame::{sin_cos, wrap_angle, Frame};
-use crate::lanes::{lin, lin_sub, simd_kernel, strided, PassLanes, Real, Vec3, MAX_LANES};
+use crate::frame::Frame;
+use crate::math::simd::{lin, lin_sub, simd_kernel, strided, Lanes, PassLanes, Vec3, MAX_LANES};
+use crate::math::trig::{sin_cos, wrap_angle};
 use crate::model::{equal_run, Arm};
 use nalgebra::{Matrix3, Vector3};
 
@@ -36,7 +37,7 @@ pub struct BendSums<T = f64> {
 /// closed-form sums, with its removable singularity at `x = 0` handled by the
 /// Taylor series `n - n(n^2-1)x^2/6 + n(n^2-1)(3n^2-7)x^4/360 - ...`.
 #[inline(always)]
-fn dirichlet<T: Real>(n: f64, x: T, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
+fn dirichlet<T: Lanes>(n: f64, x: T, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
     let small = (T::splat(n) * x).abs().lt(T::splat(SERIES_BELOW));
     if T::all(small) {
         dirichlet_series(n, x)
@@ -51,7 +52,7 @@ fn dirichlet<T: Real>(n: f64, x: T, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
 
 /// [`dirichlet`] near `x = 0`: the series to `x^8`.
 #[inline(always)]
-fn dirichlet_series<T: Real>(n: f64, x: T) -> (T, T) {
+fn dirichlet_series<T: Lanes>(n: f64, x: T) -> (T, T) {
     let k = T::splat;
     let n2 = n * n;
     let k1 = n * (n2 - 1.0);
@@ -68,7 +69,7 @@ fn dirichlet_series<T: Real>(n: f64, x: T) -> (T, T) {
 /// [`dirichlet`] away from `x = 0`, with one division:
 /// `D' = (n cos(nx) - D cos x) / sin x`.
 #[inline(always)]
-fn dirichlet_quotient<T: Real>(n: f64, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
+fn dirichlet_quotient<T: Lanes>(n: f64, sx: T, cx: T, snx: T, cnx: T) -> (T, T) {
     let inv = T::splat(1.0) / sx;
     let d = snx * inv;
     let dd = (T::splat(n) * cnx - d * cx) * inv;
@@ -95,7 +96,7 @@ pub fn bend_sums(n: usize, alpha: f64) -> BendSums {
 /// [`bend_sums`]; the `j`-weighted sums (Jacobian only) are left at 0 when
 /// `DERIV` is false.
 #[inline(always)]
-fn sums<T: Real, const DERIV: bool>(n: usize, alpha: T) -> BendSums<T> {
+fn sums<T: Lanes, const DERIV: bool>(n: usize, alpha: T) -> BendSums<T> {
     use std::f64::consts::PI;
     let k = T::splat;
     let nf = n as f64;
@@ -212,7 +213,7 @@ fn of_terms(
 }
 
 /// A frame as three rotation columns and a translation ([`Vec3`]s): one
-/// pose (`[f64; 3]` or [`Real::Packed3`]) or one per SIMD lane (`[V; 3]`).
+/// pose (`[f64; 3]` or [`Lanes::Packed3`]) or one per SIMD lane (`[V; 3]`).
 #[derive(Clone, Copy)]
 pub(crate) struct Pose<W> {
     pub(crate) r: [W; 3],
@@ -224,7 +225,7 @@ impl<W: Vec3> Pose<W> {
     #[inline(always)]
     pub(crate) fn splat(f: &Frame) -> Self {
         let (m, p) = (&f.rotation, &f.translation);
-        let k = <W::S as Real>::splat;
+        let k = <W::S as Lanes>::splat;
         Pose {
             r: [
                 W::new([k(m[(0, 0)]), k(m[(1, 0)]), k(m[(2, 0)])]),
@@ -247,7 +248,7 @@ impl<W: Vec3<S = f64>> Pose<W> {
     }
 }
 
-impl<V: Real> Pose<[V; 3]> {
+impl<V: Lanes> Pose<[V; 3]> {
     /// The first `out.len()` (at most `V::LANES`) lanes as frames.
     #[inline(always)]
     fn frames_into(&self, out: &mut [Frame]) {
@@ -320,7 +321,7 @@ impl Arm {
 
     /// Eq. 6 from the terms of [`Arm::segment_terms`].
     #[inline(always)]
-    fn fk_terms<V: Real>(&self, q: &[f64]) -> Frame {
+    fn fk_terms<V: Lanes>(&self, q: &[f64]) -> Frame {
         let mut f = Pose::<V::Packed3>::splat(self.base());
         let segs = self.segments();
         let mut t = PassLanes::<TERMS>::ZERO;
@@ -340,7 +341,7 @@ impl Arm {
     /// that have as many bends, from one pass in `V` lanes, into `out`;
     /// returns how many (`q.len() >= 2N`). Bit for bit the scalar terms.
     #[inline(always)]
-    fn segment_terms<const DERIV: bool, V: Real>(
+    fn segment_terms<const DERIV: bool, V: Lanes>(
         &self,
         q: &[f64],
         i: usize,
@@ -362,9 +363,9 @@ impl Arm {
         m
     }
 
-    /// Eq. 6 over [`Real`] lanes, lane j the configuration at `q[j * dof..]`.
+    /// Eq. 6 over [`Lanes`] lanes, lane j the configuration at `q[j * dof..]`.
     #[inline(always)]
-    fn fk_pose<T: Real>(&self, q: &[f64], dof: usize) -> Pose<[T; 3]> {
+    fn fk_pose<T: Lanes>(&self, q: &[f64], dof: usize) -> Pose<[T; 3]> {
         let mut f = Pose::splat(self.base());
         for (i, seg) in self.segments().iter().enumerate() {
             let (sb, cb) = strided::<T>(q, dof, 2 * i).sin_cos();
@@ -423,7 +424,7 @@ impl Arm {
     /// [`Arm::fk_many_unchecked`] `V::LANES` configurations at a time, the
     /// last `k mod V::LANES` by the single call.
     #[inline(always)]
-    fn fk_many_lanes<V: Real>(&self, q: &[f64], out: &mut [Frame]) {
+    fn fk_many_lanes<V: Lanes>(&self, q: &[f64], out: &mut [Frame]) {
         let dof = self.dof();
         let mut blocks = out.chunks_exact_mut(V::LANES);
         let mut qs = q.chunks_exact(dof * V::LANES);
@@ -482,7 +483,7 @@ impl Arm {
 
     /// Eqs. 6-12 from the terms of [`Arm::segment_terms`].
     #[inline(always)]
-    fn fk_jacobian_terms<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
+    fn fk_jacobian_terms<V: Lanes>(&self, q: &[f64], cols: &mut [[f64; 6]]) -> Frame {
         let mut f = Pose::<V::Packed3>::splat(self.base());
         let segs = self.segments();
         let mut t = PassLanes::<TERMS>::ZERO;
@@ -521,7 +522,7 @@ impl Arm {
     /// [`Arm::jacobian_many_unchecked`] `V::LANES` configurations at a time,
     /// the last `k mod V::LANES` by the single call.
     #[inline(always)]
-    fn jacobian_many_lanes<V: Real>(&self, q: &[f64], cols: &mut [[f64; 6]]) {
+    fn jacobian_many_lanes<V: Lanes>(&self, q: &[f64], cols: &mut [[f64; 6]]) {
         let dof = self.dof();
         let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
         let mut qs = q.chunks_exact(dof * V::LANES);
@@ -573,7 +574,7 @@ fn jacobian_segment<W: Vec3>(
 /// Columns `2i` and `2i + 1` of the `V::LANES` configurations of `cols`
 /// (2N = `dof` columns each) from the lanes of `pair`.
 #[inline(always)]
-pub(crate) fn store_lane_columns<V: Real>(
+pub(crate) fn store_lane_columns<V: Lanes>(
     cols: &mut [[f64; 6]],
     dof: usize,
     i: usize,
@@ -593,7 +594,7 @@ pub(crate) fn store_lane_columns<V: Real>(
 /// [`add_end_moments`] for the `V::LANES` configurations of `cols` (2N =
 /// `dof` columns each), lane j's end point for the j-th.
 #[inline(always)]
-pub(crate) fn add_lane_end_moments<V: Real>(cols: &mut [[f64; 6]], dof: usize, pe: [V; 3]) {
+pub(crate) fn add_lane_end_moments<V: Lanes>(cols: &mut [[f64; 6]], dof: usize, pe: [V; 3]) {
     let mut e = [[0.0; MAX_LANES]; 3];
     for (v, x) in e.iter_mut().zip(pe) {
         x.store(v);
@@ -618,7 +619,7 @@ pub(crate) fn add_end_moments(cols: &mut [[f64; 6]], pe: [f64; 3]) {
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
-    use crate::lanes::Real;
+    use crate::math::simd::Lanes;
     use crate::model::{Arm, JointLimits, Segment};
     use crate::Frame;
 
@@ -656,7 +657,7 @@ mod tests {
     /// Angles of every size: tiny (the series branch of the Dirichlet ratio),
     /// ordinary, beyond pi (wrapped) and huge (the library sin/cos).
     fn configurations(dof: usize) -> Vec<Vec<f64>> {
-        let mut next = crate::lanes::test_numbers(0x2545_f491_4f6c_dd1d);
+        let mut next = crate::math::simd::test_numbers(0x2545_f491_4f6c_dd1d);
         let scales = [1e-3, 0.02, 0.5, 3.0, 20.0, 1e6];
         (0..243)
             .map(|c| {
@@ -669,12 +670,12 @@ mod tests {
 
     #[test]
     fn the_simd_paths_give_the_scalar_numbers_bit_for_bit() {
-        crate::lanes::for_each_width!(lanes_give_the_scalar_numbers);
+        crate::math::simd::for_each_width!(lanes_give_the_scalar_numbers);
     }
 
     /// `V` lanes over configurations (batch FK) and over segments (FK,
     /// Jacobian), against the scalar kernels, and the public entry points.
-    fn lanes_give_the_scalar_numbers<V: Real>() {
+    fn lanes_give_the_scalar_numbers<V: Lanes>() {
         let cb = |c: &[[f64; 6]]| {
             c.as_flattened()
                 .iter()

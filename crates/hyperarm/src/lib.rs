@@ -5,9 +5,8 @@
 //! - [`model`]: the arm (segments, subsegments, link lengths, limits, base).
 //! - [`chain`]: the real arm as a full chain of revolute axes (eqs. 1-3).
 //! - [`equivalent`]: the equivalent arm, eq. 5 in closed form, eq. 6, eqs. 7-12.
-//! - [`lanes`]: the kernels' number type, one `f64` or four (AVX2) or eight
-//!   (AVX-512) lanes: the batch FK and Jacobians and the per-segment terms,
-//!   bit for bit the scalar ones.
+//! - [`math`]: SIMD lanes (one `f64`, or four or eight lanes, bit for bit the
+//!   scalar numbers), the trigonometric kernels and the small dense solvers.
 //! - [`mapping`]: equivalent coordinates to real active angles (eqs. 20-24)
 //!   with the roll correction that makes the chain exact.
 //! - [`paths`]: the spatial arc of eqs. 25-27, lines and waypoints.
@@ -23,8 +22,8 @@ pub mod chain;
 pub mod equivalent;
 pub mod error;
 pub mod frame;
-pub mod lanes;
 pub mod mapping;
+pub mod math;
 pub mod model;
 pub mod objectives;
 pub mod obstacles;

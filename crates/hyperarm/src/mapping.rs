@@ -16,7 +16,7 @@
 //! the raw `beta_i` instead misses by metres from segment 2 on.
 
 use crate::error::Result;
-use crate::frame::{atan2, sin_cos, wrap_angle};
+use crate::math::trig::{atan2, hypot1, sin_cos, wrap_angle};
 use crate::model::Arm;
 
 /// Eq. 24: the active angles of one segment from its local equivalent
@@ -36,19 +36,6 @@ fn active_angles_sc(sb: f64, cb: f64, sa: f64, ca: f64) -> [f64; 2] {
     // cos(theta_2) = sqrt(1 - c(beta)^2 s(alpha)^2) = hypot(c(alpha), s(beta) s(alpha))
     let t2 = atan2(cb * sa, hypot1(ca, sb * sa));
     [t1, t2]
-}
-
-/// `hypot(a, b)` for `|a|, |b| <= 1` (sines and cosines): the plain square
-/// root of the sum of squares, which neither overflows nor loses accuracy
-/// unless both are below 1e-150, where `f64::hypot` takes over.
-#[inline(always)]
-pub(crate) fn hypot1(a: f64, b: f64) -> f64 {
-    let s = a * a + b * b;
-    if s > 1e-300 {
-        s.sqrt()
-    } else {
-        a.hypot(b)
-    }
 }
 
 /// Eqs. 22-23 inverted: the local equivalent coordinates `(beta', alpha)` of a

@@ -47,9 +47,9 @@
 
 use crate::error::{Error, Result};
 use crate::frame::Cols;
-use crate::lanes::fused_fn;
+use crate::math::linalg::ldl_factor;
+use crate::math::simd::fused_fn;
 use crate::model::Arm;
-use crate::tracking::ldl_factor;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Weights of the secondary objectives (each >= 0, finite; 0 is off).

@@ -251,7 +251,7 @@ fn any_perpendicular(u: &Vector3<f64>) -> Vector3<f64> {
     if u.norm() == 0.0 {
         return Vector3::x();
     }
-    crate::tracking::perpendicular_axis(&u.normalize())
+    crate::frame::perpendicular_axis(&u.normalize())
 }
 
 /// Parameter in [0, 1] of the point of segment `a`-`b` closest to `p`.

@@ -148,16 +148,23 @@ fn the_pinned_scenarios_give_their_recorded_angles_bit_for_bit() {
         ] {
             assert_eq!(g[key], w[key], "{name}: {key}");
         }
-        let (gb, wb) = (g["theta_bits"].as_array().unwrap(), w["theta_bits"].as_array().unwrap());
+        let (gb, wb) = (
+            g["theta_bits"].as_array().unwrap(),
+            w["theta_bits"].as_array().unwrap(),
+        );
         assert_eq!(gb.len(), wb.len(), "{name}: node count");
-        let value = |v: &Value| f64::from_bits(u64::from_str_radix(v.as_str().unwrap(), 16).unwrap());
+        let value =
+            |v: &Value| f64::from_bits(u64::from_str_radix(v.as_str().unwrap(), 16).unwrap());
         let worst = gb
             .iter()
             .zip(wb)
             .map(|(a, b)| (value(a) - value(b)).abs())
             .fold(0.0, f64::max);
         let moved = gb.iter().zip(wb).filter(|(a, b)| a != b).count();
-        assert_eq!(moved, 0, "{name}: {moved} angles moved, by up to {worst:e} rad");
+        assert_eq!(
+            moved, 0,
+            "{name}: {moved} angles moved, by up to {worst:e} rad"
+        );
     }
     assert_eq!(
         want.as_object().unwrap().len(),

@@ -237,7 +237,7 @@ fn roll_of_real_segment_frame() {
             let tau = rel[(1, 0)].atan2(rel[(0, 0)]);
             let want = hyperarm::mapping::segment_roll(n, q[0], q[1]);
             assert!(
-                hyperarm::frame::wrap_angle(tau - want).abs() < 1e-12,
+                hyperarm::math::trig::wrap_angle(tau - want).abs() < 1e-12,
                 "n={n}"
             );
             assert!((rel[(2, 2)] - 1.0).abs() < 1e-12);
@@ -263,7 +263,7 @@ fn round_trips() {
                 let q2 = arm.equivalent(&arm.joint_angles(&q).unwrap()).unwrap();
                 for (a, b) in q.iter().zip(&q2) {
                     assert!(
-                        hyperarm::frame::wrap_angle(a - b).abs() < 1e-11,
+                        hyperarm::math::trig::wrap_angle(a - b).abs() < 1e-11,
                         "{q:?} {q2:?}"
                     );
                 }
@@ -371,7 +371,8 @@ fn joint_jacobian_matches_central_differences_and_chain_rule() {
                     for r in 0..3 {
                         let v: f64 = (0..q.len())
                             .map(|k| {
-                                jq[k][r] * hyperarm::frame::wrap_angle(qp[k] - qm[k]) / (2.0 * h)
+                                jq[k][r] * hyperarm::math::trig::wrap_angle(qp[k] - qm[k])
+                                    / (2.0 * h)
                             })
                             .sum();
                         assert!(

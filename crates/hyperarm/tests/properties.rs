@@ -15,7 +15,7 @@
 #![allow(clippy::unwrap_used)]
 
 use hyperarm::cables::{CableModel, CableRouting, CableSolveOptions, SegmentRouting};
-use hyperarm::frame::wrap_angle;
+use hyperarm::math::trig::wrap_angle;
 use hyperarm::{Arm, Error, Frame, JointLimits, Segment};
 use nalgebra::{Rotation3, Unit, Vector3};
 use proptest::prelude::*;

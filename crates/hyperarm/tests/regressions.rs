@@ -2,7 +2,7 @@
 //! (issue 7), one test per bug, each with the input that exposed it.
 #![allow(clippy::unwrap_used)]
 
-use hyperarm::frame::wrap_angle;
+use hyperarm::math::trig::wrap_angle;
 use std::f64::consts::PI;
 
 /// `wrap_angle` returned values far outside (-pi, pi] for huge angles
