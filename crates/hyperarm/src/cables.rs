@@ -54,10 +54,10 @@
 //! assert!((fit.theta[3][1] - theta[3][1]).abs() < 1e-10);
 //! ```
 
+use crate::arm::model::Arm;
 use crate::error::{check_finite, Error, Result};
 use crate::math::lstsq::levenberg_marquardt;
 use crate::math::trig::wrap_angle;
-use crate::model::Arm;
 use std::collections::HashMap;
 use std::f64::consts::TAU;
 
@@ -366,7 +366,7 @@ fn mv3(a: &M3, v: &[f64; 3]) -> [f64; 3] {
 
 /// The rotations of the two joint kinds of a segment at its active angles
 /// (`Ry(theta_1) Rx(theta_2)` for odd joints, `Rx(theta_2) Ry(theta_1)` for
-/// even ones, as in [`crate::chain`]), and their derivatives with respect to
+/// even ones, as in [`crate::arm::real`]), and their derivatives with respect to
 /// `theta_1`, `theta_2`.
 struct JointRotations {
     odd: M3,

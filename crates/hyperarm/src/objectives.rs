@@ -45,11 +45,11 @@
 //! `V = sum_k (y_wk (a . w_k) + w_k (a . y_wk))`: one suffix and one prefix
 //! sum over the axes, so one gradient costs O(axes + 2N).
 
+use crate::arm::model::Arm;
 use crate::error::{Error, Result};
 use crate::frame::Cols;
 use crate::math::linalg::ldl_factor;
 use crate::math::simd::fused_fn;
-use crate::model::Arm;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Weights of the secondary objectives (each >= 0, finite; 0 is off).

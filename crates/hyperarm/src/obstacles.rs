@@ -27,9 +27,9 @@
 //! (axis direction `z_j`, joint centre `c_j`), summed over the joints up to
 //! link k from the axes and centres [`LinkGeometry`] keeps per joint.
 
+use crate::arm::model::Arm;
 use crate::error::{check_finite, Error, Result};
 use crate::frame::Cols;
-use crate::model::Arm;
 use nalgebra::Vector3;
 
 /// Largest number of obstacles of a tracking run.
@@ -609,7 +609,7 @@ impl LinkGeometry {
     }
 
     /// Walks the full chain at the active angles `theta` (N pairs, not
-    /// checked), with the axis convention of [`crate::chain`].
+    /// checked), with the axis convention of [`crate::arm::real`].
     pub fn update(&mut self, arm: &Arm, theta: &[[f64; 2]]) {
         // every axis turns two columns of the running rotation
         let mut r = Cols::of(&arm.base().rotation);

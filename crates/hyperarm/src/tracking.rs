@@ -72,6 +72,7 @@
 //! assert!(r.ok && r.min_clearance.unwrap().distance >= 0.02);
 //! ```
 
+use crate::arm::model::Arm;
 use crate::error::{check_finite, short, Error, Result};
 use crate::frame::Frame;
 pub use crate::frame::{
@@ -84,7 +85,6 @@ use crate::math::linalg::{
 };
 use crate::math::simd::fused_fn;
 use crate::math::trig::wrap_angle;
-use crate::model::Arm;
 use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
 use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
 use crate::paths::{unit, Node, MAX_NODES};

@@ -210,7 +210,7 @@ fn naive_mapping_is_wrong_from_segment_two_on() {
         let q = random_q(&mut rng, 5, 0.3);
         let naive: Vec<[f64; 2]> = q
             .chunks(2)
-            .map(|c| hyperarm::mapping::active_angles(c[0], c[1]))
+            .map(|c| hyperarm::arm::mapping::active_angles(c[0], c[1]))
             .collect();
         let e = arm.fk(&q).unwrap();
         let r = arm.fk_joints(&naive).unwrap();
@@ -235,7 +235,7 @@ fn roll_of_real_segment_frame() {
             let r = arm.fk_joints(&theta).unwrap();
             let rel = e.rotation.transpose() * r.rotation;
             let tau = rel[(1, 0)].atan2(rel[(0, 0)]);
-            let want = hyperarm::mapping::segment_roll(n, q[0], q[1]);
+            let want = hyperarm::arm::mapping::segment_roll(n, q[0], q[1]);
             assert!(
                 hyperarm::math::trig::wrap_angle(tau - want).abs() < 1e-12,
                 "n={n}"

@@ -15,9 +15,9 @@
 //! of segment i+1 is `beta'_{i+1} = beta_{i+1} - tau_i`. Applying eq. 24 to
 //! the raw `beta_i` instead misses by metres from segment 2 on.
 
+use crate::arm::model::Arm;
 use crate::error::Result;
 use crate::math::trig::{atan2, hypot1, sin_cos, wrap_angle};
-use crate::model::Arm;
 
 /// Eq. 24: the active angles of one segment from its local equivalent
 /// coordinates `(beta', alpha)`: `theta_1 = atan2(s(beta') s(alpha), c(alpha))`,

@@ -7,12 +7,12 @@
 //! layout of Fig. 2), then the link `Trans(z, L_i)`. Eq. 1 gives every joint of
 //! a segment the angles of its first, active joint.
 
-use crate::equivalent::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
+use super::pose::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
+use crate::arm::model::{equal_run, Arm, Segment};
 use crate::error::{check_vector, Result};
 use crate::frame::{Cols, Frame};
 use crate::math::simd::{simd_kernel, strided, turn_x, turn_y, Lanes, PassLanes, Vec3, MAX_LANES};
 use crate::math::trig::{hypot1, sin_cos};
-use crate::model::{equal_run, Arm, Segment};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -713,8 +713,8 @@ fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::arm::model::{JointLimits, Segment};
     use crate::frame::{rot_x_sc, rot_y_sc};
-    use crate::model::{JointLimits, Segment};
 
     #[test]
     fn the_active_sines_and_cosines_are_each_angles() {
