@@ -5,9 +5,9 @@
 use crate::convert::{self, guard, output, read, IntoPyResult};
 use crate::{read_single, PyArm};
 use hyperarm::nalgebra::Vector3;
-use hyperarm::objectives::Objectives;
-use hyperarm::obstacles::{Avoidance, Obstacle};
 use hyperarm::paths::{self, DirectionRule, Node};
+use hyperarm::redundancy::objectives::Objectives;
+use hyperarm::redundancy::obstacles::{Avoidance, Obstacle};
 use hyperarm::timing::{self, Profile};
 use hyperarm::tracking::{
     self, Gains, Limits, RateSolver, Redundancy, SolverCoordinates, Task, TrackOptions,

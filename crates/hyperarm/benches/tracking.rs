@@ -9,7 +9,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hyperarm::nalgebra::Vector3;
-use hyperarm::objectives::Objectives;
+use hyperarm::redundancy::objectives::Objectives;
 use hyperarm::{
     paper_arc, track, track_with, Arm, Obstacle, Redundancy, SolverCoordinates, TrackOptions,
     Tracker,

@@ -10,8 +10,8 @@
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured lengths.
 //! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
-//! - [`objectives`], [`obstacles`]: beyond the paper, secondary objectives in
-//!   the null space of the task and obstacle avoidance ([`tracking::track_with`]).
+//! - [`redundancy`]: beyond the paper, secondary objectives in the null
+//!   space of the task and obstacle avoidance ([`tracking::track_with`]).
 //! - [`math`]: SIMD lanes (one `f64`, or four or eight lanes, bit for bit the
 //!   scalar numbers), the trigonometric kernels and the small dense solvers.
 //! - [`frame`]: rigid frames, the elementary rotations and the direction
@@ -22,9 +22,8 @@ pub mod cables;
 pub mod error;
 pub mod frame;
 pub mod math;
-pub mod objectives;
-pub mod obstacles;
 pub mod paths;
+pub mod redundancy;
 pub mod timing;
 pub mod tracking;
 
@@ -42,10 +41,11 @@ pub use arm::{
 };
 pub use error::{Error, Result};
 pub use frame::Frame;
-pub use objectives::{ObjectiveValues, Objectives};
-pub use obstacles::{Avoidance, Clearance, Contact, LinkClearance, Obstacle};
 pub use paths::{paper_arc, Arc, DirectionRule, Node};
+pub use redundancy::objectives::{ObjectiveValues, Objectives};
+pub use redundancy::obstacles::{Avoidance, Clearance, Contact, LinkClearance, Obstacle};
+pub use redundancy::Redundancy;
 pub use tracking::{
-    track, track_with, ApproachOptions, Failure, Gains, Limits, NodeResult, RateSolver, Redundancy,
+    track, track_with, ApproachOptions, Failure, Gains, Limits, NodeResult, RateSolver,
     SolverCoordinates, Task, TrackOptions, TrackResult, Tracker,
 };

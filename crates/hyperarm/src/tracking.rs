@@ -48,10 +48,10 @@
 
 //! # Beyond the paper: secondary objectives and obstacles
 //! [`track_with`] and [`Tracker::with_redundancy`] take a [`Redundancy`]:
-//! weights of secondary objectives ([`Objectives`]: joint limits, posture,
+//! weights of secondary objectives ([`Objectives`](crate::Objectives): joint limits, posture,
 //! manipulability, motion) descended in the null space of the task, and
-//! obstacles ([`Obstacle`]) that the links, capsules of
-//! [`Avoidance::link_radius`], keep [`Avoidance::clearance`] away from. The
+//! obstacles ([`Obstacle`](crate::Obstacle)) that the links, capsules of
+//! [`Avoidance::link_radius`](crate::Avoidance::link_radius), keep [`Avoidance::clearance`](crate::Avoidance::clearance) away from. The
 //! rates are solved by priority: the active clearance constraints (velocity
 //! dampers on the link-obstacle distances), the task in their null space, the
 //! objectives in the null space of both; joints that would cross their limit
@@ -85,9 +85,10 @@ use crate::math::linalg::{
 };
 use crate::math::simd::fused_fn;
 use crate::math::trig::wrap_angle;
-use crate::objectives::{self, Manipulability, ObjectiveValues, Objectives};
-use crate::obstacles::{validate_obstacles, Avoidance, Clearance, LinkGeometry, Obstacle};
 use crate::paths::{unit, Node, MAX_NODES};
+use crate::redundancy::objectives::{self, Manipulability, ObjectiveValues};
+use crate::redundancy::obstacles::{Clearance, LinkGeometry};
+pub use crate::redundancy::Redundancy;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -882,7 +883,14 @@ impl<'a> Tracker<'a> {
         redundancy: Redundancy,
     ) -> Result<Self> {
         let mut t = Tracker::new(arm, options)?;
-        redundancy.validate(arm, &t.options)?;
+        redundancy.validate(arm)?;
+        if redundancy.is_active() && t.options.coordinates != SolverCoordinates::Joint {
+            return Err(Error::invalid(
+                "coordinates",
+                "equivalent",
+                "joint when secondary objectives or obstacles are given",
+            ));
+        }
         if redundancy.is_active() {
             t.red = Some(Box::new(RedState::new(arm, redundancy)));
         }
@@ -1783,44 +1791,6 @@ pub const MAX_STEP_HALVINGS: usize = 16;
 /// the node is measured. The approach to node 0 runs without them.
 pub const OBJECTIVE_FRACTION: f64 = 0.5;
 
-/// Secondary objectives and obstacles of a tracking run (not in the paper;
-/// see [`crate::objectives`], [`crate::obstacles`] and the module docs of
-/// [`crate::tracking`]). `Redundancy::default()` is the paper's loop.
-///
-/// Needs [`SolverCoordinates::Joint`] (the objectives and the distances are
-/// functions of the real active angles).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Redundancy {
-    /// Weights of the secondary objectives (all 0 by default).
-    pub objectives: Objectives,
-    /// Obstacles (none by default).
-    pub obstacles: Vec<Obstacle>,
-    /// Link radius, clearance and constraint settings.
-    pub avoidance: Avoidance,
-}
-
-impl Redundancy {
-    /// Whether any objective has a weight > 0 or any obstacle is given.
-    pub fn is_active(&self) -> bool {
-        self.objectives.is_active() || !self.obstacles.is_empty()
-    }
-
-    /// Checks every setting against `arm` and `options`.
-    pub fn validate(&self, arm: &Arm, options: &TrackOptions) -> Result<()> {
-        self.objectives.validate(arm)?;
-        validate_obstacles(&self.obstacles)?;
-        self.avoidance.validate()?;
-        if self.is_active() && options.coordinates != SolverCoordinates::Joint {
-            return Err(Error::invalid(
-                "coordinates",
-                "equivalent",
-                "joint when secondary objectives or obstacles are given",
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// The buffers of the secondary objectives and the obstacle constraints.
 #[derive(Debug, Clone)]
 struct RedState {
@@ -2489,7 +2459,7 @@ pub fn track(arm: &Arm, nodes: &[Node], options: &TrackOptions) -> Result<TrackR
 /// [`track`] with secondary objectives and obstacles ([`Redundancy`]): the
 /// same loop, with the rates solved by priority (clearance constraints, the
 /// task, the objectives); a node whose closest link is nearer an obstacle
-/// than [`Avoidance::clearance`] fails, as does a node the constraints keep
+/// than [`Avoidance::clearance`](crate::Avoidance::clearance) fails, as does a node the constraints keep
 /// the arm from reaching. With `Redundancy::default()` it is [`track`].
 pub fn track_with(
     arm: &Arm,

@@ -7,8 +7,8 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use hyperarm::nalgebra::Vector3;
-use hyperarm::objectives::Objectives;
 use hyperarm::paths::{line, DirectionRule, Node};
+use hyperarm::redundancy::objectives::Objectives;
 use hyperarm::tracking::{Limits, RateSolver, SolverCoordinates};
 use hyperarm::{
     paper_arc, track_with, Arm, Avoidance, Obstacle, Redundancy, TrackOptions, TrackResult,

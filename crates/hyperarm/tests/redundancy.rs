@@ -7,8 +7,8 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use hyperarm::nalgebra::Vector3;
-use hyperarm::objectives::Objectives;
 use hyperarm::paths::{line, DirectionRule, Node};
+use hyperarm::redundancy::objectives::Objectives;
 use hyperarm::{
     paper_arc, track, track_with, Arm, Avoidance, Obstacle, Redundancy, TrackOptions, TrackResult,
     Tracker,
@@ -101,7 +101,10 @@ fn each_objective_improves_on_the_paper_loop_and_keeps_the_task() {
     let preferred = vec![[-0.1, 0.0], [0.0, 0.0], [0.2, 0.0], [0.2, 0.0], [0.0, 0.0]];
     let post = |r: &TrackResult| {
         mean(r, |n| {
-            hyperarm::objectives::rms_difference(n.theta.as_flattened(), preferred.as_flattened())
+            hyperarm::redundancy::objectives::rms_difference(
+                n.theta.as_flattened(),
+                preferred.as_flattened(),
+            )
         })
     };
     let r = run(

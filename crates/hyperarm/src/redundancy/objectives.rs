@@ -380,7 +380,7 @@ fused_fn! {
 impl Arm {
     /// The manipulability `w` of the pointing task at the active angles
     /// `theta` and its gradient `d w / d theta` (2N values, analytic; see
-    /// [`crate::objectives`]).
+    /// [`crate::redundancy::objectives`]).
     pub fn manipulability(&self, theta: &[[f64; 2]]) -> Result<(f64, Vec<f64>)> {
         self.check_theta(theta)?;
         let mut m = Manipulability::new(self);
