@@ -11,7 +11,7 @@ use arbitrary::Unstructured;
 use hyperarm::paths::Node;
 use hyperarm::tracking::{
     track, track_with, ApproachOptions, Gains, Limits, RateSolver, Redundancy, SolverCoordinates,
-    Task, TrackOptions, LIMIT_TOLERANCE,
+    TaskRows, TrackOptions, LIMIT_TOLERANCE,
 };
 use hyperarm::{Avoidance, Error, Objectives, Obstacle};
 use nalgebra::Vector3;
@@ -124,13 +124,13 @@ pub fn run(data: &[u8]) {
             SolverCoordinates::Joint
         },
         task: if u.arbitrary::<bool>().unwrap_or(false) {
-            Task::Full
+            TaskRows::Full
         } else {
-            Task::Pointing
+            TaskRows::Pointing
         },
         solver: solver(&mut u),
         limits: if u.arbitrary::<bool>().unwrap_or(false) {
-            Limits::Eq29
+            Limits::PaperBox
         } else {
             Limits::Exact
         },

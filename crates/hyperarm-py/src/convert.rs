@@ -28,8 +28,6 @@ pub fn error_class(e: &Error) -> &'static str {
         Error::NonFinite { .. } => "NonFiniteError",
         Error::ShapeMismatch { .. } => "ShapeError",
         Error::JointLimit { .. } => "JointLimitError",
-        Error::Unreachable { .. } => "UnreachableError",
-        Error::NotConverged { .. } => "NotConvergedError",
         Error::TimeLimit { .. } => "TimeLimitError",
         _ => "HyperarmError",
     }

@@ -8,19 +8,9 @@ use crate::{read_single_into, PyArm};
 use hyperarm::nalgebra::Vector3;
 use hyperarm::paths::Node;
 use hyperarm::tracking::{SolverCoordinates, StepErrors, Tracker};
-use hyperarm::{Arm, Error};
+use hyperarm::Error;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use self_cell::self_cell;
-
-self_cell!(
-    /// A tracker with the model it borrows (a copy of the Python arm's).
-    struct Loop {
-        owner: Arm,
-        #[covariant]
-        dependent: Tracker,
-    }
-);
 
 /// The resolved-rate loop of `hyperarm.track` one step at a time, for
 /// control loops: build it once, then `step` runs in the Rust core without
@@ -28,7 +18,7 @@ self_cell!(
 /// `hyperarm.Tracker`.
 #[pyclass(name = "Tracker", module = "hyperarm._core", subclass)]
 pub struct PyTracker {
-    lp: Loop,
+    lp: Tracker,
     arm: Py<PyArm>,
     last: Option<StepErrors>,
 }
@@ -60,7 +50,7 @@ fn node_of(
 
 impl PyTracker {
     fn dof(&self) -> usize {
-        self.lp.borrow_owner().dof()
+        self.lp.arm().dof()
     }
 
     /// Reads a state `x` (2N,) and calls `f` with the tracker and a copy of
@@ -69,16 +59,16 @@ impl PyTracker {
         &mut self,
         py: Python<'_>,
         x: &Bound<'_, PyAny>,
-        f: impl FnOnce(&mut Tracker<'_>, &mut [f64]) -> PyResult<T>,
+        f: impl FnOnce(&mut Tracker, &mut [f64]) -> PyResult<T>,
     ) -> PyResult<T> {
         let dof = self.dof();
-        let what = match self.lp.borrow_dependent().options().coordinates {
+        let what = match self.lp.options().coordinates {
             SolverCoordinates::Joint => "the state: theta flattened, rad",
             SolverCoordinates::Equivalent => "the state: q = [beta_1, alpha_1, ...], rad",
         };
         let (mut buf, mut owned) = ([0.0; convert::ONE_MAX], Vec::new());
         let state = read_single_into(py, x, ("x", &[dof], what), &mut buf, &mut owned)?;
-        self.lp.with_dependent_mut(|_, t| f(t, state))
+        f(&mut self.lp, state)
     }
 
     /// [`PyTracker::with_state`] with the target node of `(position,
@@ -87,7 +77,7 @@ impl PyTracker {
         &mut self,
         py: Python<'_>,
         [x, position, direction]: [&Bound<'_, PyAny>; 3],
-        f: impl FnOnce(&mut Tracker<'_>, &mut [f64], &Node) -> PyResult<T>,
+        f: impl FnOnce(&mut Tracker, &mut [f64], &Node) -> PyResult<T>,
     ) -> PyResult<T> {
         guard(py, || {
             let node = node_of(py, position, direction)?;
@@ -119,8 +109,7 @@ impl PyTracker {
             let a = arm.get();
             let opts = options_from_py(py, a, options)?;
             let red = redundancy_from_py(py, a, objectives, obstacles, avoidance)?;
-            let lp = Loop::try_new(a.arm.clone(), |m| Tracker::with_redundancy(m, opts, red))
-                .py_err(py)?;
+            let lp = Tracker::with_redundancy(&a.arm, opts, red).py_err(py)?;
             Ok(PyTracker {
                 lp,
                 arm: arm.clone().unbind(),
@@ -139,7 +128,7 @@ impl PyTracker {
     /// theta_1_1, theta_1_2, ...) or "equivalent" (q = [beta_1, alpha_1, ...]).
     #[getter]
     fn coordinates(&self) -> &'static str {
-        match self.lp.borrow_dependent().options().coordinates {
+        match self.lp.options().coordinates {
             SolverCoordinates::Joint => "joint",
             SolverCoordinates::Equivalent => "equivalent",
         }
@@ -148,7 +137,7 @@ impl PyTracker {
     /// The tracking step dt (s).
     #[getter]
     fn dt(&self) -> f64 {
-        self.lp.borrow_dependent().options().dt
+        self.lp.options().dt
     }
 
     /// Whether the secondary objectives act in the following steps (True
@@ -156,13 +145,12 @@ impl PyTracker {
     /// first half of each node's steps). Obstacles are avoided either way.
     #[getter]
     fn objectives_active(&self) -> bool {
-        self.lp.borrow_dependent().objectives_active()
+        self.lp.objectives_active()
     }
 
     #[setter]
     fn set_objectives_active(&mut self, on: bool) {
-        self.lp
-            .with_dependent_mut(|_, t| t.set_objectives_active(on));
+        self.lp.set_objectives_active(on);
     }
 
     /// The errors (position in m, direction in rad) of the state the last
@@ -176,7 +164,7 @@ impl PyTracker {
     /// the state's coordinates.
     fn initial_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let x = self.lp.borrow_dependent().initial_state();
+            let x = self.lp.initial_state();
             Ok(Self::state_out(py, &x))
         })
     }

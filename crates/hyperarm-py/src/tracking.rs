@@ -10,7 +10,7 @@ use hyperarm::redundancy::objectives::Objectives;
 use hyperarm::redundancy::obstacles::{Avoidance, Obstacle};
 use hyperarm::timing::{self, Profile};
 use hyperarm::tracking::{
-    self, Gains, Limits, RateSolver, Redundancy, SolverCoordinates, Task, TrackOptions,
+    self, Gains, Limits, RateSolver, Redundancy, SolverCoordinates, TaskRows, TrackOptions,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
@@ -277,8 +277,8 @@ pub(crate) fn options_from_py(
     }
     if let Some(s) = extract::<String>(py, d, "task", "a string")? {
         o.task = match choice(py, "task", &s, &["pointing", "full"])? {
-            "pointing" => Task::Pointing,
-            _ => Task::Full,
+            "pointing" => TaskRows::Pointing,
+            _ => TaskRows::Full,
         };
     }
     let damping = extract::<f64>(py, d, "damping", "a number")?;
@@ -299,7 +299,7 @@ pub(crate) fn options_from_py(
     if let Some(s) = extract::<String>(py, d, "limits", "a string")? {
         o.limits = match choice(py, "limits", &s, &["exact", "eq29"])? {
             "exact" => Limits::Exact,
-            _ => Limits::Eq29,
+            _ => Limits::PaperBox,
         };
     }
     if let Some(g) = extract::<f64>(py, d, "gain", "a number")? {

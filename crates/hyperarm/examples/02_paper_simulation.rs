@@ -9,7 +9,9 @@
 //!
 //! `cargo run --release -p hyperarm --example 02_paper_simulation`
 
-use hyperarm::{paper_arc, track, Arm, Limits, RateSolver, SolverCoordinates, Task, TrackOptions};
+use hyperarm::{
+    paper_arc, track, Arm, Limits, RateSolver, SolverCoordinates, TaskRows, TrackOptions,
+};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let arm = Arm::paper();
@@ -41,8 +43,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let paper_loop = TrackOptions {
         coordinates: SolverCoordinates::Equivalent,
         solver: RateSolver::PseudoInverse,
-        task: Task::Full,
-        limits: Limits::Eq29,
+        task: TaskRows::Full,
+        limits: Limits::PaperBox,
         ..TrackOptions::default()
     };
     let eq29 = track(&arm, &nodes, &paper_loop)?;

@@ -52,28 +52,6 @@ pub enum Error {
         /// Upper bound (rad).
         upper: f64,
     },
-    /// A target that no configuration within the limits reaches.
-    #[error("node {node}: target unreachable: {reason}")]
-    Unreachable {
-        /// Index of the path node (0-based).
-        node: usize,
-        /// Why, with figures.
-        reason: String,
-    },
-    /// An iterative solver stopped before it met its tolerance.
-    #[error("node {node}: not converged after {iterations} iterations: position error {position_error:.3e} m, direction error {direction_error:.3e} rad ({reason})")]
-    NotConverged {
-        /// Index of the path node (0-based).
-        node: usize,
-        /// Iterations spent.
-        iterations: usize,
-        /// Position error left (m).
-        position_error: f64,
-        /// Direction error left (rad).
-        direction_error: f64,
-        /// Why it stopped.
-        reason: String,
-    },
     /// A wall-clock budget ran out before the work was done.
     #[error("{field} exceeded: {elapsed:.3e} s elapsed > {field} = {limit} s, after {nodes_done} of {nodes} nodes")]
     TimeLimit {
@@ -125,6 +103,54 @@ impl Error {
             field: field.into(),
             expected: expected.into(),
             actual: actual.into(),
+        }
+    }
+}
+
+impl Error {
+    /// The same error about another input: a field named `from`, or
+    /// starting with it (`theta[2][1]`), is renamed `to` (`start[2][1]`).
+    pub fn renamed(self, from: &str, to: &str) -> Error {
+        let rename = |field: String| match field.strip_prefix(from) {
+            Some(rest) => format!("{to}{rest}"),
+            None => field,
+        };
+        match self {
+            Error::InvalidParameter { field, value, rule } => Error::InvalidParameter {
+                field: rename(field),
+                value,
+                rule,
+            },
+            Error::NonFinite {
+                field,
+                index,
+                value,
+            } => Error::NonFinite {
+                field: rename(field),
+                index,
+                value,
+            },
+            Error::ShapeMismatch {
+                field,
+                expected,
+                actual,
+            } => Error::ShapeMismatch {
+                field: rename(field),
+                expected,
+                actual,
+            },
+            Error::JointLimit {
+                field,
+                value,
+                lower,
+                upper,
+            } => Error::JointLimit {
+                field: rename(field),
+                value,
+                lower,
+                upper,
+            },
+            other => other,
         }
     }
 }

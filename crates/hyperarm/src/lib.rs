@@ -45,7 +45,9 @@ pub use paths::{paper_arc, Arc, DirectionRule, Node};
 pub use redundancy::objectives::{ObjectiveValues, Objectives};
 pub use redundancy::obstacles::{Avoidance, Clearance, Contact, LinkClearance, Obstacle};
 pub use redundancy::Redundancy;
+#[allow(deprecated)]
+pub use tracking::Task;
 pub use tracking::{
     track, track_with, ApproachOptions, Failure, Gains, Limits, NodeResult, RateSolver,
-    SolverCoordinates, Task, TrackOptions, TrackResult, Tracker,
+    SolverCoordinates, TaskRows, TrackOptions, TrackResult, Tracker,
 };

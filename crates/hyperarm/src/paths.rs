@@ -11,7 +11,7 @@
 //! normal, per-node directions) are normalised; zero or non-finite vectors are
 //! rejected.
 
-use crate::error::{Error, Result};
+use crate::error::{check_finite, Error, Result};
 use nalgebra::{Matrix3, Vector3};
 
 /// Largest number of nodes a path may have.
@@ -106,6 +106,38 @@ pub(crate) fn unit(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>> {
         ));
     }
     Ok(v / n)
+}
+
+/// Nodes given from outside (a path a caller built): 1..=[`MAX_NODES`] of
+/// them, finite positions, finite non-zero directions, returned with unit
+/// directions.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for the count or a direction (naming
+/// `nodes[i].direction`), [`Error::NonFinite`] for a position (naming
+/// `nodes[i].position`).
+pub fn checked_nodes(nodes: &[Node]) -> Result<Vec<Node>> {
+    if nodes.is_empty() {
+        return Err(Error::invalid("nodes (count)", 0, ">= 1"));
+    }
+    if nodes.len() > MAX_NODES {
+        return Err(Error::invalid(
+            "nodes (count)",
+            nodes.len(),
+            format!("<= {MAX_NODES}"),
+        ));
+    }
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            check_finite(&format!("nodes[{i}].position"), n.position.as_slice())?;
+            Ok(Node {
+                position: n.position,
+                direction: unit(&format!("nodes[{i}].direction"), &n.direction)?,
+            })
+        })
+        .collect()
 }
 
 fn check_count(field: &str, nodes: usize) -> Result<()> {

@@ -55,7 +55,7 @@ fn scenarios() -> Vec<(&'static str, Vec<Node>, TrackOptions, Redundancy)> {
             paper_arc(),
             TrackOptions {
                 coordinates: SolverCoordinates::Equivalent,
-                limits: Limits::Eq29,
+                limits: Limits::PaperBox,
                 ..TrackOptions::default()
             },
             none.clone(),
@@ -64,7 +64,7 @@ fn scenarios() -> Vec<(&'static str, Vec<Node>, TrackOptions, Redundancy)> {
             "joint_eq29",
             arc21(),
             TrackOptions {
-                limits: Limits::Eq29,
+                limits: Limits::PaperBox,
                 ..TrackOptions::default()
             },
             none,

@@ -181,7 +181,7 @@ fn mapped_real_arm_equals_equivalent_arm_everywhere() {
     for big_n in 1..=8 {
         for n in 1..=10 {
             let arm = uniform_arm(big_n, n, 0.1);
-            let amax = arm.segments()[0].limits.alpha_max_eq29();
+            let amax = arm.segments()[0].limits.paper_alpha_max();
             for _ in 0..130 {
                 let q = random_q(&mut rng, big_n, amax);
                 let theta = arm.joint_angles(&q).unwrap();
@@ -588,7 +588,7 @@ fn fused_frame_and_jacobian_passes_equal_the_separate_ones() {
     for big_n in 1..=6 {
         for n in 1..=9 {
             let arm = uniform_arm(big_n, n, 0.07);
-            let amax = arm.segments()[0].limits.alpha_max_eq29();
+            let amax = arm.segments()[0].limits.paper_alpha_max();
             for _ in 0..40 {
                 let q = random_q(&mut rng, big_n, amax);
                 let mut cols = vec![[0.0; 6]; 2 * big_n];

@@ -668,7 +668,7 @@ proptest! {
 
 use hyperarm::paths::Node;
 use hyperarm::tracking::{
-    track, ApproachOptions, Gains, Limits, RateSolver, SolverCoordinates, Task, TrackOptions,
+    track, ApproachOptions, Gains, Limits, RateSolver, SolverCoordinates, TaskRows, TrackOptions,
     LIMIT_TOLERANCE,
 };
 
@@ -704,9 +704,9 @@ fn track_options() -> impl Strategy<Value = TrackOptions> {
                 Just(SolverCoordinates::Joint),
                 Just(SolverCoordinates::Equivalent)
             ],
-            prop_oneof![Just(Task::Pointing), Just(Task::Full)],
+            prop_oneof![Just(TaskRows::Pointing), Just(TaskRows::Full)],
             rate_solver(),
-            prop_oneof![Just(Limits::Exact), Just(Limits::Eq29)],
+            prop_oneof![Just(Limits::Exact), Just(Limits::PaperBox)],
             (1.0f64..300.0, 1.0f64..300.0),
             1e-4f64..2e-2,
             1usize..15,
@@ -842,7 +842,7 @@ proptest! {
         f in prop::collection::vec(any_float(), 12),
         nodes_raw in prop::collection::vec(any_float(), 6..18),
         coordinates in prop_oneof![Just(SolverCoordinates::Joint), Just(SolverCoordinates::Equivalent)],
-        limits in prop_oneof![Just(Limits::Exact), Just(Limits::Eq29)],
+        limits in prop_oneof![Just(Limits::Exact), Just(Limits::PaperBox)],
         start in prop::option::of(prop::collection::vec(any_float(), 0..6)),
     ) {
         let opts = TrackOptions {

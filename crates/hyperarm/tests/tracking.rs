@@ -8,8 +8,8 @@ use hyperarm::paths::{self, arc, line, rodrigues, waypoints, Arc, DirectionRule,
 use hyperarm::timing::{resample, Profile};
 use hyperarm::tracking::{
     angle_between, direction_deviation, orientation_deviation, perpendicular_axis, track,
-    ApproachOptions, Gains, Limits, RateSolver, SolverCoordinates, Task, TrackOptions, TrackResult,
-    Tracker,
+    ApproachOptions, Gains, Limits, RateSolver, SolverCoordinates, TaskRows, TrackOptions,
+    TrackResult, Tracker,
 };
 use hyperarm::{paper_arc, Arm, Error, Frame, JointLimits, Segment};
 use nalgebra::Vector3;
@@ -248,7 +248,7 @@ fn restarts_stay_within_limits_that_exclude_the_straight_arm() {
         // restart then "converges" wherever it starts (tolerances of pi)
         let opts = TrackOptions {
             coordinates,
-            task: Task::Full,
+            task: TaskRows::Full,
             tol_pos: PI,
             tol_dir: PI,
             node_time: 2.0 * TrackOptions::default().dt,
@@ -358,7 +358,7 @@ fn pseudo_inverse_dls_adaptive_and_both_tasks_track_the_arc() {
         },
     ];
     for solver in solvers {
-        for task in [Task::Pointing, Task::Full] {
+        for task in [TaskRows::Pointing, TaskRows::Full] {
             let opts = TrackOptions {
                 solver,
                 task,
@@ -548,7 +548,7 @@ fn eq29_box_lets_real_joints_leave_15_degrees_and_the_report_says_so() {
     assert_eq!(nodes[0].direction, Vector3::x());
     let opts = TrackOptions {
         coordinates: SolverCoordinates::Equivalent,
-        limits: Limits::Eq29,
+        limits: Limits::PaperBox,
         solver: RateSolver::PseudoInverse,
         ..Default::default()
     };
@@ -563,7 +563,7 @@ fn eq29_box_lets_real_joints_leave_15_degrees_and_the_report_says_so() {
         .flat_map(|n| n.theta.iter().flatten())
         .fold(0.0f64, |m, t| m.max(t.abs()));
     assert!(
-        worst > 15f64.to_radians() && worst <= arm.segments()[0].limits.alpha_max_eq29() + 1e-9
+        worst > 15f64.to_radians() && worst <= arm.segments()[0].limits.paper_alpha_max() + 1e-9
     );
     let f = r
         .failures
@@ -572,7 +572,7 @@ fn eq29_box_lets_real_joints_leave_15_degrees_and_the_report_says_so() {
         .unwrap();
     assert!(f.reason.contains("eq. 28"), "{}", f.reason);
     // every q stays inside the eq. 29 box
-    let amax = arm.segments()[0].limits.alpha_max_eq29();
+    let amax = arm.segments()[0].limits.paper_alpha_max();
     assert!((deg(amax) - 21.09).abs() < 0.01);
     for n in &r.nodes {
         for qi in n.q.chunks(2) {
@@ -594,7 +594,7 @@ fn eq29_box_lets_real_joints_leave_15_degrees_and_the_report_says_so() {
 fn eq29_in_joint_coordinates_is_reported_too() {
     let arm = Arm::paper();
     let opts = TrackOptions {
-        limits: Limits::Eq29,
+        limits: Limits::PaperBox,
         ..Default::default()
     };
     let r = track(&arm, &paper_arc()[..4], &opts).unwrap();
@@ -1158,7 +1158,7 @@ fn a_step_does_not_allocate() {
         TrackOptions::default(),
         TrackOptions {
             solver: RateSolver::PseudoInverse,
-            task: Task::Full,
+            task: TaskRows::Full,
             ..Default::default()
         },
         TrackOptions {
@@ -1174,7 +1174,7 @@ fn a_step_does_not_allocate() {
         },
         TrackOptions {
             coordinates: SolverCoordinates::Equivalent,
-            limits: Limits::Eq29,
+            limits: Limits::PaperBox,
             ..Default::default()
         },
     ];

@@ -58,13 +58,19 @@ impl JointLimits {
         ]
     }
 
-    /// The paper's bound on the equivalent bend, eq. 29:
-    /// `alpha <= acos(cos(l1) cos(l2))` with `l_k` the larger magnitude of the
-    /// two bounds of axis k.
-    pub fn alpha_max_eq29(&self) -> f64 {
+    /// The paper's bound on the equivalent bend (eq. 29), the largest
+    /// `alpha` of its box: `acos(cos(l1) cos(l2))` (rad) with `l_k` the
+    /// larger magnitude of the two bounds of axis k.
+    pub fn paper_alpha_max(&self) -> f64 {
         let l1 = self.lower[0].abs().max(self.upper[0].abs());
         let l2 = self.lower[1].abs().max(self.upper[1].abs());
         (l1.cos() * l2.cos()).acos()
+    }
+
+    /// The former name of [`JointLimits::paper_alpha_max`].
+    #[deprecated(note = "renamed paper_alpha_max")]
+    pub fn alpha_max_eq29(&self) -> f64 {
+        self.paper_alpha_max()
     }
 }
 

@@ -219,6 +219,35 @@ pub(crate) fn gram_remove<const M: usize>(a: &mut [[f64; M]; M], t: &[f64; 6]) {
     }
 }
 
+/// Gram-Schmidt: `u` less its projections on the orthonormal rows of
+/// `basis` (each `u.len()` long), then normalised; `each(j, d)` receives the
+/// projection `d = b_j . u` on each row in turn. `Some(|u|)` before the
+/// normalisation, or `None` (u left unnormalised) when what is left is
+/// within `1e-9` of the norm `u` had: dependent on the rows.
+#[inline]
+pub(crate) fn orthonormalize(
+    u: &mut [f64],
+    basis: &[f64],
+    mut each: impl FnMut(usize, f64),
+) -> Option<f64> {
+    let norm0 = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+    for (j, b) in basis.chunks_exact(u.len()).enumerate() {
+        let d: f64 = b.iter().zip(u.iter()).map(|(a, c)| a * c).sum();
+        for (uv, bv) in u.iter_mut().zip(b) {
+            *uv -= d * bv;
+        }
+        each(j, d);
+    }
+    let norm = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if norm > 1e-9 * norm0 && norm > 0.0 {
+        for uv in u.iter_mut() {
+            *uv /= norm;
+        }
+        return Some(norm);
+    }
+    None
+}
+
 /// `eig_solve5` / `eig_solve6`: the solve of `A y = e` by the
 /// eigen-decomposition, for 5 and 6 task rows.
 macro_rules! eig_solve {
