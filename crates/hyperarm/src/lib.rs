@@ -42,8 +42,9 @@ pub use arm::{
 pub use error::{Error, Result};
 pub use frame::Frame;
 pub use paths::{paper_arc, Arc, DirectionRule, Node};
+pub use redundancy::links::LinkClearance;
 pub use redundancy::objectives::{ObjectiveValues, Objectives};
-pub use redundancy::obstacles::{Avoidance, Clearance, Contact, LinkClearance, Obstacle};
+pub use redundancy::obstacles::{Avoidance, Clearance, Contact, Obstacle};
 pub use redundancy::Redundancy;
 #[allow(deprecated)]
 pub use tracking::Task;

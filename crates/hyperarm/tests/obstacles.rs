@@ -5,8 +5,9 @@
 
 mod common;
 use common::*;
+use hyperarm::redundancy::links::LinkGeometry;
 use hyperarm::redundancy::objectives::{joint_limit_gradient, joint_limit_value, Objectives};
-use hyperarm::redundancy::obstacles::{closest_segment_segment, LinkGeometry, MAX_OBSTACLES};
+use hyperarm::redundancy::obstacles::{closest_segment_segment, MAX_OBSTACLES};
 use hyperarm::{
     paper_arc, track_with, Arm, Avoidance, Error, Frame, JointLimits, Obstacle, Redundancy,
     Segment, SolverCoordinates, TrackOptions,

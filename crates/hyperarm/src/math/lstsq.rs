@@ -27,25 +27,7 @@ where
     let mut it = 0;
     while it < max_iterations && cost > 0.0 {
         it += 1;
-        // normal equations A = J^T J, g = J^T r
-        a.fill(0.0);
-        g.fill(0.0);
-        for (row, rc) in j.chunks_exact(n).zip(&r) {
-            for p in 0..n {
-                if row[p] == 0.0 {
-                    continue;
-                }
-                g[p] += row[p] * rc;
-                for q in p..n {
-                    a[p * n + q] += row[p] * row[q];
-                }
-            }
-        }
-        for p in 0..n {
-            for q in 0..p {
-                a[p * n + q] = a[q * n + p];
-            }
-        }
+        normal_equations(&j, &r, &mut a, &mut g);
         let scale = (0..n)
             .map(|p| a[p * n + p])
             .fold(f64::MIN_POSITIVE, f64::max);
@@ -125,4 +107,28 @@ fn cholesky_solve(m: &mut [f64], g: &[f64], s: &mut [f64], n: usize) -> bool {
         s[p] = v / m[p * n + p];
     }
     true
+}
+
+/// The normal equations of a least-squares step: `A = J^T J` (`n x n`,
+/// row-major) and `g = J^T r`, for `J` row-major with `n = g.len()` columns.
+fn normal_equations(j: &[f64], r: &[f64], a: &mut [f64], g: &mut [f64]) {
+    let n = g.len();
+    a.fill(0.0);
+    g.fill(0.0);
+    for (row, rc) in j.chunks_exact(n).zip(r) {
+        for p in 0..n {
+            if row[p] == 0.0 {
+                continue;
+            }
+            g[p] += row[p] * rc;
+            for q in p..n {
+                a[p * n + q] += row[p] * row[q];
+            }
+        }
+    }
+    for p in 0..n {
+        for q in 0..p {
+            a[p * n + q] = a[q * n + p];
+        }
+    }
 }

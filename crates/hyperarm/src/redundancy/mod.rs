@@ -3,6 +3,8 @@
 //! obstacles the links keep their clearance from ([`obstacles`]); the
 //! tracking loop solves them by priority (`docs/redundancy.md`).
 
+pub mod distance;
+pub mod links;
 pub mod objectives;
 pub mod obstacles;
 

@@ -5,7 +5,8 @@
 //! linear constraints miss (`docs/redundancy.md`).
 
 use crate::arm::Arm;
-use crate::redundancy::obstacles::{Avoidance, Clearance, LinkGeometry, Obstacle};
+use crate::redundancy::links::LinkGeometry;
+use crate::redundancy::obstacles::{Avoidance, Clearance, Obstacle};
 use crate::redundancy::Redundancy;
 use nalgebra::Vector3;
 

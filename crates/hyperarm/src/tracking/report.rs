@@ -9,8 +9,8 @@ use crate::arm::Arm;
 use crate::error::Result;
 use crate::frame::angle_between;
 use crate::paths::Node;
+use crate::redundancy::links::LinkGeometry;
 use crate::redundancy::objectives::{self, Manipulability, ObjectiveValues};
-use crate::redundancy::obstacles::LinkGeometry;
 use crate::redundancy::Redundancy;
 
 /// How a node's steps went, as the run loop saw them.
