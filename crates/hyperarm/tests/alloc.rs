@@ -6,9 +6,13 @@
 //! test binary so that it affects no other test.
 #![allow(clippy::unwrap_used, clippy::type_complexity, missing_docs)]
 
-use hyperarm::{paper_arc, Arm, TrackOptions, Tracker};
+use common::{independent_clearance, slot};
+use hyperarm::tracking::{Limits, RateSolver, SolverCoordinates, TaskRows};
+use hyperarm::{paper_arc, track_with, Arm, Objectives, TrackOptions, Tracker};
 use std::hint::black_box;
 
+#[path = "common/mod.rs"]
+mod common;
 #[path = "common/counting.rs"]
 mod counting;
 use counting::allocations;
@@ -175,4 +179,100 @@ fn the_tracking_loop_allocates_per_node_not_per_step() {
         "track: {a1} allocations for {} nodes ({s1} steps) and for {s2} steps",
         nodes.len()
     );
+}
+
+#[test]
+fn a_step_does_not_allocate() {
+    let arm = Arm::paper();
+    let nodes = paper_arc();
+    let configs = [
+        TrackOptions::default(),
+        TrackOptions {
+            solver: RateSolver::PseudoInverse,
+            task: TaskRows::Full,
+            ..Default::default()
+        },
+        TrackOptions {
+            solver: RateSolver::AdaptiveDamping {
+                max_damping: 0.05,
+                threshold: 0.05,
+            },
+            ..Default::default()
+        },
+        TrackOptions {
+            coordinates: SolverCoordinates::Equivalent,
+            ..Default::default()
+        },
+        TrackOptions {
+            coordinates: SolverCoordinates::Equivalent,
+            limits: Limits::PaperBox,
+            ..Default::default()
+        },
+    ];
+    for opts in configs {
+        let mut tr = Tracker::new(&arm, opts.clone()).unwrap();
+        let mut x = tr.initial_state();
+        tr.approach(&mut x, &nodes[0]).unwrap();
+        let before = counting::count();
+        let mut last = f64::INFINITY;
+        for node in &nodes[..3] {
+            for _ in 0..100 {
+                last = tr.step(&mut x, node).unwrap().pos_err;
+            }
+        }
+        assert_eq!(counting::count(), before, "{opts:?}: a step allocated");
+        assert!(last < 1e-5, "{opts:?}: {last}");
+    }
+}
+
+#[test]
+fn a_step_with_objectives_and_obstacles_does_not_allocate() {
+    let arm = Arm::paper();
+    let (nodes, mut red) = slot();
+    let clearance = red.avoidance.clearance;
+    // start at node 0 as the run of the slot reaches it (from the straight
+    // arm alone the approach stops at the wall above the slot, a local
+    // minimum), so that every step below can keep the clearance
+    let start = track_with(&arm, &nodes[..1], &TrackOptions::default(), &red).unwrap();
+    assert!(start.ok, "{:?}", start.failures);
+    let d0 = independent_clearance(&arm, &start.nodes[0].theta, &red);
+    assert!(d0 >= clearance - 1e-9, "start at {d0}");
+    // every objective on; the joint-limit weight stays at 0.1: from 0.3 on,
+    // with the walls this close, the rates of some steps (task in the null
+    // space of the constraints, joints saturated) move the end by up to
+    // 2.5 cm in one step
+    red.objectives = Objectives {
+        joint_limits: 0.1,
+        posture: Some((1.0, vec![[0.0; 2]; 5])),
+        manipulability: 0.1,
+        motion: 1.0,
+    };
+    let check = red.clone();
+    let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), red).unwrap();
+    let mut x = start.nodes[0].theta.as_flattened().to_vec();
+    let dof = x.len();
+    tr.set_motion_reference(&x).unwrap();
+    const STEPS: usize = 60;
+    let used = &nodes[..3];
+    // every state reached, to check the clearance after the counted part
+    let mut states = vec![0.0; used.len() * STEPS * dof];
+    let mut errs = vec![f64::INFINITY; used.len()];
+    let before = counting::count();
+    for (i, node) in used.iter().enumerate() {
+        for s in 0..STEPS {
+            errs[i] = tr.step(&mut x, node).unwrap().pos_err;
+            let at = (i * STEPS + s) * dof;
+            states[at..at + dof].copy_from_slice(&x);
+        }
+    }
+    assert_eq!(counting::count(), before, "a step allocated");
+    for (k, s) in states.chunks_exact(dof).enumerate() {
+        let theta: Vec<[f64; 2]> = s.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+        let d = independent_clearance(&arm, &theta, &check);
+        assert!(d >= clearance - 1e-9, "step {k}: clearance {d}");
+    }
+    // the error before the last step of each node
+    for (i, e) in errs.iter().enumerate() {
+        assert!(*e < 1e-3, "node {i}: {e}");
+    }
 }

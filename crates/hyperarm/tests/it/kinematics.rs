@@ -2,8 +2,7 @@
 //! Kinematics against the paper's equations, an independent implementation's
 //! reference vectors, and each other.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hyperarm::{bend_sums, Arm, Error, Frame, JointLimits, Segment};
 use nalgebra::{Matrix3, Vector3};
 

@@ -2,6 +2,7 @@
 //! (issue 7), one test per bug, each with the input that exposed it.
 #![allow(clippy::unwrap_used)]
 
+use crate::common::pose_diff;
 use hyperarm::math::trig::wrap_angle;
 use std::f64::consts::PI;
 
@@ -30,19 +31,6 @@ fn wrap_angle_stays_in_range_for_huge_angles() {
     assert_eq!(wrap_angle(PI), PI);
     assert!((wrap_angle(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
     assert!(wrap_angle(f64::NAN).is_nan());
-}
-
-fn pose_diff(a: &hyperarm::Frame, b: &hyperarm::Frame) -> [f64; 6] {
-    let dp = a.translation - b.translation;
-    let dr = a.rotation * b.rotation.transpose();
-    [
-        dp[0],
-        dp[1],
-        dp[2],
-        0.5 * (dr[(2, 1)] - dr[(1, 2)]),
-        0.5 * (dr[(0, 2)] - dr[(2, 0)]),
-        0.5 * (dr[(1, 0)] - dr[(0, 1)]),
-    ]
 }
 
 /// `fk` and `jacobian` returned NaN for a huge but finite bend (`alpha =

@@ -3,8 +3,7 @@
 //! chain, the manipulability gradient, and the checks of bad inputs.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-mod common;
-use common::*;
+use crate::common::*;
 use hyperarm::redundancy::links::LinkGeometry;
 use hyperarm::redundancy::objectives::{joint_limit_gradient, joint_limit_value, Objectives};
 use hyperarm::redundancy::obstacles::{closest_segment_segment, MAX_OBSTACLES};

@@ -2,8 +2,7 @@
 //! computation, finite differences, symmetry and its own inverse.
 #![allow(clippy::unwrap_used)]
 
-mod common;
-use common::*;
+use crate::common::*;
 use hyperarm::cables::DEFAULT_CABLE_TOLERANCE;
 use hyperarm::{
     Arm, CableModel, CableRouting, CableSolveOptions, Error, Frame, JointLimits, Segment,

@@ -6,16 +6,14 @@
 //! obstacle fails clearly. A step allocates nothing.
 #![allow(clippy::unwrap_used, missing_docs)]
 
+use crate::common::*;
 use hyperarm::nalgebra::Vector3;
-use hyperarm::paths::{line, DirectionRule, Node};
+use hyperarm::paths::Node;
 use hyperarm::redundancy::objectives::Objectives;
 use hyperarm::{
     paper_arc, track, track_with, Arm, Avoidance, Obstacle, Redundancy, TrackOptions, TrackResult,
     Tracker,
 };
-
-#[path = "common/counting.rs"]
-mod counting;
 
 /// Every 5th node of the paper's arc (21 nodes, 5 deg apart).
 fn arc21() -> Vec<Node> {
@@ -197,72 +195,6 @@ fn strong_objectives_never_leave_the_joint_box() {
     }
 }
 
-/// The wall with a slot of `examples/slot.toml`, the path beyond it.
-fn slot() -> (Vec<Node>, Redundancy) {
-    let nodes = line(
-        Vector3::new(0.6, -0.25, 1.2),
-        Vector3::new(0.6, 0.25, 1.2),
-        21,
-        &DirectionRule::Fixed(Vector3::x()),
-    )
-    .unwrap();
-    let red = Redundancy {
-        obstacles: vec![
-            Obstacle::aabb([0.28, -0.45, 0.7], [0.32, 0.45, 1.12]),
-            Obstacle::aabb([0.28, -0.45, 1.26], [0.32, 0.45, 1.6]),
-        ],
-        avoidance: Avoidance {
-            link_radius: 0.03,
-            clearance: 0.02,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
-    (nodes, red)
-}
-
-/// Distance from a point to a box's surface, signed.
-fn box_sdf(lo: &Vector3<f64>, hi: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
-    let q = Vector3::from_fn(|k, _| (p[k] - 0.5 * (lo[k] + hi[k])).abs() - 0.5 * (hi[k] - lo[k]));
-    let out = q.map(|v| v.max(0.0)).norm();
-    out + q.max().min(0.0)
-}
-
-/// The smallest link clearance of a configuration, computed here: the joint
-/// centres from `Arm::joint_frames`, and the distance from each link's axis to
-/// each box by a golden-section search of the (convex) signed distance along
-/// the segment.
-fn independent_clearance(arm: &Arm, theta: &[[f64; 2]], red: &Redundancy) -> f64 {
-    let pts: Vec<Vector3<f64>> = arm
-        .joint_frames(theta)
-        .unwrap()
-        .iter()
-        .map(|f| f.translation)
-        .collect();
-    let mut best = f64::INFINITY;
-    for w in pts.windows(2) {
-        for o in &red.obstacles {
-            let Obstacle::Box { min, max } = o else {
-                unreachable!()
-            };
-            let f = |t: f64| box_sdf(min, max, &(w[0] + (w[1] - w[0]) * t));
-            let (mut a, mut b) = (0.0f64, 1.0f64);
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..80 {
-                let (c, d) = (b - g * (b - a), a + g * (b - a));
-                if f(c) < f(d) {
-                    b = d;
-                } else {
-                    a = c;
-                }
-            }
-            let d = f(0.0).min(f(1.0)).min(f(0.5 * (a + b)));
-            best = best.min(d - red.avoidance.link_radius);
-        }
-    }
-    best
-}
-
 #[test]
 fn the_plain_loop_hits_the_wall_the_aware_one_keeps_its_clearance() {
     let arm = Arm::paper();
@@ -377,58 +309,6 @@ fn the_clearance_holds_at_every_node_whatever_the_round_off() {
             "{center:?} {radius}: {:?}",
             r.failures
         );
-    }
-}
-
-#[test]
-fn a_step_with_objectives_and_obstacles_does_not_allocate() {
-    let arm = Arm::paper();
-    let (nodes, mut red) = slot();
-    let clearance = red.avoidance.clearance;
-    // start at node 0 as the run of the slot reaches it (from the straight
-    // arm alone the approach stops at the wall above the slot, a local
-    // minimum), so that every step below can keep the clearance
-    let start = track_with(&arm, &nodes[..1], &TrackOptions::default(), &red).unwrap();
-    assert!(start.ok, "{:?}", start.failures);
-    let d0 = independent_clearance(&arm, &start.nodes[0].theta, &red);
-    assert!(d0 >= clearance - 1e-9, "start at {d0}");
-    // every objective on; the joint-limit weight stays at 0.1: from 0.3 on,
-    // with the walls this close, the rates of some steps (task in the null
-    // space of the constraints, joints saturated) move the end by up to
-    // 2.5 cm in one step
-    red.objectives = Objectives {
-        joint_limits: 0.1,
-        posture: Some((1.0, vec![[0.0; 2]; 5])),
-        manipulability: 0.1,
-        motion: 1.0,
-    };
-    let check = red.clone();
-    let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), red).unwrap();
-    let mut x = start.nodes[0].theta.as_flattened().to_vec();
-    let dof = x.len();
-    tr.set_motion_reference(&x).unwrap();
-    const STEPS: usize = 60;
-    let used = &nodes[..3];
-    // every state reached, to check the clearance after the counted part
-    let mut states = vec![0.0; used.len() * STEPS * dof];
-    let mut errs = vec![f64::INFINITY; used.len()];
-    let before = counting::count();
-    for (i, node) in used.iter().enumerate() {
-        for s in 0..STEPS {
-            errs[i] = tr.step(&mut x, node).unwrap().pos_err;
-            let at = (i * STEPS + s) * dof;
-            states[at..at + dof].copy_from_slice(&x);
-        }
-    }
-    assert_eq!(counting::count(), before, "a step allocated");
-    for (k, s) in states.chunks_exact(dof).enumerate() {
-        let theta: Vec<[f64; 2]> = s.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-        let d = independent_clearance(&arm, &theta, &check);
-        assert!(d >= clearance - 1e-9, "step {k}: clearance {d}");
-    }
-    // the error before the last step of each node
-    for (i, e) in errs.iter().enumerate() {
-        assert!(*e < 1e-3, "node {i}: {e}");
     }
 }
 
