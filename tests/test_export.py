@@ -386,6 +386,19 @@ def test_atomic_write(tmp_path):
         arm.to_urdf(tmp_path / "no" / "such" / "a.urdf")
 
 
+def test_exported_files_get_the_mode_of_a_new_file(tmp_path):
+    """Readable by others as the umask allows, like every output (not 0600)."""
+    arm = ha.Arm.paper()
+    old = os.umask(0o022)
+    try:
+        arm.to_urdf(tmp_path / "a.urdf")
+        arm.to_mjcf(tmp_path / "a.xml")
+    finally:
+        os.umask(old)
+    for name in ("a.urdf", "a.xml"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o644, name
+
+
 # ---------------------------------------------------------------- import
 
 

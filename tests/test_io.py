@@ -205,3 +205,33 @@ def test_prepare_unwritable_by_a_failing_write(tmp_path, monkeypatch):
     with pytest.raises(ha.OutputError) as e:
         _io.prepare_output_dir(tmp_path / "x")
     assert f"output folder {tmp_path / 'x'} is not writable: Permission denied" in str(e.value)
+
+
+def test_read_text(tmp_path):
+    p = tmp_path / "t.toml"
+    p.write_bytes("a = 1\r\nb = '\u00e9'\n".encode())
+    assert _io.read_text(p, "task file") == "a = 1\nb = '\u00e9'\n"
+    with pytest.raises(ha.InputFileNotFoundError, match="missing.toml: task file not found"):
+        _io.read_text(tmp_path / "missing.toml", "task file")
+    with pytest.raises(ha.InputFileNotFoundError, match="waypoint file not found"):
+        _io.read_text(tmp_path, "waypoint file")  # a folder
+    (tmp_path / "bad").write_bytes(b"\xff\xfe x")
+    with pytest.raises(ha.ConfigError, match="cannot read the waypoint file"):
+        _io.read_text(tmp_path / "bad", "waypoint file")
+
+
+def test_every_output_of_a_run_goes_through_the_atomic_writer(tmp_path, monkeypatch):
+    """The tables and summary.json are flushed to disk like every other output."""
+    written = []
+    real = _io.write_bytes_atomic
+
+    def recording(path, data):
+        written.append(os.path.basename(os.fspath(path)))
+        real(path, data)
+
+    monkeypatch.setattr(_io, "write_bytes_atomic", recording)
+    r = ha.track(
+        ha.Arm(segments=2, subsegments=2), ha.paths.line([0.05, 0, 0.35], [0.1, 0, 0.35], 3)
+    )
+    names = r.write(tmp_path / "out", plots=False)
+    assert sorted(written) == sorted([_io.MARKER, *names])

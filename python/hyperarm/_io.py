@@ -1,4 +1,5 @@
-"""Atomic output: nothing lost, nothing half-written (issue 7).
+"""Reading input files and writing output files: nothing lost, nothing
+half-written (docs/errors.md#nothing-lost-nothing-half-written).
 
 Every output file is written to a temporary file in the same folder, flushed
 to disk (``fsync``) and renamed over the target with :func:`os.replace`, so
@@ -13,6 +14,9 @@ has no marker belongs to someone else and is refused unless ``force``.
 
 The files hold exactly the bytes given (no newline translation, no
 timestamps), so the same input gives byte-identical files across runs.
+
+:func:`read_text` reads an input file (a task file, a waypoint file) as
+UTF-8 text, with errors that name the file and what it is.
 """
 
 from __future__ import annotations
@@ -22,14 +26,16 @@ import pathlib
 import secrets
 from typing import Union
 
-from .errors import OutputError
+from .errors import ConfigError, InputFileNotFoundError, OutputError
 
 __all__ = [
     "MARKER",
     "MARKER_TEXT",
     "write_bytes_atomic",
     "write_text_atomic",
+    "sync_folder",
     "prepare_output_dir",
+    "read_text",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -49,8 +55,8 @@ def _reason(e: OSError) -> str:
     return e.strerror or str(e) or type(e).__name__
 
 
-def _fsync_dir(folder: str) -> None:
-    """Flushes a folder's entries (the rename) to disk; best effort."""
+def sync_folder(folder: PathLike) -> None:
+    """Flushes a folder's entries (the renames into it) to disk; best effort."""
     try:
         fd = os.open(folder, os.O_RDONLY)
     except OSError:
@@ -98,7 +104,7 @@ def write_bytes_atomic(path: PathLike, data: Union[bytes, bytearray, memoryview]
             os.fsync(fh.fileno())
         os.replace(tmp, path)
         tmp = None
-        _fsync_dir(folder)
+        sync_folder(folder)
     except OSError as e:
         if isinstance(e, OutputError):
             raise
@@ -162,3 +168,16 @@ def prepare_output_dir(
         reason = _reason(cause) if isinstance(cause, OSError) else str(e)
         raise OutputError(f"output folder {shown} is not writable: {reason}") from e
     return p
+
+
+def read_text(path: PathLike, what: str) -> str:
+    """The text of the UTF-8 file ``path``; ``what`` names the file in errors
+    (``"task file"``): :class:`InputFileNotFoundError` when there is no such
+    file, :class:`ConfigError` when it cannot be read or is not UTF-8."""
+    p = pathlib.Path(os.fspath(path))
+    if not p.is_file():
+        raise InputFileNotFoundError(f"{p}: {what} not found")
+    try:
+        return p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{p}: cannot read the {what} ({e})") from e

@@ -20,6 +20,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from ._io import read_text
 from .errors import ConfigError, HyperarmError, InputFileNotFoundError
 
 __all__ = ["Task", "load_task", "parse_task", "SCHEMA"]
@@ -304,13 +305,7 @@ def _check_values(task: Task) -> None:
 def load_task(path) -> Task:
     """Reads and checks a task file."""
     p = pathlib.Path(path)
-    if not p.is_file():
-        raise InputFileNotFoundError(f"{p}: task file not found")
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{p}: cannot read the task file ({e})") from e
-    return parse_task(text, source=str(p), base_dir=p.parent)
+    return parse_task(read_text(p, "task file"), source=str(p), base_dir=p.parent)
 
 
 def build_arm(task: Task):

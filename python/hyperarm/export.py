@@ -35,13 +35,12 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from typing import List, Optional, Union
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from .errors import OutputError
+from ._io import write_text_atomic
 
 __all__ = [
     "to_urdf",
@@ -169,26 +168,6 @@ def _sizes(arm):
     return [(0.3 * L, 0.04 * L, 0.06 * L) for L in arm.link_lengths]
 
 
-def _write(text: str, path: PathLike) -> None:
-    """Writes text to path atomically: a temporary file in the same folder, then a rename."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise OutputError(f"cannot write {path}: folder {folder} does not exist")
-    tmp = None
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=os.path.basename(path), dir=folder)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-        tmp = None
-    except OSError as e:
-        raise OutputError(f"cannot write {path}: {e.strerror or e}") from e
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def _urdf_inertial(lines, ind, com_z: float = 0.0) -> None:
     i = _f(PLACEHOLDER_INERTIA)
     lines += [
@@ -296,7 +275,7 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     lines += ["  </link>", "</robot>", ""]
     text = "\n".join(lines)
     if path is not None:
-        _write(text, path)
+        write_text_atomic(path, text)
     return text
 
 
@@ -392,5 +371,5 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     lines += ["</mujoco>", ""]
     text = "\n".join(lines)
     if path is not None:
-        _write(text, path)
+        write_text_atomic(path, text)
     return text

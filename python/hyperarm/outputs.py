@@ -1,8 +1,9 @@
 """Writing the outputs of a tracking run: CSV tables, summary.json, pictures.
 
 Every file is first written into a staging folder inside the output folder
-and then renamed into place, so a failed run leaves the previous complete
-output (or nothing) and a clear error, never a half-written file. Data files
+(through :mod:`hyperarm._io`: flushed to disk) and then renamed into place, so
+a failed run leaves the previous complete output (or nothing) and a clear
+error, never a half-written file. Data files
 hold no timestamps: the same input gives byte-identical files (the run time
 goes into summary.json only).
 """
@@ -18,7 +19,7 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-from ._io import prepare_output_dir
+from ._io import prepare_output_dir, sync_folder, write_text_atomic
 from .errors import OutputError
 
 if TYPE_CHECKING:
@@ -97,7 +98,7 @@ def write_outputs(
     jobs: list[tuple[str, Callable[[pathlib.Path], None]]] = []
 
     def text_job(text_fn):
-        return lambda p: p.write_text(text_fn(), encoding="utf-8", newline="\n")
+        return lambda p: write_text_atomic(p, text_fn())
 
     jobs.append(("trajectory.csv", text_job(lambda: csv_text(*result.trajectory_table()))))
     jobs.append(("joints.csv", text_job(lambda: csv_text(*result.joints_table()))))
@@ -124,6 +125,9 @@ def _stage(folder: pathlib.Path, jobs, progress=None) -> list[str]:
                 progress.update()
         for name, _ in jobs:
             os.replace(staging / name, folder / name)
+        sync_folder(folder)
+    except OutputError:
+        raise
     except OSError as e:
         raise OutputError(
             f"{folder}: cannot write {e.filename or 'the outputs'} ({e.strerror})"

@@ -18,7 +18,8 @@ from typing import Any, Sequence, Union
 import numpy as np
 
 from . import _core
-from .errors import ConfigError, InputFileNotFoundError
+from ._io import read_text
+from .errors import ConfigError
 
 __all__ = [
     "Path",
@@ -158,12 +159,7 @@ def read_waypoints(path: Union[str, pathlib.Path], direction: Direction = "tange
     optionally ``ax,ay,az`` (target direction, normalised; all rows or none).
     Other columns are an error. Errors name the file, the line and the column."""
     p = pathlib.Path(path)
-    if not p.is_file():
-        raise InputFileNotFoundError(f"{p}: waypoint file not found")
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{p}: cannot read the waypoint file ({e})") from e
+    text = read_text(p, "waypoint file")
     rows = list(csv.reader(line for line in text.splitlines() if line.strip()))
     if not rows:
         raise ConfigError(f"{p}: empty waypoint file; expected a header x,y,z[,ax,ay,az]")
