@@ -251,7 +251,7 @@ def _anchor(qual: str) -> str:
 def generate() -> tuple[str, list[str]]:
     """The text of docs/api.md, and the public names that have no docstring."""
     import hyperarm
-    from hyperarm import config, errors, export, paths, tracking, urdf_import
+    from hyperarm import config, errors, export, paths, results, tracking, urdf_import
 
     w = _Writer()
 
@@ -289,7 +289,7 @@ def generate() -> tuple[str, list[str]]:
     w.constant(
         "hyperarm.tracking.TRAJECTORY_COLUMNS",
         tracking.TRAJECTORY_COLUMNS,
-        consts.get("TRAJECTORY_COLUMNS"),
+        _constant_docs(results).get("TRAJECTORY_COLUMNS"),
     )
 
     w.heading(2, "Paths: `hyperarm.paths`", "paths")

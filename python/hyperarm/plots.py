@@ -30,20 +30,17 @@ Obstacles, where accepted, are a list of dicts (lengths in m):
 from __future__ import annotations
 
 import contextlib
-import csv
-import dataclasses
 import io
-import json
 import math
 import os
 import pathlib
-import re
-from typing import Any, Optional, Sequence, Union
+from typing import Optional, Sequence, Union
 
 import numpy as np
 
 from ._io import write_bytes_atomic
-from .errors import ConfigError, InputFileNotFoundError, ShapeError
+from .errors import ConfigError, ShapeError
+from .results import Trajectory, arm_from_summary, arm_settings_from_summary, read_trajectory
 
 __all__ = [
     "ERRORS_SIZE",
@@ -58,6 +55,7 @@ __all__ = [
     "plot_cables",
     "read_trajectory",
     "arm_from_summary",
+    "arm_settings_from_summary",
 ]
 
 PathLike = Union[str, os.PathLike]
@@ -552,234 +550,3 @@ def plot_cables(t, displacements, path: PathLike, *, title: Optional[str] = None
             left=0.11, right=0.975, bottom=0.6 / h_in, top=1 - 0.75 / h_in, hspace=0.12
         )
         return _save(fig, path)
-
-
-# ---------------------------------------------------------------------------
-# reading the outputs of `hyperarm track`
-
-_HEAD = ["node", "t", "px_target", "py_target", "pz_target"]
-_OPTIONAL = [
-    "ax_target",
-    "ay_target",
-    "az_target",
-    "px",
-    "py",
-    "pz",
-    "ax",
-    "ay",
-    "az",
-    "pos_err",
-    "dir_err",
-]
-_THETA = re.compile(r"^theta_(\d+)_([12])$")
-_BETA_ALPHA = re.compile(r"^(beta|alpha)_(\d+)$")
-
-
-@dataclasses.dataclass
-class Trajectory:
-    """A trajectory read from ``trajectory.csv`` (SI units; m = number of nodes)."""
-
-    #: the CSV file read
-    path: pathlib.Path
-    #: node index (m,)
-    node: np.ndarray
-    #: time (m,) in s
-    t: np.ndarray
-    #: target positions (m, 3) in m
-    target: np.ndarray
-    #: real active joint angles (m, N, 2) in rad
-    theta: np.ndarray
-    #: target directions (m, 3), if the file has them
-    target_dir: Optional[np.ndarray] = None
-    #: end positions (m, 3) in m (full-chain model), if the file has them
-    position: Optional[np.ndarray] = None
-    #: end directions (m, 3), if the file has them
-    direction: Optional[np.ndarray] = None
-    #: position error (m,) in m, if the file has it
-    pos_err: Optional[np.ndarray] = None
-    #: direction error (m,) in rad, if the file has it
-    dir_err: Optional[np.ndarray] = None
-    #: equivalent coordinates [beta_1, alpha_1, ...] (m, 2N), if the file has them
-    q: Optional[np.ndarray] = None
-    #: the contents of ``summary.json`` next to the CSV, if there is one
-    summary: Optional[dict] = None
-
-    @property
-    def segments(self) -> int:
-        return int(self.theta.shape[1])
-
-
-def _trajectory_csv(path: PathLike) -> pathlib.Path:
-    p = pathlib.Path(path)
-    if p.is_dir():
-        p = p / "trajectory.csv"
-    if not p.exists():
-        raise InputFileNotFoundError(
-            f"trajectory file not found: {p} (expected trajectory.csv or its folder)"
-        )
-    if not p.is_file():
-        raise InputFileNotFoundError(f"trajectory file not found: {p} (not a file)")
-    return p
-
-
-def read_trajectory(path: PathLike) -> Trajectory:
-    """Reads ``trajectory.csv`` (a file, or a folder holding one) as written by
-    ``hyperarm track``, and ``summary.json`` next to it if present.
-
-    Needs the columns ``node, t, px_target, py_target, pz_target`` and
-    ``theta_i_1, theta_i_2`` for i = 1..N; the other documented columns are
-    read when present. Raises :class:`InputFileNotFoundError` for a missing
-    file and :class:`ConfigError` naming the file, the line and the column
-    for anything malformed.
-    """
-    p = _trajectory_csv(path)
-    try:
-        with open(p, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-    except UnicodeDecodeError as e:
-        raise ConfigError(f"{p}: not a UTF-8 text file ({e.reason})") from e
-    except csv.Error as e:
-        raise ConfigError(f"{p}: not a valid CSV file ({e})") from e
-    if not rows or not any(c.strip() for c in rows[0]):
-        raise ConfigError(f"{p}: empty file, expected a header line starting with 'node,t,...'")
-    header = [c.strip() for c in rows[0]]
-    dup = sorted({c for c in header if header.count(c) > 1})
-    if dup:
-        raise ConfigError(f"{p}: column {dup[0]!r} appears more than once")
-    col = {c: i for i, c in enumerate(header)}
-    for c in _HEAD:
-        if c not in col:
-            raise ConfigError(f"{p}: missing column {c!r} (header: {','.join(header[:6])},...)")
-    segs = sorted({int(m.group(1)) for c in header if (m := _THETA.match(c))})
-    if not segs:
-        raise ConfigError(f"{p}: missing columns theta_1_1, theta_1_2, ... (the joint angles)")
-    nseg = max(segs)
-    for i in range(1, nseg + 1):
-        for k in (1, 2):
-            if f"theta_{i}_{k}" not in col:
-                raise ConfigError(f"{p}: missing column 'theta_{i}_{k}'")
-    data = []
-    for line, r in enumerate(rows[1:], start=2):
-        if not r or all(not c.strip() for c in r):
-            continue
-        if len(r) != len(header):
-            raise ConfigError(f"{p}: line {line}: {len(r)} fields, the header has {len(header)}")
-        vals = []
-        for c, v in zip(header, r):
-            try:
-                vals.append(float(v))
-            except ValueError:
-                raise ConfigError(f"{p}: line {line}, column {c!r}: not a number: {v!r}") from None
-        data.append(vals)
-    if not data:
-        raise ConfigError(f"{p}: no data rows after the header")
-    a = np.array(data)
-
-    def get(names, required=True):
-        if not all(n in col for n in names):
-            return None
-        v = a[:, [col[n] for n in names]]
-        if required:
-            bad = np.argwhere(~np.isfinite(v))
-            if bad.size:
-                r, c = bad[0]
-                raise ConfigError(f"{p}: line {r + 2}, column {names[c]!r}: not finite")
-        return v
-
-    node = get(["node"])[:, 0]
-    if np.any(node != np.round(node)):
-        raise ConfigError(f"{p}: column 'node' must hold integers")
-    theta_cols = [f"theta_{i}_{k}" for i in range(1, nseg + 1) for k in (1, 2)]
-    q_cols = [f"{n}_{i}" for i in range(1, nseg + 1) for n in ("beta", "alpha")]
-    opt = {}
-    for name, cols in [
-        ("target_dir", ["ax_target", "ay_target", "az_target"]),
-        ("position", ["px", "py", "pz"]),
-        ("direction", ["ax", "ay", "az"]),
-        ("pos_err", ["pos_err"]),
-        ("dir_err", ["dir_err"]),
-        ("q", q_cols),
-    ]:
-        v = get(cols, required=False)
-        if v is not None:
-            opt[name] = v[:, 0] if len(cols) == 1 else v
-    summary = None
-    sp = p.parent / "summary.json"
-    if sp.is_file():
-        try:
-            summary = json.loads(sp.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as e:
-            raise ConfigError(f"{sp}: not valid JSON ({e})") from e
-        if not isinstance(summary, dict):
-            raise ConfigError(f"{sp}: expected a JSON object at the top level")
-    return Trajectory(
-        path=p,
-        node=node.astype(np.int64),
-        t=get(["t"])[:, 0],
-        target=get(["px_target", "py_target", "pz_target"]),
-        theta=get(theta_cols).reshape(-1, nseg, 2),
-        summary=summary,
-        **opt,
-    )
-
-
-def _find_arm_settings(summary: Any) -> Optional[dict]:
-    if not isinstance(summary, dict):
-        return None
-    if "segments" in summary:
-        return summary
-    for key in ("arm", "settings", "config"):
-        found = _find_arm_settings(summary.get(key))
-        if found is not None:
-            return found
-    return None
-
-
-def arm_settings_from_summary(summary: Optional[dict]) -> dict:
-    """The ``Arm(...)`` keyword arguments the arm settings of a ``summary.json`` give
-    (found at the top level or under ``arm``/``settings``); {} if there are none."""
-    s = _find_arm_settings(summary)
-    if s is None:
-        return {}
-    kw: dict = {}
-    for key in ("segments", "subsegments", "joint_limit_deg", "base"):
-        if s.get(key) is not None:
-            kw[key] = s[key]
-    for key in ("link_length", "link_lengths"):
-        if s.get(key) is not None:
-            kw["link_length"] = s[key]
-    lim = s.get("joint_limits")
-    if isinstance(lim, list) and np.ndim(lim) == 3:
-        kw["joint_limits"] = lim
-    elif "joint_limit_deg" not in kw and s.get("joint_limits_deg") is not None:
-        v = s["joint_limits_deg"]
-        if isinstance(v, (int, float)):
-            kw["joint_limit_deg"] = v
-    return kw
-
-
-def arm_from_summary(summary: Optional[dict], overrides: Optional[dict] = None, where=""):
-    """The arm a ``summary.json`` describes (the paper's arm where it says nothing),
-    with ``overrides`` (e.g. from command-line options) on top."""
-    from .arm import Arm
-    from .errors import HyperarmError
-
-    kw = {"segments": 5, "subsegments": 6, "link_length": 0.1, "joint_limit_deg": 15.0}
-    settings = arm_settings_from_summary(summary)
-    if "joint_limits" in settings:
-        kw.pop("joint_limit_deg")
-    kw.update(settings)
-    given = {k: v for k, v in (overrides or {}).items() if v is not None}
-    if "segments" in given or "joint_limit_deg" in given:  # per-segment limits no longer fit
-        kw.pop("joint_limits", None)
-        kw.setdefault("joint_limit_deg", 15.0)
-    for key in ("subsegments", "link_length"):  # [6, 6, 6] -> 6: fits any --segments
-        v = kw.get(key)
-        if isinstance(v, list) and v and all(x == v[0] for x in v):
-            kw[key] = v[0]
-    kw.update(given)
-    try:
-        return Arm(**kw)
-    except (HyperarmError, TypeError) as e:
-        src = f"{where}: " if where else ""
-        raise ConfigError(f"{src}arm settings: {str(e).splitlines()[0]}") from e

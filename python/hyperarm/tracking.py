@@ -8,7 +8,6 @@ paper's simulation (section V) without files or plots.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -16,13 +15,23 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core
+from . import _core, outputs, results
 from .arm import Arm
 from .errors import InvalidParameterError
 from .paths import Path, paper_arc
 from .redundancy import AVOIDANCE_DEFAULTS, OBJECTIVES
+from .results import CLEARANCE_COLUMNS, OBJECTIVE_COLUMNS, TRAJECTORY_COLUMNS, jsonable
 
-__all__ = ["track", "Tracker", "TrackResult", "Failure", "DEFAULTS", "TRAJECTORY_COLUMNS"]
+__all__ = [
+    "track",
+    "Tracker",
+    "TrackResult",
+    "Failure",
+    "DEFAULTS",
+    "TRAJECTORY_COLUMNS",
+    "OBJECTIVE_COLUMNS",
+    "CLEARANCE_COLUMNS",
+]
 
 #: Defaults of :func:`track` (the paper scenario; see docs/tracking.md).
 DEFAULTS: dict[str, Any] = {
@@ -45,23 +54,6 @@ DEFAULTS: dict[str, Any] = {
     "approach_restarts": 4,
     "time_limit": None,
 }
-
-#: The first columns of trajectory.csv, in order.
-TRAJECTORY_COLUMNS = (
-    "node,t,px_target,py_target,pz_target,ax_target,ay_target,az_target,"
-    "px,py,pz,ax,ay,az,pos_err,dir_err"
-).split(",")
-
-#: Columns trajectory.csv appends after the theta columns when secondary
-#: objectives are on (the value of every objective, docs/redundancy.md) ...
-OBJECTIVE_COLUMNS = [
-    "objective_joint_limits",
-    "objective_posture",
-    "objective_manipulability",
-    "objective_motion",
-]
-#: ... and, after those, when obstacles are given.
-CLEARANCE_COLUMNS = ["min_clearance"]
 
 
 @dataclass(frozen=True)
@@ -139,7 +131,7 @@ class TrackResult:
     @property
     def objectives_on(self) -> bool:
         """Whether any secondary objective had a weight > 0."""
-        return any(float(v) > 0 for k, v in self.objective_weights.items() if k in _OBJECTIVE_NAMES)
+        return any(float(v) > 0 for k, v in self.objective_weights.items() if k in OBJECTIVES)
 
     @property
     def t(self) -> np.ndarray:
@@ -163,186 +155,48 @@ class TrackResult:
             f"failures={len(self.failures)})"
         )
 
-    # ---- tables -----------------------------------------------------------
+    # ---- tables and files: results.py knows the formats, outputs.py writes them
     def trajectory_table(self) -> tuple[list[str], np.ndarray]:
         """The rows of trajectory.csv: (column names, values (k, columns))."""
-        n = self.arm.segments
-        cols = list(TRAJECTORY_COLUMNS)
-        cols += [f"{s}_{i + 1}" for i in range(n) for s in ("beta", "alpha")]
-        cols += [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
-        k = len(self.pos_err)
-        blocks = [
-            np.arange(k),
-            self.t,
-            self.path.positions,
-            self.path.directions,
-            self.position,
-            self.direction,
-            self.pos_err,
-            self.dir_err,
-            self.q,
-            self.theta.reshape(k, 2 * n),
-        ]
-        if self.objectives_on:
-            cols += OBJECTIVE_COLUMNS
-            blocks += [self.objectives[c[len("objective_") :]] for c in OBJECTIVE_COLUMNS]
-        if self.min_clearance is not None:
-            cols += CLEARANCE_COLUMNS
-            blocks.append(self.min_clearance)
-        return cols, np.column_stack(blocks)
+        return results.trajectory_table(self)
 
     def joints_table(self) -> tuple[list[str], np.ndarray]:
         """The rows of joints.csv: every axis angle in DH-table order (eq. 1)."""
-        from .export import joint_names
-
-        angles = np.array([self.arm.expand(t) for t in self.theta])
-        return ["node", *joint_names(self.arm)], np.column_stack([np.arange(len(angles)), angles])
+        return results.joints_table(self)
 
     def cables(self) -> dict[str, np.ndarray]:
         """Cable space per node: ``lengths``, ``displacements``, ``velocities``
         (central differences of theta over ``node_time``), ``motor_angles``,
         ``motor_speeds``, each (k, N, cables)."""
-        th = self.theta
-        rates = np.gradient(th, self.node_time, axis=0) if len(th) > 1 else np.zeros_like(th)
-        lengths = self.arm.cable_lengths(th)
-        rest = self.arm.cable_rest_lengths()
-        vel = np.array([self.arm.cable_velocities(t, r) for t, r in zip(th, rates)])
-        drum = np.asarray(self.arm.cable_routing["drum_radius"])[None, :, None]
-        disp = lengths - rest[None]
-        return {
-            "lengths": lengths,
-            "displacements": disp,
-            "velocities": vel,
-            "motor_angles": disp / drum,
-            "motor_speeds": vel / drum,
-        }
+        return results.cables(self)
 
     def cables_table(self) -> tuple[list[str], np.ndarray]:
         """The rows of cables.csv: per cable (segment i, cable m) its length,
         change from rest, velocity, motor angle and motor speed."""
-        c = self.cables()
-        n, m = c["lengths"].shape[1:]
-        cols = ["node", "t"]
-        blocks = [np.arange(len(self.t))[:, None], self.t[:, None]]
-        for key, prefix in (
-            ("lengths", "length"),
-            ("displacements", "change"),
-            ("velocities", "velocity"),
-            ("motor_angles", "motor_angle"),
-            ("motor_speeds", "motor_speed"),
-        ):
-            cols += [f"{prefix}_{i + 1}_{j + 1}" for i in range(n) for j in range(m)]
-            blocks.append(c[key].reshape(len(self.t), n * m))
-        return cols, np.hstack(blocks)
+        return results.cables_table(self)
 
     def resample(self, rate: float, profile: str = "quintic", accel_fraction: float = 0.25):
         """The active angles sampled at ``rate`` Hz with a time-scaling profile
         between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``):
         (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
-        k, n = len(self.theta), self.arm.segments
-        t, v, r = _core.resample(
-            self.theta.reshape(k, 2 * n), self.node_time, rate, profile, accel_fraction
-        )
-        return t, v.reshape(-1, n, 2), r.reshape(-1, n, 2)
+        return results.resample(self, rate, profile, accel_fraction)
 
     def summary(self) -> dict[str, Any]:
         """Settings and figures of the run (JSON-friendly, SI units)."""
-        lim = self.arm.joint_limits
-        return {
-            "ok": bool(self.ok),
-            "arm": {
-                "segments": self.arm.segments,
-                "subsegments": self.arm.subsegments,
-                "link_length": self.arm.link_lengths,
-                "joint_limits": lim.tolist(),
-                "base": self.arm.base.tolist(),
-            },
-            "path": self.path.describe(),
-            "options": {
-                k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.options.items()
-            },
-            "nodes": int(len(self.pos_err)),
-            "max_pos_err": self.max_pos_err,
-            "mean_pos_err": float(np.mean(self.pos_err)),
-            "max_dir_err": self.max_dir_err,
-            "mean_dir_err": float(np.mean(self.dir_err)),
-            "tolerance": {"pos": self.options["tol_pos"], "dir": self.options["tol_dir"]},
-            "nodes_reached": int(np.sum(self.reached)),
-            "iterations": {
-                "approach": int(self.approach_iterations),
-                "approach_restarts": int(self.approach_restarts),
-                "approach_converged": bool(self.approach_converged),
-                "per_node": int(self.steps_per_node),
-                "total": int(self.total_iterations),
-            },
-            "all_within_limits": bool(self.all_within_limits),
-            "limit_violations": int(self.limit_violations),
-            "max_abs_theta": float(np.max(np.abs(self.theta))),
-            "failures": [f.__dict__ for f in self.failures],
-            **self._redundancy_summary(),
-            "measured_by": "full-chain forward kinematics of the theta columns",
-            "run_time_s": self.run_time,
-            **{
-                k: v
-                for k, v in self.extra.items()
-                if k not in ("tables",) and not k.startswith("_")
-            },
-        }
+        return results.summary(self)
 
-    def _redundancy_summary(self) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        if self.objectives_on:
-            out["objectives"] = {
-                "weights": _jsonable(self.objective_weights),
-                "values": {
-                    name: {
-                        "mean": float(np.mean(v)),
-                        "min": float(np.min(v)),
-                        "max": float(np.max(v)),
-                        "first": float(v[0]),
-                        "last": float(v[-1]),
-                    }
-                    for name, v in self.objectives.items()
-                },
-                "task_error": {
-                    "max_pos_err": self.max_pos_err,
-                    "max_dir_err": self.max_dir_err,
-                },
-            }
-        if self.min_clearance is not None:
-            i = int(np.argmin(self.min_clearance))
-            req = float(self.avoidance.get("clearance", 0.0))
-            out["avoidance"] = {
-                **{k: float(v) for k, v in self.avoidance.items()},
-                "obstacles": len(self.obstacles),
-                "min_clearance": float(self.min_clearance[i]),
-                "min_clearance_node": i,
-                "min_clearance_link": int(self.clearance_link[i]),
-                "min_clearance_obstacle": int(self.clearance_obstacle[i]),
-                "nodes_below_clearance": int(np.sum(self.min_clearance < req)),
-                "measured_by": "full-chain joint centres of the theta columns, links as capsules",
-            }
-        return out
-
-    # ---- files ------------------------------------------------------------
     def to_csv(self, folder, cables: bool = True) -> list[str]:
         """Writes trajectory.csv, joints.csv (and cables.csv) into ``folder``;
         returns the file names. Files are complete or absent: see :func:`write_outputs`."""
-        from .outputs import write_outputs
-
-        return write_outputs(self, folder, plots=False, cables=cables, force=True)
+        return outputs.write_outputs(self, folder, plots=False, cables=cables, force=True)
 
     def plot(self, folder) -> list[str]:
         """Writes errors.png, configurations.png and cables.png into ``folder``."""
-        from .outputs import write_plots
-
-        return write_plots(self, folder)
+        return outputs.write_plots(self, folder)
 
     def write(self, folder, plots: bool = True, force: bool = False) -> list[str]:
         """Writes every output of ``hyperarm track`` into ``folder``."""
-        from .outputs import write_outputs
-
-        return write_outputs(self, folder, plots=plots, cables=True, force=force)
+        return outputs.write_outputs(self, folder, plots=plots, cables=True, force=force)
 
 
 def track(
@@ -452,11 +306,11 @@ def track(
         total_iterations=r["total_iterations"],
         steps_per_node=r["steps_per_node"],
         run_time=run_time,
-        extra={"obstacles": _jsonable(obstacles)} if obstacles else {},
+        extra={"obstacles": jsonable(obstacles)} if obstacles else {},
         objectives={k: np.asarray(v) for k, v in r["objectives"].items()},
         objective_weights=dict(objectives or {}),
         obstacles=obstacles,
-        avoidance={**_AVOIDANCE_DEFAULTS, **(avoidance or {})} if obstacles else {},
+        avoidance={**AVOIDANCE_DEFAULTS, **(avoidance or {})} if obstacles else {},
         min_clearance=r["min_clearance"],
         clearance_link=None
         if r["clearance_link"] is None
@@ -554,24 +408,3 @@ class Tracker(_core.Tracker):
 
     def __repr__(self) -> str:
         return f"Tracker({self.arm!r}, coordinates={self.coordinates!r}, dt={self.dt!r})"
-
-
-_OBJECTIVE_NAMES = OBJECTIVES
-_AVOIDANCE_DEFAULTS = AVOIDANCE_DEFAULTS
-
-
-def _jsonable(obj: Any) -> Any:
-    """Numpy arrays and scalars inside dicts and lists as plain lists and floats."""
-    if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
-
-
-def _dumps(obj: Any) -> str:
-    return json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n"

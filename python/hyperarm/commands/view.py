@@ -80,7 +80,7 @@ def _summary_obstacles(summary: Optional[dict], where: pathlib.Path) -> Optional
 
 def load(args: argparse.Namespace, out_name: str):
     """Reads the trajectory and builds the arm; returns (trajectory, arm, obstacles, out)."""
-    from ..plots import arm_from_summary, read_trajectory
+    from ..results import arm_from_summary, read_trajectory
 
     traj = read_trajectory(args.trajectory)
     summary_path = traj.path.parent / "summary.json"
