@@ -287,7 +287,7 @@ def test_obstacles_reach_the_pictures_and_the_viewer(tmp_path):
     assert r.ok and r.extra["obstacles"] == WALL
     names = r.plot(tmp_path)
     assert "configurations.png" in names and (tmp_path / "configurations.png").stat().st_size > 0
-    from hyperarm.viewer import html_document
+    from hyperarm.viz.viewer import html_document
 
     doc = html_document(r.arm, r.theta, path.positions, obstacles=r.extra["obstacles"])
     assert '"obstacles":[[' in doc

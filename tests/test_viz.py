@@ -18,10 +18,11 @@ import numpy as np
 import pytest
 
 import hyperarm as ha
-from hyperarm import plots, viewer
-from hyperarm.animate import ANIMATION_SIZE, animate, frame_nodes
+from hyperarm import results
 from hyperarm.cli import main
 from hyperarm.progress import progress
+from hyperarm.viz import figure, geometry, plots, viewer
+from hyperarm.viz.animate import ANIMATION_SIZE, animate, frame_nodes
 
 PIL = pytest.importorskip("PIL")
 from PIL import Image  # noqa: E402
@@ -134,7 +135,7 @@ def test_progress_draws_only_when_enabled():
 
 PLOT_SCRIPT = """
 import sys, numpy as np, hyperarm as ha
-from hyperarm import plots
+from hyperarm.viz import plots
 d = np.load(sys.argv[1])
 arm = ha.Arm.paper()
 out = sys.argv[2]
@@ -170,7 +171,7 @@ def test_pngs_have_expected_size_and_are_byte_identical_across_runs(paper, tmp_p
         "configurations.png": plots.CONFIGURATIONS_SIZE,
         "cables.png": plots.cables_size(arm.segments),
     }
-    sizes = {k: tuple(int(round(v * plots.DPI)) for v in s) for k, s in px.items()}
+    sizes = {k: tuple(int(round(v * figure.DPI)) for v in s) for k, s in px.items()}
     assert sizes["cables.png"] == (800, 920)
     for name, size in sizes.items():
         data = (tmp_path / "a" / name).read_bytes()
@@ -210,7 +211,7 @@ def test_plots_reject_bad_input(paper, tmp_path):
             arm, thetas, targets, tmp_path / "c.png", obstacles=[{"shape": "cone"}]
         )
     with pytest.raises(ha.ConfigError, match=r"obstacles\[0\].radius"):
-        plots.obstacle_lines([{"shape": "sphere", "center": [0, 0, 0], "radius": -1}])
+        geometry.obstacle_lines([{"shape": "sphere", "center": [0, 0, 0], "radius": -1}])
     with pytest.raises(ha.ShapeError, match="pos_err and dir_err"):
         plots.plot_errors(np.arange(3), pe[:3], de[:4], tmp_path / "e.png")
     with pytest.raises(ha.OutputError, match="does not exist"):
@@ -219,12 +220,12 @@ def test_plots_reject_bad_input(paper, tmp_path):
 
 
 def test_obstacle_wireframes_lie_on_the_shapes():
-    s, c, b = plots.obstacle_lines([OBSTACLES[0]]), OBSTACLES[0]["center"], OBSTACLES[2]
+    s, c, b = geometry.obstacle_lines([OBSTACLES[0]]), OBSTACLES[0]["center"], OBSTACLES[2]
     for ln in s:
         assert np.allclose(np.linalg.norm(ln - c, axis=1), 0.15)
-    box = np.concatenate(plots.obstacle_lines([b]))
+    box = np.concatenate(geometry.obstacle_lines([b]))
     assert np.allclose(np.abs(box - b["center"]), np.array(b["size"]) / 2)
-    cap = plots.obstacle_lines([OBSTACLES[1]])
+    cap = geometry.obstacle_lines([OBSTACLES[1]])
     a, e = np.array(OBSTACLES[1]["a"]), np.array(OBSTACLES[1]["b"])
     for ln in cap:  # distance to the axis segment = radius
         u = np.clip((ln - a) @ (e - a) / ((e - a) @ (e - a)), 0, 1)
@@ -432,27 +433,27 @@ def test_chromium_check_sees_script_errors(paper, tmp_path):
 def test_read_trajectory_round_trip(paper, tmp_path):
     arm, thetas, targets, _, _ = paper
     csv_path = write_trajectory(tmp_path, arm, thetas, targets)
-    tr = plots.read_trajectory(tmp_path)
+    tr = results.read_trajectory(tmp_path)
     assert tr.path == csv_path and tr.segments == 5
     assert np.array_equal(tr.theta, thetas) and np.array_equal(tr.target, targets)
     assert tr.node.dtype == np.int64 and list(tr.node) == list(range(len(thetas)))
     assert tr.q.shape == (len(thetas), 10) and tr.pos_err.shape == (len(thetas),)
     assert tr.summary["arm"]["segments"] == 5
-    assert repr(plots.arm_from_summary(tr.summary)) == repr(arm)
+    assert repr(results.arm_from_summary(tr.summary)) == repr(arm)
     # the arm settings: under "arm" or at the top level; options on top; the paper's arm
     # where nothing is said
     base = np.eye(4)
     base[:3, 3] = [0.1, 0.2, 0.3]
     flat = {"segments": 2, "subsegments": [2, 3], "link_length": 0.2, "base": base.tolist()}
-    a = plots.arm_from_summary(flat, {"link_length": 0.05, "segments": None})
+    a = results.arm_from_summary(flat, {"link_length": 0.05, "segments": None})
     assert a.subsegments == [2, 3] and a.link_lengths == [0.05, 0.05]
-    assert np.allclose(plots.arm_points(a, np.zeros((2, 2)))[0, 0], [0.1, 0.2, 0.3])
-    assert repr(plots.arm_from_summary(None)) == repr(arm)
-    wider = plots.arm_from_summary(tr.summary, {"joint_limit_deg": 20.0})
+    assert np.allclose(geometry.arm_points(a, np.zeros((2, 2)))[0, 0], [0.1, 0.2, 0.3])
+    assert repr(results.arm_from_summary(None)) == repr(arm)
+    wider = results.arm_from_summary(tr.summary, {"joint_limit_deg": 20.0})
     assert np.allclose(np.abs(wider.joint_limits), np.radians(20))
-    assert plots.arm_from_summary(tr.summary, {"segments": 3}).segments == 3
+    assert results.arm_from_summary(tr.summary, {"segments": 3}).segments == 3
     with pytest.raises(ha.ConfigError, match="summary.json: arm settings: segments"):
-        plots.arm_from_summary({"arm": {"segments": 0}}, where="summary.json")
+        results.arm_from_summary({"arm": {"segments": 0}}, where="summary.json")
 
 
 def test_view_and_animate_commands(paper, tmp_path, capsys):
@@ -549,3 +550,19 @@ def test_commands_report_bad_files_in_one_line(paper, tmp_path, capsys, command)
     assert main(args) == 4
     assert "obstacles file not found" in _one_line_error(capsys)
     assert not (bad / "o.x").exists()
+
+
+def test_viewer_page_is_package_data():
+    """The page, its style and its script ship inside the package and make the document."""
+    import importlib.resources
+
+    assets = importlib.resources.files("hyperarm.viz") / "assets"
+    script = (assets / "viewer.js").read_text(encoding="utf-8")
+    style = (assets / "viewer.css").read_text(encoding="utf-8")
+    page = (assets / "viewer.html").read_text(encoding="utf-8")
+    for slot in ("@TITLE@", "@CSS@", "@JS@", "@DATA@"):
+        assert slot in page, slot
+    arm = ha.Arm.paper()
+    text = viewer.html_document(arm, np.zeros((2, 5, 2)), np.zeros((2, 3)) + [0, 0, 3.0])
+    assert script in text and style in text
+    assert "@" + "JS@" not in text and "@" + "DATA@" not in text

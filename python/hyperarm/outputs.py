@@ -18,8 +18,8 @@ from typing import Callable
 from . import results
 from ._io import prepare_output_dir, sync_folder, write_text_atomic
 from .errors import OutputError
-from .plots import plot_cables, plot_configurations, plot_errors
 from .results import csv_text, summary_text
+from .viz.plots import plot_cables, plot_configurations, plot_errors
 
 __all__ = ["write_outputs", "write_plots"]
 

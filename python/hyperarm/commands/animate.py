@@ -32,8 +32,8 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..animate import animate, frame_nodes
     from ..errors import ConfigError
+    from ..viz.animate import animate, frame_nodes
 
     if args.max_frames < 1:
         raise ConfigError(f"--max-frames must be >= 1, got {args.max_frames}")

@@ -252,7 +252,7 @@ def run(args: argparse.Namespace) -> int:
         result.extra.setdefault("tables", {})["samples.csv"] = (cols, data)
         result.extra["samples"] = {"rate_hz": rate, "profile": profile, "count": len(t)}
     if out.get("html"):
-        from ..viewer import write_html
+        from ..viz.viewer import write_html
 
         extra.append(
             (
@@ -271,7 +271,7 @@ def run(args: argparse.Namespace) -> int:
             )
         )
     if out.get("animate"):
-        from ..animate import animate
+        from ..viz.animate import animate
 
         extra.append(
             (

@@ -51,7 +51,7 @@ def _read_obstacles(path: str) -> list:
         data = data["obstacles"]
     if not isinstance(data, list):
         raise ConfigError(f"{p}: expected a JSON list of obstacles (or {{'obstacles': [...]}})")
-    from ..plots import obstacle_lines
+    from ..viz.geometry import obstacle_lines
 
     try:
         obstacle_lines(data)
@@ -61,7 +61,7 @@ def _read_obstacles(path: str) -> list:
 
 
 def _summary_obstacles(summary: Optional[dict], where: pathlib.Path) -> Optional[list]:
-    from ..plots import obstacle_lines
+    from ..viz.geometry import obstacle_lines
 
     if not isinstance(summary, dict):
         return None
@@ -120,7 +120,7 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..viewer import write_html
+    from ..viz.viewer import write_html
 
     traj, arm, obstacles, out = load(args, "view.html")
     title = args.title or f"hyperarm: {traj.path}"
