@@ -52,8 +52,8 @@ def test_reference_covers_the_public_api():
         "hyperarm.TrackResult",
         "hyperarm.paths.arc",
         "hyperarm.paths.read_waypoints",
-        "hyperarm.export.to_urdf",
-        "hyperarm.urdf_import.arm_from_urdf",
+        "hyperarm.interop.export.to_urdf",
+        "hyperarm.interop.urdf_import.arm_from_urdf",
         "hyperarm.config.load_task",
         "hyperarm.ConfigError",
     ):

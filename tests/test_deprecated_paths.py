@@ -16,6 +16,7 @@ ALIASES = {
     ),
     "hyperarm.viewer": ("hyperarm.viz.viewer", ["hyperarm.viz.viewer"]),
     "hyperarm.animate": ("hyperarm.viz.animate", ["hyperarm.viz.animate"]),
+    "hyperarm.export": ("hyperarm.interop.export", ["hyperarm.interop.export"]),
 }
 
 
@@ -38,6 +39,37 @@ def test_old_path_warns_and_gives_the_same_objects(old):
     for name in alias.__all__:
         home = next(m for m in homes if name in getattr(m, "__all__", ()) or hasattr(m, name))
         assert getattr(alias, name) is getattr(home, name), f"{old}.{name}"
+
+
+def test_old_urdf_import_path_warns_and_builds_an_arm(tmp_path):
+    import hyperarm as ha
+    from hyperarm.interop import urdf_import
+
+    with pytest.warns(
+        DeprecationWarning,
+        match="hyperarm.urdf_import is deprecated; use hyperarm.interop.urdf_import",
+    ):
+        old = _fresh_import("hyperarm.urdf_import")
+    assert old.urdf_arm_parameters is urdf_import.urdf_arm_parameters
+    assert old.TOL == urdf_import.TOL
+    path = tmp_path / "arm.urdf"
+    ha.Arm.paper().to_urdf(path)
+    arm = old.arm_from_urdf(path)  # the class defaults to hyperarm.Arm, as it did
+    assert type(arm) is ha.Arm and repr(arm) == repr(ha.Arm.paper())
+
+    class Mine(ha.Arm):
+        __slots__ = ()
+
+    assert type(old.arm_from_urdf(path, Mine)) is Mine
+
+
+def test_old_export_path_keeps_the_rotation_helpers():
+    from hyperarm.interop import export
+
+    with pytest.warns(DeprecationWarning):
+        old = _fresh_import("hyperarm.export")
+    for name in ("rotation_to_rpy", "rpy_to_rotation", "rotation_to_quat"):
+        assert getattr(old, name) is getattr(export, name)
 
 
 def test_old_plots_path_keeps_every_name_it_had():

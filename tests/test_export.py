@@ -12,7 +12,7 @@ import pytest
 
 import hyperarm as ha
 from hyperarm.cli import main
-from hyperarm.export import joint_names, rotation_to_quat, rotation_to_rpy, rpy_to_rotation
+from hyperarm.interop.export import joint_names, rotation_to_quat, rotation_to_rpy, rpy_to_rotation
 
 pin = pytest.importorskip("pinocchio")
 mujoco = pytest.importorskip("mujoco")

@@ -251,7 +251,8 @@ def _anchor(qual: str) -> str:
 def generate() -> tuple[str, list[str]]:
     """The text of docs/api.md, and the public names that have no docstring."""
     import hyperarm
-    from hyperarm import config, errors, export, paths, results, tracking, urdf_import
+    from hyperarm import config, errors, paths, results, tracking
+    from hyperarm.interop import export, urdf_import
 
     w = _Writer()
 
@@ -304,25 +305,25 @@ def generate() -> tuple[str, list[str]]:
         else:
             w.constant(f"hyperarm.paths.{name}", obj, consts.get(name))
 
-    w.heading(2, "Export: `hyperarm.export`", "export")
+    w.heading(2, "Export: `hyperarm.interop.export`", "export")
     w.add(_md(export.__doc__) + "\n")
     consts = _constant_docs(export)
     for name in export.__all__:
         obj = getattr(export, name)
         if callable(obj):
-            w.function(f"hyperarm.export.{name}", obj)
+            w.function(f"hyperarm.interop.export.{name}", obj)
         else:
-            w.constant(f"hyperarm.export.{name}", obj, consts.get(name))
+            w.constant(f"hyperarm.interop.export.{name}", obj, consts.get(name))
 
-    w.heading(2, "URDF import: `hyperarm.urdf_import`", "urdf-import")
+    w.heading(2, "URDF import: `hyperarm.interop.urdf_import`", "urdf-import")
     w.add(_md(urdf_import.__doc__) + "\n")
     consts = _constant_docs(urdf_import)
     for name in urdf_import.__all__:
         obj = getattr(urdf_import, name)
         if callable(obj):
-            w.function(f"hyperarm.urdf_import.{name}", obj)
+            w.function(f"hyperarm.interop.urdf_import.{name}", obj)
         else:
-            w.constant(f"hyperarm.urdf_import.{name}", obj, consts.get(name))
+            w.constant(f"hyperarm.interop.urdf_import.{name}", obj, consts.get(name))
 
     w.heading(2, "Task files: `hyperarm.config`", "task-files")
     w.add(_md(config.__doc__) + "\n")

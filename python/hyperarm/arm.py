@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _core
 from .errors import InvalidParameterError, JointLimitError
+from .interop import export, urdf_import
 
 __all__ = ["Arm", "DH_DTYPE"]
 
@@ -116,27 +117,23 @@ class Arm(_core.Arm):
 
     @classmethod
     def from_urdf(cls, path) -> Arm:
-        """The arm a URDF file of this family describes (see :mod:`hyperarm.urdf_import`).
+        """The arm a URDF file of this family describes (see
+        :mod:`hyperarm.interop.urdf_import`).
 
         Raises :class:`ConfigError` naming the file and the rule for a URDF that is
         not such an arm, :class:`InputFileNotFoundError` for a missing file.
         """
-        from .urdf_import import arm_from_urdf
-
-        return arm_from_urdf(path, cls=cls)
+        return urdf_import.arm_from_urdf(path, cls)
 
     def to_urdf(self, path=None, name: str = "hyperarm") -> str:
-        """The real arm as URDF text (see :mod:`hyperarm.export`); written to ``path`` if given."""
-        from .export import to_urdf
-
-        return to_urdf(self, path, name=name)
+        """The real arm as URDF text (see :mod:`hyperarm.interop.export`); written to
+        ``path`` if given."""
+        return export.to_urdf(self, path, name=name)
 
     def to_mjcf(self, path=None, name: str = "hyperarm") -> str:
-        """The real arm as MuJoCo MJCF text (see :mod:`hyperarm.export`); written to ``path``
-        if given."""
-        from .export import to_mjcf
-
-        return to_mjcf(self, path, name=name)
+        """The real arm as MuJoCo MJCF text (see :mod:`hyperarm.interop.export`); written
+        to ``path`` if given."""
+        return export.to_mjcf(self, path, name=name)
 
     def within_limits(self, theta) -> bool:
         """Whether the active angles theta (N, 2), or all of a batch (k, N, 2),

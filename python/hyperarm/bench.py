@@ -15,7 +15,7 @@ angles):
   on one core and on all cores (configurations per second), and one
   resolved-rate step written in Python with hyperarm + numpy;
 - when Pinocchio is importable: the same arm loaded from hyperarm's own URDF
-  (:func:`hyperarm.export.to_urdf`) with its mimic joints (nq = 10) and
+  (:func:`hyperarm.interop.export.to_urdf`) with its mimic joints (nq = 10) and
   without (nq = 60): forward kinematics + frame placement, the frame
   Jacobian, and one resolved-rate step in Python with Pinocchio + numpy
   (pseudo-inverse and damped least squares).
@@ -218,7 +218,7 @@ class PinocchioArm:
     def __init__(self, arm: Arm, mimic: bool, folder: str):
         import pinocchio as pin  # noqa: PLC0415
 
-        from .export import to_urdf  # noqa: PLC0415
+        from .interop.export import to_urdf  # noqa: PLC0415
 
         path = os.path.join(folder, "hyperarm.urdf")
         to_urdf(arm, path)
@@ -240,7 +240,7 @@ class PinocchioArm:
             for jid, v in zip(ids, np.asarray(theta).ravel()):
                 q[self.model.joints[jid].idx_q] = v
         else:
-            from .export import joint_names  # noqa: PLC0415
+            from .interop.export import joint_names  # noqa: PLC0415
 
             for name, v in zip(joint_names(arm), arm.expand(theta)):
                 q[self.model.joints[self.model.getJointId(name)].idx_q] = v

@@ -26,7 +26,7 @@ import numpy as np
 from . import _core
 from .arm import Arm
 from .errors import ConfigError, HyperarmError, InputFileNotFoundError
-from .export import joint_names
+from .interop.export import joint_names
 
 __all__ = [
     "TRAJECTORY_COLUMNS",
