@@ -72,6 +72,20 @@ def test_old_export_path_keeps_the_rotation_helpers():
         assert getattr(old, name) is getattr(export, name)
 
 
+def test_old_task_class_name_warns():
+    from hyperarm import config
+
+    with pytest.warns(
+        DeprecationWarning, match="hyperarm.config.Task is deprecated; use hyperarm.config.TaskFile"
+    ):
+        old = config.Task
+    assert old is config.TaskFile
+    with pytest.warns(DeprecationWarning):
+        from hyperarm.config import Task  # noqa: F401
+    with pytest.raises(AttributeError, match="no attribute 'Tusk'"):
+        config.Tusk  # noqa: B018
+
+
 def test_old_plots_path_keeps_every_name_it_had():
     with pytest.warns(DeprecationWarning):
         plots = _fresh_import("hyperarm.plots")

@@ -329,7 +329,7 @@ def generate() -> tuple[str, list[str]]:
     w.add(_md(config.__doc__) + "\n")
     for name in ("load_task", "parse_task", "build_arm", "build_path", "solver_options"):
         w.function(f"hyperarm.config.{name}", getattr(config, name))
-    w.cls("hyperarm.config.Task", config.Task, members=[], fields=True)
+    w.cls("hyperarm.config.TaskFile", config.TaskFile, members=[], fields=True)
 
     w.heading(2, "Errors", "errors")
     w.add(_md(errors.__doc__) + "\n")

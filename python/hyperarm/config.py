@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import pathlib
 import sys
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Optional
 
@@ -23,7 +24,7 @@ else:  # pragma: no cover
 from ._io import read_text
 from .errors import ConfigError, HyperarmError, InputFileNotFoundError
 
-__all__ = ["Task", "load_task", "parse_task", "SCHEMA"]
+__all__ = ["TaskFile", "load_task", "parse_task", "SCHEMA"]
 
 _NUM = (int, float)
 _VEC = "vector3"
@@ -107,9 +108,10 @@ PATH_KINDS = ("paper-arc", "arc", "line", "waypoints")
 
 
 @dataclass
-class Task:
+class TaskFile:
     """A parsed task file: keyword arguments for :class:`~hyperarm.Arm`, the
-    path specification, :func:`~hyperarm.track` options and output settings."""
+    path specification, :func:`~hyperarm.track` options and output settings.
+    (``hyperarm.config.Task``, its former name, is a deprecated alias.)"""
 
     source: str = "<defaults>"
     arm: dict[str, Any] = field(default_factory=dict)
@@ -118,6 +120,17 @@ class Task:
     output: dict[str, Any] = field(default_factory=dict)
     base_dir: pathlib.Path = field(default_factory=pathlib.Path.cwd)
     extra: dict[str, Any] = field(default_factory=dict)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "Task":  # the former name of TaskFile, not the core's task rows
+        warnings.warn(
+            "hyperarm.config.Task is deprecated; use hyperarm.config.TaskFile",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return TaskFile
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _err(src: str, key: str, problem: str) -> ConfigError:
@@ -195,13 +208,13 @@ _register_redundancy_tables()
 
 def parse_task(
     text: str, source: str = "<string>", base_dir: Optional[pathlib.Path] = None
-) -> Task:
+) -> TaskFile:
     """Parses the text of a task file; see :func:`load_task`."""
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{source}: malformed TOML: {e}") from e
-    task = Task(source=source, base_dir=base_dir or pathlib.Path.cwd())
+    task = TaskFile(source=source, base_dir=base_dir or pathlib.Path.cwd())
     for top, value in raw.items():
         if top in EXTRA_TABLES:
             task.extra[top] = EXTRA_TABLES[top](source, value)
@@ -223,7 +236,7 @@ def parse_task(
     return task
 
 
-def _check_values(task: Task) -> None:
+def _check_values(task: TaskFile) -> None:
     src = task.source
     p = task.path
     kind = p.get("kind", "paper-arc" if not p else None)
@@ -302,13 +315,13 @@ def _check_values(task: Task) -> None:
         raise _err(src, "arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")
 
 
-def load_task(path) -> Task:
+def load_task(path) -> TaskFile:
     """Reads and checks a task file."""
     p = pathlib.Path(path)
     return parse_task(read_text(p, "task file"), source=str(p), base_dir=p.parent)
 
 
-def build_arm(task: Task):
+def build_arm(task: TaskFile):
     """The :class:`~hyperarm.Arm` of a task (errors name the file and the key)."""
     from .arm import Arm
 
@@ -318,7 +331,7 @@ def build_arm(task: Task):
         raise ConfigError(f"{task.source}: arm: {e}") from e
 
 
-def build_path(task: Task):
+def build_path(task: TaskFile):
     """The :class:`~hyperarm.paths.Path` of a task."""
     from . import paths
 
@@ -368,7 +381,7 @@ def build_path(task: Task):
         raise ConfigError(f"{task.source}: path: {e}") from e
 
 
-def solver_options(task: Task) -> dict[str, Any]:
+def solver_options(task: TaskFile) -> dict[str, Any]:
     """The :func:`~hyperarm.track` options of a task's [solver] table."""
     s = dict(task.solver)
     out: dict[str, Any] = {}
@@ -383,7 +396,7 @@ def solver_options(task: Task) -> dict[str, Any]:
     return out
 
 
-def redundancy_options(task: Task) -> dict[str, Any]:
+def redundancy_options(task: TaskFile) -> dict[str, Any]:
     """The ``objectives``, ``obstacles`` and ``avoidance`` arguments of
     :func:`~hyperarm.track` from a task's ``[objectives]``, ``[[obstacle]]``
     and ``[avoidance]`` tables (only those given)."""

@@ -124,7 +124,7 @@ def register(sub) -> None:
 def _task_from_args(args):
     from .. import config
 
-    task = config.load_task(args.config) if args.config else config.Task(source="command line")
+    task = config.load_task(args.config) if args.config else config.TaskFile(source="command line")
     apply_arm_options(args, task.arm)
     pth = task.path
     cli_path = {
