@@ -27,10 +27,6 @@ def _nan_at(shape, index):
     return a
 
 
-def _fk_object(a):
-    return a.fk(np.zeros(10, dtype=object))
-
-
 def _urdf_with(tmp, text):
     p = tmp / "arm.urdf"
     p.write_text(text)
@@ -80,18 +76,6 @@ API_CASES = [
         ha.NonFiniteError,
         "q[299][9] must be finite, got inf",
     ),
-    ("fk-short", lambda t: PAPER.fk(np.zeros(9)), ha.ShapeError, "expected shape (10,) or (k, 10)"),
-    ("fk-empty", lambda t: PAPER.fk(np.zeros(0)), ha.ShapeError, "got (0,)"),
-    ("fk-3d", lambda t: PAPER.fk(np.zeros((2, 3, 10))), ha.ShapeError, "got (2, 3, 10)"),
-    ("fk-scalar", lambda t: PAPER.fk(1.0), ha.ShapeError, "got ()"),
-    (
-        "fk-complex",
-        lambda t: PAPER.fk(np.zeros(10, dtype=complex)),
-        ha.DTypeError,
-        "dtype complex128",
-    ),
-    ("fk-object", lambda t: _fk_object(PAPER), ha.DTypeError, "dtype object"),
-    ("fk-bool", lambda t: PAPER.fk(np.zeros(10, dtype=bool)), ha.DTypeError, "dtype bool"),
     ("fk-strings", lambda t: PAPER.fk(["a"] * 10), ha.DTypeError, "q: expected"),
     ("fk-ragged", lambda t: PAPER.fk([[0.0] * 10, [0.0]]), ha.DTypeError, "could not convert"),
     (
@@ -161,24 +145,6 @@ API_CASES = [
         lambda t: ha.Arm(subsegments=100000),
         ha.InvalidParameterError,
         "subsegments must be <= 256",
-    ),
-    (
-        "arm-link-zero",
-        lambda t: ha.Arm(link_length=0.0),
-        ha.InvalidParameterError,
-        "segments[0].link_length must be finite, > 0 and <= 1000 m, got 0",
-    ),
-    (
-        "arm-link-nan",
-        lambda t: ha.Arm(link_length=float("nan")),
-        ha.InvalidParameterError,
-        "link_length must be finite, > 0 and <= 1000 m, got NaN",
-    ),
-    (
-        "arm-link-huge",
-        lambda t: ha.Arm(link_length=4.4e291),
-        ha.InvalidParameterError,
-        "segments[0].link_length must be finite, > 0 and <= 1000 m, got 4.4e291",
     ),
     (
         "arm-base-far",
@@ -333,13 +299,13 @@ API_CASES = [
     ),
     (
         "track-dt-zero",
-        lambda t: ha.track(ha.Arm(segments=2, subsegments=2), _line(), dt=0),
+        lambda t: _track2(dt=0),
         ha.InvalidParameterError,
         "dt must be finite and > 0 s, got 0",
     ),
     (
         "track-gain-negative",
-        lambda t: ha.track(ha.Arm(segments=2, subsegments=2), _line(), gain=-1.0),
+        lambda t: _track2(gain=-1.0),
         ha.InvalidParameterError,
         "must be finite and > 0 1/s, got -1",
     ),
@@ -368,30 +334,6 @@ API_CASES = [
         "approach.gains.position must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 200",
     ),
     (
-        "track-time-limit-zero",
-        lambda t: _track2(time_limit=0.0),
-        ha.InvalidParameterError,
-        "time_limit must be finite and > 0 s, got 0",
-    ),
-    (
-        "track-time-limit-negative",
-        lambda t: _track2(time_limit=-5),
-        ha.InvalidParameterError,
-        "time_limit must be finite and > 0 s, got -5",
-    ),
-    (
-        "track-time-limit-nan",
-        lambda t: _track2(time_limit=float("nan")),
-        ha.InvalidParameterError,
-        "time_limit must be finite and > 0 s, got NaN",
-    ),
-    (
-        "track-time-limit-inf",
-        lambda t: _track2(time_limit=float("inf")),
-        ha.InvalidParameterError,
-        "time_limit must be finite and > 0 s, got inf",
-    ),
-    (
         "track-time-limit-text",
         lambda t: _track2(time_limit="10"),
         ha.InvalidParameterError,
@@ -411,25 +353,25 @@ API_CASES = [
     ),
     (
         "track-tol-nan",
-        lambda t: ha.track(ha.Arm(segments=2, subsegments=2), _line(), tol_pos=float("nan")),
+        lambda t: _track2(tol_pos=float("nan")),
         ha.InvalidParameterError,
         "tol_pos must be finite and > 0 m, got NaN",
     ),
     (
         "track-unknown-option",
-        lambda t: ha.track(ha.Arm(segments=2, subsegments=2), _line(), gian=5),
+        lambda t: _track2(gian=5),
         ha.InvalidParameterError,
         "gian is not a tracking option",
     ),
     (
         "track-start-beyond-limits",
-        lambda t: ha.track(ha.Arm(segments=2, subsegments=2), _line(), start=np.full((2, 2), 0.9)),
+        lambda t: _track2(start=np.full((2, 2), 0.9)),
         ha.JointLimitError,
         "start[0][0] = 0.9 rad is outside the joint limit",
     ),
     (
         "track-approach-iterations",
-        lambda t: ha.track(ha.Arm(segments=2, subsegments=2), _line(), approach_max_iterations=0),
+        lambda t: _track2(approach_max_iterations=0),
         ha.InvalidParameterError,
         "approach.max_iterations must be in 1..=",
     ),
@@ -482,16 +424,79 @@ API_CASES = [
 ]
 
 
+def _check_api_error(e: pytest.ExceptionInfo, fragment: str) -> None:
+    """The message holds the fragment; the class is a HyperarmError and, for bad
+    values, a ValueError (or FileNotFoundError) too."""
+    assert fragment in str(e.value), str(e.value)
+    assert isinstance(e.value, ha.HyperarmError)
+    if not isinstance(e.value, (ha.PlanningError, ha.InternalError, ha.OutputError)):
+        assert isinstance(e.value, ValueError) or isinstance(e.value, FileNotFoundError)
+
+
 @pytest.mark.parametrize(
     "call, cls, fragment", [c[1:] for c in API_CASES], ids=[c[0] for c in API_CASES]
 )
 def test_api_bad_input(call, cls, fragment, tmp_path):
     with pytest.raises(cls) as e:
         call(tmp_path)
-    assert fragment in str(e.value), str(e.value)
-    assert isinstance(e.value, ha.HyperarmError)
-    if not isinstance(e.value, (ha.PlanningError, ha.InternalError, ha.OutputError)):
-        assert isinstance(e.value, ValueError) or isinstance(e.value, FileNotFoundError)
+    _check_api_error(e, fragment)
+
+
+# classes of bad input: one test each, every member named in the message
+
+
+@pytest.mark.parametrize(
+    "q, fragment",
+    [
+        (np.zeros(9), "expected shape (10,) or (k, 10)"),
+        (np.zeros(0), "got (0,)"),
+        (np.zeros((2, 3, 10)), "got (2, 3, 10)"),
+        (1.0, "got ()"),
+    ],
+    ids=["fk-short", "fk-empty", "fk-3d", "fk-scalar"],
+)
+def test_fk_refuses_arrays_of_the_wrong_shape(q, fragment):
+    with pytest.raises(ha.ShapeError) as e:
+        PAPER.fk(q)
+    _check_api_error(e, fragment)
+
+
+@pytest.mark.parametrize(
+    "dtype, name",
+    [(complex, "complex128"), (object, "object"), (bool, "bool")],
+    ids=["fk-complex", "fk-object", "fk-bool"],
+)
+def test_fk_refuses_arrays_that_are_not_real_numbers(dtype, name):
+    with pytest.raises(ha.DTypeError) as e:
+        PAPER.fk(np.zeros(10, dtype=dtype))
+    _check_api_error(e, f"dtype {name}")
+
+
+@pytest.mark.parametrize(
+    "length, shown",
+    [(0.0, "0"), (float("nan"), "NaN"), (4.4e291, "4.4e291")],
+    ids=["arm-link-zero", "arm-link-nan", "arm-link-huge"],
+)
+def test_arm_refuses_link_lengths_outside_0_to_1000_m(length, shown):
+    with pytest.raises(ha.InvalidParameterError) as e:
+        ha.Arm(link_length=length)
+    _check_api_error(e, f"segments[0].link_length must be finite, > 0 and <= 1000 m, got {shown}")
+
+
+@pytest.mark.parametrize(
+    "limit, shown",
+    [(0.0, "0"), (-5, "-5"), (float("nan"), "NaN"), (float("inf"), "inf")],
+    ids=[
+        "track-time-limit-zero",
+        "track-time-limit-negative",
+        "track-time-limit-nan",
+        "track-time-limit-inf",
+    ],
+)
+def test_track_refuses_time_limits_that_are_not_positive_and_finite(limit, shown):
+    with pytest.raises(ha.InvalidParameterError) as e:
+        _track2(time_limit=limit)
+    _check_api_error(e, f"time_limit must be finite and > 0 s, got {shown}")
 
 
 # ---------------------------------------------------------------- command line

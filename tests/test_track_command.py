@@ -114,38 +114,9 @@ def test_same_input_same_output(paper_run, tmp_path):
 
 def test_rerun_and_foreign_folder(tmp_path, capsys):
     out = tmp_path / "o"
-    assert (
-        main(
-            [
-                "track",
-                "--out",
-                str(out),
-                "--quiet",
-                "--no-plots",
-                "--nodes",
-                "5",
-                "--node-time",
-                "1",
-            ]
-        )
-        == 0
-    )
-    assert (
-        main(
-            [
-                "track",
-                "--out",
-                str(out),
-                "--quiet",
-                "--no-plots",
-                "--nodes",
-                "5",
-                "--node-time",
-                "1",
-            ]
-        )
-        == 0
-    )
+    run = ["track", "--out", str(out), "--quiet", "--no-plots", "--nodes", "5", "--node-time", "1"]
+    assert main(run) == 0
+    assert main(run) == 0  # the second run replaces the first one's files
     foreign = tmp_path / "mine"
     foreign.mkdir()
     (foreign / "notes.txt").write_text("keep me")
@@ -206,6 +177,9 @@ def test_planning_failure_exits_3(tmp_path, capsys):
         (["--nodes", "0"], "path.nodes must be >= 2, got 0"),
         (["--path", "arc"], "path.centre is required"),
         (["--centre", "1,2"], "expected 3 comma-separated numbers"),
+        (["--centre", "1,2,z"], "--centre: expected x,y,z numbers, got '1,2,z'"),
+        (["--eta-deg", "10"], "expected 2 comma-separated numbers (START,END), got '10'"),
+        (["--eta-deg", "0,ninety"], "--eta-deg: expected START,END numbers"),
         (["--coordinates", "polar"], "invalid choice"),
         (["--segments", "0"], "segments must be >= 1, got 0"),
         (["--config", "/nonexistent/task.toml"], "task file not found"),

@@ -29,24 +29,25 @@ from ._arm_args import add_arm_options, apply_arm_options
 DEFAULT_TIME_LIMIT = 600.0
 
 
-def _vec(text: str) -> list[float]:
+def _floats(text: str, n: int, what: str) -> list[float]:
+    """``text`` as ``n`` comma-separated numbers; ``what`` names them in errors."""
     try:
         v = [float(x) for x in text.split(",")]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected x,y,z numbers, got {text!r}") from None
-    if len(v) != 3:
-        raise argparse.ArgumentTypeError(f"expected 3 comma-separated numbers, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected {what} numbers, got {text!r}") from None
+    if len(v) != n:
+        raise argparse.ArgumentTypeError(
+            f"expected {n} comma-separated numbers ({what}), got {text!r}"
+        )
     return v
 
 
-def _pair(text: str) -> list[float]:
-    try:
-        v = [float(x) for x in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected START,END numbers, got {text!r}") from None
-    if len(v) != 2:
-        raise argparse.ArgumentTypeError(f"expected START,END, got {text!r}")
-    return v
+def _xyz(text: str) -> list[float]:
+    return _floats(text, 3, "x,y,z")
+
+
+def _start_end(text: str) -> list[float]:
+    return _floats(text, 2, "START,END")
 
 
 def register(sub) -> None:
@@ -64,12 +65,14 @@ def register(sub) -> None:
     add_arm_options(p)
     g = p.add_argument_group("path (default: the arc of eq. 27, a_t = +x)")
     g.add_argument("--path", choices=["paper-arc", "arc", "line", "waypoints"], default=None)
-    g.add_argument("--centre", type=_vec, metavar="X,Y,Z", help="arc centre O_c (m)")
-    g.add_argument("--normal", type=_vec, metavar="X,Y,Z", help="arc normal n_c")
-    g.add_argument("--radius", type=_vec, metavar="X,Y,Z", help="arc radius vector R_0 (m)")
-    g.add_argument("--eta-deg", type=_pair, metavar="START,END", help="central angle range (deg)")
-    g.add_argument("--start", type=_vec, metavar="X,Y,Z", help="line start (m)")
-    g.add_argument("--end", type=_vec, metavar="X,Y,Z", help="line end (m)")
+    g.add_argument("--centre", type=_xyz, metavar="X,Y,Z", help="arc centre O_c (m)")
+    g.add_argument("--normal", type=_xyz, metavar="X,Y,Z", help="arc normal n_c")
+    g.add_argument("--radius", type=_xyz, metavar="X,Y,Z", help="arc radius vector R_0 (m)")
+    g.add_argument(
+        "--eta-deg", type=_start_end, metavar="START,END", help="central angle range (deg)"
+    )
+    g.add_argument("--start", type=_xyz, metavar="X,Y,Z", help="line start (m)")
+    g.add_argument("--end", type=_xyz, metavar="X,Y,Z", help="line end (m)")
     g.add_argument("--waypoints", metavar="CSV", help="waypoint file: x,y,z[,ax,ay,az] (m)")
     g.add_argument("--nodes", type=int, help="number of nodes (paper: 101)")
     g.add_argument(
@@ -126,7 +129,15 @@ def _task_from_args(args):
 
     task = config.load_task(args.config) if args.config else config.TaskFile(source="command line")
     apply_arm_options(args, task.arm)
-    pth = task.path
+    _apply_path_options(args, task.path)
+    _apply_solver_options(args, task.solver)
+    _apply_output_options(args, task.output)
+    config._check_values(task)
+    return task
+
+
+def _apply_path_options(args, pth: dict) -> None:
+    """The path options over the task file's [path] table (another kind replaces it)."""
     cli_path = {
         "centre": args.centre,
         "normal": args.normal,
@@ -151,10 +162,13 @@ def _task_from_args(args):
         if v is not None:
             pth[k] = v
     if args.direction is not None:
-        pth["direction"] = "tangent" if args.direction == "tangent" else _vec(args.direction)
+        pth["direction"] = "tangent" if args.direction == "tangent" else _xyz(args.direction)
     if pth and "kind" not in pth:
         pth["kind"] = "paper-arc"
-    s = task.solver
+
+
+def _apply_solver_options(args, s: dict) -> None:
+    """The solver options over the task file's [solver] table."""
     for cli, key in (
         ("coordinates", "coordinates"),
         ("task_rows", "task"),
@@ -182,7 +196,10 @@ def _task_from_args(args):
             raise ShapeError(
                 f"--start-pose: expected 2N comma-separated angles (rad), got {args.start_pose!r}"
             ) from e
-    out = task.output
+
+
+def _apply_output_options(args, out: dict) -> None:
+    """The output options over the task file's [output] table."""
     for cli, key in (("out", "dir"), ("rate", "rate"), ("profile", "profile")):
         v = getattr(args, cli)
         if v is not None:
@@ -193,8 +210,6 @@ def _task_from_args(args):
         out["animate"] = True
     if args.html:
         out["html"] = True
-    config._check_values(task)
-    return task
 
 
 def _table(result, every: int) -> str:
@@ -214,14 +229,10 @@ def _table(result, every: int) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from .. import config
-    from ..outputs import write_outputs
-    from ..tracking import track
 
     task = _task_from_args(args)
     arm = config.build_arm(task)
     path = config.build_path(task)
-    options = config.solver_options(task)
-    redundancy = config.redundancy_options(task)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
     if not args.quiet:
@@ -229,8 +240,35 @@ def run(args: argparse.Namespace) -> int:
             f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
             f"target direction: {path.direction_rule}"
         )
+    result = _track(task, arm, path)
+    for hook in task.extra.get("_post_track", []):
+        hook(result)
+    if out.get("rate"):
+        _add_samples(result, float(out["rate"]), out.get("profile", "quintic"))
+    names = _write(result, folder, out, force=args.force)
+    if not args.quiet:
+        _report(result, path, names, folder)
+    if not result.ok:
+        for f in result.failures[:10]:
+            print(f"hyperarm: failed: {f}", file=sys.stderr)
+        first = result.failures[0] if result.failures else None
+        raise NotConvergedError(
+            f"{len(result.failures)} of {len(path)} nodes failed; first: {first}"
+            if first
+            else "tracking failed"
+        )
+    return 0
+
+
+def _track(task, arm, path):
+    """:func:`hyperarm.track` with the task's options; errors name what to change."""
+    from .. import config
+    from ..tracking import track
+
+    options = config.solver_options(task)
+    redundancy = config.redundancy_options(task)
     try:
-        result = track(arm, path, **redundancy, **options)
+        return track(arm, path, **redundancy, **options)
     except TimeLimitError as e:
         raise TimeLimitError(f"{e} (raise --time-limit or solver.time_limit)") from e
     except HyperarmError as e:
@@ -239,18 +277,24 @@ def run(args: argparse.Namespace) -> int:
         if redundancy and not isinstance(e, PlanningError) and task.source != "command line":
             raise ConfigError(f"{task.source}: {e}") from e
         raise
-    for hook in task.extra.get("_post_track", []):
-        hook(result)
+
+
+def _add_samples(result, rate: float, profile: str) -> None:
+    """Adds samples.csv (theta and theta_dot at ``rate`` Hz) to the result's tables."""
+    t, th, td = result.resample(rate, profile)
+    n = result.arm.segments
+    cols = ["t"] + [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
+    cols += [f"theta_dot_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
+    data = np.column_stack([t, th.reshape(len(t), -1), td.reshape(len(t), -1)])
+    result.extra.setdefault("tables", {})["samples.csv"] = (cols, data)
+    result.extra["samples"] = {"rate_hz": rate, "profile": profile, "count": len(t)}
+
+
+def _extra_files(result, out: dict) -> list:
+    """The viewer and the animation, when the task asks for them: (name, writer) pairs."""
+    arm, targets = result.arm, result.path.positions
+    obstacles = result.extra.get("obstacles")
     extra = []
-    if out.get("rate"):
-        rate, profile = float(out["rate"]), out.get("profile", "quintic")
-        t, th, td = result.resample(rate, profile)
-        n = arm.segments
-        cols = ["t"] + [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
-        cols += [f"theta_dot_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
-        data = np.column_stack([t, th.reshape(len(t), -1), td.reshape(len(t), -1)])
-        result.extra.setdefault("tables", {})["samples.csv"] = (cols, data)
-        result.extra["samples"] = {"rate_hz": rate, "profile": profile, "count": len(t)}
     if out.get("html"):
         from ..viz.viewer import write_html
 
@@ -260,10 +304,10 @@ def run(args: argparse.Namespace) -> int:
                 lambda p: write_html(
                     arm,
                     result.theta,
-                    path.positions,
+                    targets,
                     p,
                     title="hyperarm track",
-                    obstacles=result.extra.get("obstacles"),
+                    obstacles=obstacles,
                     pos_err=result.pos_err,
                     dir_err=result.dir_err,
                     t=result.t,
@@ -279,61 +323,59 @@ def run(args: argparse.Namespace) -> int:
                 lambda p: animate(
                     arm,
                     result.theta,
-                    path.positions,
+                    targets,
                     p,
-                    obstacles=result.extra.get("obstacles"),
+                    obstacles=obstacles,
                     t=result.t,
                     pos_err=result.pos_err,
                 ),
             )
         )
-    plots = out.get("plots", True)
+    return extra
+
+
+def _write(result, folder: str, out: dict, force: bool) -> list[str]:
+    """Writes every output into ``folder`` with a progress bar; returns the file names."""
+    from ..outputs import write_outputs
     from ..progress import progress
 
+    extra = _extra_files(result, out)
+    plots = out.get("plots", True)
     n_files = 5 + (3 if plots else 0) + len(extra) + len(result.extra.get("tables", {}))
     with progress(n_files, "writing outputs") as bar:
-        names = write_outputs(
+        return write_outputs(
             result,
             folder,
             plots=plots,
             cables=out.get("cables", True),
-            force=args.force,
+            force=force,
             extra=extra,
             progress=bar,
         )
-    if not args.quiet:
-        print(_table(result, max(1, len(path) // 10)))
+
+
+def _report(result, path, names: list[str], folder: str) -> None:
+    """Prints the table of nodes and the figures of the run."""
+    print(_table(result, max(1, len(path) // 10)))
+    print(
+        f"max position error {result.max_pos_err * 1e3:.3e} mm, max direction error "
+        f"{math.degrees(result.max_dir_err):.3e} deg (full chain), approach "
+        f"{result.approach_iterations} steps, {result.steps_per_node} steps per node, "
+        f"every joint within limits: {result.all_within_limits}"
+        + (
+            f" (eq. 29 let a joint leave its limit at {result.limit_violations} nodes)"
+            if result.limit_violations
+            else ""
+        )
+    )
+    if result.objectives_on:
+        vals = ", ".join(f"{name} {float(np.mean(v)):.4g}" for name, v in result.objectives.items())
+        print(f"secondary objectives (mean over the nodes): {vals}")
+    if result.min_clearance is not None:
+        i = int(np.argmin(result.min_clearance))
         print(
-            f"max position error {result.max_pos_err * 1e3:.3e} mm, max direction error "
-            f"{math.degrees(result.max_dir_err):.3e} deg (full chain), approach "
-            f"{result.approach_iterations} steps, {result.steps_per_node} steps per node, "
-            f"every joint within limits: {result.all_within_limits}"
-            + (
-                f" (eq. 29 let a joint leave its limit at {result.limit_violations} nodes)"
-                if result.limit_violations
-                else ""
-            )
+            f"minimum clearance {result.min_clearance[i] * 1e3:.3f} mm at node {i} "
+            f"(link {result.clearance_link[i]}, obstacle {result.clearance_obstacle[i]}), "
+            f"requested {result.avoidance.get('clearance', 0.0) * 1e3:.3f} mm"
         )
-        if result.objectives_on:
-            vals = ", ".join(
-                f"{name} {float(np.mean(v)):.4g}" for name, v in result.objectives.items()
-            )
-            print(f"secondary objectives (mean over the nodes): {vals}")
-        if result.min_clearance is not None:
-            i = int(np.argmin(result.min_clearance))
-            print(
-                f"minimum clearance {result.min_clearance[i] * 1e3:.3f} mm at node {i} "
-                f"(link {result.clearance_link[i]}, obstacle {result.clearance_obstacle[i]}), "
-                f"requested {result.avoidance.get('clearance', 0.0) * 1e3:.3f} mm"
-            )
-        print(f"wrote {', '.join(names)} to {folder}/")
-    if not result.ok:
-        for f in result.failures[:10]:
-            print(f"hyperarm: failed: {f}", file=sys.stderr)
-        first = result.failures[0] if result.failures else None
-        raise NotConvergedError(
-            f"{len(result.failures)} of {len(path)} nodes failed; first: {first}"
-            if first
-            else "tracking failed"
-        )
-    return 0
+    print(f"wrote {', '.join(names)} to {folder}/")
