@@ -42,6 +42,9 @@ import numpy as np
 
 from . import __version__, _core
 from .arm import Arm
+from .interop.export import joint_names, to_urdf
+from .paths import paper_arc
+from .tracking import Tracker, track
 
 #: The configuration every timing uses (rad): inside the eq. 29 cone of every segment.
 Q = np.array([0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2])
@@ -195,9 +198,6 @@ def hyperarm_tracker_step(arm: Arm) -> Callable[[], None]:
     """One step of the paper's loop from Python, :meth:`hyperarm.Tracker.step`:
     100 steps towards each node of the paper arc in turn after the approach
     to the first, as the Rust row ``tracking_step`` times it."""
-    from .paths import paper_arc  # noqa: PLC0415
-    from .tracking import Tracker  # noqa: PLC0415
-
     arc = paper_arc()
     nodes = list(zip(arc.positions, arc.directions))
     tracker = Tracker(arm)
@@ -217,8 +217,6 @@ class PinocchioArm:
 
     def __init__(self, arm: Arm, mimic: bool, folder: str):
         import pinocchio as pin  # noqa: PLC0415
-
-        from .interop.export import to_urdf  # noqa: PLC0415
 
         path = os.path.join(folder, "hyperarm.urdf")
         to_urdf(arm, path)
@@ -240,8 +238,6 @@ class PinocchioArm:
             for jid, v in zip(ids, np.asarray(theta).ravel()):
                 q[self.model.joints[jid].idx_q] = v
         else:
-            from .interop.export import joint_names  # noqa: PLC0415
-
             for name, v in zip(joint_names(arm), arm.expand(theta)):
                 q[self.model.joints[self.model.getJointId(name)].idx_q] = v
         self.q = q
@@ -371,25 +367,69 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
     """Measures everything; returns ``{"machine", "settings", "rows", "ratios", "targets",
     "batch", "checks"}`` (times in ns, throughputs in configurations/s)."""
     repeats = 3 if quick else 5
-    scale = 0.05 if quick else 1.0
-
-    def n(count: int) -> int:
-        return max(1, int(count * scale))
-
     arm = Arm.paper()
+    table = _Table(scale=0.05 if quick else 1.0)
+    _rust_rows(table, arm)
+    _python_rows(table, arm)
+    if pinocchio and _pinocchio() is not None:
+        _pinocchio_rows(table, arm)
+    by = table.time(repeats)
+    batches = _batches(20_000 if quick else 200_000, repeats) if batch else {}
+    ratios = compute_ratios(by, batches)
+    return {
+        "machine": machine(),
+        "settings": {
+            "arm": repr(arm),
+            "axes": arm.axis_count,
+            "active_angles": arm.dof,
+            "products_equivalent": 2 * arm.segments,
+            "products_chain": 2 * arm.segments * arm.subsegments[0],
+            "repeats": repeats,
+            "quick": quick,
+            "q": Q.tolist(),
+        },
+        "rows": table.rows,
+        "batch": batches,
+        "ratios": ratios,
+        "targets": evaluate_targets(by, ratios, batches),
+        "checks": checks(arm),
+    }
+
+
+class _Table:
+    """The rows of the report and their timers, timed together in interleaved rounds."""
+
+    def __init__(self, scale: float) -> None:
+        self.scale = scale
+        self.rows: list[dict[str, Any]] = []
+        self.timers: list[Callable[[], float]] = []
+
+    def calls(self, count: int) -> int:
+        """The number of calls per repeat: ``count`` scaled down for a quick run."""
+        return max(1, int(count * self.scale))
+
+    def row(self, key, label, where, timer, products=None) -> None:
+        self.rows.append(
+            {"key": key, "label": label, "where": where, "ns": None, "products": products}
+        )
+        self.timers.append(timer)
+
+    def time(self, repeats: int) -> dict[str, float]:
+        """Times every row (:func:`time_in_rounds`); returns ns per call by key."""
+        for r, ns in zip(self.rows, time_in_rounds(self.timers, repeats)):
+            r["ns"] = ns
+        return {r["key"]: r["ns"] for r in self.rows}
+
+
+def _products(arm: Arm) -> tuple[str, str]:
+    """The 4x4 products of the equivalent FK and of the full chain, as the report shows them."""
     big_n, sub_n = arm.segments, arm.subsegments[0]
-    theta = arm.joint_angles(Q)
-    angles = arm.expand(theta)
-    rows: list[dict[str, Any]] = []
+    return f"{2 * big_n} (2N)", f"{2 * big_n * sub_n} (2Nn)"
 
-    timers: list[Callable[[], float]] = []
 
-    def row(key, label, where, timer, products=None):
-        rows.append({"key": key, "label": label, "where": where, "ns": None, "products": products})
-        timers.append(timer)
-
-    eq_products = f"{2 * big_n} (2N)"
-    chain_products = f"{2 * big_n * sub_n} (2Nn)"
+def _rust_rows(table: _Table, arm: Arm) -> None:
+    """The core loops timed in Rust (:func:`_core._bench`)."""
+    eq_products, chain_products = _products(arm)
     # Rust: (key, label, name in _core._bench, calls, 4x4 products)
     rust_rows = [
         ("sin_cos_std", "sin/cos pair, standard library", "sin_cos_std", 200_000, None),
@@ -452,129 +492,98 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
         ("scenario", "paper scenario: approach + 101 nodes", "paper_scenario", 20, None),
     ]
     for key, label, name, count, products in rust_rows:
-        row(key, label, "Rust", rust_timer(name, n(count)), products)
-    # Python
-    row(
-        "py_fk",
-        "arm.fk(q)",
-        "Python",
-        python_timer(lambda: arm.fk(Q), n(50_000)),
-        eq_products,
-    )
-    row(
-        "py_floor_getter",
-        "floor: a property of the compiled Arm (arm.reach)",
-        "Python",
-        python_timer(lambda: arm.reach, n(50_000)),
-    )
-    row(
-        "py_floor_numpy",
-        "floor: np.empty((4, 4)), numpy's own array creation",
-        "Python",
-        python_timer(lambda: np.empty((4, 4)), n(50_000)),
-    )
-    row(
-        "py_fk_dh",
-        "arm.fk_chain_dh(angles)",
-        "Python",
-        python_timer(lambda: arm.fk_chain_dh(angles), n(10_000)),
-        chain_products,
-    )
-    row(
-        "py_fk_joints",
-        "arm.fk_joints(theta)",
-        "Python",
-        python_timer(lambda: arm.fk_joints(theta), n(30_000)),
-    )
-    row(
-        "py_jacobian",
-        "arm.jacobian(q)",
-        "Python",
-        python_timer(lambda: arm.jacobian(Q), n(30_000)),
-    )
-    row(
-        "py_joint_jacobian",
-        "arm.joint_jacobian(theta)",
-        "Python",
-        python_timer(lambda: arm.joint_jacobian(theta), n(30_000)),
-    )
-    row(
-        "py_joint_angles",
-        "arm.joint_angles(q)",
-        "Python",
-        python_timer(lambda: arm.joint_angles(Q), n(30_000)),
-    )
-    row(
-        "py_step",
-        "resolved-rate step in Python, hyperarm + numpy DLS",
-        "Python",
-        python_timer(hyperarm_python_step(arm), n(10_000)),
-    )
-    row(
-        "py_tracker_step",
-        "one tracking step from Python: hyperarm.Tracker.step",
-        "Python",
-        python_timer(hyperarm_tracker_step(arm), n(50_000)),
-    )
-    from .tracking import track  # noqa: PLC0415
+        table.row(key, label, "Rust", rust_timer(name, table.calls(count)), products)
 
-    row(
-        "py_scenario",
-        "paper scenario: hyperarm.tracking.track()",
-        "Python",
-        python_timer(track, max(1, n(10))),
-    )
-    # Pinocchio (loaded before the rounds; the URDF files are read at load time)
-    if pinocchio and _pinocchio() is not None:
-        with tempfile.TemporaryDirectory() as folder:
-            for mimic, tag in ((True, "mimic"), (False, "full")):
-                pa = PinocchioArm(arm, mimic, folder)
-                what = f"Pinocchio, nq = {pa.nq}"
-                timed = [
-                    (f"pin_{tag}_fk", "FK + frame placement", pa.fk, 30_000),
-                    (f"pin_{tag}_jacobian", "computeFrameJacobian", pa.jacobian, 30_000),
+
+def _python_rows(table: _Table, arm: Arm) -> None:
+    """Single calls from Python, the resolved-rate steps and the paper scenario."""
+    eq_products, chain_products = _products(arm)
+    theta = arm.joint_angles(Q)
+    angles = arm.expand(theta)
+    # (key, label, call, calls, 4x4 products)
+    python_rows = [
+        ("py_fk", "arm.fk(q)", lambda: arm.fk(Q), 50_000, eq_products),
+        (
+            "py_floor_getter",
+            "floor: a property of the compiled Arm (arm.reach)",
+            lambda: arm.reach,
+            50_000,
+            None,
+        ),
+        (
+            "py_floor_numpy",
+            "floor: np.empty((4, 4)), numpy's own array creation",
+            lambda: np.empty((4, 4)),
+            50_000,
+            None,
+        ),
+        (
+            "py_fk_dh",
+            "arm.fk_chain_dh(angles)",
+            lambda: arm.fk_chain_dh(angles),
+            10_000,
+            chain_products,
+        ),
+        ("py_fk_joints", "arm.fk_joints(theta)", lambda: arm.fk_joints(theta), 30_000, None),
+        ("py_jacobian", "arm.jacobian(q)", lambda: arm.jacobian(Q), 30_000, None),
+        (
+            "py_joint_jacobian",
+            "arm.joint_jacobian(theta)",
+            lambda: arm.joint_jacobian(theta),
+            30_000,
+            None,
+        ),
+        ("py_joint_angles", "arm.joint_angles(q)", lambda: arm.joint_angles(Q), 30_000, None),
+        (
+            "py_step",
+            "resolved-rate step in Python, hyperarm + numpy DLS",
+            hyperarm_python_step(arm),
+            10_000,
+            None,
+        ),
+        (
+            "py_tracker_step",
+            "one tracking step from Python: hyperarm.Tracker.step",
+            hyperarm_tracker_step(arm),
+            50_000,
+            None,
+        ),
+        ("py_scenario", "paper scenario: hyperarm.tracking.track()", track, 10, None),
+    ]
+    for key, label, fn, count, products in python_rows:
+        table.row(key, label, "Python", python_timer(fn, table.calls(count)), products)
+
+
+def _pinocchio_rows(table: _Table, arm: Arm) -> None:
+    """The same arm in Pinocchio, loaded before the rounds (the URDF files are read at
+    load time)."""
+    n = table.calls
+    with tempfile.TemporaryDirectory() as folder:
+        for mimic, tag in ((True, "mimic"), (False, "full")):
+            pa = PinocchioArm(arm, mimic, folder)
+            what = f"Pinocchio, nq = {pa.nq}"
+            timed = [
+                (f"pin_{tag}_fk", "FK + frame placement", pa.fk, 30_000),
+                (f"pin_{tag}_jacobian", "computeFrameJacobian", pa.jacobian, 30_000),
+            ]
+            if mimic:
+                timed += [
+                    ("pin_step_dls", "resolved-rate step + numpy DLS", pa.step(_dls), 10_000),
+                    ("pin_step_pinv", "resolved-rate step + numpy pinv", pa.step(_pinv), 5_000),
                 ]
-                if mimic:
-                    timed += [
-                        ("pin_step_dls", "resolved-rate step + numpy DLS", pa.step(_dls), 10_000),
-                        ("pin_step_pinv", "resolved-rate step + numpy pinv", pa.step(_pinv), 5_000),
-                    ]
-                for key, label, fn, count in timed:
-                    row(key, f"{what}: {label}", "Python", python_timer(fn, n(count)))
-    for r, ns in zip(rows, time_in_rounds(timers, repeats)):
-        r["ns"] = ns
-    by = {r["key"]: r["ns"] for r in rows}
-    # batches
-    batches: dict[str, Any] = {}
-    if batch:
-        k = 20_000 if quick else 200_000
-        cores = machine_cores()
-        batches = {
-            "k": k,
-            "threads_all": cores,
-            "one_core": batch_throughput(1, k, repeats),
-            "all_cores": batch_throughput(cores, k, repeats),
-        }
-    ratios = compute_ratios(by, batches)
-    result = {
-        "machine": machine(),
-        "settings": {
-            "arm": repr(arm),
-            "axes": arm.axis_count,
-            "active_angles": arm.dof,
-            "products_equivalent": 2 * big_n,
-            "products_chain": 2 * big_n * sub_n,
-            "repeats": repeats,
-            "quick": quick,
-            "q": Q.tolist(),
-        },
-        "rows": rows,
-        "batch": batches,
-        "ratios": ratios,
-        "targets": evaluate_targets(by, ratios, batches),
-        "checks": checks(arm),
+            for key, label, fn, count in timed:
+                table.row(key, f"{what}: {label}", "Python", python_timer(fn, n(count)))
+
+
+def _batches(k: int, repeats: int) -> dict[str, Any]:
+    """Batch throughput on one core and on all usable cores (:func:`batch_throughput`)."""
+    cores = machine_cores()
+    return {
+        "k": k,
+        "threads_all": cores,
+        "one_core": batch_throughput(1, k, repeats),
+        "all_cores": batch_throughput(cores, k, repeats),
     }
-    return result
 
 
 def machine_cores() -> int:

@@ -267,6 +267,24 @@ def track(
         avoidance or None,
     )
     run_time = time.perf_counter() - t0
+    record = {k: v for k, v in merged.items() if k != "start"}
+    if "start" in options and options["start"] is not None:
+        record["start"] = np.asarray(options["start"], dtype=float).tolist()
+    return _result_from_core(r, arm, path, record, run_time, objectives, obstacles, avoidance)
+
+
+def _result_from_core(
+    r: dict[str, Any],
+    arm: Arm,
+    path: Path,
+    record: dict[str, Any],
+    run_time: float,
+    objectives: Optional[dict[str, Any]],
+    obstacles: list[dict[str, Any]],
+    avoidance: Optional[dict[str, Any]],
+) -> TrackResult:
+    """The :class:`TrackResult` of the dict ``_core.track`` returns (``record``: the
+    options as run; ``run_time`` in s)."""
     failures = [
         Failure(
             int(f[0]),
@@ -279,9 +297,6 @@ def track(
         )
         for f in r["failures"]
     ]
-    record = {k: v for k, v in merged.items() if k != "start"}
-    if "start" in options and options["start"] is not None:
-        record["start"] = np.asarray(options["start"], dtype=float).tolist()
     return TrackResult(
         arm=arm,
         path=path,
