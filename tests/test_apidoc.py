@@ -1,22 +1,27 @@
-"""docs/api.md is what ``python -m hyperarm._apidoc`` writes from the docstrings,
+"""docs/api.md is what ``python scripts/apidoc.py`` writes from the docstrings,
 and every public name it lists has a docstring."""
 
 from __future__ import annotations
 
 import difflib
+import importlib.util
 import pathlib
 import re
 import subprocess
 import sys
 
-from hyperarm import _apidoc
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+API_MD = ROOT / "docs" / "api.md"
+SCRIPT = ROOT / "scripts" / "apidoc.py"
 
-API_MD = pathlib.Path(__file__).resolve().parent.parent / "docs" / "api.md"
+_spec = importlib.util.spec_from_file_location("apidoc", SCRIPT)
+_apidoc = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_apidoc)
 
 
 def test_api_reference_is_up_to_date(tmp_path):
     r = subprocess.run(
-        [sys.executable, "-m", "hyperarm._apidoc"],
+        [sys.executable, str(SCRIPT)],
         cwd=tmp_path,
         capture_output=True,
         text=True,

@@ -1,5 +1,5 @@
 """Writes the API reference, docs/api.md, from the docstrings of the public
-Python API: ``python -m hyperarm._apidoc > docs/api.md``.
+Python API of the installed hyperarm: ``python scripts/apidoc.py > docs/api.md``.
 
 The docstrings of the compiled methods of :class:`hyperarm.Arm` are the
 ``///`` doc comments in ``crates/hyperarm-py/src/*.rs``. tests/test_apidoc.py
@@ -14,7 +14,7 @@ import re
 import sys
 from typing import Any, Callable, Iterable, Optional
 
-COMMAND = "python -m hyperarm._apidoc > docs/api.md"
+COMMAND = "python scripts/apidoc.py > docs/api.md"
 
 _ROLE = re.compile(r":(?:class|func|meth|mod|data|attr|exc|obj):`(~?)([^`]+)`")
 
@@ -250,11 +250,45 @@ def _anchor(qual: str) -> str:
 
 def generate() -> tuple[str, list[str]]:
     """The text of docs/api.md, and the public names that have no docstring."""
-    import hyperarm
-    from hyperarm import config, errors, paths, results, tracking
+    from hyperarm import config, paths
     from hyperarm.interop import export, urdf_import
 
     w = _Writer()
+    _arm_section(w)
+    _tracking_section(w)
+    for title, anchor, module in (
+        ("Paths: `hyperarm.paths`", "paths", paths),
+        ("Export: `hyperarm.interop.export`", "export", export),
+        ("URDF import: `hyperarm.interop.urdf_import`", "urdf-import", urdf_import),
+    ):
+        _module_section(w, title, anchor, module)
+    w.heading(2, "Task files: `hyperarm.config`", "task-files")
+    w.add(_md(config.__doc__) + "\n")
+    for name in ("load_task", "parse_task", "build_arm", "build_path", "solver_options"):
+        w.function(f"hyperarm.config.{name}", getattr(config, name))
+    w.cls("hyperarm.config.TaskFile", config.TaskFile, members=[], fields=True)
+    _errors_section(w)
+    return w.text(), w.missing
+
+
+def _module_section(w: _Writer, title: str, anchor: str, module) -> None:
+    """A section of every name in ``module.__all__``: classes, functions, constants."""
+    w.heading(2, title, anchor)
+    w.add(_md(module.__doc__) + "\n")
+    consts = _constant_docs(module)
+    for name in module.__all__:
+        obj = getattr(module, name)
+        qual = f"{module.__name__}.{name}"
+        if inspect.isclass(obj):
+            w.cls(qual, obj, fields=True)
+        elif callable(obj):
+            w.function(qual, obj)
+        else:
+            w.constant(qual, obj, consts.get(name))
+
+
+def _arm_section(w: _Writer) -> None:
+    import hyperarm
 
     w.heading(2, "The arm: `hyperarm.Arm`", "the-arm")
     w.cls("hyperarm.Arm", hyperarm.Arm, constructor=hyperarm.Arm.__new__)
@@ -279,6 +313,11 @@ def generate() -> tuple[str, list[str]]:
         _constant_docs(sys.modules["hyperarm.arm"]).get("DH_DTYPE"),
     )
 
+
+def _tracking_section(w: _Writer) -> None:
+    import hyperarm
+    from hyperarm import results, tracking
+
     w.heading(2, "Tracking: `hyperarm.track`", "tracking")
     w.add(_md(tracking.__doc__) + "\n")
     w.function("hyperarm.track", hyperarm.track)
@@ -293,43 +332,9 @@ def generate() -> tuple[str, list[str]]:
         _constant_docs(results).get("TRAJECTORY_COLUMNS"),
     )
 
-    w.heading(2, "Paths: `hyperarm.paths`", "paths")
-    w.add(_md(paths.__doc__) + "\n")
-    consts = _constant_docs(paths)
-    for name in paths.__all__:
-        obj = getattr(paths, name)
-        if inspect.isclass(obj):
-            w.cls(f"hyperarm.paths.{name}", obj, fields=True)
-        elif callable(obj):
-            w.function(f"hyperarm.paths.{name}", obj)
-        else:
-            w.constant(f"hyperarm.paths.{name}", obj, consts.get(name))
 
-    w.heading(2, "Export: `hyperarm.interop.export`", "export")
-    w.add(_md(export.__doc__) + "\n")
-    consts = _constant_docs(export)
-    for name in export.__all__:
-        obj = getattr(export, name)
-        if callable(obj):
-            w.function(f"hyperarm.interop.export.{name}", obj)
-        else:
-            w.constant(f"hyperarm.interop.export.{name}", obj, consts.get(name))
-
-    w.heading(2, "URDF import: `hyperarm.interop.urdf_import`", "urdf-import")
-    w.add(_md(urdf_import.__doc__) + "\n")
-    consts = _constant_docs(urdf_import)
-    for name in urdf_import.__all__:
-        obj = getattr(urdf_import, name)
-        if callable(obj):
-            w.function(f"hyperarm.interop.urdf_import.{name}", obj)
-        else:
-            w.constant(f"hyperarm.interop.urdf_import.{name}", obj, consts.get(name))
-
-    w.heading(2, "Task files: `hyperarm.config`", "task-files")
-    w.add(_md(config.__doc__) + "\n")
-    for name in ("load_task", "parse_task", "build_arm", "build_path", "solver_options"):
-        w.function(f"hyperarm.config.{name}", getattr(config, name))
-    w.cls("hyperarm.config.TaskFile", config.TaskFile, members=[], fields=True)
+def _errors_section(w: _Writer) -> None:
+    from hyperarm import errors
 
     w.heading(2, "Errors", "errors")
     w.add(_md(errors.__doc__) + "\n")
@@ -344,14 +349,12 @@ def generate() -> tuple[str, list[str]]:
         w.add(f"Derives from {bases}.\n")
         w.doc(f"hyperarm.{name}", klass.__doc__)
 
-    return w.text(), w.missing
-
 
 def main(argv: Optional[list[str]] = None) -> int:
     text, missing = generate()
     sys.stdout.write(text)
     for name in missing:
-        print(f"hyperarm._apidoc: warning: {name} has no docstring", file=sys.stderr)
+        print(f"scripts/apidoc.py: warning: {name} has no docstring", file=sys.stderr)
     return 0
 
 
