@@ -1,4 +1,4 @@
-"""Bad inputs across the Python API and the command line (issue 7).
+"""Bad inputs across the Python API and the command line (docs/errors.md).
 
 One table row per bad input: the Python API rows assert the error class and
 a fragment of the message; the command-line rows assert the documented exit

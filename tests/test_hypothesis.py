@@ -1,4 +1,4 @@
-"""Property-based tests of the Python API (issue 7), with hypothesis.
+"""Property-based tests of the Python API, with hypothesis (docs/errors.md).
 
 Random arms, and arrays of random shapes, dtypes and memory layouts (Fortran
 order, non-contiguous, negative strides, read-only, big-endian), with NaN

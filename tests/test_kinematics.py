@@ -58,7 +58,8 @@ def test_mapped_real_arm_equals_equivalent_arm(segments, subsegments, rng):
 
 
 def test_naive_mapping_misses_by_metres(arm, rng):
-    """Eq. 24 applied to each segment with its raw beta (NOTES section 4)."""
+    """Eq. 24 applied to each segment with its raw beta, without the roll correction
+    (docs/kinematics.md#the-mapping-section-ivc-eqs-20-24-and-the-roll-correction)."""
     worst = 0.0
     for q in random_q(rng, 5, k=50):
         b, a = q[0::2], q[1::2]
@@ -124,7 +125,7 @@ def test_straight_pose(arm):
     t = arm.fk(np.zeros(10))
     np.testing.assert_allclose(t, [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 3.0], [0, 0, 0, 1]])
     # the beta columns of the position Jacobian vanish at the straight pose
-    # (NOTES section 6), the joint Jacobian does not
+    # (docs/kinematics.md#jacobian-eqs-7-12), the joint Jacobian does not
     j = arm.jacobian(np.zeros(10))
     assert np.allclose(j[:3, 0::2], 0)
     jt = arm.joint_jacobian(np.zeros((5, 2)))

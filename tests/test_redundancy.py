@@ -1,4 +1,4 @@
-"""Beyond the paper (issue 8): secondary objectives and obstacle avoidance
+"""Beyond the paper (docs/redundancy.md): secondary objectives and obstacle avoidance
 through the Python API, the task files and ``hyperarm track``.
 
 Clearances are checked from the exported joint angles (the theta columns of

@@ -54,7 +54,8 @@ STEP_GAIN = 100.0
 STEP_DT = 1e-3
 STEP_DAMPING = 1e-4
 
-#: The targets of issue 4: (key, description, test on the results).
+#: The performance targets a run is checked against (docs/performance.md#the-targets):
+#: (key, description).
 TARGETS: list[tuple[str, str]] = [
     ("fk_vs_dh", "equivalent FK >= 10x faster than the traditional 2*N*n DH product"),
     ("fk_vs_best_chain", "equivalent FK faster than the best full-chain FK"),
@@ -658,7 +659,7 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
 def evaluate_targets(
     by: dict[str, float], ratios: list[dict[str, Any]], batches: dict[str, Any]
 ) -> list[dict[str, Any]]:
-    """Each target of issue 4 with the measured number and whether this run meets it."""
+    """Each of :data:`TARGETS` with the measured number and whether this run meets it."""
     meas: dict[str, tuple[Optional[float], str, Optional[bool]]] = {}
 
     def ratio(a, b):
@@ -755,7 +756,7 @@ def format_report(result: dict[str, Any]) -> str:
             lines.append(f"| {r['label']} | {r['ratio']:.1f}x |")
         else:
             lines.append(f"| {r['label']} | {r['difference_ns']:.0f} ns |")
-    lines += ["", "| target (issue 4) | measured | met |", "|---|---:|---|"]
+    lines += ["", "| target | measured | met |", "|---|---:|---|"]
     for t in result["targets"]:
         v = "n/a" if t["value"] is None else f"{t['value']:.2f} {t['unit']}"
         met = "n/a" if t["met"] is None else ("yes" if t["met"] else "NO")
