@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import os
 import pathlib
-import secrets
 from typing import Union
 
 from .errors import ConfigError, InputFileNotFoundError, OutputError
@@ -89,7 +88,7 @@ def write_bytes_atomic(path: PathLike, data: Union[bytes, bytearray, memoryview]
     tmp = None
     try:
         for _ in range(100):
-            name = os.path.join(folder, f"{_TMP_PREFIX}{secrets.token_hex(6)}")
+            name = os.path.join(folder, f"{_TMP_PREFIX}{os.urandom(6).hex()}")
             try:
                 fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
             except FileExistsError:

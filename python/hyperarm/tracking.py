@@ -15,7 +15,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core, outputs, results
+from . import _core, results
 from .arm import Arm
 from .errors import InvalidParameterError
 from .paths import Path, paper_arc
@@ -188,14 +188,20 @@ class TrackResult:
     def to_csv(self, folder, cables: bool = True) -> list[str]:
         """Writes trajectory.csv, joints.csv (and cables.csv) into ``folder``;
         returns the file names. Files are complete or absent: see :func:`write_outputs`."""
+        from . import outputs  # imported when used: it brings the pictures
+
         return outputs.write_outputs(self, folder, plots=False, cables=cables, force=True)
 
     def plot(self, folder) -> list[str]:
         """Writes errors.png, configurations.png and cables.png into ``folder``."""
+        from . import outputs
+
         return outputs.write_plots(self, folder)
 
     def write(self, folder, plots: bool = True, force: bool = False) -> list[str]:
         """Writes every output of ``hyperarm track`` into ``folder``."""
+        from . import outputs
+
         return outputs.write_outputs(self, folder, plots=plots, cables=True, force=force)
 
 

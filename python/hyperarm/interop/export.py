@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import os
 from typing import List, Optional, Union
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
@@ -219,6 +218,8 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
 
 def _urdf_base(arm, name: str) -> list[str]:
     """The URDF up to the link ``base``: header, materials, ``base_link``, ``base_joint``."""
+    from xml.sax.saxutils import quoteattr  # here: it loads urllib, slow to import
+
     base = np.asarray(arm.base)
     lines = [
         '<?xml version="1.0"?>',
@@ -321,6 +322,8 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
 
 def _mjcf_base(arm, name: str) -> list[str]:
     """The MJCF up to the inside of the body ``base``: header, defaults, materials."""
+    from xml.sax.saxutils import quoteattr  # here: it loads urllib, slow to import
+
     base = np.asarray(arm.base)
     r0, t0, _ = _sizes(arm)[0]
     quat = _v(rotation_to_quat(base[:3, :3]))
