@@ -566,3 +566,17 @@ def test_viewer_page_is_package_data():
     text = viewer.html_document(arm, np.zeros((2, 5, 2)), np.zeros((2, 3)) + [0, 0, 3.0])
     assert script in text and style in text
     assert "@" + "JS@" not in text and "@" + "DATA@" not in text
+
+
+def test_write_html_takes_the_arguments_of_html_document_and_a_path(tmp_path):
+    import inspect
+
+    names = list(inspect.signature(viewer.write_html).parameters)
+    assert names[:4] == ["arm", "thetas", "target_points", "path"]
+    assert names[4:] == list(inspect.signature(viewer.html_document).parameters)[3:]
+    arm = ha.Arm.paper()
+    thetas, targets = np.zeros((2, 5, 2)), np.zeros((2, 3)) + [0, 0, 3.0]
+    out = viewer.write_html(arm, thetas, targets, tmp_path / "v.html", "T", None, t=[0.0, 0.1])
+    assert out.read_text(encoding="utf-8") == viewer.html_document(
+        arm, thetas, targets, "T", None, t=[0.0, 0.1]
+    )

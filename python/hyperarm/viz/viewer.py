@@ -26,6 +26,7 @@ from __future__ import annotations
 import functools
 import html
 import importlib.resources
+import inspect
 import json
 import os
 import pathlib
@@ -134,3 +135,17 @@ def write_html(arm, thetas, target_points, path: PathLike, *args, **kwargs) -> p
     text = html_document(arm, thetas, target_points, *args, **kwargs)
     write_text_atomic(path, text)
     return pathlib.Path(path)
+
+
+def _signature_with_path() -> inspect.Signature:
+    """:func:`html_document`'s parameters with ``path`` after the first three, so that
+    ``help(write_html)`` and editors show what it takes."""
+    sig = inspect.signature(html_document)
+    params = list(sig.parameters.values())
+    path = inspect.Parameter("path", inspect.Parameter.POSITIONAL_OR_KEYWORD, annotation="PathLike")
+    return sig.replace(
+        parameters=[*params[:3], path, *params[3:]], return_annotation="pathlib.Path"
+    )
+
+
+write_html.__signature__ = _signature_with_path()  # type: ignore[attr-defined]
