@@ -370,9 +370,9 @@ def _checked_redundancy(objectives: Any, obstacles: Any, avoidance: Any) -> list
 
 class Tracker(_core.Tracker):
     """The resolved-rate loop of :func:`track` one step at a time, for control
-    loops written in Python: each :meth:`step` runs in the Rust core (1-2 us
-    per call from Python on the paper's arm), with buffers kept from step to
-    step.
+    loops written in Python: each :meth:`step` runs in the Rust core, with
+    buffers kept from step to step (its time from Python:
+    docs/performance.md#from-python-one-configuration-one-step).
 
     ``Tracker(arm=None, *, objectives=None, obstacles=None, avoidance=None,
     **options)`` takes the options of :func:`track` (default the paper's:
