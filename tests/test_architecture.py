@@ -30,7 +30,7 @@ DEPRECATED_ALIASES = {
 }
 
 # built from parts so that this file does not match itself
-_NOTES_FILE = "NOT" + "ES.md"
+_MISSING_FILE = "NOT" + "ES.md"
 _FORBIDDEN = re.compile(r"\bNOT" + r"ES\b|[Ii]ssue" + r" [0-9]")
 
 
@@ -202,6 +202,6 @@ def test_no_reference_to_missing_notes_or_tracker_entries():
             if _FORBIDDEN.search(line):
                 found.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not found, (
-        f"references to {_NOTES_FILE} or to tracker entries; state the fact in docs/ "
+        f"references to {_MISSING_FILE} or to tracker entries; state the fact in docs/ "
         "and point there:\n" + "\n".join(found)
     )
