@@ -12,7 +12,7 @@ import pytest
 
 import hyperarm as ha
 from hyperarm.cli import main
-from hyperarm.export import joint_names, rotation_to_quat, rotation_to_rpy, rpy_to_rotation
+from hyperarm.interop.export import joint_names, rotation_to_quat, rotation_to_rpy, rpy_to_rotation
 
 pin = pytest.importorskip("pinocchio")
 mujoco = pytest.importorskip("mujoco")
@@ -384,6 +384,19 @@ def test_atomic_write(tmp_path):
     assert path.read_text().startswith("<?xml")
     with pytest.raises(ha.OutputError, match="does not exist"):
         arm.to_urdf(tmp_path / "no" / "such" / "a.urdf")
+
+
+def test_exported_files_get_the_mode_of_a_new_file(tmp_path):
+    """Readable by others as the umask allows, like every output (not 0600)."""
+    arm = ha.Arm.paper()
+    old = os.umask(0o022)
+    try:
+        arm.to_urdf(tmp_path / "a.urdf")
+        arm.to_mjcf(tmp_path / "a.xml")
+    finally:
+        os.umask(old)
+    for name in ("a.urdf", "a.xml"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o644, name
 
 
 # ---------------------------------------------------------------- import

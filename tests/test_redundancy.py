@@ -1,4 +1,4 @@
-"""Beyond the paper (issue 8): secondary objectives and obstacle avoidance
+"""Beyond the paper (docs/redundancy.md): secondary objectives and obstacle avoidance
 through the Python API, the task files and ``hyperarm track``.
 
 Clearances are checked from the exported joint angles (the theta columns of
@@ -287,7 +287,7 @@ def test_obstacles_reach_the_pictures_and_the_viewer(tmp_path):
     assert r.ok and r.extra["obstacles"] == WALL
     names = r.plot(tmp_path)
     assert "configurations.png" in names and (tmp_path / "configurations.png").stat().st_size > 0
-    from hyperarm.viewer import html_document
+    from hyperarm.viz.viewer import html_document
 
     doc = html_document(r.arm, r.theta, path.positions, obstacles=r.extra["obstacles"])
     assert '"obstacles":[[' in doc

@@ -1,4 +1,5 @@
-"""Atomic output: nothing lost, nothing half-written (issue 7).
+"""Reading input files and writing output files: nothing lost, nothing
+half-written (docs/errors.md#nothing-lost-nothing-half-written).
 
 Every output file is written to a temporary file in the same folder, flushed
 to disk (``fsync``) and renamed over the target with :func:`os.replace`, so
@@ -13,23 +14,27 @@ has no marker belongs to someone else and is refused unless ``force``.
 
 The files hold exactly the bytes given (no newline translation, no
 timestamps), so the same input gives byte-identical files across runs.
+
+:func:`read_text` reads an input file (a task file, a waypoint file) as
+UTF-8 text, with errors that name the file and what it is.
 """
 
 from __future__ import annotations
 
 import os
 import pathlib
-import secrets
 from typing import Union
 
-from .errors import OutputError
+from .errors import ConfigError, InputFileNotFoundError, OutputError
 
 __all__ = [
     "MARKER",
     "MARKER_TEXT",
     "write_bytes_atomic",
     "write_text_atomic",
+    "sync_folder",
     "prepare_output_dir",
+    "read_text",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -49,8 +54,8 @@ def _reason(e: OSError) -> str:
     return e.strerror or str(e) or type(e).__name__
 
 
-def _fsync_dir(folder: str) -> None:
-    """Flushes a folder's entries (the rename) to disk; best effort."""
+def sync_folder(folder: PathLike) -> None:
+    """Flushes a folder's entries (the renames into it) to disk; best effort."""
     try:
         fd = os.open(folder, os.O_RDONLY)
     except OSError:
@@ -83,7 +88,7 @@ def write_bytes_atomic(path: PathLike, data: Union[bytes, bytearray, memoryview]
     tmp = None
     try:
         for _ in range(100):
-            name = os.path.join(folder, f"{_TMP_PREFIX}{secrets.token_hex(6)}")
+            name = os.path.join(folder, f"{_TMP_PREFIX}{os.urandom(6).hex()}")
             try:
                 fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
             except FileExistsError:
@@ -98,7 +103,7 @@ def write_bytes_atomic(path: PathLike, data: Union[bytes, bytearray, memoryview]
             os.fsync(fh.fileno())
         os.replace(tmp, path)
         tmp = None
-        _fsync_dir(folder)
+        sync_folder(folder)
     except OSError as e:
         if isinstance(e, OutputError):
             raise
@@ -162,3 +167,16 @@ def prepare_output_dir(
         reason = _reason(cause) if isinstance(cause, OSError) else str(e)
         raise OutputError(f"output folder {shown} is not writable: {reason}") from e
     return p
+
+
+def read_text(path: PathLike, what: str) -> str:
+    """The text of the UTF-8 file ``path``; ``what`` names the file in errors
+    (``"task file"``): :class:`InputFileNotFoundError` when there is no such
+    file, :class:`ConfigError` when it cannot be read or is not UTF-8."""
+    p = pathlib.Path(os.fspath(path))
+    if not p.is_file():
+        raise InputFileNotFoundError(f"{p}: {what} not found")
+    try:
+        return p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{p}: cannot read the {what} ({e})") from e
