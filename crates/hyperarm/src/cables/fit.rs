@@ -2,10 +2,13 @@
 //! best fit measured ones, for state estimation.
 
 use super::model::{CableModel, JointRotations};
-use super::DEFAULT_CABLE_TOLERANCE;
 use crate::error::{check_finite, Error, Result};
 use crate::math::lstsq::levenberg_marquardt;
 use crate::math::trig::wrap_angle;
+
+/// Default largest cable-length residual (m) [`CableModel::joint_angles_from_cables`]
+/// accepts: 1 nm.
+pub const DEFAULT_CABLE_TOLERANCE: f64 = 1e-9;
 
 /// Options of [`CableModel::joint_angles_from_cables_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]

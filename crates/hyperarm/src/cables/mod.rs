@@ -58,28 +58,9 @@ mod fit;
 mod model;
 mod routing;
 
-pub use fit::{CableFit, CableSolveOptions};
+pub use fit::{CableFit, CableSolveOptions, DEFAULT_CABLE_TOLERANCE};
 pub use model::{CableModel, CableState};
-pub use routing::{CableRouting, SegmentRouting};
-
-/// Largest number of cables per segment a routing may have.
-pub const MAX_CABLES: usize = 256;
-/// Default number of cables per segment.
-pub const DEFAULT_CABLES: usize = 3;
-/// Default drum radius of the cable motors (m): 10 mm.
-pub const DEFAULT_DRUM_RADIUS: f64 = 0.01;
-/// Default hole radius as a fraction of the arm's shortest link: 0.2, i.e.
-/// 20 mm for the paper's 0.1 m links.
-pub const DEFAULT_HOLE_RADIUS_PER_LINK: f64 = 0.2;
-/// Default disk offsets `h1 = h2` as a fraction of the arm's shortest link:
-/// 0.1, i.e. 10 mm either side of the joint centre for 0.1 m links.
-pub const DEFAULT_DISK_OFFSET_PER_LINK: f64 = 0.1;
-/// Largest hole radius and drum radius a routing may have (m). Larger values
-/// are surely a unit mistake, and far larger ones overflow the lengths.
-pub const MAX_RADIUS: f64 = 1e3;
-/// Smallest drum radius a routing may have (m): motor angles are
-/// displacements divided by it.
-pub const MIN_DRUM_RADIUS: f64 = 1e-6;
-/// Default largest cable-length residual (m) [`CableModel::joint_angles_from_cables`]
-/// accepts: 1 nm.
-pub const DEFAULT_CABLE_TOLERANCE: f64 = 1e-9;
+pub use routing::{
+    CableRouting, SegmentRouting, DEFAULT_CABLES, DEFAULT_DISK_OFFSET_PER_LINK,
+    DEFAULT_DRUM_RADIUS, DEFAULT_HOLE_RADIUS_PER_LINK, MAX_CABLES, MAX_RADIUS, MIN_DRUM_RADIUS,
+};

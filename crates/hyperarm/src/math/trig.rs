@@ -1,9 +1,10 @@
-//! Scalar trigonometry of the kernels: one-reduction sine and cosine, an
-//! arctangent, angle wrapping and a hypot for unit-range arguments. Each is
-//! accurate to about 1 ulp, as the C library, and faster here; the lane
-//! kernels of [`crate::math::simd`] run the same polynomials in every lane.
+//! Scalar trigonometry of the kernels: sine and cosine with one argument
+//! reduction (written over the lanes in [`crate::math::simd`], whose
+//! `Lanes::sin_cos` calls it), an arctangent, angle wrapping and a hypot for
+//! unit-range arguments. Each is accurate to about 1 ulp, as the C library,
+//! and faster here.
 
-use crate::math::simd::Lanes;
+pub use crate::math::simd::sin_cos;
 
 /// `angle` wrapped into (-pi, pi].
 #[inline]
@@ -28,83 +29,6 @@ pub fn wrap_angle(angle: f64) -> f64 {
     } else {
         w
     }
-}
-
-/// Beyond this magnitude [`sin_cos`] defers to the standard library (its
-/// two-step Cody-Waite reduction stays exact while `n * PIO2_1` is).
-pub(crate) const SINCOS_FAST_BELOW: f64 = 100000.0;
-
-/// `(sin x, cos x)` in one call: one argument reduction modulo pi/2 (Cody-Waite,
-/// 118 bits of pi/2) shared by the two fdlibm/musl kernel polynomials, instead
-/// of two separate library calls each doing its own reduction. Accurate to
-/// about 1 ulp like the C library; non-finite or huge arguments (|x| >= 1e5)
-/// go to `f64::sin_cos`.
-#[inline(always)]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    // NaN fails the comparison too
-    if x.abs().partial_cmp(&SINCOS_FAST_BELOW) != Some(std::cmp::Ordering::Less) {
-        return x.sin_cos();
-    }
-    sin_cos_reduced(x)
-}
-
-/// [`sin_cos`] for `|x| < SINCOS_FAST_BELOW` in every lane, written once for
-/// every lane width ([`Lanes`]).
-#[inline(always)]
-pub(crate) fn sin_cos_reduced<T: Lanes>(x: T) -> (T, T) {
-    // pi/2 in three parts, the first two with trailing zero bits so that
-    // their products with n (|n| < 2^20) are exact (musl __rem_pio2).
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    const PIO2_1: f64 = 1.5707963267341256;
-    const PIO2_2: f64 = 6.077100506303966e-11;
-    const PIO2_2T: f64 = 2.0222662487959506e-21;
-    const TOINT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
-    let c = T::splat;
-    if T::all(x.abs().le(c(std::f64::consts::FRAC_PI_4))) {
-        return kernel_sin_cos(x, c(0.0));
-    }
-    // f = round(x 2 / pi); the low bits of y hold it as an integer
-    let y = x * c(INV_PIO2) + c(TOINT);
-    let f = y - c(TOINT);
-    // x - f pi/2 as a double-double (hi, lo); exactly (x, 0) where f = 0
-    let r = x - f * c(PIO2_1);
-    let w = f * c(PIO2_2);
-    let t = r - w;
-    let w = f * c(PIO2_2T) - ((r - t) - w);
-    let hi = t - w;
-    let lo = (t - hi) - w;
-    let (s, co) = kernel_sin_cos(hi, lo);
-    T::quadrant(y, s, co)
-}
-
-/// The musl kernels `__sin(x, y, 1)` and `__cos(x, y)` on `|x + y| <= pi/4`.
-#[inline(always)]
-fn kernel_sin_cos<T: Lanes>(x: T, y: T) -> (T, T) {
-    const S1: f64 = -0.16666666666666632;
-    const S2: f64 = 0.00833333333332249;
-    const S3: f64 = -0.0001984126982985795;
-    const S4: f64 = 2.7557313707070068e-06;
-    const S5: f64 = -2.5050760253406863e-08;
-    const S6: f64 = 1.58969099521155e-10;
-    const C1: f64 = 0.0416666666666666;
-    const C2: f64 = -0.001388888888887411;
-    const C3: f64 = 2.480158728947673e-05;
-    const C4: f64 = -2.7557314351390663e-07;
-    const C5: f64 = 2.087572321298175e-09;
-    const C6: f64 = -1.1359647557788195e-11;
-    let k = T::splat;
-    let z = x * x;
-    let w = z * z;
-    // sine
-    let r = k(S2) + z * (k(S3) + z * k(S4)) + z * w * (k(S5) + z * k(S6));
-    let v = z * x;
-    let s = x - ((z * (k(0.5) * y - v * r) - y) - v * k(S1));
-    // cosine
-    let rc = z * (k(C1) + z * (k(C2) + z * k(C3))) + w * w * (k(C4) + z * (k(C5) + z * k(C6)));
-    let hz = k(0.5) * z;
-    let wc = k(1.0) - hz;
-    let c = wc + (((k(1.0) - wc) - hz) + (z * rc - x * y));
-    (s, c)
 }
 
 /// `atan2(y, x)` by the fdlibm/musl algorithm (argument reduction to

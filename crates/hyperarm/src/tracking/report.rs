@@ -11,6 +11,7 @@ use crate::frame::angle_between;
 use crate::paths::Node;
 use crate::redundancy::links::LinkGeometry;
 use crate::redundancy::objectives::{self, Manipulability, ObjectiveValues};
+use crate::redundancy::obstacles::Clearance;
 use crate::redundancy::Redundancy;
 
 /// How a node's steps went, as the run loop saw them.
@@ -195,7 +196,7 @@ impl<'a> Verifier<'a> {
         run: &NodeRun<'_>,
         (pos_err, dir_err): (f64, f64),
         dist: f64,
-    ) -> (String, Option<crate::Clearance>) {
+    ) -> (String, Option<Clearance>) {
         let opts = self.options;
         let mut why = format!("not reached in {} steps:", run.iterations);
         if pos_err > opts.tol_pos {

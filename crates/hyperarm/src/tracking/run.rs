@@ -3,10 +3,10 @@
 //! report; within the run's wall-clock budget.
 
 use super::budget::Budget;
+use super::options::SolverCoordinates;
 use super::report::{NodeRun, Verifier};
 use super::result::TrackResult;
 use super::tracker::Tracker;
-use super::SolverCoordinates;
 use crate::error::Result;
 use crate::paths::{checked_nodes, Node};
 

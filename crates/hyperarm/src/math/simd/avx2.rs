@@ -5,7 +5,7 @@
 //! made in code reached after [`simd`](super::simd) found AVX2 and FMA (the functions of
 //! [`simd_kernel!`](super::simd_kernel) and the tests, which check first).
 
-use super::{Lanes, Vec3, MAX_LANES};
+use super::lanes::{pairs_lane_by_lane, Lanes, Vec3, MAX_LANES};
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -105,7 +105,7 @@ impl Lanes for F64x4 {
     fn from_pairs(q: &[f64]) -> (Self, Self) {
         let Ok(q) = <&[f64; 8]>::try_from(q) else {
             // fewer than four pairs
-            return super::pairs_lane_by_lane(q);
+            return pairs_lane_by_lane(q);
         };
         // SAFETY: AVX2 (module documentation); q holds 8 values
         unsafe {

@@ -5,7 +5,8 @@
 //! code reached after [`simd`](super::simd) found AVX-512F (the functions of
 //! [`simd_kernel!`](super::simd_kernel) and the tests, which check first).
 
-use super::{Lanes, MAX_LANES};
+use super::avx2::P3;
+use super::lanes::{Lanes, MAX_LANES};
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -43,7 +44,7 @@ impl Lanes for F64x8 {
     /// One bit per lane.
     type Mask = __mmask8;
     const LANES: usize = 8;
-    type Packed3 = super::P3;
+    type Packed3 = P3;
     #[inline(always)]
     fn from_fn(f: impl Fn(usize) -> f64) -> Self {
         // SAFETY: AVX-512F (module documentation)
