@@ -156,7 +156,7 @@ API_CASES = [
         "arm-limit-negative",
         lambda t: ha.Arm(joint_limit_deg=-1.0),
         ha.InvalidParameterError,
-        "joint_limit_deg must be finite and >= 0 deg",
+        "joint_limit_deg must be in [0, 90) deg, got -1",
     ),
     (
         "arm-limit-text",
@@ -168,7 +168,7 @@ API_CASES = [
         "arm-limit-90",
         lambda t: ha.Arm(joint_limit_deg=90.0),
         ha.InvalidParameterError,
-        "inside (-pi/2, pi/2) rad",
+        "joint_limit_deg must be in [0, 90) deg, got 90",
     ),
     (
         "arm-limits-inverted",
@@ -193,8 +193,8 @@ API_CASES = [
         lambda t: ha.Arm(
             base=np.array([[1, 0, 0, np.nan], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
         ),
-        ha.InvalidParameterError,
-        "base must be finite, got NaN",
+        ha.NonFiniteError,
+        "base[0][3] must be finite, got NaN",
     ),
     # the cable model
     (
@@ -313,31 +313,31 @@ API_CASES = [
         "track-gain-bound",
         lambda t: _track2(gain=1e4),
         ha.InvalidParameterError,
-        "gains.position must be finite, > 0 and < 2 / dt = 2000 1/s, got 10000",
+        "gain must be finite, > 0 and < 2 / dt = 2000 1/s, got 10000",
     ),
     (
         "track-gain-huge",
         lambda t: _track2(gain_direction=1.7e308),
         ha.InvalidParameterError,
-        "gains.direction must be finite, > 0 and < 2 / dt = 2000 1/s, got 1.7e308",
+        "gain_direction must be finite, > 0 and < 2 / dt = 2000 1/s, got 1.7e308",
     ),
     (
         "track-gain-bound-dt",
         lambda t: _track2(gain=50.0, dt=0.05, node_time=0.1),
         ha.InvalidParameterError,
-        "gains.position must be finite, > 0 and < 2 / dt = 40 1/s, got 50",
+        "gain must be finite, > 0 and < 2 / dt = 40 1/s, got 50",
     ),
     (
         "track-approach-gain-bound",
         lambda t: _track2(approach_gain=200.0),
         ha.InvalidParameterError,
-        "approach.gains.position must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 200",
+        "approach_gain must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 200",
     ),
     (
         "track-time-limit-text",
         lambda t: _track2(time_limit="10"),
         ha.InvalidParameterError,
-        "time_limit must be a number of seconds or None, got 10",
+        "time_limit must be a number or None, got '10'",
     ),
     (
         "track-time-limit-exceeded",
@@ -373,7 +373,7 @@ API_CASES = [
         "track-approach-iterations",
         lambda t: _track2(approach_max_iterations=0),
         ha.InvalidParameterError,
-        "approach.max_iterations must be in 1..=",
+        "approach_max_iterations must be in 1..=",
     ),
     # redundancy: objectives, obstacles, avoidance
     (
@@ -480,7 +480,7 @@ def test_fk_refuses_arrays_that_are_not_real_numbers(dtype, name):
 def test_arm_refuses_link_lengths_outside_0_to_1000_m(length, shown):
     with pytest.raises(ha.InvalidParameterError) as e:
         ha.Arm(link_length=length)
-    _check_api_error(e, f"segments[0].link_length must be finite, > 0 and <= 1000 m, got {shown}")
+    _check_api_error(e, f"link_length must be finite, > 0 and <= 1000 m, got {shown}")
 
 
 @pytest.mark.parametrize(
@@ -536,8 +536,13 @@ CLI_CASES = [
     ("bad-int", ["dh-table", "--segments", "x"], EXIT_USAGE, "invalid int value: 'x'"),
     ("segments-0", ["dh-table", "--segments", "0"], EXIT_USAGE, "segments must be >= 1, got 0"),
     ("subsegments-0", ["dh-table", "--subsegments", "0"], EXIT_USAGE, "subsegments must be >= 1"),
-    ("limit-95", ["dh-table", "--joint-limit-deg", "95"], EXIT_USAGE, "inside (-pi/2, pi/2)"),
-    ("link-negative", ["fk", "--link-length", "-1"], EXIT_USAGE, "link_length must be finite"),
+    (
+        "limit-95",
+        ["dh-table", "--joint-limit-deg", "95"],
+        EXIT_USAGE,
+        "--joint-limit-deg must be in [0, 90) deg, got 95",
+    ),
+    ("link-negative", ["fk", "--link-length", "-1"], EXIT_USAGE, "--link-length must be finite"),
     ("fk-q-text", ["fk", "--q", "1,2,x"], EXIT_USAGE, "--q: expected comma-separated numbers"),
     ("fk-q-short", ["fk", "--q", "1,2"], EXIT_USAGE, "q: expected shape (10,)"),
     ("fk-q-nan", ["fk", "--q", "nan" + ",0" * 9], EXIT_USAGE, "q[0] must be finite, got NaN"),
@@ -565,7 +570,7 @@ CLI_CASES = [
         "gain-bound",
         ["track", "--gain", "5000"],
         EXIT_USAGE,
-        "gains.position must be finite, > 0 and < 2 / dt = 2000 1/s, got 5000",
+        "--gain must be finite, > 0 and < 2 / dt = 2000 1/s, got 5000",
     ),
     (
         "gain-bound-dt",
@@ -578,7 +583,7 @@ CLI_CASES = [
         "task-approach-gain",
         ["track", "--config", "{t}/approach_gain.toml"],
         EXIT_USAGE,
-        "approach.gains.position must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 500",
+        "approach_gain must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 500",
     ),
     ("time-limit-0", ["track", "--time-limit", "0"], EXIT_USAGE, "solver.time_limit must be > 0"),
     ("time-limit-text", ["track", "--time-limit", "x"], EXIT_USAGE, "invalid float value: 'x'"),
@@ -586,7 +591,7 @@ CLI_CASES = [
         "time-limit-inf",
         ["track", "--time-limit", "inf"],
         EXIT_USAGE,
-        "time_limit must be finite and > 0 s, got inf",
+        "--time-limit must be finite and > 0 s, got inf",
     ),
     (
         "task-time-limit",
@@ -612,7 +617,7 @@ CLI_CASES = [
         "node-time",
         ["track", "--node-time", "0.0001", "--dt", "0.001"],
         EXIT_USAGE,
-        "node_time must be finite and >= dt",
+        "--node-time must be finite and >= dt",
     ),
     ("direction-zero", ["track", "--direction", "0,0,0"], EXIT_USAGE, "non-zero finite vector"),
     ("direction-text", ["track", "--direction", "1,x,0"], EXIT_USAGE, "expected x,y,z numbers"),

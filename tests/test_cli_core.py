@@ -28,7 +28,7 @@ def test_fk_command_shows_both_models_agree(capsys):
 def test_errors_are_one_line_with_exit_code(capsys):
     assert main(["dh-table", "--segments", "0"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["hyperarm: error: segments must be >= 1, got 0"]
+    assert err == ["hyperarm: error: --segments must be >= 1, got 0"]
     assert main(["no-such-command"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("hyperarm: error:")
@@ -45,6 +45,6 @@ def test_console_script_runs():
     )
     assert r.returncode == 2
     assert r.stderr.strip() == (
-        "hyperarm: error: segments[0].link_length must be finite, > 0 and <= 1000 m, got -1"
+        "hyperarm: error: --link-length must be finite, > 0 and <= 1000 m, got -1"
     )
     assert "Traceback" not in r.stderr

@@ -183,12 +183,13 @@ METHODS = sorted(_methods(ha.Arm.paper()))
 
 
 def _as_c_float64(x):
-    """The same values as a C-order float64 array, or None if they are not numbers."""
-    dtype = getattr(x, "dtype", None)  # arrays and numpy scalars
-    if isinstance(dtype, np.dtype) and dtype.kind not in "fiu":
-        return None
+    """The same values as a C-order float64 array, or None if they are not numbers
+    (what numpy makes of them is not of a real kind: bools, strings, None)."""
     try:
         with np.errstate(all="ignore"):
+            kind = np.asarray(x).dtype.kind
+            if kind not in "fiu":
+                return None
             return np.array(x, dtype=np.float64, order="C")  # keeps 0-d as 0-d
     except (TypeError, ValueError):
         return None

@@ -20,6 +20,8 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CRATES = {
     "hyperarm": ROOT / "crates" / "hyperarm" / "src",
+    "hyperarm-py": ROOT / "crates" / "hyperarm-py" / "src",
+    "hyperarm-c": ROOT / "crates" / "hyperarm-c" / "src",
 }
 MAX_FILE_LINES = 800
 MAX_FUNCTION_LINES = 80

@@ -217,7 +217,7 @@ def test_usage_errors_exit_2(tmp_path, capsys, argv, fragment):
         ("[solver.approach]\nrestarts = 1.5\n", "solver.approach.restarts must be an integer"),
         (
             "[arm]\nlink_length = -0.1\n",
-            "arm: segments[0].link_length must be finite, > 0 and <= 1000 m, got -0.1",
+            "arm: link_length must be finite, > 0 and <= 1000 m, got -0.1",
         ),
         ("[output]\nprofile = 'cubic'\n", "output.profile must be one of"),
         ("[path]\nkind = 'waypoints'\nfile = 'missing.csv'\n", "waypoint file not found"),

@@ -116,7 +116,7 @@ def test_bad_options():
         ({"start": np.full((5, 2), 0.5)}, "outside the joint limit"),
         ({"start": np.zeros((4, 2))}, "start: expected shape (5, 2)"),
         ({"bogus": 1}, "bogus is not a tracking option"),
-        ({"gain": 2000.0}, "gains.position must be finite, > 0 and < 2 / dt = 2000 1/s"),
+        ({"gain": 2000.0}, "gain must be finite, > 0 and < 2 / dt = 2000 1/s"),
         ({"time_limit": 0.0}, "time_limit must be finite and > 0 s, got 0"),
     ]
     for opts, fragment in cases:

@@ -17,10 +17,10 @@ _F64 = npt.NDArray[np.float64]
 class Arm:
     def __new__(
         cls,
-        segments: int = 5,
+        segments: Optional[int] = None,
         subsegments: Optional[Union[int, Sequence[int]]] = None,
         link_length: Optional[Union[float, Sequence[float]]] = None,
-        joint_limit_deg: float = 15.0,
+        joint_limit_deg: Optional[float] = None,
         joint_limits: Optional[_ArrayLike] = None,
         base: Optional[_ArrayLike] = None,
         cables: Optional[dict[str, Any]] = None,
@@ -70,10 +70,18 @@ class Arm:
     def motor_angles(self, theta: _ArrayLike) -> _F64: ...
     def motor_speeds(self, theta: _ArrayLike, theta_dot: _ArrayLike) -> _F64: ...
     def joint_angles_from_cables(
-        self, lengths: _ArrayLike, tolerance: float = 1e-9, return_residual: bool = False
+        self,
+        lengths: _ArrayLike,
+        tolerance: Optional[float] = None,
+        return_residual: Optional[bool] = None,
     ) -> Any: ...
 
 TRACK_OPTIONS: list[str]
+TRACK_OPTION_KINDS: dict[str, str]
+TRACK_CHOICES: dict[str, list[str]]
+TRACK_DEFAULTS: dict[str, Any]
+PAPER_ARC: dict[str, Any]
+PAPER_DIRECTION: tuple[float, float, float]
 
 def path_arc(
     centre: _ArrayLike,
@@ -88,10 +96,12 @@ def path_line(
     start: _ArrayLike, end: _ArrayLike, nodes: int, direction: Any
 ) -> tuple[_F64, _F64]: ...
 def path_waypoints(positions: _ArrayLike, direction: Any) -> tuple[_F64, _F64]: ...
-def path_paper_arc() -> tuple[_F64, _F64]: ...
 
+OBJECTIVES: list[str]
 OBJECTIVE_KEYS: list[str]
+OBSTACLE_SHAPES: dict[str, list[str]]
 AVOIDANCE_KEYS: list[str]
+AVOIDANCE_DEFAULTS: dict[str, float]
 
 def track(
     arm: Arm,
@@ -145,7 +155,7 @@ def resample(
     rows: _ArrayLike,
     node_time: float,
     rate: float,
-    profile: str = "linear",
-    accel_fraction: float = 0.25,
+    profile: Optional[str] = None,
+    accel_fraction: Optional[float] = None,
 ) -> tuple[_F64, _F64, _F64]: ...
 def _panic(message: str) -> None: ...

@@ -7,12 +7,10 @@ leading dimension k.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 
 from . import _core
-from .errors import InvalidParameterError, JointLimitError
+from .errors import JointLimitError
 from .interop import export, urdf_import
 
 __all__ = ["Arm", "DH_DTYPE"]
@@ -58,36 +56,19 @@ class Arm(_core.Arm):
 
     def __new__(
         cls,
-        segments=5,
+        segments=None,
         subsegments=None,
         link_length=None,
-        joint_limit_deg=15.0,
+        joint_limit_deg=None,
         joint_limits=None,
         base=None,
         cables=None,
     ):
-        # wrong Python types become InvalidParameterError naming the argument,
-        # not the binding's TypeError / OverflowError
-        if isinstance(segments, bool) or not isinstance(segments, numbers.Integral):
-            raise InvalidParameterError(f"segments must be an integer, got {segments!r}")
-        if segments < 1:
-            raise InvalidParameterError(f"segments must be >= 1, got {segments}")
-        if segments > _core.MAX_SEGMENTS:
-            raise InvalidParameterError(f"segments must be <= {_core.MAX_SEGMENTS}, got {segments}")
-        _real("joint_limit_deg", joint_limit_deg)
-        try:
-            return super().__new__(
-                cls,
-                int(segments),
-                subsegments,
-                link_length,
-                float(joint_limit_deg),
-                joint_limits,
-                base,
-                cables,
-            )
-        except (TypeError, OverflowError) as e:
-            raise InvalidParameterError(f"Arm: {e}") from e
+        # every argument is checked by the core's bindings (types strictly:
+        # a bool is not a number, a float not an integer)
+        return super().__new__(
+            cls, segments, subsegments, link_length, joint_limit_deg, joint_limits, base, cables
+        )
 
     def joint_angles_from_cables(self, lengths, tolerance=1e-9, return_residual=False):
         """The active angles theta (N, 2) in rad whose cable lengths fit ``lengths``
@@ -96,8 +77,7 @@ class Arm(_core.Arm):
         cable-length residual in m. Raises ``InvalidParameterError`` when no
         configuration fits within ``tolerance`` (m; raise it for measured, noisy
         lengths)."""
-        _real("tolerance", tolerance)
-        return super().joint_angles_from_cables(lengths, float(tolerance), bool(return_residual))
+        return super().joint_angles_from_cables(lengths, tolerance, return_residual)
 
     @classmethod
     def paper(cls) -> Arm:
@@ -156,8 +136,3 @@ class Arm(_core.Arm):
         s = subs[0] if len(set(subs)) == 1 else subs
         ln = lens[0] if len(set(lens)) == 1 else lens
         return f"Arm(segments={self.segments}, subsegments={s}, link_length={ln})"
-
-
-def _real(name: str, value) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InvalidParameterError(f"{name} must be a number, got {value!r}")

@@ -88,10 +88,30 @@ def exit_code(exc: BaseException) -> int:
     return EXIT_INTERNAL
 
 
+def name_the_flag(msg: str, parser: argparse.ArgumentParser, argv: Sequence[str]) -> str:
+    """``msg`` with a leading keyword (``gain must be ...``) replaced by the
+    flag the user typed for it (``--gain must be ...``), so that a message
+    from the API names what was typed on the command line."""
+    command = next((a for a in argv if not a.startswith("-")), None)
+    sub = next(
+        (a.choices.get(command) for a in parser._actions if isinstance(a.choices, dict)),
+        None,
+    )
+    if sub is None:
+        return msg
+    for action in sub._actions:
+        for flag in action.option_strings:
+            typed = any(a == flag or a.startswith(flag + "=") for a in argv)
+            if typed and (msg.startswith(action.dest + " ") or msg.startswith(action.dest + "[")):
+                return flag + msg[len(action.dest) :]
+    return msg
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Entry point of the ``hyperarm`` command."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
+    parser = None
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -114,6 +134,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             traceback.print_exc()
         code = exit_code(exc)
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if isinstance(exc, HyperarmError) and not isinstance(exc, PlanningError) and parser:
+            msg = name_the_flag(msg, parser, argv)
         if code == EXIT_INTERNAL and not isinstance(exc, InternalError):
             msg = f"internal error ({type(exc).__name__}: {msg}); please report this as a bug"
         elif isinstance(exc, OSError) and not isinstance(exc, HyperarmError):

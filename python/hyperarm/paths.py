@@ -32,21 +32,15 @@ __all__ = [
     "PAPER_DIRECTION",
 ]
 
-#: The arc of eq. 27: centre O_c, normal n_c, radius vector R_0 (m), eta 0..100 deg, 101 nodes.
-PAPER_ARC = {
-    "centre": (0.35, -0.05, 1.45),
-    "normal": (0.0, 0.0, 1.0),
-    "radius": (0.0, 0.3, 0.0),
-    "eta_start": 0.0,
-    "eta_end": math.radians(100.0),
-    "nodes": 101,
-}
+#: The arc of eq. 27: centre O_c, normal n_c, radius vector R_0 (m), eta 0..100 deg,
+#: 101 nodes, as the Rust core defines it.
+PAPER_ARC: dict = dict(_core.PAPER_ARC)
 
 #: The target direction used for the paper scenario. The paper does not say
 #: which a_t it tracked; hyperarm uses a fixed a_t = +x (the arc lies in a
 #: horizontal plane to the side of the arm, and +x points away from the base
 #: through the arc). Every direction tried is reachable there within +-15 deg.
-PAPER_DIRECTION = (1.0, 0.0, 0.0)
+PAPER_DIRECTION: tuple = tuple(_core.PAPER_DIRECTION)
 
 Direction = Union[str, Sequence[float], np.ndarray]
 

@@ -40,23 +40,13 @@ __all__ = [
 ]
 
 #: The secondary objectives and what their weight means (docs/redundancy.md).
-OBJECTIVES = ("joint_limits", "posture", "manipulability", "motion")
+OBJECTIVES: tuple[str, ...] = tuple(_core.OBJECTIVES)
 
 #: The keys of each obstacle shape.
-SHAPES: dict[str, tuple[str, ...]] = {
-    "sphere": ("center", "radius"),
-    "capsule": ("a", "b", "radius"),
-    "box": ("min", "max"),
-}
+SHAPES: dict[str, tuple[str, ...]] = {k: tuple(v) for k, v in _core.OBSTACLE_SHAPES.items()}
 
-#: Defaults of ``[avoidance]`` (m, 1/s), those of the core.
-AVOIDANCE_DEFAULTS: dict[str, float] = {
-    "link_radius": 0.0,
-    "clearance": 0.0,
-    "margin": 0.001,
-    "activation": 0.05,
-    "gain": 20.0,
-}
+#: Defaults of ``[avoidance]`` (m, 1/s), as the Rust core defines them.
+AVOIDANCE_DEFAULTS: dict[str, float] = dict(_core.AVOIDANCE_DEFAULTS)
 
 
 def link_clearances(arm, theta, obstacles, link_radius: float = 0.0):

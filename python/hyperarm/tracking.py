@@ -8,7 +8,6 @@ paper's simulation (section V) without files or plots.
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Any, Optional
@@ -33,27 +32,9 @@ __all__ = [
     "CLEARANCE_COLUMNS",
 ]
 
-#: Defaults of :func:`track` (the paper scenario; see docs/tracking.md).
-DEFAULTS: dict[str, Any] = {
-    "coordinates": "joint",
-    "task": "pointing",
-    "solver": "dls",
-    "damping": 1e-4,
-    "limits": "exact",
-    "gain": 100.0,
-    "dt": 1e-3,
-    "node_time": 0.1,
-    "stop_at_tolerance": False,
-    "tol_pos": 1e-6,
-    "tol_dir": math.radians(1e-4),
-    "release_saturated": True,
-    "approach_gain": 5.0,
-    "approach_dt": 0.01,
-    "approach_max_iterations": 20000,
-    "approach_damping": 0.01,
-    "approach_restarts": 4,
-    "time_limit": None,
-}
+#: Defaults of :func:`track`: the paper scenario (docs/tracking.md), as the
+#: Rust core defines them (``TrackOptions::default()``).
+DEFAULTS: dict[str, Any] = dict(_core.TRACK_DEFAULTS)
 
 
 @dataclass(frozen=True)
@@ -291,54 +272,18 @@ def _result_from_core(
 ) -> TrackResult:
     """The :class:`TrackResult` of the dict ``_core.track`` returns (``record``: the
     options as run; ``run_time`` in s)."""
-    failures = [
-        Failure(
-            int(f[0]),
-            float(f[1]),
-            float(f[2]),
-            str(f[3]),
-            None if f[4] is None else int(f[4]),
-            None if f[5] is None else int(f[5]),
-            None if f[6] is None else float(f[6]),
-        )
-        for f in r["failures"]
-    ]
+    fields = {k: v for k, v in r.items() if k != "failures"}
     return TrackResult(
         arm=arm,
         path=path,
         options=record,
-        theta=r["theta"],
-        q=r["q"],
-        position=r["position"],
-        direction=r["direction"],
-        pos_err=r["pos_err"],
-        dir_err=r["dir_err"],
-        iterations=np.asarray(r["iterations"], dtype=np.int64),
-        reached=np.asarray(r["reached"], dtype=bool),
-        within_limits=np.asarray(r["within_limits"], dtype=bool),
-        approach_iterations=r["approach_iterations"],
-        approach_restarts=r["approach_restarts"],
-        approach_converged=r["approach_converged"],
-        limit_violations=r["limit_violations"],
-        all_within_limits=r["all_within_limits"],
-        failures=failures,
-        ok=r["ok"],
-        node_time=r["node_time"],
-        total_iterations=r["total_iterations"],
-        steps_per_node=r["steps_per_node"],
+        **fields,
+        failures=[Failure(**f) for f in r["failures"]],
         run_time=run_time,
         extra={"obstacles": jsonable(obstacles)} if obstacles else {},
-        objectives={k: np.asarray(v) for k, v in r["objectives"].items()},
         objective_weights=dict(objectives or {}),
         obstacles=obstacles,
         avoidance={**AVOIDANCE_DEFAULTS, **(avoidance or {})} if obstacles else {},
-        min_clearance=r["min_clearance"],
-        clearance_link=None
-        if r["clearance_link"] is None
-        else np.asarray(r["clearance_link"], dtype=np.int64),
-        clearance_obstacle=None
-        if r["clearance_obstacle"] is None
-        else np.asarray(r["clearance_obstacle"], dtype=np.int64),
     )
 
 

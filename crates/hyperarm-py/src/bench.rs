@@ -4,7 +4,7 @@
 //! loop. The inputs are fixed: the paper's 5 x 6 arm at one configuration
 //! inside the eq. 29 cone of every segment.
 
-use crate::convert::{self, guard};
+use crate::errors::{guard, invalid};
 use hyperarm::{paper_arc, track, Arm, TrackOptions, Tracker};
 use pyo3::prelude::*;
 use std::hint::black_box;
@@ -54,7 +54,7 @@ fn time(iterations: usize, repeats: usize, mut f: impl FnMut(usize)) -> Vec<f64>
 const BATCH: usize = 1024;
 
 /// `BATCH` configurations around `Q`, one after the other.
-fn batch() -> Vec<f64> {
+fn batch_configs() -> Vec<f64> {
     (0..BATCH * Q.len())
         .map(|k| Q[k % Q.len()] + 1e-4 * (k / Q.len()) as f64)
         .collect()
@@ -65,8 +65,72 @@ fn per_config(per_call: Vec<f64>) -> Vec<f64> {
     per_call.into_iter().map(|t| t / BATCH as f64).collect()
 }
 
+/// The timings of `name`: a batch kernel, the tracking loop, or a kernel
+/// of one configuration; `None` for an unknown name.
 fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
     let arm = Arm::paper();
+    match name {
+        "equivalent_fk_many" | "jacobian_many" | "joint_jacobian_many" => {
+            batch(&arm, name, iterations, repeats)
+        }
+        "tracking_step" | "paper_scenario" => tracking(&arm, name, iterations, repeats),
+        _ => single(&arm, name, iterations, repeats),
+    }
+}
+
+/// The batch kernels, per configuration.
+fn batch(arm: &Arm, name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
+    let qs = batch_configs();
+    let calls = iterations.div_ceil(BATCH);
+    let t = match name {
+        "equivalent_fk_many" => {
+            let mut out = vec![hyperarm::Frame::identity(); BATCH];
+            time(calls, repeats, |_| {
+                arm.fk_many_unchecked(black_box(&qs), black_box(&mut out));
+            })
+        }
+        "jacobian_many" => {
+            let mut out = vec![[0.0; 6]; qs.len()];
+            time(calls, repeats, |_| {
+                arm.jacobian_many_unchecked(black_box(&qs), black_box(&mut out));
+            })
+        }
+        _ => {
+            let thetas = qs
+                .chunks_exact(Q.len())
+                .map(|q| arm.joint_angles(q).ok())
+                .collect::<Option<Vec<_>>>()?
+                .concat();
+            let mut out = vec![[0.0; 6]; BATCH * arm.dof()];
+            time(calls, repeats, |_| {
+                arm.joint_jacobian_many_unchecked(black_box(&thetas), black_box(&mut out));
+            })
+        }
+    };
+    Some(per_config(t))
+}
+
+/// The tracking loop: one step (100 towards each node of the paper's arc
+/// in turn, after the approach to the first one) or the whole scenario.
+fn tracking(arm: &Arm, name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
+    let nodes = paper_arc();
+    if name == "paper_scenario" {
+        let options = TrackOptions::default();
+        return Some(time(iterations, repeats, |_| {
+            black_box(track(arm, &nodes, &options).ok());
+        }));
+    }
+    let mut tracker = Tracker::new(arm, TrackOptions::default()).ok()?;
+    let mut x = tracker.initial_state();
+    tracker.approach(&mut x, &nodes[0]).ok()?;
+    Some(time(iterations, repeats, |i| {
+        let node = &nodes[(i / 100) % nodes.len()];
+        black_box(tracker.step(black_box(&mut x), node).ok());
+    }))
+}
+
+/// The kernels of one configuration.
+fn single(arm: &Arm, name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
     let theta = arm.joint_angles(&Q).ok()?;
     let angles = arm.expand(&theta).ok()?;
     let mut cols = vec![[0.0; 6]; arm.dof()];
@@ -86,20 +150,6 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
         "equivalent_fk" => time(iterations, repeats, |_| {
             black_box(arm.fk_unchecked(black_box(&Q)));
         }),
-        "equivalent_fk_many" => {
-            let qs = batch();
-            let mut out = vec![hyperarm::Frame::identity(); BATCH];
-            per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
-                arm.fk_many_unchecked(black_box(&qs), black_box(&mut out));
-            }))
-        }
-        "jacobian_many" => {
-            let qs = batch();
-            let mut out = vec![[0.0; 6]; qs.len()];
-            per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
-                arm.jacobian_many_unchecked(black_box(&qs), black_box(&mut out));
-            }))
-        }
         "chain_fk_dh" => time(iterations, repeats, |_| {
             black_box(arm.fk_chain_dh(black_box(&angles)).ok());
         }),
@@ -115,42 +165,12 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
         "joint_jacobian" => time(iterations, repeats, |_| {
             arm.joint_jacobian_into(black_box(&theta), black_box(&mut cols));
         }),
-        "joint_jacobian_many" => {
-            let thetas = batch()
-                .chunks_exact(Q.len())
-                .map(|q| arm.joint_angles(q).ok())
-                .collect::<Option<Vec<_>>>()?
-                .concat();
-            let mut out = vec![[0.0; 6]; BATCH * arm.dof()];
-            per_config(time(iterations.div_ceil(BATCH), repeats, |_| {
-                arm.joint_jacobian_many_unchecked(black_box(&thetas), black_box(&mut out));
-            }))
-        }
         "joint_angles" => time(iterations, repeats, |_| {
             arm.joint_angles_into(black_box(&Q), black_box(&mut th));
         }),
         "equivalent" => time(iterations, repeats, |_| {
             arm.equivalent_into(black_box(&theta), black_box(&mut q));
         }),
-        "tracking_step" => {
-            // the paper's loop: 100 steps towards each node of the arc in
-            // turn, after the approach to the first one
-            let nodes = paper_arc();
-            let mut tracker = Tracker::new(&arm, TrackOptions::default()).ok()?;
-            let mut x = tracker.initial_state();
-            tracker.approach(&mut x, &nodes[0]).ok()?;
-            time(iterations, repeats, |i| {
-                let node = &nodes[(i / 100) % nodes.len()];
-                black_box(tracker.step(black_box(&mut x), node).ok());
-            })
-        }
-        "paper_scenario" => {
-            let nodes = paper_arc();
-            let options = TrackOptions::default();
-            time(iterations, repeats, |_| {
-                black_box(track(&arm, &nodes, &options).ok());
-            })
-        }
         _ => return None,
     };
     Some(t)
@@ -165,9 +185,8 @@ fn _bench(py: Python<'_>, name: &str, iterations: usize, repeats: usize) -> PyRe
     guard(py, || {
         let r = py.detach(|| run(name, iterations, repeats));
         r.ok_or_else(|| {
-            convert::raise(
+            invalid(
                 py,
-                "InvalidParameterError",
                 format!("_bench: unknown name {name:?}; expected one of {NAMES:?}"),
             )
         })
@@ -175,7 +194,7 @@ fn _bench(py: Python<'_>, name: &str, iterations: usize, repeats: usize) -> PyRe
 }
 
 /// Registers `_bench` and `_BENCH_NAMES`.
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_bench, m)?)?;
     m.add("_BENCH_NAMES", NAMES.to_vec())?;
     Ok(())

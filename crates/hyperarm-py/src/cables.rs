@@ -1,90 +1,14 @@
 //! Bindings of the cable model: drive-cable lengths, Jacobian, motor
 //! commands and joint angles from cable lengths, as methods of `Arm`.
 
-use crate::convert::{self, guard, output, IntoPyResult};
-use crate::{map_configs, pairs, per_segment, read_single, Configs, PyArm};
-use hyperarm::cables::{CableModel, CableRouting, CableSolveOptions};
-use hyperarm::Arm;
+use crate::args;
+use crate::arm::PyArm;
+use crate::batch::{map_configs, Configs};
+use crate::errors::{guard, IntoPyResult};
+use crate::numpy_io::{output, pairs, read_single};
+use hyperarm::cables::{CableModel, CableSolveOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-const ROUTING_KEYS: [&str; 6] = ["count", "hole_radius", "offset", "h1", "h2", "drum_radius"];
-
-/// Builds the cable model from the `cables=` argument of `Arm(...)`: None
-/// for the defaults, or a dict with any of `count` (k), `hole_radius`,
-/// `offset` (rad), `h1`, `h2`, `drum_radius` (m), each a number or one per segment.
-pub fn routing_from_py(
-    py: Python<'_>,
-    arm: &Arm,
-    obj: Option<&Bound<'_, PyAny>>,
-) -> PyResult<CableModel> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else {
-        return CableModel::default_for(arm).py_err(py);
-    };
-    let dict = obj.cast::<PyDict>().map_err(|_| {
-        convert::raise(
-            py,
-            "InvalidParameterError",
-            format!("cables must be a dict with keys {ROUTING_KEYS:?}, got {obj}"),
-        )
-    })?;
-    for key in dict.keys() {
-        let k: String = key.extract()?;
-        if !ROUTING_KEYS.contains(&k.as_str()) {
-            return Err(convert::raise(
-                py,
-                "InvalidParameterError",
-                format!("cables.{k} is not a cable routing key; expected one of {ROUTING_KEYS:?}"),
-            ));
-        }
-    }
-    let n = arm.segment_count();
-    let mut routing = match dict.get_item("count")? {
-        None => CableRouting::default_for(arm),
-        Some(c) => {
-            let k: i64 = c.extract().map_err(|_| {
-                convert::raise(
-                    py,
-                    "InvalidParameterError",
-                    format!("cables.count must be an integer >= 3, got {c}"),
-                )
-            })?;
-            if k < 3 {
-                return Err(convert::raise(
-                    py,
-                    "InvalidParameterError",
-                    format!("cables.count must be >= 3, got {k}"),
-                ));
-            }
-            if k as u64 > hyperarm::cables::MAX_CABLES as u64 {
-                return Err(convert::raise(
-                    py,
-                    "InvalidParameterError",
-                    format!(
-                        "cables.count must be <= {}, got {k}",
-                        hyperarm::cables::MAX_CABLES
-                    ),
-                ));
-            }
-            CableRouting::with_cables(arm, k as usize)
-        }
-    };
-    for key in &ROUTING_KEYS[1..] {
-        if let Some(v) = dict.get_item(key)? {
-            let values: Vec<f64> = per_segment(py, &v, n, &format!("cables.{key}"))?;
-            for (seg, x) in routing.segments.iter_mut().zip(values) {
-                match *key {
-                    "hole_radius" => seg.hole_radius = x,
-                    "offset" => seg.offset = x,
-                    "h1" => seg.h1 = x,
-                    "h2" => seg.h2 = x,
-                    _ => seg.drum_radius = x,
-                }
-            }
-        }
-    }
-    CableModel::new(arm, routing).py_err(py)
-}
 
 #[pymethods]
 impl PyArm {
@@ -125,10 +49,10 @@ impl PyArm {
         guard(py, || {
             let (n, k) = (self.n(), self.cables.cables_per_segment());
             let r = self.cables.routing();
-            let data = (0..n)
+            let data: Vec<f64> = (0..n)
                 .flat_map(|i| (0..k).map(move |m| r.hole_angle(i, m)))
                 .collect();
-            output(py, data, vec![n, k])
+            output(py, &data, &[n, k])
         })
     }
 
@@ -137,8 +61,8 @@ impl PyArm {
         guard(py, || {
             output(
                 py,
-                self.cables.rest_lengths().to_vec(),
-                vec![self.n(), self.cables.cables_per_segment()],
+                self.cables.rest_lengths(),
+                &[self.n(), self.cables.cables_per_segment()],
             )
         })
     }
@@ -177,7 +101,7 @@ impl PyArm {
         guard(py, || {
             let t = self.read_theta(py, theta)?;
             let j = self.cables.cable_jacobian(&t).py_err(py)?;
-            output(py, j, vec![self.cables.cable_count(), self.arm.dof()])
+            output(py, &j, &[self.cables.cable_count(), self.arm.dof()])
         })
     }
 
@@ -220,15 +144,23 @@ impl PyArm {
     /// in the least-squares sense; with `return_residual=True` also the
     /// largest cable-length residual (m). Raises `InvalidParameterError` when
     /// no configuration fits within `tolerance` (m).
-    #[pyo3(signature = (lengths, tolerance=1e-9, return_residual=false))]
+    #[pyo3(signature = (lengths, tolerance=None, return_residual=None))]
     fn joint_angles_from_cables<'py>(
         &self,
         py: Python<'py>,
         lengths: &Bound<'py, PyAny>,
-        tolerance: f64,
-        return_residual: bool,
+        tolerance: Option<&Bound<'py, PyAny>>,
+        return_residual: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
+            let tolerance = match tolerance.filter(|o| !o.is_none()) {
+                Some(t) => args::number(py, "tolerance", t)?,
+                None => hyperarm::cables::DEFAULT_CABLE_TOLERANCE,
+            };
+            let return_residual = match return_residual.filter(|o| !o.is_none()) {
+                Some(r) => args::flag(py, "return_residual", r)?,
+                None => false,
+            };
             let (n, k) = (self.n(), self.cables.cables_per_segment());
             let l = read_single(py, lengths, "lengths", &[n, k], "cable lengths, m")?;
             let options = CableSolveOptions {
@@ -239,7 +171,7 @@ impl PyArm {
             let fit = py
                 .detach(|| model.joint_angles_from_cables_with(&l, &options))
                 .py_err(py)?;
-            let theta = output(py, fit.theta.as_flattened().to_vec(), vec![n, 2])?;
+            let theta = output(py, fit.theta.as_flattened(), &[n, 2])?;
             if return_residual {
                 Ok((theta, fit.residual).into_pyobject(py)?.into_any())
             } else {
@@ -266,7 +198,7 @@ impl PyArm {
                 None => Vec::new(),
             };
             let v = f(&self.cables, &t, &td).py_err(py)?;
-            output(py, v, vec![self.n(), self.cables.cables_per_segment()])
+            output(py, &v, &[self.n(), self.cables.cables_per_segment()])
         })
     }
 }

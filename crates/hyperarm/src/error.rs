@@ -52,6 +52,15 @@ pub enum Error {
         /// Upper bound (rad).
         upper: f64,
     },
+    /// A long call was stopped from outside (an interrupt) before its work
+    /// was done.
+    #[error("interrupted after {nodes_done} of {nodes} nodes")]
+    Interrupted {
+        /// Nodes completed before the stop.
+        nodes_done: usize,
+        /// Nodes asked for.
+        nodes: usize,
+    },
     /// A wall-clock budget ran out before the work was done.
     #[error("{field} exceeded: {elapsed:.3e} s elapsed > {field} = {limit} s, after {nodes_done} of {nodes} nodes")]
     TimeLimit {
@@ -70,7 +79,7 @@ pub enum Error {
 
 /// A float as text, in exponent form when very large or very small (`1.8e308`
 /// rather than 309 digits).
-pub(crate) fn short(v: f64) -> String {
+pub fn short(v: f64) -> String {
     let a = v.abs();
     if v.is_finite() && a != 0.0 && !(1e-6..1e16).contains(&a) {
         format!("{v:e}")
@@ -111,13 +120,18 @@ impl Error {
     /// The same error about another input: a field named `from`, or
     /// starting with it (`theta[2][1]`), is renamed `to` (`start[2][1]`).
     pub fn renamed(self, from: &str, to: &str) -> Error {
-        let rename = |field: String| match field.strip_prefix(from) {
+        self.map_field(|field| match field.strip_prefix(from) {
             Some(rest) => format!("{to}{rest}"),
             None => field,
-        };
+        })
+    }
+
+    /// The same error with its field name mapped by `f` (the names a caller
+    /// shows its users).
+    pub fn map_field(self, f: impl FnOnce(String) -> String) -> Error {
         match self {
             Error::InvalidParameter { field, value, rule } => Error::InvalidParameter {
-                field: rename(field),
+                field: f(field),
                 value,
                 rule,
             },
@@ -126,7 +140,7 @@ impl Error {
                 index,
                 value,
             } => Error::NonFinite {
-                field: rename(field),
+                field: f(field),
                 index,
                 value,
             },
@@ -135,7 +149,7 @@ impl Error {
                 expected,
                 actual,
             } => Error::ShapeMismatch {
-                field: rename(field),
+                field: f(field),
                 expected,
                 actual,
             },
@@ -145,10 +159,23 @@ impl Error {
                 lower,
                 upper,
             } => Error::JointLimit {
-                field: rename(field),
+                field: f(field),
                 value,
                 lower,
                 upper,
+            },
+            Error::TimeLimit {
+                field,
+                limit,
+                elapsed,
+                nodes_done,
+                nodes,
+            } => Error::TimeLimit {
+                field: f(field),
+                limit,
+                elapsed,
+                nodes_done,
+                nodes,
             },
             other => other,
         }

@@ -38,9 +38,8 @@ def apply_arm_options(args: argparse.Namespace, table: dict) -> None:
 
 def arm_from_args(args: argparse.Namespace, base: dict | None = None) -> Arm:
     """The arm the options describe, over the settings in ``base`` (if any)."""
-    kw = {"segments": 5, "subsegments": 6, "link_length": 0.1, "joint_limit_deg": 15.0}
-    kw.update(base or {})
-    for key in kw:
+    kw = dict(base or {})
+    for key in ARM_KEYS:
         v = getattr(args, key, None)
         if v is not None:
             kw[key] = v

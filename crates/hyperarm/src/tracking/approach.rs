@@ -20,10 +20,17 @@ impl Tracker {
     ///
     /// # Errors
     /// [`crate::Error::ShapeMismatch`] or [`crate::Error::NonFinite`] for a
-    /// bad state.
+    /// bad state; [`crate::Error::Interrupted`] when the tracker's
+    /// [`Tracker::stop_flag`] was raised meanwhile.
     pub fn approach(&mut self, x: &mut [f64], target: &Node) -> Result<(usize, bool)> {
         self.check_state(x)?;
-        Ok(self.approach_within(x, target, &mut Budget::new(None)))
+        let stop = self.stop.flag();
+        let mut budget = Budget::new(None, &stop);
+        let r = self.approach_within(x, target, &mut budget);
+        match budget.expired {
+            Some(_) => Err(budget.error(0, 1)),
+            None => Ok(r),
+        }
     }
 
     /// [`Tracker::approach`], then, while it fails and `target` is within
@@ -33,11 +40,16 @@ impl Tracker {
     /// first converged state, else the one closest to the target.
     ///
     /// # Errors
-    /// [`crate::Error::ShapeMismatch`] or [`crate::Error::NonFinite`] for a
-    /// bad state.
+    /// As [`Tracker::approach`].
     pub fn approach_with_restarts(&mut self, x: &mut [f64], target: &Node) -> Result<Approach> {
         self.check_state(x)?;
-        Ok(self.restarts_within(x, target, &mut Budget::new(None)))
+        let stop = self.stop.flag();
+        let mut budget = Budget::new(None, &stop);
+        let r = self.restarts_within(x, target, &mut budget);
+        match budget.expired {
+            Some(_) => Err(budget.error(0, 1)),
+            None => Ok(r),
+        }
     }
 
     /// The approach loop; stops early (not converged) once `budget` is out.

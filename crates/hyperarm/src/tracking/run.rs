@@ -22,10 +22,12 @@ impl Tracker {
     ///
     /// # Errors
     /// The errors of [`checked_nodes`]; [`crate::Error::TimeLimit`] for a
-    /// run over its budget.
+    /// run over its budget; [`crate::Error::Interrupted`] when the
+    /// tracker's [`Tracker::stop_flag`] was raised meanwhile.
     pub fn track(&mut self, nodes: &[Node]) -> Result<TrackResult> {
-        let mut budget = Budget::new(self.options.time_limit);
         let nodes = checked_nodes(nodes)?;
+        let stop = self.stop.flag();
+        let mut budget = Budget::new(self.options.time_limit, &stop);
         let r = self.run(&nodes, &mut budget);
         // the objectives are on after a run, whatever stopped it
         self.set_objectives_active(true);

@@ -14,6 +14,8 @@ use crate::math::simd::fused_fn;
 use crate::paths::Node;
 use crate::redundancy::Redundancy;
 use nalgebra::Vector3;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// The resolved-rate loop with its buffers, for one arm and one set of
 /// options. It owns a copy of its arm.
@@ -38,6 +40,26 @@ pub struct Tracker {
     prioritised: Option<Box<Prioritised>>,
     /// Factor of the objectives' null-space rates (1 on, 0 off).
     objectives_scale: f64,
+    /// Raised from another thread to stop a long call.
+    pub(crate) stop: StopFlag,
+}
+
+/// The flag that stops a tracker's long calls; a clone of the tracker gets
+/// a flag of its own.
+#[derive(Debug, Default)]
+pub(crate) struct StopFlag(Arc<AtomicBool>);
+
+impl Clone for StopFlag {
+    fn clone(&self) -> Self {
+        StopFlag::default()
+    }
+}
+
+impl StopFlag {
+    /// The shared flag.
+    pub(crate) fn flag(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.0)
+    }
 }
 
 impl Tracker {
@@ -59,6 +81,7 @@ impl Tracker {
             dir_deviation: Vector3::zeros(),
             prioritised: None,
             objectives_scale: 1.0,
+            stop: StopFlag::default(),
             arm: arm.clone(),
             options,
         })
@@ -129,6 +152,14 @@ impl Tracker {
             Some(p) => std::mem::take(&mut p.hold),
             None => HoldBack::default(),
         }
+    }
+
+    /// The flag that stops [`Tracker::track`] and the approaches of this
+    /// tracker from another thread (an interrupt): raise it and the running
+    /// call returns [`Error::Interrupted`] within [`super::TIME_CHECK_STEPS`]
+    /// steps, lowering the flag.
+    pub fn stop_flag(&self) -> Arc<AtomicBool> {
+        self.stop.flag()
     }
 
     /// The options.

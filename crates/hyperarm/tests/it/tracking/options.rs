@@ -305,6 +305,57 @@ fn a_time_limit_stops_the_run_with_a_typed_error() {
     }
 }
 
+/// A stop flag raised from another thread stops a long run within a few
+/// steps with a typed error, lowers the flag, and leaves the tracker usable.
+#[test]
+fn a_raised_stop_flag_interrupts_a_run_and_an_approach() {
+    use std::sync::atomic::Ordering;
+    let arm = Arm::paper();
+    // a run far longer than the test: 1000 nodes of 100,000 steps each
+    let nodes: Vec<_> = paper_arc().into_iter().cycle().take(1000).collect();
+    let slow = TrackOptions {
+        node_time: 100.0,
+        ..Default::default()
+    };
+    let mut tr = Tracker::new(&arm, slow).unwrap();
+    let flag = tr.stop_flag();
+    let raiser = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        flag.store(true, Ordering::Relaxed);
+    });
+    let r = tr.track(&nodes);
+    raiser.join().unwrap();
+    match r {
+        Err(Error::Interrupted { nodes_done, nodes }) => {
+            assert_eq!(nodes, 1000);
+            assert!(nodes_done < 1000);
+        }
+        other => panic!("expected Error::Interrupted, got {other:?}"),
+    }
+    assert_eq!(
+        err_text(Err::<(), _>(Error::Interrupted {
+            nodes_done: 3,
+            nodes: 10
+        })),
+        "interrupted after 3 of 10 nodes"
+    );
+    // the flag was lowered: the next call runs
+    assert!(!tr.stop_flag().load(Ordering::Relaxed));
+    let mut x = tr.initial_state();
+    assert!(tr.approach(&mut x, &nodes[0]).unwrap().1);
+    // raised before an approach: it stops at once
+    tr.stop_flag().store(true, Ordering::Relaxed);
+    let mut x = tr.initial_state();
+    assert!(matches!(
+        tr.approach(&mut x, &nodes[0]),
+        Err(Error::Interrupted { .. })
+    ));
+    // a clone has a flag of its own
+    let copy = tr.clone();
+    copy.stop_flag().store(true, Ordering::Relaxed);
+    assert!(!tr.stop_flag().load(Ordering::Relaxed));
+}
+
 #[test]
 fn steps_per_node_rounds_the_paper_budget() {
     let d = TrackOptions::default();
