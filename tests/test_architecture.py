@@ -185,9 +185,10 @@ def test_no_file_or_function_is_too_long():
 
 
 def _text_files():
-    for top in ("python", "tests", "docs"):
+    for top in ("python", "tests", "docs", "crates", "scripts", "fuzz", "examples"):
         for p in sorted((ROOT / top).rglob("*")):
-            if p.is_file() and "__pycache__" not in p.parts:
+            skip = {"__pycache__", "target", "corpus", "artifacts"}
+            if p.is_file() and not skip & set(p.parts):
                 yield p
     yield ROOT / "README.md"
 

@@ -64,12 +64,12 @@ pub enum DirectionRule {
 ///
 /// The paper leaves `a_t` open. +x is chosen because:
 /// - it is the direction of the only measurement of the paper's own loop
-///   (NOTES.md section 5: the paper's (beta, alpha) loop with eq. 29 reproduces
-///   the paper's error figures with `a_t = +x`), so the project's result and
+///   (docs/tracking.md, "The paper scenario: figures": the paper's
+///   (beta, alpha) loop with eq. 29 reproduces the paper's error figures
+///   with `a_t = +x`), so the project's result and
 ///   the eq. 29 report can be compared with it;
 /// - every node of the arc is reachable with it within the exact limits of
-///   eq. 28 (NOTES.md section 7 for the first node; the paper-claim test of
-///   this crate for all 101);
+///   eq. 28 (the paper-claim test of this crate checks all 101);
 /// - a fixed direction is the plainest reading of "the Z-axis direction
 ///   deviation ... and the desired point" (section IV.A): the tool keeps its
 ///   heading while its tip follows the arc, as for an inspection or a

@@ -1,4 +1,4 @@
-//! The cable model (issue 6) against closed forms, an independent world-frame
+//! The cable model against closed forms, an independent world-frame
 //! computation, finite differences, symmetry and its own inverse.
 #![allow(clippy::unwrap_used)]
 

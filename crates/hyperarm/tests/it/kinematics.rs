@@ -199,7 +199,7 @@ fn mapped_real_arm_equals_equivalent_arm_everywhere() {
     assert!(worst_z < 1e-10, "worst direction {worst_z:e} rad");
 }
 
-/// NOTES section 4, measured: eq. 24 applied with the raw beta_i misses by metres.
+/// docs/kinematics.md (the mapping), measured: eq. 24 applied with the raw beta_i misses by metres.
 #[test]
 fn naive_mapping_is_wrong_from_segment_two_on() {
     let arm = Arm::paper();

@@ -1,4 +1,4 @@
-//! Obstacles (issue 8): the distance functions against brute-force sampling,
+//! Obstacles: the distance functions against brute-force sampling,
 //! their gradients against central differences, the links against the full
 //! chain, the manipulability gradient, and the checks of bad inputs.
 #![allow(clippy::unwrap_used, missing_docs)]

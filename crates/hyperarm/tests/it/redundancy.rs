@@ -1,4 +1,4 @@
-//! Tracking with secondary objectives and obstacles (issue 8): the task is
+//! Tracking with secondary objectives and obstacles: the task is
 //! still met at every node, each objective improves on the paper's loop, the
 //! joint limits stay hard, the clearance holds at every node (checked from the
 //! exported angles through the full chain with a distance computed here), the

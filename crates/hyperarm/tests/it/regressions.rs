@@ -1,5 +1,5 @@
-//! Regression tests for the bugs the property tests and the fuzzers found
-//! (issue 7), one test per bug, each with the input that exposed it.
+//! Regression tests for the bugs the property tests and the fuzzers found:
+//! one test per bug, each with the input that exposed it.
 #![allow(clippy::unwrap_used)]
 
 use crate::common::pose_diff;

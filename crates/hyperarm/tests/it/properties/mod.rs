@@ -1,4 +1,4 @@
-//! Property tests (issue 7): random arms (N, n_i, link lengths, limits, base),
+//! Property tests: random arms (N, n_i, link lengths, limits, base),
 //! random configurations, and arbitrary floats.
 //!
 //! - the mapping round trips `q -> theta -> q` and `theta -> q -> theta`;

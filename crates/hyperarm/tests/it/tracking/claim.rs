@@ -211,8 +211,8 @@ fn restarts_stay_within_limits_that_exclude_the_straight_arm() {
 
 #[test]
 fn equivalent_coordinates_reach_the_arc_from_the_straight_pose() {
-    // NOTES.md section 6 saw the (beta, alpha) loop stall from a near-straight
-    // start with clamping; with the exact limits enforced as constraints on
+    // The (beta, alpha) loop with clamping stalls from a near-straight start
+    // (the straight arm is singular in beta, docs/tracking.md); with the exact limits enforced as constraints on
     // theta(q) it reaches the arc (the beta columns revive once the arm bends).
     let arm = Arm::paper();
     let nodes = paper_arc();

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 #[test]
 fn eq29_box_lets_real_joints_leave_15_degrees_and_the_report_says_so() {
-    // NOTES.md section 5: the paper's (beta, alpha) loop with the eq. 29 box
+    // docs/tracking.md, "The paper scenario: figures": the paper's (beta, alpha) loop with the eq. 29 box
     // and a_t = +x tracks the arc closely with real joints beyond 15 deg.
     let arm = Arm::paper();
     let nodes = paper_arc();
