@@ -173,7 +173,7 @@ def test_planning_failure_exits_3(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["--dt", "0"], "dt must be > 0, got 0"),
+        (["--dt", "0"], "--dt must be finite and > 0 s, got 0"),
         (["--nodes", "0"], "path.nodes must be >= 2, got 0"),
         (["--path", "arc"], "path.centre is required"),
         (["--centre", "1,2"], "expected 3 comma-separated numbers"),
@@ -204,7 +204,7 @@ def test_usage_errors_exit_2(tmp_path, capsys, argv, fragment):
         ),
         ("[arm]\nsegmentz = 5\n", "arm.segmentz is not a known key"),
         ("[solver]\ndt = 'fast'\n", "solver.dt must be a number, got 'fast'"),
-        ("[solver]\ndt = -1.0\n", "solver.dt must be > 0, got -1.0"),
+        ("[solver]\ndt = -1.0\n", "solver.dt must be finite and > 0 s, got -1"),
         ("[arm\nsegments = 5\n", "malformed TOML"),
         ("[robot]\nx = 1\n", "robot is not a known table"),
         ("[path]\nkind = 'spiral'\n", "path.kind must be one of"),

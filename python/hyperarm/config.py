@@ -21,6 +21,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from . import _core
 from ._io import read_text
 from .errors import ConfigError, HyperarmError, InputFileNotFoundError
 
@@ -31,6 +32,39 @@ _VEC = "vector3"
 _LIST_OR_NUM = "number or list of numbers"
 
 #: Allowed keys per table, with their types.
+#: The Python kind of each kind of track option the core exports.
+_OPTION_KINDS = {
+    "number": _NUM,
+    "number or None": _NUM,
+    "integer": int,
+    "flag": bool,
+    "choice": str,
+    "theta": list,
+}
+
+
+def toml_key(option: str) -> str:
+    """The task-file key of a :func:`~hyperarm.track` option: ``solver.<option>``,
+    ``solver.method`` for ``solver``, ``solver.approach.<x>`` for ``approach_<x>``."""
+    if option == "solver":
+        return "solver.method"
+    if option.startswith("approach_"):
+        return "solver.approach." + option[len("approach_") :]
+    return "solver." + option
+
+
+def _solver_tables() -> tuple[dict, dict]:
+    """The [solver] and [solver.approach] schemas, from the core's option list."""
+    solver: dict[str, Any] = {"tol_dir_deg": _NUM, "approach": dict}
+    approach: dict[str, Any] = {}
+    for option, kind in _core.TRACK_OPTION_KINDS.items():
+        *table, key = toml_key(option).split(".")
+        (approach if len(table) == 2 else solver)[key] = _OPTION_KINDS[kind]
+    return solver, approach
+
+
+_SOLVER, _APPROACH = _solver_tables()
+
 SCHEMA: dict[str, dict[str, Any]] = {
     "arm": {
         "segments": int,
@@ -64,35 +98,8 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "nodes": int,
         "direction": '"tangent" or vector3',
     },
-    "solver": {
-        "coordinates": str,
-        "task": str,
-        "method": str,
-        "damping": _NUM,
-        "max_damping": _NUM,
-        "threshold": _NUM,
-        "limits": str,
-        "gain": _NUM,
-        "gain_position": _NUM,
-        "gain_direction": _NUM,
-        "dt": _NUM,
-        "node_time": _NUM,
-        "stop_at_tolerance": bool,
-        "tol_pos": _NUM,
-        "tol_dir": _NUM,
-        "tol_dir_deg": _NUM,
-        "release_saturated": bool,
-        "start": list,
-        "approach": dict,
-        "time_limit": _NUM,
-    },
-    "solver.approach": {
-        "gain": _NUM,
-        "dt": _NUM,
-        "max_iterations": int,
-        "damping": _NUM,
-        "restarts": int,
-    },
+    "solver": _SOLVER,
+    "solver.approach": _APPROACH,
     "output": {
         "dir": str,
         "plots": bool,
@@ -277,30 +284,14 @@ def _check_values(task: TaskFile) -> None:
     s = task.solver
     if "tol_dir" in s and "tol_dir_deg" in s:
         raise _err(src, "solver.tol_dir", "and solver.tol_dir_deg are both given; keep one")
-    for key, choices in (
-        ("coordinates", ("joint", "equivalent")),
-        ("task", ("pointing", "full")),
-        ("method", ("dls", "pinv", "adaptive")),
-        ("limits", ("exact", "eq29")),
-    ):
-        if key in s and s[key] not in choices:
-            raise _err(src, f"solver.{key}", f"must be one of {list(choices)}, got {s[key]!r}")
-    for key in (
-        "dt",
-        "node_time",
-        "tol_pos",
-        "tol_dir",
-        "tol_dir_deg",
-        "gain",
-        "gain_position",
-        "gain_direction",
-        "time_limit",
-    ):
-        if key in s and not s[key] > 0:
-            raise _err(src, f"solver.{key}", f"must be > 0, got {s[key]}")
-    for key in ("damping", "max_damping"):
-        if key in s and s[key] < 0:
-            raise _err(src, f"solver.{key}", f"must be >= 0, got {s[key]}")
+    if "tol_dir_deg" in s and not (math.isfinite(s["tol_dir_deg"]) and s["tol_dir_deg"] > 0):
+        raise _err(src, "solver.tol_dir_deg", f"must be finite and > 0 deg, got {s['tol_dir_deg']}")
+    approach = s.get("approach", {})
+    for option, choices in _core.TRACK_CHOICES.items():
+        table, key = (approach, option[9:]) if option.startswith("approach_") else (s, option)
+        key = "method" if option == "solver" else key
+        if key in table and table[key] not in choices:
+            raise _err(src, toml_key(option), f"must be one of {choices}, got {table[key]!r}")
     o = task.output
     if "profile" in o and o["profile"] not in ("linear", "trapezoidal", "quintic"):
         raise _err(
@@ -379,6 +370,20 @@ def build_path(task: TaskFile):
         raise
     except HyperarmError as e:
         raise ConfigError(f"{task.source}: path: {e}") from e
+
+
+def option_error(task: TaskFile, error: HyperarmError, typed: frozenset = frozenset()) -> Exception:
+    """``error`` (the core refusing a :func:`~hyperarm.track` option, named by
+    its keyword) as the task file's key: ``task.toml: solver.gain must ...``;
+    unchanged for an option in ``typed`` (given on the command line, where
+    the flag is named) or a task without a file."""
+    msg = str(error)
+    for option in sorted(_core.TRACK_OPTIONS, key=len, reverse=True):
+        if msg.startswith((option + " ", option + "[")):
+            if option in typed or task.source == "command line":
+                return error
+            return ConfigError(f"{task.source}: {toml_key(option)}{msg[len(option) :]}")
+    return error
 
 
 def solver_options(task: TaskFile) -> dict[str, Any]:

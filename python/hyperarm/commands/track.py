@@ -14,6 +14,7 @@ import sys
 
 import numpy as np
 
+from .. import _core
 from ..errors import (
     ConfigError,
     HyperarmError,
@@ -81,9 +82,9 @@ def register(sub) -> None:
         help="target direction a_t: the path tangent or a fixed vector",
     )
     s = p.add_argument_group("solver (default: the paper scenario, see docs/tracking.md)")
-    s.add_argument("--coordinates", choices=["joint", "equivalent"])
-    s.add_argument("--task", choices=["pointing", "full"], dest="task_rows")
-    s.add_argument("--solver", choices=["dls", "pinv", "adaptive"])
+    s.add_argument("--coordinates", choices=_core.TRACK_CHOICES["coordinates"])
+    s.add_argument("--task", choices=_core.TRACK_CHOICES["task"], dest="task_rows")
+    s.add_argument("--solver", choices=_core.TRACK_CHOICES["solver"])
     s.add_argument("--damping", type=float, help="DLS damping lambda")
     s.add_argument("--gain", type=float, help="K_p (1/s)")
     s.add_argument("--dt", type=float, help="Euler step (s)")
@@ -98,7 +99,7 @@ def register(sub) -> None:
     s.add_argument("--tol-dir-deg", type=float, help="direction tolerance (deg)")
     s.add_argument(
         "--limits",
-        choices=["exact", "eq29"],
+        choices=_core.TRACK_CHOICES["limits"],
         help="exact per-axis limits (eq. 28) or the paper's (beta, alpha) box (eq. 29)",
     )
     s.add_argument("--start-pose", metavar="T11,T12,...", help="start active angles (rad)")
@@ -130,10 +131,10 @@ def _task_from_args(args):
     task = config.load_task(args.config) if args.config else config.TaskFile(source="command line")
     apply_arm_options(args, task.arm)
     _apply_path_options(args, task.path)
-    _apply_solver_options(args, task.solver)
+    typed = _apply_solver_options(args, task.solver)
     _apply_output_options(args, task.output)
     config._check_values(task)
-    return task
+    return task, frozenset(typed)
 
 
 def _apply_path_options(args, pth: dict) -> None:
@@ -167,8 +168,10 @@ def _apply_path_options(args, pth: dict) -> None:
         pth["kind"] = "paper-arc"
 
 
-def _apply_solver_options(args, s: dict) -> None:
-    """The solver options over the task file's [solver] table."""
+def _apply_solver_options(args, s: dict) -> set:
+    """The solver options over the task file's [solver] table; the
+    :func:`~hyperarm.track` options the command line gave."""
+    typed = set()
     for cli, key in (
         ("coordinates", "coordinates"),
         ("task_rows", "task"),
@@ -186,6 +189,7 @@ def _apply_solver_options(args, s: dict) -> None:
         v = getattr(args, cli)
         if v is not None:
             s[key] = v
+            typed.add("solver" if key == "method" else key)
             if key == "tol_dir_deg":
                 s.pop("tol_dir", None)
     s.setdefault("time_limit", DEFAULT_TIME_LIMIT)
@@ -196,6 +200,8 @@ def _apply_solver_options(args, s: dict) -> None:
             raise ShapeError(
                 f"--start-pose: expected 2N comma-separated angles (rad), got {args.start_pose!r}"
             ) from e
+        typed.add("start")
+    return typed
 
 
 def _apply_output_options(args, out: dict) -> None:
@@ -230,9 +236,10 @@ def _table(result, every: int) -> str:
 def run(args: argparse.Namespace) -> int:
     from .. import config
 
-    task = _task_from_args(args)
+    task, typed = _task_from_args(args)
     arm = config.build_arm(task)
     path = config.build_path(task)
+    _check_options(task, arm, typed)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
     if not args.quiet:
@@ -258,6 +265,27 @@ def run(args: argparse.Namespace) -> int:
             else "tracking failed"
         )
     return 0
+
+
+def _check_options(task, arm, typed: frozenset) -> None:
+    """The core's checks of the [solver] options and the redundancy tables
+    against ``arm``, before anything runs; errors name the task-file key, or
+    the flag for what the command line gave."""
+    from .. import config
+    from ..tracking import Tracker
+
+    try:
+        Tracker(arm, **config.redundancy_options(task), **config.solver_options(task))
+    except HyperarmError as e:
+        err = config.option_error(task, e, typed)
+        if err is e and task.source != "command line" and not _named_option(e, typed):
+            raise ConfigError(f"{task.source}: {e}") from e
+        raise err from e
+
+
+def _named_option(error: HyperarmError, typed: frozenset) -> bool:
+    """Whether ``error`` names one of the options in ``typed``."""
+    return any(str(error).startswith((t + " ", t + "[")) for t in typed)
 
 
 def _track(task, arm, path):

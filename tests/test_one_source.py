@@ -1,0 +1,66 @@
+"""Every default and option list has one source, the core: the Python API,
+the task-file schema and the CLI read it, and these tests fail if a copy
+drifts."""
+
+import pytest
+
+import hyperarm as ha
+from hyperarm import _core, config, redundancy, tracking
+from hyperarm.cli import build_parser
+
+
+def _track_parser():
+    sub = next(a for a in build_parser()._actions if isinstance(a.choices, dict))
+    return sub.choices["track"]
+
+
+def test_python_defaults_are_the_cores():
+    assert tracking.DEFAULTS == _core.TRACK_DEFAULTS
+    assert set(tracking.DEFAULTS) <= set(_core.TRACK_OPTIONS)
+    assert redundancy.AVOIDANCE_DEFAULTS == _core.AVOIDANCE_DEFAULTS
+    assert ha.paths.PAPER_ARC == _core.PAPER_ARC
+
+
+def test_every_track_option_has_one_task_file_key():
+    keys = {f"solver.{k}" for k in config.SCHEMA["solver"]}
+    keys |= {f"solver.approach.{k}" for k in config.SCHEMA["solver.approach"]}
+    for option in _core.TRACK_OPTIONS:
+        assert config.toml_key(option) in keys, option
+    # the task file's own keys beyond the core's options
+    extra = keys - {config.toml_key(o) for o in _core.TRACK_OPTIONS}
+    assert extra == {"solver.tol_dir_deg", "solver.approach"}
+
+
+def test_the_cli_choices_are_the_cores():
+    by_dest = {a.dest: a for a in _track_parser()._actions}
+    for option, dest in (
+        ("coordinates", "coordinates"),
+        ("task", "task_rows"),
+        ("solver", "solver"),
+        ("limits", "limits"),
+    ):
+        assert list(by_dest[dest].choices) == list(_core.TRACK_CHOICES[option])
+
+
+@pytest.mark.parametrize(
+    "table, key, value, fragment",
+    [
+        ("solver", "gain_direction", 1e9, "solver.gain_direction must be finite, > 0 and < 2 / dt"),
+        ("solver", "tol_pos", -1.0, "solver.tol_pos must be finite and > 0 m, got -1"),
+        ("solver", "method", '"newton"', "solver.method must be one of ['dls', 'pinv'"),
+        ("solver.approach", "restarts", -1, "solver.approach.restarts must be >= 0, got -1"),
+    ],
+)
+def test_the_core_checks_task_file_values_and_names_the_key(
+    table, key, value, fragment, tmp_path, capsys
+):
+    from hyperarm.cli import main
+
+    f = tmp_path / "task.toml"
+    f.write_text(f"[{table}]\n{key} = {value}\n")
+    rc = main(["track", "--config", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2, err
+    assert err.startswith(f"hyperarm: error: {f}: "), err
+    assert fragment in err, err
+    assert not (tmp_path / "out").exists()
