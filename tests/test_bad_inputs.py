@@ -283,7 +283,7 @@ API_CASES = [
         "line-zero-direction",
         lambda t: ha.paths.line([0, 0, 1], [0, 0, 2], nodes=3, direction=(0, 0, 0)),
         ha.InvalidParameterError,
-        "must be a non-zero finite vector",
+        "must be a non-zero vector",
     ),
     (
         "line-nodes-1",
@@ -554,7 +554,12 @@ CLI_CASES = [
     ("task-table", ["track", "--config", "{t}/table.toml"], EXIT_USAGE, "is not a known table"),
     ("task-type", ["track", "--config", "{t}/type.toml"], EXIT_USAGE, "arm.segments must be"),
     ("task-toml", ["track", "--config", "{t}/broken.toml"], EXIT_USAGE, "malformed TOML"),
-    ("task-dt", ["track", "--config", "{t}/dt.toml"], EXIT_USAGE, "dt.toml: solver.dt must be finite and > 0 s"),
+    (
+        "task-dt",
+        ["track", "--config", "{t}/dt.toml"],
+        EXIT_USAGE,
+        "dt.toml: solver.dt must be finite and > 0 s",
+    ),
     ("task-obstacle", ["track", "--config", "{t}/obstacle.toml"], EXIT_USAGE, "must be one of"),
     ("task-objective", ["track", "--config", "{t}/objective.toml"], EXIT_USAGE, "happiness"),
     ("csv-nan", ["track", "--waypoints", "{t}/nan.csv"], EXIT_USAGE, "line 3: column y must be"),
@@ -564,7 +569,12 @@ CLI_CASES = [
     ("csv-missing", ["track", "--waypoints", "{t}/none.csv"], EXIT_IO, "waypoint file not found"),
     ("nodes-0", ["track", "--nodes", "0"], EXIT_USAGE, "path.nodes must be >= 2, got 0"),
     ("dt-0", ["track", "--dt", "0"], EXIT_USAGE, "--dt must be finite and > 0 s, got 0"),
-    ("gain-negative", ["track", "--gain", "-5"], EXIT_USAGE, "--gain must be finite and > 0 1/s, got -5"),
+    (
+        "gain-negative",
+        ["track", "--gain", "-5"],
+        EXIT_USAGE,
+        "--gain must be finite and > 0 1/s, got -5",
+    ),
     ("tol-0", ["track", "--tol-pos", "0"], EXIT_USAGE, "--tol-pos must be finite and > 0 m, got 0"),
     (
         "gain-bound",
@@ -583,9 +593,15 @@ CLI_CASES = [
         "task-approach-gain",
         ["track", "--config", "{t}/approach_gain.toml"],
         EXIT_USAGE,
-        "approach_gain.toml: solver.approach.gain must be finite, > 0 and < 2 / approach.dt = 200 1/s, got 500",
+        "approach_gain.toml: solver.approach.gain must be finite, > 0 and < 2 / approach.dt"
+        " = 200 1/s, got 500",
     ),
-    ("time-limit-0", ["track", "--time-limit", "0"], EXIT_USAGE, "--time-limit must be finite and > 0 s, got 0"),
+    (
+        "time-limit-0",
+        ["track", "--time-limit", "0"],
+        EXIT_USAGE,
+        "--time-limit must be finite and > 0 s, got 0",
+    ),
     ("time-limit-text", ["track", "--time-limit", "x"], EXIT_USAGE, "invalid float value: 'x'"),
     (
         "time-limit-inf",
@@ -611,7 +627,12 @@ CLI_CASES = [
         EXIT_PLANNING,
         "time_limit exceeded: ",
     ),
-    ("damping-negative", ["track", "--damping", "-1"], EXIT_USAGE, "--damping must be finite and >= 0, got -1"),
+    (
+        "damping-negative",
+        ["track", "--damping", "-1"],
+        EXIT_USAGE,
+        "--damping must be finite and >= 0, got -1",
+    ),
     ("rate-0", ["track", "--rate", "0"], EXIT_USAGE, "output.rate must be > 0 Hz"),
     (
         "node-time",
@@ -619,7 +640,7 @@ CLI_CASES = [
         EXIT_USAGE,
         "--node-time must be finite and >= dt",
     ),
-    ("direction-zero", ["track", "--direction", "0,0,0"], EXIT_USAGE, "non-zero finite vector"),
+    ("direction-zero", ["track", "--direction", "0,0,0"], EXIT_USAGE, "non-zero vector"),
     ("direction-text", ["track", "--direction", "1,x,0"], EXIT_USAGE, "expected x,y,z numbers"),
     ("start-shape", ["track", "--start-pose", "1,2,3"], EXIT_USAGE, "--start-pose: expected 2N"),
     (

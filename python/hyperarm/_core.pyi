@@ -9,6 +9,7 @@ from typing_extensions import disjoint_base
 __version__: str
 MAX_SEGMENTS: int
 MAX_SUBSEGMENTS: int
+CABLE_TOLERANCE: float
 
 _ArrayLike = npt.ArrayLike
 _F64 = npt.NDArray[np.float64]
@@ -74,6 +75,7 @@ class Arm:
         lengths: _ArrayLike,
         tolerance: Optional[float] = None,
         return_residual: Optional[bool] = None,
+        check_limits: Optional[bool] = None,
     ) -> Any: ...
 
 TRACK_OPTIONS: list[str]

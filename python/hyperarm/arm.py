@@ -54,6 +54,9 @@ class Arm(_core.Arm):
 
     __slots__ = ()
 
+    #: Default ``tolerance`` of :meth:`joint_angles_from_cables` (m).
+    CABLE_TOLERANCE = _core.CABLE_TOLERANCE
+
     def __new__(
         cls,
         segments=None,
@@ -70,14 +73,19 @@ class Arm(_core.Arm):
             cls, segments, subsegments, link_length, joint_limit_deg, joint_limits, base, cables
         )
 
-    def joint_angles_from_cables(self, lengths, tolerance=1e-9, return_residual=False):
+    def joint_angles_from_cables(
+        self, lengths, tolerance=None, return_residual=False, check_limits=True
+    ):
         """The active angles theta (N, 2) in rad whose cable lengths fit ``lengths``
         (m, (N, k), as :meth:`cable_lengths` returns) in the least-squares sense;
         with ``return_residual=True`` the pair ``(theta, residual)``, the largest
         cable-length residual in m. Raises ``InvalidParameterError`` when no
-        configuration fits within ``tolerance`` (m; raise it for measured, noisy
-        lengths)."""
-        return super().joint_angles_from_cables(lengths, tolerance, return_residual)
+        configuration fits within ``tolerance`` (m, default
+        :attr:`CABLE_TOLERANCE`; raise it for measured, noisy
+        lengths), and ``JointLimitError`` when the best fit lies beyond the
+        joint limits (lengths no pose of the arm produces; ``check_limits=False``
+        returns that fit anyway)."""
+        return super().joint_angles_from_cables(lengths, tolerance, return_residual, check_limits)
 
     @classmethod
     def paper(cls) -> Arm:

@@ -121,9 +121,10 @@ pub(crate) fn per_segment<T: Copy>(
     name: &str,
     one: impl Fn(Python<'_>, &str, &Bound<'_, PyAny>) -> PyResult<T>,
 ) -> PyResult<(Vec<T>, bool)> {
-    let is_scalar = !(obj.is_instance_of::<PyList>()
-        || obj.is_instance_of::<PyTuple>()
-        || obj.hasattr("__len__").unwrap_or(false));
+    let is_scalar = obj.is_instance_of::<pyo3::types::PyString>()
+        || !(obj.is_instance_of::<PyList>()
+            || obj.is_instance_of::<PyTuple>()
+            || obj.hasattr("__len__").unwrap_or(false));
     if is_scalar {
         return Ok((vec![one(py, name, obj)?; n], true));
     }

@@ -4,7 +4,7 @@
 use crate::args;
 use crate::arm::PyArm;
 use crate::batch::{map_configs, Configs};
-use crate::errors::{guard, IntoPyResult};
+use crate::errors::{guard, raise, Class, IntoPyResult};
 use crate::numpy_io::{output, pairs, read_single};
 use hyperarm::cables::{CableModel, CableSolveOptions};
 use pyo3::prelude::*;
@@ -143,14 +143,16 @@ impl PyArm {
     /// The active angles (N, 2) whose cable lengths fit `lengths` (m, (N, k))
     /// in the least-squares sense; with `return_residual=True` also the
     /// largest cable-length residual (m). Raises `InvalidParameterError` when
-    /// no configuration fits within `tolerance` (m).
-    #[pyo3(signature = (lengths, tolerance=None, return_residual=None))]
+    /// no configuration fits within `tolerance` (m), `JointLimitError` when
+    /// the fit lies beyond the joint limits (unless `check_limits=False`).
+    #[pyo3(signature = (lengths, tolerance=None, return_residual=None, check_limits=None))]
     fn joint_angles_from_cables<'py>(
         &self,
         py: Python<'py>,
         lengths: &Bound<'py, PyAny>,
         tolerance: Option<&Bound<'py, PyAny>>,
         return_residual: Option<&Bound<'py, PyAny>>,
+        check_limits: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let tolerance = match tolerance.filter(|o| !o.is_none()) {
@@ -171,6 +173,19 @@ impl PyArm {
             let fit = py
                 .detach(|| model.joint_angles_from_cables_with(&l, &options))
                 .py_err(py)?;
+            let check_limits = match check_limits.filter(|o| !o.is_none()) {
+                Some(c) => args::flag(py, "check_limits", c)?,
+                None => true,
+            };
+            if check_limits && !fit.within_limits {
+                if let Err(e) = self.arm.check_limits(&fit.theta) {
+                    return Err(raise(
+                        py,
+                        Class::JointLimit,
+                        format!("lengths: no pose within the joint limits fits them (best fit: {e}; check_limits=False returns it)"),
+                    ));
+                }
+            }
             let theta = output(py, fit.theta.as_flattened(), &[n, 2])?;
             if return_residual {
                 Ok((theta, fit.residual).into_pyobject(py)?.into_any())

@@ -45,9 +45,14 @@ pub(crate) fn routing_from_py(
             CableRouting::with_cables(arm, k as usize)
         }
     };
+    let mut once = Vec::new();
     for key in &ROUTING_KEYS[1..] {
         if let Some(v) = dict.get_item(key)? {
-            let (values, _) = args::per_segment(py, &v, n, &format!("cables.{key}"), args::number)?;
+            let (values, scalar) =
+                args::per_segment(py, &v, n, &format!("cables.{key}"), args::number)?;
+            if scalar {
+                once.push(*key);
+            }
             for (seg, x) in routing.segments.iter_mut().zip(values) {
                 match *key {
                     "hole_radius" => seg.hole_radius = x,
@@ -59,5 +64,31 @@ pub(crate) fn routing_from_py(
             }
         }
     }
-    CableModel::new(arm, routing).py_err(py)
+    CableModel::new(arm, routing)
+        .map_err(|e| e.map_field(|f| cables_field(f, &once)))
+        .py_err(py)
+}
+
+/// The `cables=` name of a core routing field: `routing.segments[i].key`
+/// as `cables.key` (given once) or `cables.key[i]`, `routing.cables` as
+/// `cables.count`.
+fn cables_field(field: String, once: &[&str]) -> String {
+    if field == "routing.cables" {
+        return "cables.count".into();
+    }
+    let parsed = field
+        .strip_prefix("routing.segments[")
+        .and_then(|rest| rest.split_once("]."));
+    let Some((i, rest)) = parsed else {
+        return field;
+    };
+    let key_len = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(rest.len());
+    let (key, tail) = rest.split_at(key_len);
+    if once.contains(&key) || tail.contains("routing.") {
+        format!("cables.{key}{tail}").replace("routing.segments[", "cables[")
+    } else {
+        format!("cables.{key}[{i}]{tail}")
+    }
 }

@@ -1,8 +1,6 @@
 //! The one error type of the core. Every variant names the field, the value and
 //! the rule or bound it broke, so a message can be shown to a user as it is.
 
-use std::fmt;
-
 /// Result alias of the core.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -41,7 +39,7 @@ pub enum Error {
         actual: String,
     },
     /// A joint angle lies outside its limit.
-    #[error("{field} = {value} rad is outside the joint limit [{lower}, {upper}] rad")]
+    #[error("{field} = {} rad is outside the joint limit [{}, {}] rad", short(*.value), short(*.lower), short(*.upper))]
     JointLimit {
         /// Name of the joint angle, e.g. `theta[2][1]`.
         field: String,
@@ -88,16 +86,42 @@ pub fn short(v: f64) -> String {
     }
 }
 
+/// A value as an error message shows it: a float in [`short`] form, anything
+/// else as it displays.
+pub trait Shown {
+    /// The text of the value.
+    fn shown(&self) -> String;
+}
+
+impl Shown for f64 {
+    fn shown(&self) -> String {
+        short(*self)
+    }
+}
+
+impl Shown for &f64 {
+    fn shown(&self) -> String {
+        short(**self)
+    }
+}
+
+macro_rules! shown_as_displayed {
+    ($($t:ty),*) => {
+        $(impl Shown for $t {
+            fn shown(&self) -> String {
+                self.to_string()
+            }
+        })*
+    };
+}
+shown_as_displayed!(usize, u64, u32, i64, i32, bool, &str, String, &String);
+
 impl Error {
     /// Shorthand for [`Error::InvalidParameter`].
-    pub fn invalid(
-        field: impl Into<String>,
-        value: impl fmt::Display,
-        rule: impl Into<String>,
-    ) -> Self {
+    pub fn invalid(field: impl Into<String>, value: impl Shown, rule: impl Into<String>) -> Self {
         Error::InvalidParameter {
             field: field.into(),
-            value: value.to_string(),
+            value: value.shown(),
             rule: rule.into(),
         }
     }

@@ -11,7 +11,7 @@
 //! normal, per-node directions) are normalised; zero or non-finite vectors are
 //! rejected.
 
-use crate::error::{check_finite, Error, Result};
+use crate::error::{check_finite, short, Error, Result};
 use nalgebra::{Matrix3, Vector3};
 
 /// Largest number of nodes a path may have.
@@ -80,7 +80,7 @@ pub fn paper_direction_rule() -> DirectionRule {
 
 /// `[x, y, z]` with full precision, for messages.
 fn fmt_vec(v: &Vector3<f64>) -> String {
-    format!("[{}, {}, {}]", v[0], v[1], v[2])
+    format!("[{}, {}, {}]", short(v[0]), short(v[1]), short(v[2]))
 }
 
 fn check_point(field: &str, p: &Vector3<f64>) -> Result<()> {
@@ -94,18 +94,39 @@ fn check_point(field: &str, p: &Vector3<f64>) -> Result<()> {
     }
 }
 
-/// `v / |v|`, or an error naming `field` if `v` is zero or not finite.
+/// `|v|` for a finite `v`, without the underflow or overflow of the squares:
+/// the plain norm where it is exact, else scaled by the largest component
+/// (`[0, 0, 1e-300]` has length 1e-300, not 0).
+fn length(v: &Vector3<f64>) -> f64 {
+    let n = v.norm();
+    if n.is_finite() && n > 1e-150 {
+        return n;
+    }
+    let m = v.amax();
+    if m == 0.0 {
+        0.0
+    } else {
+        m * (v / m).norm()
+    }
+}
+
+/// `v / |v|`, or an error naming `field` if `v` is zero or not finite; any
+/// non-zero finite vector has a direction, however short or long.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a NaN or an infinity, [`Error::InvalidParameter`]
+/// for the zero vector.
 pub(crate) fn unit(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>> {
     check_point(field, v)?;
     let n = v.norm();
-    if n.is_nan() || n <= 0.0 || !n.is_finite() {
-        return Err(Error::invalid(
-            field,
-            fmt_vec(v),
-            "a non-zero finite vector",
-        ));
+    if n.is_finite() && n > 1e-150 {
+        return Ok(v / n);
     }
-    Ok(v / n)
+    if v.amax() == 0.0 {
+        return Err(Error::invalid(field, fmt_vec(v), "a non-zero vector"));
+    }
+    let w = v / v.amax();
+    Ok(w / w.norm())
 }
 
 /// Nodes given from outside (a path a caller built): 1..=[`MAX_NODES`] of
@@ -203,12 +224,12 @@ impl Arc {
         check_point("arc.centre", &self.centre)?;
         let n = unit("arc.normal", &self.normal)?;
         check_point("arc.radius", &self.radius)?;
-        let r = self.radius.norm();
-        if r.is_nan() || r <= 0.0 || !r.is_finite() {
+        let r = length(&self.radius);
+        if r == 0.0 {
             return Err(Error::invalid(
                 "arc.radius",
                 fmt_vec(&self.radius),
-                "a non-zero finite vector (m)",
+                "a non-zero vector (m)",
             ));
         }
         let off = n.dot(&self.radius).abs() / r;
@@ -307,12 +328,12 @@ impl Arc {
 /// fixed rule.
 fn check_rule(rule: &DirectionRule, nodes: usize) -> Result<Option<Vector3<f64>>> {
     match rule {
-        DirectionRule::Fixed(d) => Ok(Some(unit("direction rule Fixed", d)?)),
+        DirectionRule::Fixed(d) => Ok(Some(unit("direction", d)?)),
         DirectionRule::Tangent => Ok(None),
         DirectionRule::PerNode(ds) => {
             if ds.len() != nodes {
                 return Err(Error::shape(
-                    "direction rule PerNode",
+                    "directions",
                     format!("{nodes} directions (one per node)"),
                     format!("{}", ds.len()),
                 ));

@@ -35,8 +35,11 @@ impl Default for CableSolveOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CableFit {
     /// The N active pairs `[theta_i1, theta_i2]` (rad), wrapped into (-pi, pi].
-    /// Not checked against the joint limits (see [`crate::Arm::check_limits`]).
     pub theta: Vec<[f64; 2]>,
+    /// Whether `theta` lies within the joint limits of eq. 28: lengths no
+    /// pose of the arm produces can still be fitted, by angles beyond them
+    /// ([`crate::Arm::check_limits`] names the first such angle).
+    pub within_limits: bool,
     /// `max |l(theta) - l_measured|` over all cables (m).
     pub residual: f64,
     /// The same, per segment over its k cables (m).
@@ -62,7 +65,8 @@ impl CableModel {
     /// at the straight pose), then polished by Levenberg-Marquardt on all 2N
     /// angles and all N k lengths together (the least-squares fit when the
     /// lengths are noisy). The straight-pose start finds the solution near
-    /// the straight pose; the result is not checked against the joint limits.
+    /// the straight pose; [`CableFit::within_limits`] says whether the result
+    /// lies within the joint limits.
     ///
     /// Errors: a wrong number of lengths ([`Error::ShapeMismatch`]), a
     /// non-finite one ([`Error::NonFinite`]), bad options, and lengths no
@@ -119,6 +123,7 @@ impl CableModel {
         let (residual, segment_residuals) =
             self.check_residuals(&theta, lengths, options.tolerance)?;
         Ok(CableFit {
+            within_limits: self.arm.check_limits(&theta).is_ok(),
             theta,
             residual,
             segment_residuals,

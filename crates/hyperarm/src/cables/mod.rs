@@ -63,4 +63,5 @@ pub use model::{CableModel, CableState};
 pub use routing::{
     CableRouting, SegmentRouting, DEFAULT_CABLES, DEFAULT_DISK_OFFSET_PER_LINK,
     DEFAULT_DRUM_RADIUS, DEFAULT_HOLE_RADIUS_PER_LINK, MAX_CABLES, MAX_RADIUS, MIN_DRUM_RADIUS,
+    MIN_HOLE_RADIUS_PER_LINK,
 };

@@ -25,6 +25,12 @@ pub const MAX_RADIUS: f64 = 1e3;
 /// displacements divided by it.
 pub const MIN_DRUM_RADIUS: f64 = 1e-6;
 
+/// Smallest hole radius, as a share of the link length: below it a cable's
+/// length changes by less than a thousandth of the link length over a
+/// radian of bend, and the inverse of [`crate::cables::CableModel`] loses
+/// the angles in round-off.
+pub const MIN_HOLE_RADIUS_PER_LINK: f64 = 1e-3;
+
 /// The cable routing of one segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SegmentRouting {
@@ -105,7 +111,8 @@ impl CableRouting {
     /// name the field, the value and the rule:
     /// - `routing.cables`: `3 <= k <= MAX_CABLES`;
     /// - `routing.segments`: one entry per arm segment;
-    /// - `routing.segments[i].hole_radius`: finite, > 0 and <= [`MAX_RADIUS`];
+    /// - `routing.segments[i].hole_radius`: finite, >= [`MIN_HOLE_RADIUS_PER_LINK`]
+    ///   times the link length and <= [`MAX_RADIUS`];
     ///   `.drum_radius`: in [`MIN_DRUM_RADIUS`]..=[`MAX_RADIUS`];
     ///   `.offset`: finite; `.h1`, `.h2`: finite and >= 0, `h1 + h2 > 0` (a
     ///   piece of zero length at the straight pose has no derivative);
@@ -187,6 +194,16 @@ impl SegmentRouting {
                 name("hole_radius"),
                 s.hole_radius,
                 "finite and > 0 m",
+            ));
+        }
+        if s.hole_radius < MIN_HOLE_RADIUS_PER_LINK * l {
+            return Err(Error::invalid(
+                name("hole_radius"),
+                s.hole_radius,
+                format!(
+                    ">= {:e} m ({MIN_HOLE_RADIUS_PER_LINK:e} of the link length {l} m: a cable closer to the axis barely changes length)",
+                    MIN_HOLE_RADIUS_PER_LINK * l
+                ),
             ));
         }
         if s.hole_radius > MAX_RADIUS {

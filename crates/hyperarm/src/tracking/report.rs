@@ -68,12 +68,6 @@ impl<'a> Verifier<'a> {
         let target = run.target;
         let mut reasons: Vec<String> = Vec::new();
         let dist = (target.position - arm.base().translation).norm();
-        if dist > arm.reach() {
-            reasons.push(format!(
-                "out of reach: distance from the base {dist:.6} m > arm reach {:.6} m",
-                arm.reach()
-            ));
-        }
         if run.breakdown {
             reasons.push(
                 "numerical breakdown (non-finite joint values); state reset to the previous node"
@@ -111,6 +105,14 @@ impl<'a> Verifier<'a> {
             }
         }
         if !reached {
+            // beyond the reach is why a node was missed, not a failure of a
+            // node reached within the tolerance (the flags agree)
+            if dist > arm.reach() {
+                reasons.push(format!(
+                    "out of reach: distance from the base {dist:.6} m > arm reach {:.6} m",
+                    arm.reach()
+                ));
+            }
             let (why, held) = self.miss_reason(&run, (pos_err, dir_err), dist);
             reasons.extend(run.approach_failed.clone());
             reasons.push(why);

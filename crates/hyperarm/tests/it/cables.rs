@@ -727,3 +727,53 @@ fn inverse_recovers_bends_far_beyond_the_limits() {
         }
     }
 }
+
+#[test]
+fn a_hole_radius_too_small_to_measure_angles_by_is_refused_in_short_form() {
+    let arm = Arm::paper();
+    for (r, shown) in [(1e-300, "1e-300"), (1e-5, "0.00001"), (9.9e-5, "0.000099")] {
+        let mut routing = CableRouting::default_for(&arm);
+        routing.segments[2].hole_radius = r;
+        let e = CableModel::new(&arm, routing).unwrap_err().to_string();
+        assert!(
+            e.starts_with(
+                "routing.segments[2].hole_radius must be >= 1e-4 m (1e-3 of the link length 0.1 m"
+            ),
+            "{e}"
+        );
+        assert!(e.ends_with(&format!("got {shown}")), "{e}");
+    }
+    let mut routing = CableRouting::default_for(&arm);
+    routing.segments[2].hole_radius = 1e-4;
+    assert!(CableModel::new(&arm, routing).is_ok());
+}
+
+#[test]
+fn a_fit_beyond_the_joint_limits_says_so() {
+    let arm = Arm::paper();
+    let model = CableModel::default_for(&arm).unwrap();
+    let inside = vec![[0.1, -0.2]; 5];
+    let fit = model
+        .joint_angles_from_cables(&model.cable_lengths(&inside).unwrap())
+        .unwrap();
+    assert!(fit.within_limits);
+    let mut beyond = inside.clone();
+    beyond[3] = [0.5, 0.1]; // 28.6 deg > 15 deg
+    let fit = model
+        .joint_angles_from_cables(&model.cable_lengths(&beyond).unwrap())
+        .unwrap();
+    assert!(max_diff(fit.theta.as_flattened(), beyond.as_flattened()) < 1e-9);
+    assert!(!fit.within_limits);
+}
+
+#[test]
+fn error_messages_show_tiny_and_huge_floats_in_exponent_form() {
+    let e = Error::invalid("x", 1e-300, "> 0").to_string();
+    assert_eq!(e, "x must be > 0, got 1e-300");
+    let e = Error::invalid("x", 1.7e308, "finite").to_string();
+    assert_eq!(e, "x must be finite, got 1.7e308");
+    assert_eq!(
+        Error::invalid("x", 0.25, "r").to_string(),
+        "x must be r, got 0.25"
+    );
+}

@@ -14,6 +14,25 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 #[test]
+fn a_target_beyond_reach_by_less_than_the_tolerance_is_reached_and_ok() {
+    // the straight arm ends 3 m up; a target 0.5 um further is within
+    // tol_pos = 1 um of it: reached, and so no failure says otherwise
+    let arm = Arm::paper();
+    let opts = TrackOptions::default();
+    for beyond in [0.0, 5e-7, 9e-7] {
+        let node = Node::new(Vector3::new(0.0, 0.0, arm.reach() + beyond), Vector3::z()).unwrap();
+        let r = track(&arm, &[node, node], &opts).unwrap();
+        check_honest(&arm, &r, &opts);
+        assert!(r.nodes.iter().all(|n| n.reached), "{beyond:e}");
+        assert!(
+            r.ok && r.failures.is_empty(),
+            "{beyond:e}: {:?}",
+            r.failures
+        );
+    }
+}
+
+#[test]
 fn target_out_of_reach_fails_clearly_and_quickly() {
     let arm = Arm::paper();
     let mut nodes = paper_arc()[..3].to_vec();

@@ -149,7 +149,7 @@ fn path_validation_names_field_value_and_rule() {
         .nodes(&rule),
     );
     assert!(
-        e.contains("arc.normal must be a non-zero finite vector, got [0, 0, 0]"),
+        e.contains("arc.normal must be a non-zero vector, got [0, 0, 0]"),
         "{e}"
     );
     let e = err_text(
@@ -170,10 +170,7 @@ fn path_validation_names_field_value_and_rule() {
         }
         .nodes(&rule),
     );
-    assert!(
-        e.contains("arc.radius must be a non-zero finite vector"),
-        "{e}"
-    );
+    assert!(e.contains("arc.radius must be a non-zero vector"), "{e}");
     let e = err_text(Arc { nodes: 1, ..ok }.nodes(&rule));
     assert_eq!(e, "arc.nodes must be >= 2, got 1");
     let e = err_text(
@@ -212,15 +209,9 @@ fn path_validation_names_field_value_and_rule() {
     );
     assert!(e.contains("arc.centre[1] must be finite, got inf"), "{e}");
     let e = err_text(ok.nodes(&DirectionRule::Fixed(Vector3::zeros())));
-    assert!(
-        e.contains("direction rule Fixed must be a non-zero finite vector"),
-        "{e}"
-    );
+    assert!(e.contains("direction must be a non-zero vector"), "{e}");
     let e = err_text(ok.nodes(&DirectionRule::PerNode(vec![Vector3::x(); 3])));
-    assert!(
-        e.contains("direction rule PerNode: expected 101 directions"),
-        "{e}"
-    );
+    assert!(e.contains("directions: expected 101 directions"), "{e}");
     let mut ds = vec![Vector3::x(); 101];
     ds[7] = Vector3::new(f64::NAN, 0.0, 0.0);
     let e = err_text(ok.nodes(&DirectionRule::PerNode(ds)));
@@ -242,10 +233,48 @@ fn path_validation_names_field_value_and_rule() {
     assert!(e.contains("must be >= 2, got 1"), "{e}");
     let e = err_text(Node::new(p, Vector3::zeros()));
     assert!(
-        e.contains("node.direction must be a non-zero finite vector"),
+        e.contains("node.direction must be a non-zero vector"),
         "{e}"
     );
     // the normal need not be unit
     let n = arc(ok.centre, Vector3::z() * 7.0, ok.radius, 0.0, 1.0, 3, &rule).unwrap();
     assert!((n[0].position - (ok.centre + ok.radius)).norm() < 1e-15);
+}
+
+#[test]
+fn any_non_zero_finite_direction_is_normalised_however_short_or_long() {
+    // the squares of 1e-300 underflow and those of 1e300 overflow: the
+    // direction is still well defined
+    let p = Vector3::new(0.1, 0.2, 1.0);
+    for (d, want) in [
+        (Vector3::new(0.0, 0.0, 1e-300), Vector3::z()),
+        (Vector3::new(0.0, -5e-324, 0.0), -Vector3::y()),
+        (
+            Vector3::new(1e300, 1e300, 0.0),
+            Vector3::new(1.0, 1.0, 0.0).normalize(),
+        ),
+        (
+            Vector3::new(3e-200, 4e-200, 0.0),
+            Vector3::new(0.6, 0.8, 0.0),
+        ),
+    ] {
+        let n = Node::new(p, d).unwrap();
+        assert!(
+            (n.direction - want).norm() < 1e-15,
+            "{d:?} -> {:?}",
+            n.direction
+        );
+    }
+    let e = Node::new(p, Vector3::zeros()).unwrap_err().to_string();
+    assert!(
+        e.contains("node.direction must be a non-zero vector, got [0, 0, 0]"),
+        "{e}"
+    );
+    // a tiny arc radius is a radius
+    let ok = Arc::paper();
+    let tiny = Arc {
+        radius: Vector3::new(0.0, 1e-300, 0.0),
+        ..ok
+    };
+    assert!(tiny.nodes(&DirectionRule::Fixed(Vector3::x())).is_ok());
 }

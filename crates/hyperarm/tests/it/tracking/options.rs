@@ -234,7 +234,7 @@ fn option_validation_names_field_value_and_rule() {
     bad[2].direction = Vector3::zeros();
     let e = err_text(track(&arm, &bad, &d));
     assert!(
-        e.contains("nodes[2].direction must be a non-zero finite vector"),
+        e.contains("nodes[2].direction must be a non-zero vector"),
         "{e}"
     );
     bad[2] = nodes[2];
