@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import ast
+import importlib.util
 import pathlib
 import re
 
@@ -206,3 +207,22 @@ def test_no_reference_to_missing_notes_or_tracker_entries():
         f"references to {_MISSING_FILE} or to tracker entries; state the fact in docs/ "
         "and point there:\n" + "\n".join(found)
     )
+
+
+def _layout():
+    spec = importlib.util.spec_from_file_location("layout", ROOT / "scripts" / "layout.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_documented_file_list_is_the_file_list():
+    layout = _layout()
+    text = layout.DOC.read_text(encoding="utf-8")
+    assert layout.updated(text) == text, f"docs/architecture.md is stale: run `{layout.COMMAND}`"
+
+
+def test_every_source_file_says_what_it_is():
+    layout = _layout()
+    silent = [str(p.relative_to(ROOT)) for p in layout.files() if not layout.summary(p)]
+    assert not silent, "files without a module doc: " + ", ".join(silent)
