@@ -228,27 +228,27 @@ fn a_step_does_not_allocate() {
 #[test]
 fn a_step_with_objectives_and_obstacles_does_not_allocate() {
     let arm = Arm::paper();
-    let (nodes, mut red) = slot();
-    let clearance = red.avoidance.clearance;
+    let (nodes, mut redundancy) = slot();
+    let clearance = redundancy.avoidance.clearance;
     // start at node 0 as the run of the slot reaches it (from the straight
     // arm alone the approach stops at the wall above the slot, a local
     // minimum), so that every step below can keep the clearance
-    let start = track_with(&arm, &nodes[..1], &TrackOptions::default(), &red).unwrap();
+    let start = track_with(&arm, &nodes[..1], &TrackOptions::default(), &redundancy).unwrap();
     assert!(start.ok, "{:?}", start.failures);
-    let d0 = independent_clearance(&arm, &start.nodes[0].theta, &red);
+    let d0 = independent_clearance(&arm, &start.nodes[0].theta, &redundancy);
     assert!(d0 >= clearance - 1e-9, "start at {d0}");
     // every objective on; the joint-limit weight stays at 0.1: from 0.3 on,
     // with the walls this close, the rates of some steps (task in the null
     // space of the constraints, joints saturated) move the end by up to
     // 2.5 cm in one step
-    red.objectives = Objectives {
+    redundancy.objectives = Objectives {
         joint_limits: 0.1,
         posture: Some((1.0, vec![[0.0; 2]; 5])),
         manipulability: 0.1,
         motion: 1.0,
     };
-    let check = red.clone();
-    let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), red).unwrap();
+    let check = redundancy.clone();
+    let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), redundancy).unwrap();
     let mut x = start.nodes[0].theta.as_flattened().to_vec();
     let dof = x.len();
     tr.set_motion_reference(&x).unwrap();

@@ -35,12 +35,12 @@
 //! ```
 //! use hyperarm::{paper_arc, track_with, Arm, Avoidance, Objectives, Obstacle, Redundancy, TrackOptions};
 //! let arm = Arm::paper();
-//! let red = Redundancy {
+//! let redundancy = Redundancy {
 //!     objectives: Objectives { joint_limits: 1.0, ..Default::default() },
 //!     obstacles: vec![Obstacle::sphere([-0.9, 0.1, 1.0], 0.05)],
 //!     avoidance: Avoidance { link_radius: 0.03, clearance: 0.02, ..Default::default() },
 //! };
-//! let r = track_with(&arm, &paper_arc()[..3], &TrackOptions::default(), &red).unwrap();
+//! let r = track_with(&arm, &paper_arc()[..3], &TrackOptions::default(), &redundancy).unwrap();
 //! assert!(r.ok && r.min_clearance.unwrap().distance >= 0.02);
 //! ```
 
