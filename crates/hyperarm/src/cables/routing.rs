@@ -25,8 +25,8 @@ pub const MAX_RADIUS: f64 = 1e3;
 /// displacements divided by it.
 pub const MIN_DRUM_RADIUS: f64 = 1e-6;
 
-/// Smallest hole radius, as a share of the link length: below it a cable's
-/// length changes by less than a thousandth of the link length over a
+/// Smallest hole radius, as a share of the arm's shortest link: below it a
+/// cable's length changes by less than a thousandth of that link over a
 /// radian of bend, and the inverse of [`crate::cables::CableModel`] loses
 /// the angles in round-off.
 pub const MIN_HOLE_RADIUS_PER_LINK: f64 = 1e-3;
@@ -112,7 +112,8 @@ impl CableRouting {
     /// - `routing.cables`: `3 <= k <= MAX_CABLES`;
     /// - `routing.segments`: one entry per arm segment;
     /// - `routing.segments[i].hole_radius`: finite, >= [`MIN_HOLE_RADIUS_PER_LINK`]
-    ///   times the link length and <= [`MAX_RADIUS`];
+    ///   times the arm's shortest link and <= [`MAX_RADIUS`] (so the default
+    ///   routing is valid for every valid arm);
     ///   `.drum_radius`: in [`MIN_DRUM_RADIUS`]..=[`MAX_RADIUS`];
     ///   `.offset`: finite; `.h1`, `.h2`: finite and >= 0, `h1 + h2 > 0` (a
     ///   piece of zero length at the straight pose has no derivative);
@@ -144,8 +145,13 @@ impl CableRouting {
                 format!("one entry per arm segment ({n})"),
             ));
         }
+        let lmin = arm
+            .segments()
+            .iter()
+            .map(|s| s.link_length)
+            .fold(f64::INFINITY, f64::min);
         for (i, (s, seg)) in self.segments.iter().zip(arm.segments()).enumerate() {
-            s.validate(i, seg.link_length, self.segments.get(i + 1))?;
+            s.validate(i, (seg.link_length, lmin), self.segments.get(i + 1))?;
         }
         self.check_shared_holes()
     }
@@ -184,9 +190,15 @@ impl CableRouting {
 }
 
 impl SegmentRouting {
-    /// Checks the routing of segment `i`, whose links are `l` m long,
-    /// followed by `next` (the next segment's routing, if any).
-    fn validate(&self, i: usize, l: f64, next: Option<&SegmentRouting>) -> Result<()> {
+    /// Checks the routing of segment `i`, whose links are `l` m long on an
+    /// arm whose shortest link is `lmin` m, followed by `next` (the next
+    /// segment's routing, if any).
+    fn validate(
+        &self,
+        i: usize,
+        (l, lmin): (f64, f64),
+        next: Option<&SegmentRouting>,
+    ) -> Result<()> {
         let s = self;
         let name = |f: &str| format!("routing.segments[{i}].{f}");
         if !s.hole_radius.is_finite() || s.hole_radius <= 0.0 {
@@ -196,13 +208,13 @@ impl SegmentRouting {
                 "finite and > 0 m",
             ));
         }
-        if s.hole_radius < MIN_HOLE_RADIUS_PER_LINK * l {
+        if s.hole_radius < MIN_HOLE_RADIUS_PER_LINK * lmin {
             return Err(Error::invalid(
                 name("hole_radius"),
                 s.hole_radius,
                 format!(
-                    ">= {:e} m ({MIN_HOLE_RADIUS_PER_LINK:e} of the link length {l} m: a cable closer to the axis barely changes length)",
-                    MIN_HOLE_RADIUS_PER_LINK * l
+                    ">= {:e} m ({MIN_HOLE_RADIUS_PER_LINK:e} of the shortest link, {lmin} m: a cable closer to the axis barely changes length)",
+                    MIN_HOLE_RADIUS_PER_LINK * lmin
                 ),
             ));
         }

@@ -737,7 +737,7 @@ fn a_hole_radius_too_small_to_measure_angles_by_is_refused_in_short_form() {
         let e = CableModel::new(&arm, routing).unwrap_err().to_string();
         assert!(
             e.starts_with(
-                "routing.segments[2].hole_radius must be >= 1e-4 m (1e-3 of the link length 0.1 m"
+                "routing.segments[2].hole_radius must be >= 1e-4 m (1e-3 of the shortest link, 0.1 m"
             ),
             "{e}"
         );
@@ -776,4 +776,12 @@ fn error_messages_show_tiny_and_huge_floats_in_exponent_form() {
         Error::invalid("x", 0.25, "r").to_string(),
         "x must be r, got 0.25"
     );
+}
+
+#[test]
+fn the_default_routing_is_valid_for_links_of_very_different_lengths() {
+    // the hole-radius bound follows the shortest link, as the default does
+    let segs = vec![seg(2, 1000.0), seg(3, 1e-3), seg(1, 0.5)];
+    let arm = Arm::new(segs, Frame::identity()).unwrap();
+    assert!(CableModel::default_for(&arm).is_ok());
 }
