@@ -190,17 +190,11 @@ impl CableRouting {
 }
 
 impl SegmentRouting {
-    /// Checks the routing of segment `i`, whose links are `l` m long on an
-    /// arm whose shortest link is `lmin` m, followed by `next` (the next
-    /// segment's routing, if any).
-    fn validate(
-        &self,
-        i: usize,
-        (l, lmin): (f64, f64),
-        next: Option<&SegmentRouting>,
-    ) -> Result<()> {
+    /// The hole radius of a segment named by `name`: finite, at least
+    /// [`MIN_HOLE_RADIUS_PER_LINK`] of the shortest link `lmin` (m), at most
+    /// [`MAX_RADIUS`].
+    fn check_hole_radius(&self, name: &dyn Fn(&str) -> String, lmin: f64) -> Result<()> {
         let s = self;
-        let name = |f: &str| format!("routing.segments[{i}].{f}");
         if !s.hole_radius.is_finite() || s.hole_radius <= 0.0 {
             return Err(Error::invalid(
                 name("hole_radius"),
@@ -225,6 +219,21 @@ impl SegmentRouting {
                 format!("<= {MAX_RADIUS} m"),
             ));
         }
+        Ok(())
+    }
+
+    /// Checks the routing of segment `i`, whose links are `l` m long on an
+    /// arm whose shortest link is `lmin` m, followed by `next` (the next
+    /// segment's routing, if any).
+    fn validate(
+        &self,
+        i: usize,
+        (l, lmin): (f64, f64),
+        next: Option<&SegmentRouting>,
+    ) -> Result<()> {
+        let s = self;
+        let name = |f: &str| format!("routing.segments[{i}].{f}");
+        s.check_hole_radius(&name, lmin)?;
         if !s.offset.is_finite() {
             return Err(Error::invalid(name("offset"), s.offset, "finite (rad)"));
         }
