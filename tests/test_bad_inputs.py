@@ -156,7 +156,7 @@ API_CASES = [
         "arm-limit-negative",
         lambda t: ha.Arm(joint_limit_deg=-1.0),
         ha.InvalidParameterError,
-        "joint_limit_deg must be finite and >= 0 deg",
+        "joint_limit_deg must be in [0, 90) deg, got -1",
     ),
     (
         "arm-limit-text",
@@ -168,7 +168,7 @@ API_CASES = [
         "arm-limit-90",
         lambda t: ha.Arm(joint_limit_deg=90.0),
         ha.InvalidParameterError,
-        "inside (-pi/2, pi/2) rad",
+        "joint_limit_deg must be in [0, 90) deg, got 90",
     ),
     (
         "arm-limits-inverted",
@@ -231,7 +231,7 @@ API_CASES = [
         "cables-tolerance-zero",
         lambda t: PAPER.joint_angles_from_cables(PAPER.cable_rest_lengths(), tolerance=0.0),
         ha.InvalidParameterError,
-        "options.tolerance must be finite and > 0 m",
+        "tolerance must be > 0 m, got 0",
     ),
     (
         "cables-tolerance-text",
@@ -536,7 +536,12 @@ CLI_CASES = [
     ("bad-int", ["dh-table", "--segments", "x"], EXIT_USAGE, "invalid int value: 'x'"),
     ("segments-0", ["dh-table", "--segments", "0"], EXIT_USAGE, "segments must be >= 1, got 0"),
     ("subsegments-0", ["dh-table", "--subsegments", "0"], EXIT_USAGE, "subsegments must be >= 1"),
-    ("limit-95", ["dh-table", "--joint-limit-deg", "95"], EXIT_USAGE, "inside (-pi/2, pi/2)"),
+    (
+        "limit-95",
+        ["dh-table", "--joint-limit-deg", "95"],
+        EXIT_USAGE,
+        "joint_limit_deg must be in [0, 90) deg, got 95",
+    ),
     ("link-negative", ["fk", "--link-length", "-1"], EXIT_USAGE, "link_length must be finite"),
     ("fk-q-text", ["fk", "--q", "1,2,x"], EXIT_USAGE, "--q: expected comma-separated numbers"),
     ("fk-q-short", ["fk", "--q", "1,2"], EXIT_USAGE, "q: expected shape (10,)"),

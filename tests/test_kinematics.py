@@ -255,8 +255,8 @@ def test_bad_inputs(arm, call, cls, fragment):
         ({"link_length": -1.0}, "got -1"),
         ({"link_length": float("nan")}, "got NaN"),
         ({"link_length": float("inf")}, "got inf"),
-        ({"joint_limit_deg": -1.0}, "joint_limit_deg must be finite and >= 0 deg, got -1"),
-        ({"joint_limit_deg": 90.0}, "inside (-pi/2, pi/2) rad"),
+        ({"joint_limit_deg": -1.0}, "joint_limit_deg must be in [0, 90) deg, got -1"),
+        ({"joint_limit_deg": 90.0}, "joint_limit_deg must be in [0, 90) deg, got 90"),
         ({"joint_limit_deg": float("nan")}, "joint_limit_deg must be finite"),
         (
             {"segments": 1, "joint_limits": [[[0.2, 0.1], [-0.1, 0.1]]]},

@@ -89,7 +89,7 @@ def test_summary(paper_run):
     s = json.loads((paper_run / "summary.json").read_text())
     assert s["ok"] is True and s["nodes"] == 101 and s["all_within_limits"] is True
     assert s["max_pos_err"] < 1e-5 and s["max_dir_err"] < math.radians(1e-3)
-    assert s["path"]["direction"].startswith("fixed [1.0, 0.0, 0.0]")
+    assert s["path"]["direction"].startswith("fixed direction (1, 0, 0)")
     assert s["arm"]["segments"] == 5 and s["options"]["node_time"] == 0.1
     assert s["iterations"]["per_node"] == 100 and "run_time_s" in s
 

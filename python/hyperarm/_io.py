@@ -21,9 +21,12 @@ UTF-8 text, with errors that name the file and what it is.
 
 from __future__ import annotations
 
+import csv
+import io
+import json
 import os
 import pathlib
-from typing import Union
+from typing import Any, Union
 
 from .errors import ConfigError, InputFileNotFoundError, OutputError
 
@@ -35,6 +38,8 @@ __all__ = [
     "sync_folder",
     "prepare_output_dir",
     "read_text",
+    "read_csv_rows",
+    "read_json",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -180,3 +185,38 @@ def read_text(path: PathLike, what: str) -> str:
         return p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
         raise ConfigError(f"{p}: cannot read the {what} ({e})") from e
+
+
+def read_csv_rows(path: PathLike, what: str) -> list[tuple[int, list[str]]]:
+    """The rows of the CSV file ``path`` as ``(line number, cells)`` pairs,
+    blank lines left out; ``what`` names the file in errors (as for
+    :func:`read_text`). Malformed CSV (a field over the ``csv`` module's
+    limit of 131072 characters, a stray quote) is a :class:`ConfigError`
+    naming the file and the line."""
+    p = pathlib.Path(os.fspath(path))
+    reader = csv.reader(io.StringIO(read_text(p, what), newline=""))
+    rows = []
+    try:
+        for row in reader:
+            if any(c.strip() for c in row):
+                rows.append((reader.line_num, row))
+    except csv.Error as e:
+        reason = str(e)
+        if "field larger than field limit" in reason:
+            reason = f"a field is longer than {csv.field_size_limit()} characters"
+        raise ConfigError(f"{p}: line {reader.line_num}: not valid CSV: {reason}") from None
+    return rows
+
+
+def read_json(path: PathLike, what: str) -> Any:
+    """The contents of the JSON file ``path``; ``what`` names the file in
+    errors (as for :func:`read_text`). Malformed JSON, or JSON nested too
+    deeply for the parser, is a :class:`ConfigError` naming the file."""
+    p = pathlib.Path(os.fspath(path))
+    text = read_text(p, what)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ConfigError(f"{p}: not valid JSON ({e})") from None
+    except RecursionError:
+        raise ConfigError(f"{p}: not valid JSON (nested too deeply)") from None

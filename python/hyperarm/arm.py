@@ -7,11 +7,9 @@ leading dimension k.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 
-from . import _core
+from . import _check, _core
 from .errors import InvalidParameterError, JointLimitError
 from .interop import export, urdf_import
 
@@ -67,21 +65,20 @@ class Arm(_core.Arm):
         cables=None,
     ):
         # wrong Python types become InvalidParameterError naming the argument,
-        # not the binding's TypeError / OverflowError
-        if isinstance(segments, bool) or not isinstance(segments, numbers.Integral):
-            raise InvalidParameterError(f"segments must be an integer, got {segments!r}")
-        if segments < 1:
-            raise InvalidParameterError(f"segments must be >= 1, got {segments}")
-        if segments > _core.MAX_SEGMENTS:
-            raise InvalidParameterError(f"segments must be <= {_core.MAX_SEGMENTS}, got {segments}")
-        _real("joint_limit_deg", joint_limit_deg)
+        # not the binding's TypeError / OverflowError or a silent conversion
+        segments = _check.integer("segments", segments, 1, _core.MAX_SEGMENTS)
+        subsegments = _per_segment("subsegments", subsegments, _checked_count)
+        link_length = _per_segment("link_length", link_length, _check.number)
+        joint_limit_deg = _check.real(
+            "joint_limit_deg", joint_limit_deg, 0.0, 90.0, hi_open=True, unit="deg"
+        )
         try:
             return super().__new__(
                 cls,
-                int(segments),
+                segments,
                 subsegments,
                 link_length,
-                float(joint_limit_deg),
+                joint_limit_deg,
                 joint_limits,
                 base,
                 cables,
@@ -96,8 +93,9 @@ class Arm(_core.Arm):
         cable-length residual in m. Raises ``InvalidParameterError`` when no
         configuration fits within ``tolerance`` (m; raise it for measured, noisy
         lengths)."""
-        _real("tolerance", tolerance)
-        return super().joint_angles_from_cables(lengths, float(tolerance), bool(return_residual))
+        tolerance = _check.real("tolerance", tolerance, 0.0, lo_open=True, unit="m")
+        return_residual = _check.boolean("return_residual", return_residual)
+        return super().joint_angles_from_cables(lengths, tolerance, return_residual)
 
     @classmethod
     def paper(cls) -> Arm:
@@ -158,6 +156,18 @@ class Arm(_core.Arm):
         return f"Arm(segments={self.segments}, subsegments={s}, link_length={ln})"
 
 
-def _real(name: str, value) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InvalidParameterError(f"{name} must be a number, got {value!r}")
+def _checked_count(name: str, value) -> int:
+    return _check.integer(name, value, 1, _core.MAX_SUBSEGMENTS)
+
+
+def _per_segment(name: str, value, check):
+    """``value`` (None, one value, or a sequence of one per segment) with each
+    entry checked by ``check(name, entry)``; the core checks the count and the
+    bounds of the values."""
+    if value is None:
+        return None
+    if isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim == 1):
+        return [check(f"{name}[{i}]", v) for i, v in enumerate(value)]
+    if isinstance(value, np.ndarray):
+        return value  # the core names the shape
+    return check(name, value)

@@ -214,6 +214,8 @@ def parse_task(
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{source}: malformed TOML: {e}") from e
+    except RecursionError:
+        raise ConfigError(f"{source}: malformed TOML: nested too deeply") from None
     task = TaskFile(source=source, base_dir=base_dir or pathlib.Path.cwd())
     for top, value in raw.items():
         if top in EXTRA_TABLES:

@@ -74,9 +74,12 @@ def write_outputs(
     into ``folder``, then the files of ``extra``; returns the file names written.
 
     An existing folder that holds files not written by hyperarm is refused
-    unless ``force`` (:class:`~hyperarm.OutputError`).
+    unless ``force`` (:class:`~hyperarm.OutputError`). A result with a NaN or an
+    infinity in its per-node arrays is refused before anything is written
+    (:class:`~hyperarm.NonFiniteError` naming the entry).
     """
     folder = pathlib.Path(folder)
+    results.check_finite(result)
     prepare_output_dir(folder, force)
     jobs: list[Job] = []
 

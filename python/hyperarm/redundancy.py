@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
-from .errors import ConfigError
+from . import _check, _core
+from .errors import ConfigError, InvalidParameterError
 
 __all__ = [
     "OBJECTIVES",
@@ -64,7 +64,12 @@ def link_clearances(arm, theta, obstacles, link_radius: float = 0.0):
     gradients (L, M, N, 2), points (L, M, 3), normals (L, M, 3))`` for the L
     links and M obstacles. A distance is between the surfaces (m, negative
     when they overlap); ``points`` are the closest points on the links' axes."""
-    return _core.link_clearances(arm, theta, list(obstacles), float(link_radius))
+    link_radius = _check.real("link_radius", link_radius, 0.0, unit="m")
+    if isinstance(obstacles, (str, bytes, dict)) or not hasattr(obstacles, "__iter__"):
+        raise InvalidParameterError(
+            f"obstacles must be a list of dicts, got {_check.shown(obstacles)}"
+        )
+    return _core.link_clearances(arm, theta, list(obstacles), link_radius)
 
 
 def manipulability(arm, theta):

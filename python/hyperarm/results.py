@@ -13,7 +13,6 @@ run time goes into summary.json only).
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import json
 import os
@@ -23,9 +22,10 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _check, _core
+from ._io import read_csv_rows, read_json
 from .arm import Arm
-from .errors import ConfigError, HyperarmError, InputFileNotFoundError
+from .errors import ConfigError, HyperarmError, InputFileNotFoundError, NonFiniteError
 from .interop.export import joint_names
 
 __all__ = [
@@ -40,6 +40,7 @@ __all__ = [
     "summary",
     "csv_text",
     "summary_text",
+    "check_finite",
     "jsonable",
     "Trajectory",
     "read_trajectory",
@@ -65,6 +66,9 @@ OBJECTIVE_COLUMNS = [
 ]
 #: ... and, after those, when obstacles are given.
 CLEARANCE_COLUMNS = ["min_clearance"]
+
+#: The time-scaling profiles of :func:`resample`.
+PROFILES = ("linear", "trapezoidal", "quintic")
 
 
 # ---------------------------------------------------------------------------
@@ -149,6 +153,9 @@ def resample(result, rate: float, profile: str = "quintic", accel_fraction: floa
     """The active angles sampled at ``rate`` Hz with a time-scaling profile
     between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``):
     (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
+    rate = _check.real("rate", rate, 0.0, lo_open=True, unit="Hz")
+    profile = _check.choice("profile", profile, PROFILES)
+    accel_fraction = _check.real("accel_fraction", accel_fraction)
     k, n = len(result.theta), result.arm.segments
     t, v, r = _core.resample(
         result.theta.reshape(k, 2 * n), result.node_time, rate, profile, accel_fraction
@@ -273,8 +280,49 @@ def csv_text(columns: list[str], data: np.ndarray, int_columns: int = 1) -> str:
 
 
 def summary_text(summary: dict) -> str:
-    """summary.json text: sorted keys, two-space indent, no NaN."""
+    """summary.json text: sorted keys, two-space indent. A NaN or an infinity
+    (strict JSON has neither) is a :class:`~hyperarm.NonFiniteError` naming its key."""
+    bad = _non_finite_key(summary, "summary")
+    if bad is not None:
+        key, value = bad
+        raise NonFiniteError(
+            f"{key} must be finite to be written to summary.json, got {_check.short(value)}"
+        )
     return json.dumps(summary, indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+def _non_finite_key(obj: Any, key: str) -> Optional[tuple[str, float]]:
+    """The first (key path, value) whose value is a float NaN or infinity."""
+    if isinstance(obj, float):
+        return None if np.isfinite(obj) else (key, obj)
+    if isinstance(obj, dict):
+        items = obj.items()
+    elif isinstance(obj, (list, tuple)):
+        items = ((f"[{i}]", v) for i, v in enumerate(obj))
+    else:
+        return None
+    for k, v in items:
+        sub = f"{key}{k}" if str(k).startswith("[") else f"{key}.{k}"
+        found = _non_finite_key(v, sub)
+        if found is not None:
+            return found
+    return None
+
+
+#: The per-node arrays of a result that must be finite to be written.
+RESULT_ARRAYS = ("theta", "q", "position", "direction", "pos_err", "dir_err")
+
+
+def check_finite(result) -> None:
+    """Raises :class:`~hyperarm.NonFiniteError` naming the first non-finite
+    entry of the result's per-node arrays (:data:`RESULT_ARRAYS`)."""
+    for name in RESULT_ARRAYS:
+        a = np.asarray(getattr(result, name), dtype=np.float64)
+        bad = np.argwhere(~np.isfinite(a))
+        if bad.size:
+            idx = "".join(f"[{int(i)}]" for i in bad[0])
+            value = _check.short(a[tuple(bad[0])])
+            raise NonFiniteError(f"result.{name}{idx} must be finite to be written, got {value}")
 
 
 # ---------------------------------------------------------------------------
@@ -342,10 +390,10 @@ def read_trajectory(path: PathLike) -> Trajectory:
     for anything malformed.
     """
     p = _trajectory_csv(path)
-    rows = _csv_rows(p)
+    rows = read_csv_rows(p, "trajectory file")
     header = _header(p, rows)
     nseg = _theta_segments(p, header)
-    columns = _Columns(p, header, _numbers(p, header, rows))
+    columns = _Columns(p, header, *_numbers(p, header, rows[1:]))
     node = columns.get(["node"])[:, 0]
     if np.any(node != np.round(node)):
         raise ConfigError(f"{p}: column 'node' must hold integers")
@@ -375,21 +423,11 @@ def read_trajectory(path: PathLike) -> Trajectory:
     )
 
 
-def _csv_rows(p: pathlib.Path) -> list[list[str]]:
-    try:
-        with open(p, newline="", encoding="utf-8") as fh:
-            return list(csv.reader(fh))
-    except UnicodeDecodeError as e:
-        raise ConfigError(f"{p}: not a UTF-8 text file ({e.reason})") from e
-    except csv.Error as e:
-        raise ConfigError(f"{p}: not a valid CSV file ({e})") from e
-
-
-def _header(p: pathlib.Path, rows: list[list[str]]) -> list[str]:
+def _header(p: pathlib.Path, rows: list[tuple[int, list[str]]]) -> list[str]:
     """The column names, checked: present, unique, the required ones there."""
-    if not rows or not any(c.strip() for c in rows[0]):
+    if not rows:
         raise ConfigError(f"{p}: empty file, expected a header line starting with 'node,t,...'")
-    header = [c.strip() for c in rows[0]]
+    header = [c.strip() for c in rows[0][1]]
     dup = sorted({c for c in header if header.count(c) > 1})
     if dup:
         raise ConfigError(f"{p}: column {dup[0]!r} appears more than once")
@@ -412,12 +450,12 @@ def _theta_segments(p: pathlib.Path, header: list[str]) -> int:
     return nseg
 
 
-def _numbers(p: pathlib.Path, header: list[str], rows: list[list[str]]) -> np.ndarray:
-    """The data rows as numbers (blank lines skipped), (rows, columns)."""
+def _numbers(
+    p: pathlib.Path, header: list[str], rows: list[tuple[int, list[str]]]
+) -> tuple[np.ndarray, list[int]]:
+    """The data rows as numbers, (rows, columns), and their line numbers."""
     data = []
-    for line, r in enumerate(rows[1:], start=2):
-        if not r or all(not c.strip() for c in r):
-            continue
+    for line, r in rows:
         if len(r) != len(header):
             raise ConfigError(f"{p}: line {line}: {len(r)} fields, the header has {len(header)}")
         vals = []
@@ -425,18 +463,22 @@ def _numbers(p: pathlib.Path, header: list[str], rows: list[list[str]]) -> np.nd
             try:
                 vals.append(float(v))
             except ValueError:
-                raise ConfigError(f"{p}: line {line}, column {c!r}: not a number: {v!r}") from None
+                raise ConfigError(
+                    f"{p}: line {line}, column {c!r}: not a number: {_check.shown(v)}"
+                ) from None
         data.append(vals)
     if not data:
         raise ConfigError(f"{p}: no data rows after the header")
-    return np.array(data)
+    return np.array(data), [line for line, _ in rows]
 
 
 class _Columns:
     """Columns of the numbers by name; the required ones must be finite."""
 
-    def __init__(self, p: pathlib.Path, header: list[str], data: np.ndarray) -> None:
-        self.p, self.data = p, data
+    def __init__(
+        self, p: pathlib.Path, header: list[str], data: np.ndarray, lines: list[int]
+    ) -> None:
+        self.p, self.data, self.lines = p, data, lines
         self.index = {c: i for i, c in enumerate(header)}
 
     def get(self, names: list[str], required: bool = True) -> Optional[np.ndarray]:
@@ -447,7 +489,9 @@ class _Columns:
             bad = np.argwhere(~np.isfinite(v))
             if bad.size:
                 r, c = bad[0]
-                raise ConfigError(f"{self.p}: line {r + 2}, column {names[c]!r}: not finite")
+                raise ConfigError(
+                    f"{self.p}: line {self.lines[r]}, column {names[c]!r}: not finite"
+                )
         return v
 
 
@@ -456,10 +500,7 @@ def _summary_next_to(p: pathlib.Path) -> Optional[dict]:
     sp = p.parent / "summary.json"
     if not sp.is_file():
         return None
-    try:
-        found = json.loads(sp.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise ConfigError(f"{sp}: not valid JSON ({e})") from e
+    found = read_json(sp, "summary file")
     if not isinstance(found, dict):
         raise ConfigError(f"{sp}: expected a JSON object at the top level")
     return found

@@ -15,7 +15,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core, results
+from . import _check, _core, results
 from .arm import Arm
 from .errors import InvalidParameterError
 from .paths import Path, paper_arc
@@ -190,6 +190,7 @@ class TrackResult:
         returns the file names. Files are complete or absent: see :func:`write_outputs`."""
         from . import outputs  # imported when used: it brings the pictures
 
+        cables = _check.boolean("cables", cables)
         return outputs.write_outputs(self, folder, plots=False, cables=cables, force=True)
 
     def plot(self, folder) -> list[str]:
@@ -202,6 +203,8 @@ class TrackResult:
         """Writes every output of ``hyperarm track`` into ``folder``."""
         from . import outputs
 
+        plots = _check.boolean("plots", plots)
+        force = _check.boolean("force", force)
         return outputs.write_outputs(self, folder, plots=plots, cables=True, force=force)
 
 
@@ -256,6 +259,7 @@ def track(
     """
     arm = Arm.paper() if arm is None else arm
     path = paper_arc() if path is None else path
+    _check_arm(arm)
     if not isinstance(path, Path):
         raise InvalidParameterError(
             f"path must be a hyperarm.paths.Path (arc, line, waypoints), got {type(path).__name__}"
@@ -342,6 +346,13 @@ def _result_from_core(
     )
 
 
+def _check_arm(arm: Any) -> None:
+    if not isinstance(arm, _core.Arm):
+        raise InvalidParameterError(
+            f"arm must be a hyperarm.Arm, got {_check.shown(arm)} ({type(arm).__name__})"
+        )
+
+
 def _merged_options(options: dict[str, Any]) -> dict[str, Any]:
     """The options of :func:`track` over :data:`DEFAULTS`; an unknown one is an error."""
     unknown = sorted(set(options) - set(_core.TRACK_OPTIONS))
@@ -419,8 +430,7 @@ class Tracker(_core.Tracker):
         **options: Any,
     ) -> Tracker:
         arm = Arm.paper() if arm is None else arm
-        if not isinstance(arm, _core.Arm):
-            raise InvalidParameterError(f"arm must be a hyperarm.Arm, got {type(arm).__name__}")
+        _check_arm(arm)
         merged = _merged_options(options)
         obstacles = _checked_redundancy(objectives, obstacles, avoidance)
         return super().__new__(

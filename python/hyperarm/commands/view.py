@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import pathlib
 import sys
 from typing import Optional
 
-from ..errors import ConfigError, InputFileNotFoundError
+from ..errors import ConfigError
 from ._arm_args import add_arm_options
 
 DEFAULT_TRAJECTORY = "hyperarm-out"
@@ -40,13 +39,10 @@ def add_trajectory_options(p: argparse.ArgumentParser, out_default: str, out_hel
 
 
 def _read_obstacles(path: str) -> list:
+    from .._io import read_json
+
     p = pathlib.Path(path)
-    if not p.is_file():
-        raise InputFileNotFoundError(f"obstacles file not found: {p}")
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise ConfigError(f"{p}: not valid JSON ({e})") from e
+    data = read_json(p, "obstacles file")
     if isinstance(data, dict) and "obstacles" in data:
         data = data["obstacles"]
     if not isinstance(data, list):

@@ -39,6 +39,7 @@ from typing import List, Optional, Union
 
 import numpy as np
 
+from .. import _check
 from .._io import write_text_atomic
 
 __all__ = [
@@ -196,8 +197,11 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     segment's active joint of the same kind (eq. 1), limits from
     ``arm.joint_limits``, the base pose in the fixed joint ``base_joint`` and
     the frame ``end_effector`` at the end of the last link. Masses, inertias,
-    effort and velocity limits are placeholders (module docstring).
+    effort and velocity limits are placeholders (module docstring). ``name``
+    (the robot's) follows :data:`hyperarm._check.NAME_RULE`: letters, digits,
+    ``_``, ``-`` and ``.``, starting with a letter or ``_``, at most 64.
     """
+    name = _check.name("name", name)
     lines = _urdf_base(arm, name)
     parent, last_length = _urdf_chain(lines, arm)
     lines += [
@@ -300,8 +304,9 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     polycoef="0 1 0 0 0"/>``, the base pose on the body ``base`` and the site
     ``end_effector`` at the end of the last link. ``qpos`` is in the order of
     :meth:`Arm.expand`. Masses and inertias are placeholders; geoms do not
-    collide.
+    collide. ``name`` (the model's) follows the rule of :func:`to_urdf`.
     """
+    name = _check.name("name", name)
     lines = _mjcf_base(arm, name)
     equalities = _mjcf_chain(lines, arm)
     lines.append("  </worldbody>")

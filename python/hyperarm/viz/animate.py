@@ -19,6 +19,7 @@ from typing import Optional, Sequence, Union
 
 import numpy as np
 
+from .. import _check
 from .._io import write_bytes_atomic
 from ..errors import ConfigError, OutputError, ShapeError
 from ..progress import progress
@@ -41,8 +42,8 @@ ANIMATION_SIZE = (6.4, 5.6)
 
 def frame_nodes(nodes: int, max_frames: int = 60) -> np.ndarray:
     """The node indices drawn: all of them, or ``max_frames`` evenly spaced ones."""
-    if max_frames < 1:
-        raise ConfigError(f"max_frames must be >= 1, got {max_frames}")
+    nodes = _check.integer("nodes", nodes, 0)
+    max_frames = _check.integer("max_frames", max_frames, 1)
     if nodes <= max_frames:
         return np.arange(nodes)
     if max_frames == 1:
@@ -98,8 +99,8 @@ def animate(
     th = checked_thetas(arm, thetas)
     nodes = th.shape[0]
     targets = checked_points3("target_points", target_points, nodes)
-    if not (isinstance(fps, (int, float)) and 0 < fps <= 100):
-        raise ConfigError(f"fps must be a number in (0, 100], got {fps!r}")
+    fps = _check.real("fps", fps, 0.0, 100.0, lo_open=True)
+    dpi = _check.integer("dpi", dpi, 10, 400)
     captions = _Captions(nodes, t=t, pos_err=pos_err, node_ids=node_ids)
     writer = _writer(path, fps)
     folder = path.absolute().parent
