@@ -1,8 +1,9 @@
 """The scalar arguments of the public Python API, checked by class of bad value.
 
 Each public function's plain Python arguments (counts, flags, numbers,
-choices, names) go through :mod:`hyperarm._check`. For every argument of a
-kind, every member of each class of bad values (bools, strings and floats
+choices, names) are checked strictly, by the bindings for what goes to the
+core and by :mod:`hyperarm._check` for what Python uses itself. For every
+argument of a kind, every member of each class of bad values (bools, strings and floats
 for integers, truthy non-bools for flags, NaN and infinities and huge
 integers for numbers, ...) must raise a ``HyperarmError`` that is also a
 ``ValueError``, on one line, naming the argument; nothing may be coerced
@@ -54,7 +55,8 @@ INTEGERS = [
     ("frame_nodes-max_frames", lambda v, r: frame_nodes(10, v), "max_frames"),
 ]
 #: the arguments that default to None (None is valid for them)
-OPTIONAL = {"subsegments", "link_length"}
+OPTIONAL = {"segments", "subsegments", "link_length", "joint_limit_deg", "tolerance"}
+OPTIONAL |= {"return_residual", "accel_fraction", "profile"}
 BOUNDED = {"segments", "subsegments", "subsegments[1]", "nodes"}
 NOT_INTEGERS = [True, False, 2.7, 2.0, "21", float("nan"), float("inf"), None, np.float64(3), [3]]
 HUGE_INTEGERS = [10**30, -(10**30), 2**63]
@@ -75,7 +77,7 @@ NOT_BOOLEANS = ["no", "yes", "", "False", 0, 1, 1.0, None, np.float64(1.0), [Tru
 
 NUMBERS = [
     ("Arm-joint_limit_deg", lambda v, r: ha.Arm(joint_limit_deg=v), "joint_limit_deg"),
-    ("Arm-link_length", lambda v, r: ha.Arm(link_length=v), "link_length"),
+    ("Arm-link_length", lambda v, r: ha.Arm(segments=1, link_length=v), "link_length"),
     (
         "joint_angles_from_cables-tolerance",
         lambda v, r: ARM.joint_angles_from_cables(ARM.cable_rest_lengths(), tolerance=v),
@@ -156,7 +158,8 @@ def test_numbers_are_not_bools_or_text(call, value, arg, result):
 @pytest.mark.parametrize("call, value, arg", _cases(NUMBERS, NOT_FINITE))
 def test_numbers_are_finite(call, value, arg, result):
     msg = _expect(lambda: call(value, result), arg)
-    assert "finite" in msg and str(10**400) not in msg, msg
+    assert "finite" in msg or "must be in" in msg, msg
+    assert msg.endswith(("got NaN", "got inf", "got -inf", "got 1e400")), msg
 
 
 @pytest.mark.parametrize("call, value, arg", _cases(CHOICES, NOT_CHOICES))

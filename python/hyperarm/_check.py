@@ -1,15 +1,16 @@
-"""The checks of the Python API's scalar arguments, in one place.
+"""The checks of the scalar arguments the Python layer itself uses.
 
-Every public function of the package checks its plain Python arguments
-(flags, counts, numbers, choices, names) with these helpers before the Rust
-core sees them, so a bad value gives the same kind of message everywhere:
-an :class:`~hyperarm.InvalidParameterError` that names the argument, shows
-the value and states the rule (docs/errors.md)::
+An argument passed on to the Rust core is checked there, by the bindings'
+strict conversions (``crates/hyperarm-py/src/args.rs``) and the core's
+bounds, and not here a second time. These helpers check what Python code
+consumes itself (flags of the writers, a model name put into XML, the frames
+and resolution of an animation), by the same rules and with the same kind of
+message: an :class:`~hyperarm.InvalidParameterError` that names the
+argument, shows the value and states the rule (docs/errors.md)::
 
-    nodes must be an integer, got 2.7
-    return_residual must be True or False, got 'no'
-    joint_limit_deg must be in [0, 90) deg, got 200
-    rate must be finite and > 0 Hz, got NaN
+    plots must be True or False, got 'no'
+    name must be 1 to 64 ASCII letters, ..., got 'r\x00bot'
+    fps must be in (0, 100], got NaN
 
 The rules:
 

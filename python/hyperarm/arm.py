@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _check, _core
-from .errors import InvalidParameterError, JointLimitError
+from . import _core
+from .errors import JointLimitError
 from .interop import export, urdf_import
 
 __all__ = ["Arm", "DH_DTYPE"]
@@ -56,35 +56,19 @@ class Arm(_core.Arm):
 
     def __new__(
         cls,
-        segments=5,
+        segments=None,
         subsegments=None,
         link_length=None,
-        joint_limit_deg=15.0,
+        joint_limit_deg=None,
         joint_limits=None,
         base=None,
         cables=None,
     ):
-        # wrong Python types become InvalidParameterError naming the argument,
-        # not the binding's TypeError / OverflowError or a silent conversion
-        segments = _check.integer("segments", segments, 1, _core.MAX_SEGMENTS)
-        subsegments = _per_segment("subsegments", subsegments, _checked_count)
-        link_length = _per_segment("link_length", link_length, _check.number)
-        joint_limit_deg = _check.real(
-            "joint_limit_deg", joint_limit_deg, 0.0, 90.0, hi_open=True, unit="deg"
+        # every argument is checked by the core's bindings (types strictly:
+        # a bool is not a number, a float not an integer)
+        return super().__new__(
+            cls, segments, subsegments, link_length, joint_limit_deg, joint_limits, base, cables
         )
-        try:
-            return super().__new__(
-                cls,
-                segments,
-                subsegments,
-                link_length,
-                joint_limit_deg,
-                joint_limits,
-                base,
-                cables,
-            )
-        except (TypeError, OverflowError) as e:
-            raise InvalidParameterError(f"Arm: {e}") from e
 
     def joint_angles_from_cables(self, lengths, tolerance=1e-9, return_residual=False):
         """The active angles theta (N, 2) in rad whose cable lengths fit ``lengths``
@@ -93,8 +77,6 @@ class Arm(_core.Arm):
         cable-length residual in m. Raises ``InvalidParameterError`` when no
         configuration fits within ``tolerance`` (m; raise it for measured, noisy
         lengths)."""
-        tolerance = _check.real("tolerance", tolerance, 0.0, lo_open=True, unit="m")
-        return_residual = _check.boolean("return_residual", return_residual)
         return super().joint_angles_from_cables(lengths, tolerance, return_residual)
 
     @classmethod
@@ -154,20 +136,3 @@ class Arm(_core.Arm):
         s = subs[0] if len(set(subs)) == 1 else subs
         ln = lens[0] if len(set(lens)) == 1 else lens
         return f"Arm(segments={self.segments}, subsegments={s}, link_length={ln})"
-
-
-def _checked_count(name: str, value) -> int:
-    return _check.integer(name, value, 1, _core.MAX_SUBSEGMENTS)
-
-
-def _per_segment(name: str, value, check):
-    """``value`` (None, one value, or a sequence of one per segment) with each
-    entry checked by ``check(name, entry)``; the core checks the count and the
-    bounds of the values."""
-    if value is None:
-        return None
-    if isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim == 1):
-        return [check(f"{name}[{i}]", v) for i, v in enumerate(value)]
-    if isinstance(value, np.ndarray):
-        return value  # the core names the shape
-    return check(name, value)

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _check, _core
 from ._io import read_csv_rows
-from .errors import ConfigError, DTypeError, InvalidParameterError
+from .errors import ConfigError, DTypeError
 
 __all__ = [
     "Path",
@@ -32,24 +32,18 @@ __all__ = [
     "MAX_NODES",
 ]
 
-#: The most nodes a path may have (the core's bound).
-MAX_NODES = 1_000_000
+#: The arc of eq. 27: centre O_c, normal n_c, radius vector R_0 (m), eta 0..100 deg,
+#: 101 nodes, as the Rust core defines it.
+PAPER_ARC: dict = dict(_core.PAPER_ARC)
 
-#: The arc of eq. 27: centre O_c, normal n_c, radius vector R_0 (m), eta 0..100 deg, 101 nodes.
-PAPER_ARC = {
-    "centre": (0.35, -0.05, 1.45),
-    "normal": (0.0, 0.0, 1.0),
-    "radius": (0.0, 0.3, 0.0),
-    "eta_start": 0.0,
-    "eta_end": math.radians(100.0),
-    "nodes": 101,
-}
+#: The most nodes a path may have (the core's bound).
+MAX_NODES: int = _core.MAX_NODES
 
 #: The target direction used for the paper scenario. The paper does not say
 #: which a_t it tracked; hyperarm uses a fixed a_t = +x (the arc lies in a
 #: horizontal plane to the side of the arm, and +x points away from the base
 #: through the arc). Every direction tried is reachable there within +-15 deg.
-PAPER_DIRECTION = (1.0, 0.0, 0.0)
+PAPER_DIRECTION: tuple = tuple(_core.PAPER_DIRECTION)
 
 Direction = Union[str, Sequence[float], np.ndarray]
 
@@ -82,38 +76,15 @@ def _vector_text(v) -> str:
     return "(" + ", ".join(_check.short(float(x)) for x in v) + ")"
 
 
-def _rule(direction: Direction, name: str = "direction") -> tuple[Any, str]:
-    """The direction rule for the core and its text for people: ``"tangent"``,
-    ``"fixed direction (1, 0, 0)"`` (normalised) or ``"per-node"``.
-    Every vector must be finite and non-zero."""
-    what = "'tangent', a 3-vector or one vector per node"
+def _rule_text(direction: Direction, directions: np.ndarray) -> str:
+    """The direction rule as text for people, from the directions the core
+    made of it: ``"tangent"``, ``"fixed direction (1, 0, 0)"`` (normalised,
+    the core's unit vector) or ``"per-node"``."""
     if isinstance(direction, str):
-        if direction != "tangent":
-            raise InvalidParameterError(f"{name} must be {what}, got {direction!r}")
-        return direction, direction
-    try:
-        d = np.asarray(direction, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise DTypeError(
-            f"{name} must be {what} (numbers), got {_check.shown(direction)}"
-        ) from None
-    rows = d.reshape(1, 3) if d.shape == (3,) else d
-    if rows.ndim == 2 and rows.shape[1] == 3:
-        bad = np.flatnonzero(~np.all(np.isfinite(rows), axis=1) | ~np.any(rows != 0.0, axis=1))
-        if bad.size:
-            i = int(bad[0])
-            where = name if d.shape == (3,) else f"{name}[{i}]"
-            raise InvalidParameterError(
-                f"{where} must be a non-zero finite vector, got {_vector_text(rows[i])}"
-            )
-    if d.shape == (3,):
-        u = d / np.max(np.abs(d))
-        return d, f"fixed direction {_vector_text(u / np.linalg.norm(u))}"
-    return d, "per-node"
-
-
-def _nodes(nodes) -> int:
-    return _check.integer("nodes", nodes, 2, MAX_NODES)
+        return direction
+    if np.shape(direction) == (3,):
+        return f"fixed direction {_vector_text(directions[0])}"
+    return "per-node"
 
 
 def arc(
@@ -132,19 +103,15 @@ def arc(
     equally spaced nodes (2 to :data:`MAX_NODES`), both ends included.
     ``direction``: ``"tangent"``, a fixed 3-vector, or (nodes, 3) vectors.
     """
-    eta_start = _check.real("eta_start", eta_start, unit="rad")
-    eta_end = _check.real("eta_end", eta_end, unit="rad")
-    nodes = _nodes(nodes)
-    rule, text = _rule(direction)
-    p, d = _core.path_arc(centre, normal, radius, eta_start, eta_end, nodes, rule)
+    p, d = _core.path_arc(centre, normal, radius, eta_start, eta_end, nodes, direction)
     params = {
         "centre": _floats(centre),
         "normal": _floats(normal),
         "radius": _floats(radius),
-        "eta_start": eta_start,
-        "eta_end": eta_end,
+        "eta_start": float(eta_start),
+        "eta_end": float(eta_end),
     }
-    return Path(p, d, "arc", text, params)
+    return Path(p, d, "arc", _rule_text(direction, d), params)
 
 
 def _floats(v) -> list[float]:
@@ -174,11 +141,9 @@ def line(
     """A straight line from ``start`` to ``end`` (m) with ``nodes`` equally spaced
     nodes (2 to :data:`MAX_NODES`); ``direction`` as for :func:`arc` (the tangent
     is the line's direction)."""
-    nodes = _nodes(nodes)
-    rule, text = _rule(direction)
-    p, d = _core.path_line(start, end, nodes, rule)
+    p, d = _core.path_line(start, end, nodes, direction)
     params = {"start": _floats(start), "end": _floats(end)}
-    return Path(p, d, "line", text, params)
+    return Path(p, d, "line", _rule_text(direction, d), params)
 
 
 def waypoints(positions, directions=None, direction: Direction = "tangent") -> Path:
@@ -187,11 +152,9 @@ def waypoints(positions, directions=None, direction: Direction = "tangent") -> P
     if directions is not None:
         if isinstance(directions, str):
             raise DTypeError(f"directions: expected (k, 3) numbers, got {directions!r}")
-        rule, text = _rule(directions, "directions")
-    else:
-        rule, text = _rule(direction)
-    p, d = _core.path_waypoints(positions, rule)
-    return Path(p, d, "waypoints", text, {})
+        direction = directions
+    p, d = _core.path_waypoints(positions, direction)
+    return Path(p, d, "waypoints", _rule_text(direction, d), {})
 
 
 def read_waypoints(path: Union[str, pathlib.Path], direction: Direction = "tangent") -> Path:

@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from . import _check, _core
-from .errors import ConfigError, InvalidParameterError
+from . import _core
+from .errors import ConfigError
 
 __all__ = [
     "OBJECTIVES",
@@ -40,23 +40,13 @@ __all__ = [
 ]
 
 #: The secondary objectives and what their weight means (docs/redundancy.md).
-OBJECTIVES = ("joint_limits", "posture", "manipulability", "motion")
+OBJECTIVES: tuple[str, ...] = tuple(_core.OBJECTIVES)
 
 #: The keys of each obstacle shape.
-SHAPES: dict[str, tuple[str, ...]] = {
-    "sphere": ("center", "radius"),
-    "capsule": ("a", "b", "radius"),
-    "box": ("min", "max"),
-}
+SHAPES: dict[str, tuple[str, ...]] = {k: tuple(v) for k, v in _core.OBSTACLE_SHAPES.items()}
 
-#: Defaults of ``[avoidance]`` (m, 1/s), those of the core.
-AVOIDANCE_DEFAULTS: dict[str, float] = {
-    "link_radius": 0.0,
-    "clearance": 0.0,
-    "margin": 0.001,
-    "activation": 0.05,
-    "gain": 20.0,
-}
+#: Defaults of ``[avoidance]`` (m, 1/s), as the Rust core defines them.
+AVOIDANCE_DEFAULTS: dict[str, float] = dict(_core.AVOIDANCE_DEFAULTS)
 
 
 def link_clearances(arm, theta, obstacles, link_radius: float = 0.0):
@@ -64,12 +54,7 @@ def link_clearances(arm, theta, obstacles, link_radius: float = 0.0):
     gradients (L, M, N, 2), points (L, M, 3), normals (L, M, 3))`` for the L
     links and M obstacles. A distance is between the surfaces (m, negative
     when they overlap); ``points`` are the closest points on the links' axes."""
-    link_radius = _check.real("link_radius", link_radius, 0.0, unit="m")
-    if isinstance(obstacles, (str, bytes, dict)) or not hasattr(obstacles, "__iter__"):
-        raise InvalidParameterError(
-            f"obstacles must be a list of dicts, got {_check.shown(obstacles)}"
-        )
-    return _core.link_clearances(arm, theta, list(obstacles), link_radius)
+    return _core.link_clearances(arm, theta, obstacles, link_radius)
 
 
 def manipulability(arm, theta):

@@ -67,10 +67,6 @@ OBJECTIVE_COLUMNS = [
 #: ... and, after those, when obstacles are given.
 CLEARANCE_COLUMNS = ["min_clearance"]
 
-#: The time-scaling profiles of :func:`resample`.
-PROFILES = ("linear", "trapezoidal", "quintic")
-
-
 # ---------------------------------------------------------------------------
 # the tables and the summary of a result
 
@@ -153,9 +149,6 @@ def resample(result, rate: float, profile: str = "quintic", accel_fraction: floa
     """The active angles sampled at ``rate`` Hz with a time-scaling profile
     between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``):
     (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
-    rate = _check.real("rate", rate, 0.0, lo_open=True, unit="Hz")
-    profile = _check.choice("profile", profile, PROFILES)
-    accel_fraction = _check.real("accel_fraction", accel_fraction)
     k, n = len(result.theta), result.arm.segments
     t, v, r = _core.resample(
         result.theta.reshape(k, 2 * n), result.node_time, rate, profile, accel_fraction
