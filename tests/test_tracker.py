@@ -125,3 +125,50 @@ def test_obstacles_are_avoided_step_by_step():
     got, _, _ = _loop(ha.Tracker(arm, obstacles=sphere), path, want.steps_per_node)
     np.testing.assert_array_equal(got, want.theta)
     assert clearance(got) > 0.01
+
+
+def test_one_tracker_used_from_several_threads_takes_turns():
+    """Threads share one Tracker: no error (no 'Already borrowed'), and every
+    thread's loop gives what it gives alone (each call is whole)."""
+    import threading
+
+    path = paths.line([0.05, 0.0, 0.35], [0.1, 0.0, 0.35], 4)
+    arm = ha.Arm(segments=2, subsegments=2)
+    alone = ha.Tracker(arm)
+    want, _, _ = _loop(alone, path, 20)
+    shared = ha.Tracker(arm)
+    got, errors = {}, []
+
+    def worker(k):
+        try:
+            p, a = path.positions, path.directions
+            x = shared.initial_state()
+            x, _, _ = shared.approach(x, p[0], a[0])
+            theta = []
+            for i in range(len(p)):
+                for _ in range(20):
+                    x = shared.step(x, p[i], a[i])
+                    shared.objectives_active = True  # a setter between the steps
+                    shared.measure(x, p[i], a[i])
+                theta.append(shared.theta(x))
+            got[k] = np.array(theta)
+        except Exception as e:  # noqa: BLE001 - the test reports any
+            errors.append(e)
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    assert len(got) == 4
+    for theta in got.values():  # no objectives: the schedule does not matter
+        np.testing.assert_array_equal(theta, want)
+
+
+@pytest.mark.parametrize("bad", ["yes", "no", 1, 0, None, 1.0, [True]])
+def test_objectives_active_is_a_real_bool(bad):
+    tr = ha.Tracker(ha.Arm(segments=2, subsegments=2))
+    with pytest.raises(ha.InvalidParameterError, match="objectives_active must be True or False"):
+        tr.objectives_active = bad
+    assert tr.objectives_active is True
