@@ -274,9 +274,9 @@ API_CASES = [
     # output folders
     (
         "outdir-foreign",
-        lambda t: _io.prepare_output_dir(_foreign_folder(t), force=False),
+        lambda t: _io.check_run(_foreign_folder(t), force=False),
         ha.OutputError,
-        "use --force",
+        "use force=True",
     ),
     # paths and tracking
     (

@@ -378,7 +378,10 @@ def test_atomic_write(tmp_path):
     arm = ha.Arm.paper()
     path = tmp_path / "a.urdf"
     path.write_text("old")
-    arm.to_urdf(path)
+    with pytest.raises(ha.OutputError, match="not written by hyperarm; use force=True"):
+        arm.to_urdf(path)
+    assert path.read_text() == "old"
+    arm.to_urdf(path, force=True)
     arm.to_mjcf(str(tmp_path / "a.xml"))
     assert sorted(os.listdir(tmp_path)) == ["a.urdf", "a.xml"]
     assert path.read_text().startswith("<?xml")

@@ -126,85 +126,88 @@ def test_rejects_wrong_types(tmp_path):
 # ---------------------------------------------------------------- output folder
 
 
-def test_prepare_creates_nested_folder_with_marker(tmp_path):
+def _job(text):
+    return lambda p: _io.write_text_atomic(p, text)
+
+
+def test_write_run_creates_nested_folder_with_marker(tmp_path):
     out = tmp_path / "a" / "b" / "run"
-    got = _io.prepare_output_dir(out, force=False)
-    assert got == out and out.is_dir()
-    assert (out / _io.MARKER).read_text() == _io.MARKER_TEXT
-    assert os.listdir(out) == [_io.MARKER]
+    assert _io.write_run(out, [("x.csv", _job("1"))]) == ["x.csv"]
+    assert (out / _io.MARKER).read_text() == _io.MARKER_TEXT + "files:\nx.csv\n"
+    assert sorted(os.listdir(out)) == [_io.MARKER, "x.csv"]
+    assert sorted(os.listdir(tmp_path / "a" / "b")) == ["run"]  # nothing staged left
 
 
-def test_prepare_accepts_empty_and_own_folders(tmp_path):
+def test_write_run_replaces_an_earlier_run_whole(tmp_path):
     out = tmp_path / "empty"
     out.mkdir()
-    _io.prepare_output_dir(out)
-    (out / "summary.json").write_text("{}")
-    # a folder hyperarm wrote before: used again, its files left for the run to replace
-    _io.prepare_output_dir(str(out), force=False)
-    assert (out / "summary.json").read_text() == "{}"
-    # unless the caller wants every earlier run kept
-    with pytest.raises(ha.OutputError, match="holds the output of an earlier run; use --force"):
-        _io.prepare_output_dir(out, force=False, allow_previous=False)
-    _io.prepare_output_dir(out, force=True, allow_previous=False)
+    _io.write_run(out, [("old.csv", _job("old")), ("summary.json", _job("{}"))])
+    _io.write_run(str(out), [("summary.json", _job("[]"))])
+    assert sorted(os.listdir(out)) == [_io.MARKER, "summary.json"]
+    assert (out / "summary.json").read_text() == "[]"
 
 
-def test_prepare_refuses_a_foreign_folder_unless_forced(tmp_path):
+def test_write_run_refuses_a_foreign_folder_unless_forced(tmp_path):
     out = tmp_path / "mine"
     out.mkdir()
     (out / "thesis.tex").write_text("precious")
     with pytest.raises(ha.OutputError) as e:
-        _io.prepare_output_dir(out, force=False)
+        _io.write_run(out, [("x.csv", _job("1"))])
     msg = str(e.value)
-    assert str(out) in msg and "not written by hyperarm" in msg and "--force" in msg
+    assert str(out) in msg and "not written by hyperarm" in msg and "force=True" in msg
     assert exit_code(e.value) == 4
     assert not (out / _io.MARKER).exists()
-    _io.prepare_output_dir(out, force=True)
+    _io.write_run(out, [("x.csv", _job("1"))], force=True, force_name="--force")
     assert (out / "thesis.tex").read_text() == "precious"  # --force never deletes
-    assert (out / _io.MARKER).exists()
-    _io.prepare_output_dir(out, force=False)  # now it is hyperarm's
+    with pytest.raises(ha.OutputError, match="holds files hyperarm did not write"):
+        _io.write_run(out, [("x.csv", _job("2"))])  # still someone else's file in it
+    with pytest.raises(ha.OutputError, match="thesis.tex was not written by hyperarm"):
+        _io.write_run(out, [("thesis.tex", _job("2"))], force=True)
 
 
-def test_prepare_ignores_leftover_temporaries(tmp_path):
+def test_write_run_ignores_leftover_temporaries(tmp_path):
     out = tmp_path / "run"
     out.mkdir()
     (out / ".tmp-hyperarm-0123456789ab").write_text("from a killed run")
-    _io.prepare_output_dir(out)
+    _io.write_run(out, [("x.csv", _job("1"))])
 
 
-def test_prepare_path_is_a_file(tmp_path):
+def test_write_run_path_is_a_file(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
     with pytest.raises(ha.OutputError, match="exists and is not a folder"):
-        _io.prepare_output_dir(f)
+        _io.write_run(f, [])
     with pytest.raises(ha.OutputError) as e:
-        _io.prepare_output_dir(f / "sub")
+        _io.write_run(f / "sub", [])
     assert str(f / "sub") in str(e.value) and "cannot create output folder" in str(e.value)
 
 
-def test_prepare_unwritable_folder(tmp_path):
+def test_write_run_unwritable_folder(tmp_path):
     if os.path.isdir("/proc/self"):
         with pytest.raises(ha.OutputError) as e:
-            _io.prepare_output_dir("/proc/self/hyperarm-out")
+            _io.write_run("/proc/self/hyperarm-out", [("x", _job("1"))])
         assert "/proc/self/hyperarm-out" in str(e.value)
     if not IS_ROOT:  # root writes anywhere, so only a non-root run can test the mode
         ro = tmp_path / "ro"
         ro.mkdir()
         ro.chmod(0o500)
         try:
-            with pytest.raises(ha.OutputError, match="is not writable"):
-                _io.prepare_output_dir(ro)
+            with pytest.raises(ha.OutputError, match="cannot"):
+                _io.write_run(ro / "out", [("x", _job("1"))])
         finally:
             ro.chmod(0o700)
 
 
-def test_prepare_unwritable_by_a_failing_write(tmp_path, monkeypatch):
+def test_write_run_unwritable_by_a_failing_write(tmp_path, monkeypatch):
     def denied(*a, **k):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(_io.os, "open", denied)
+    monkeypatch.setattr(_io.os, "fdopen", denied)
     with pytest.raises(ha.OutputError) as e:
-        _io.prepare_output_dir(tmp_path / "x")
-    assert f"output folder {tmp_path / 'x'} is not writable: Permission denied" in str(e.value)
+        _io.write_run(tmp_path / "x", [("x", _job("1"))])
+    assert f"output folder {tmp_path / 'x'} is not writable" in str(e.value)
+    assert "Permission denied" in str(e.value)
+    assert sorted(os.listdir(tmp_path)) == []
 
 
 def test_read_text(tmp_path):
@@ -213,8 +216,8 @@ def test_read_text(tmp_path):
     assert _io.read_text(p, "task file") == "a = 1\nb = '\u00e9'\n"
     with pytest.raises(ha.InputFileNotFoundError, match="missing.toml: task file not found"):
         _io.read_text(tmp_path / "missing.toml", "task file")
-    with pytest.raises(ha.InputFileNotFoundError, match="waypoint file not found"):
-        _io.read_text(tmp_path, "waypoint file")  # a folder
+    with pytest.raises(ha.InputFileNotFoundError, match="is a folder, not a waypoint file"):
+        _io.read_text(tmp_path, "waypoint file")
     (tmp_path / "bad").write_bytes(b"\xff\xfe x")
     with pytest.raises(ha.ConfigError, match="cannot read the waypoint file"):
         _io.read_text(tmp_path / "bad", "waypoint file")
@@ -235,3 +238,20 @@ def test_every_output_of_a_run_goes_through_the_atomic_writer(tmp_path, monkeypa
     )
     names = r.write(tmp_path / "out", plots=False)
     assert sorted(written) == sorted([_io.MARKER, *names])
+
+
+@pytest.mark.parametrize(
+    "err", [PermissionError(13, "Permission denied"), OSError(5, "Input/output error")]
+)
+def test_an_unreadable_input_is_an_io_error(tmp_path, monkeypatch, err):
+    p = tmp_path / "t.toml"
+    p.write_text("a = 1\n")
+
+    def fail(*a, **k):
+        raise err
+
+    monkeypatch.setattr(_io.pathlib.Path, "read_text", fail)
+    with pytest.raises(ha.InputError) as e:
+        _io.read_text(p, "task file")
+    assert str(e.value) == f"{p}: cannot read the task file: {err.strerror}"
+    assert exit_code(e.value) == EXIT_IO

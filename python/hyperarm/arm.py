@@ -105,15 +105,16 @@ class Arm(_core.Arm):
         """
         return urdf_import.arm_from_urdf(path, cls)
 
-    def to_urdf(self, path=None, name: str = "hyperarm") -> str:
+    def to_urdf(self, path=None, name: str = "hyperarm", force: bool = False) -> str:
         """The real arm as URDF text (see :mod:`hyperarm.interop.export`); written to
-        ``path`` if given."""
-        return export.to_urdf(self, path, name=name)
+        ``path`` if given (an existing file hyperarm did not write is replaced
+        only with ``force=True``; a link is written through, docs/errors.md)."""
+        return export.to_urdf(self, path, name=name, force=force)
 
-    def to_mjcf(self, path=None, name: str = "hyperarm") -> str:
+    def to_mjcf(self, path=None, name: str = "hyperarm", force: bool = False) -> str:
         """The real arm as MuJoCo MJCF text (see :mod:`hyperarm.interop.export`); written
-        to ``path`` if given."""
-        return export.to_mjcf(self, path, name=name)
+        to ``path`` if given, as for :meth:`to_urdf`."""
+        return export.to_mjcf(self, path, name=name, force=force)
 
     def within_limits(self, theta) -> bool:
         """Whether the active angles theta (N, 2), or all of a batch (k, N, 2),

@@ -12,20 +12,26 @@ code  meaning
 1     internal error (a bug: please report it)
 2     usage or input error (bad option, value, file content)
 3     planning failure (a node not reached, a target out of reach)
-4     I/O error (a file cannot be read or written)
+4     I/O error (a file cannot be read or written, or would replace one
+      hyperarm did not write)
+130   interrupted (Ctrl-C); 143: terminated (SIGTERM)
 ====  ===================================================
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import signal
 import sys
+import threading
 import traceback
 from typing import Optional, Sequence
 
 from .errors import (
     HyperarmError,
+    InputError,
     InputFileNotFoundError,
     InternalError,
     OutputError,
@@ -44,6 +50,29 @@ COMMANDS = ["track", "dh_table", "fk", "urdf", "mjcf", "view", "animate", "bench
 
 class UsageError(HyperarmError, ValueError):
     """A command-line usage error."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that a run stops the same way: the
+    long call returns, the outputs are left as they were, nothing staged
+    is left behind."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt():
+    """Within the block SIGTERM raises :class:`Terminated` (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -79,7 +108,7 @@ def exit_code(exc: BaseException) -> int:
         return EXIT_INTERNAL
     if isinstance(exc, PlanningError):
         return EXIT_PLANNING
-    if isinstance(exc, (InputFileNotFoundError, OutputError)):
+    if isinstance(exc, (InputFileNotFoundError, InputError, OutputError)):
         return EXIT_IO
     if isinstance(exc, (HyperarmError, argparse.ArgumentError, argparse.ArgumentTypeError)):
         return EXIT_USAGE
@@ -123,8 +152,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         if not getattr(args, "func", None):
             parser.print_help()
             return EXIT_USAGE
-        return int(args.func(args) or 0)
-    except KeyboardInterrupt:
+        from ._io import run_inputs
+
+        with _sigterm_as_interrupt(), run_inputs():
+            return int(args.func(args) or 0)
+    except KeyboardInterrupt as e:
+        if isinstance(e, Terminated):
+            print("hyperarm: error: terminated (SIGTERM)", file=sys.stderr)
+            return 128 + signal.SIGTERM
         print("hyperarm: error: interrupted", file=sys.stderr)
         return 130
     except BaseException as exc:  # noqa: BLE001 - every failure becomes one line

@@ -19,6 +19,7 @@ __all__ = [
     "JointLimitError",
     "ConfigError",
     "InputFileNotFoundError",
+    "InputError",
     "OutputError",
     "PlanningError",
     "UnreachableError",
@@ -58,6 +59,10 @@ class ConfigError(HyperarmError, ValueError):
 
 class InputFileNotFoundError(HyperarmError, FileNotFoundError):
     """An input file does not exist."""
+
+
+class InputError(HyperarmError, OSError):
+    """An input file exists but cannot be read (no permission, an I/O error)."""
 
 
 class OutputError(HyperarmError, OSError):

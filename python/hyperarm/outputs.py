@@ -1,38 +1,27 @@
 """Writing the outputs of a tracking run: CSV tables, summary.json, pictures.
 
-Every file is first written into a staging folder inside the output folder
-(through :mod:`hyperarm._io`: flushed to disk) and then renamed into place, so
-a failed run leaves the previous complete output (or nothing) and a clear
-error, never a half-written file. What the files hold is
+The run is written as one unit by :func:`hyperarm._io.write_run`: in full
+beside the output folder, then swapped in, so a failed or interrupted run
+leaves the previous complete output (or nothing) and a clear error, never a
+half-written file nor files of two runs. What the files hold is
 :mod:`hyperarm.results`.
 """
 
 from __future__ import annotations
 
-import os
-import pathlib
-import shutil
-import tempfile
-from typing import Callable
-
 from . import results
-from ._io import prepare_output_dir, sync_folder, write_text_atomic
-from .errors import OutputError
+from ._io import Job, add_files, write_run, write_text_atomic
 from .results import csv_text, summary_text
 from .viz.plots import plot_cables, plot_configurations, plot_errors
 
 __all__ = ["write_outputs", "write_plots"]
 
-#: A file to write: its name and the function that writes it to a given path.
-Job = tuple[str, Callable[[pathlib.Path], None]]
 
-
-def write_plots(result, folder) -> list[str]:
+def write_plots(result, folder, force: bool = False, force_name: str = "force=True") -> list[str]:
     """Writes errors.png, configurations.png and cables.png of ``result`` (a
-    :class:`~hyperarm.TrackResult`) into ``folder``."""
-    folder = pathlib.Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    return _stage(folder, _plot_jobs(result))
+    :class:`~hyperarm.TrackResult`) into ``folder``, beside what it holds (by
+    the write policy of :func:`hyperarm._io.check_output`)."""
+    return add_files(folder, _plot_jobs(result), force=force, force_name=force_name)
 
 
 def _plot_jobs(result) -> list[Job]:
@@ -68,19 +57,20 @@ def write_outputs(
     force: bool = False,
     extra: list[Job] | None = None,
     progress=None,
+    force_name: str = "force=True",
 ) -> list[str]:
     """Writes trajectory.csv, joints.csv, cables.csv, summary.json and (with
     ``plots``) the pictures of ``result`` (a :class:`~hyperarm.TrackResult`)
     into ``folder``, then the files of ``extra``; returns the file names written.
 
+    The folder then holds this run only, whole (:func:`hyperarm._io.write_run`).
     An existing folder that holds files not written by hyperarm is refused
-    unless ``force`` (:class:`~hyperarm.OutputError`). A result with a NaN or an
+    unless ``force``; ``force`` writes beside them and never replaces one
+    (:class:`~hyperarm.OutputError`, naming ``force_name``). A result with a NaN or an
     infinity in its per-node arrays is refused before anything is written
     (:class:`~hyperarm.NonFiniteError` naming the entry).
     """
-    folder = pathlib.Path(folder)
     results.check_finite(result)
-    prepare_output_dir(folder, force)
     jobs: list[Job] = []
 
     def text_job(text_fn):
@@ -96,28 +86,4 @@ def write_outputs(
     if plots:
         jobs.extend(_plot_jobs(result))
     jobs.extend(extra or [])
-    return _stage(folder, jobs, progress)
-
-
-def _stage(folder: pathlib.Path, jobs, progress=None) -> list[str]:
-    try:
-        staging = pathlib.Path(tempfile.mkdtemp(dir=folder, prefix=".staging-"))
-    except OSError as e:
-        raise OutputError(f"{folder}: cannot write the output folder ({e.strerror})") from e
-    try:
-        for name, job in jobs:
-            job(staging / name)
-            if progress is not None:
-                progress.update()
-        for name, _ in jobs:
-            os.replace(staging / name, folder / name)
-        sync_folder(folder)
-    except OutputError:
-        raise
-    except OSError as e:
-        raise OutputError(
-            f"{folder}: cannot write {e.filename or 'the outputs'} ({e.strerror})"
-        ) from e
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
-    return [name for name, _ in jobs]
+    return write_run(folder, jobs, force=force, force_name=force_name, progress=progress)

@@ -166,22 +166,31 @@ class TrackResult:
         """Settings and figures of the run (JSON-friendly, SI units)."""
         return results.summary(self)
 
-    def to_csv(self, folder, cables: bool = True) -> list[str]:
-        """Writes trajectory.csv, joints.csv (and cables.csv) into ``folder``;
-        returns the file names. Files are complete or absent: see :func:`write_outputs`."""
+    def to_csv(self, folder, cables: bool = True, force: bool = False) -> list[str]:
+        """Writes trajectory.csv, joints.csv (and cables.csv) and summary.json
+        as the whole content of ``folder``; returns the file names. The rules
+        of :meth:`write` apply."""
         from . import outputs  # imported when used: it brings the pictures
 
         cables = _check.boolean("cables", cables)
-        return outputs.write_outputs(self, folder, plots=False, cables=cables, force=True)
+        force = _check.boolean("force", force)
+        return outputs.write_outputs(self, folder, plots=False, cables=cables, force=force)
 
-    def plot(self, folder) -> list[str]:
-        """Writes errors.png, configurations.png and cables.png into ``folder``."""
+    def plot(self, folder, force: bool = False) -> list[str]:
+        """Writes errors.png, configurations.png and cables.png into ``folder``,
+        beside what it holds (a picture that hyperarm did not write is
+        replaced only with ``force=True``); returns the file names."""
         from . import outputs
 
-        return outputs.write_plots(self, folder)
+        force = _check.boolean("force", force)
+        return outputs.write_plots(self, folder, force=force)
 
     def write(self, folder, plots: bool = True, force: bool = False) -> list[str]:
-        """Writes every output of ``hyperarm track`` into ``folder``."""
+        """Writes every output of ``hyperarm track`` as the whole content of
+        ``folder`` (it then holds this run only, complete, or the previous one
+        if writing fails or is interrupted); returns the file names. A folder
+        holding files hyperarm did not write is refused unless ``force=True``,
+        which writes beside them and never replaces one (:func:`write_outputs`)."""
         from . import outputs
 
         plots = _check.boolean("plots", plots)

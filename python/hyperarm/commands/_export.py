@@ -24,6 +24,9 @@ def add_export_options(p: argparse.ArgumentParser, what: str) -> None:
     p.add_argument(
         "--out", default=None, metavar="FILE", help="output file (default: standard output)"
     )
+    p.add_argument(
+        "--force", action="store_true", help="replace an existing --out that hyperarm did not write"
+    )
 
 
 def export_arm(args: argparse.Namespace) -> Arm:
@@ -52,10 +55,15 @@ def register_export(
 
 def run_export(args: argparse.Namespace, method: str, joints: str) -> int:
     """Writes the arm of :func:`export_arm` by ``Arm.<method>``."""
-    arm = export_arm(args)
-    text = getattr(arm, method)(args.out, name=args.name)
+    from .._io import check_output, write_output
+
+    arm = export_arm(args)  # first: it reads the inputs the output must not replace
+    if args.out is not None:  # refused before the work, not after
+        check_output(args.out, force=args.force, force_name="--force")
+    text = getattr(arm, method)(name=args.name)
     if args.out is None:
         sys.stdout.write(text)
-    else:
-        print(f"wrote {args.out}: {arm!r}, {arm.axis_count} {joints}", file=sys.stderr)
+        return 0
+    w = write_output(args.out, text, force=args.force, force_name="--force")
+    print(f"wrote {w.describe()}: {arm!r}, {arm.axis_count} {joints}", file=sys.stderr)
     return 0

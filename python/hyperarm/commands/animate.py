@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .view import add_trajectory_options, load
+from .view import add_trajectory_options, load, size
 
 
 def register(sub) -> None:
@@ -32,31 +32,31 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import ConfigError
+    from .._io import write_output_by
     from ..viz.animate import animate, frame_nodes
 
-    if args.max_frames < 1:
-        raise ConfigError(f"--max-frames must be >= 1, got {args.max_frames}")
-    if not 10 <= args.dpi <= 400:
-        raise ConfigError(f"--dpi must be in 10..400, got {args.dpi}")
     traj, arm, obstacles, out = load(args, "arm.gif")
-    animate(
-        arm,
-        traj.theta,
-        traj.target,
+    w = write_output_by(
         out,
-        fps=args.fps,
-        obstacles=obstacles,
-        max_frames=args.max_frames,
-        title=args.title,
-        t=traj.t,
-        pos_err=traj.pos_err,
-        node_ids=traj.node,
-        dpi=args.dpi,
+        lambda p: animate(
+            arm,
+            traj.theta,
+            traj.target,
+            p,
+            fps=args.fps,
+            obstacles=obstacles,
+            max_frames=args.max_frames,
+            title=args.title,
+            t=traj.t,
+            pos_err=traj.pos_err,
+            node_ids=traj.node,
+            dpi=args.dpi,
+        ),
+        force=args.force,
+        force_name="--force",
     )
     frames = len(frame_nodes(len(traj.node), args.max_frames))
     print(
-        f"wrote {out}: {frames} frames of {len(traj.node)} nodes, {out.stat().st_size // 1024} kB",
-        file=sys.stderr,
+        f"wrote {w.describe()}: {frames} frames of {len(traj.node)} nodes{size(w)}", file=sys.stderr
     )
     return 0

@@ -21,6 +21,11 @@ def register(sub) -> None:
     p.add_argument("--quick", action="store_true", help="fewer and shorter repetitions (tests, CI)")
     p.add_argument("--json", metavar="FILE", default=None, help="also write the results as JSON")
     p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing --json that hyperarm did not write",
+    )
+    p.add_argument(
         "--no-pinocchio", action="store_true", help="leave Pinocchio out even if installed"
     )
     p.add_argument("--no-batch", action="store_true", help="leave the batch throughput out")
@@ -40,11 +45,14 @@ def _finite(obj):
 
 def run(args: argparse.Namespace) -> int:
     from .. import bench
-    from .._io import write_text_atomic
+    from .._io import SIGNATURE, check_output, write_output
 
+    if args.json:  # refused before the minutes of measuring, not after
+        check_output(args.json, force=args.force, force_name="--force")
     result = bench.run(quick=args.quick, pinocchio=not args.no_pinocchio, batch=not args.no_batch)
     print(bench.format_report(result))
     if args.json:
-        write_text_atomic(args.json, json.dumps(_finite(result), indent=2) + "\n")
-        print(f"results written to {args.json}")
+        text = json.dumps({"about": f"{SIGNATURE.decode()} bench", **_finite(result)}, indent=2)
+        w = write_output(args.json, text + "\n", force=args.force, force_name="--force")
+        print(f"results written to {w.describe()}")
     return 0

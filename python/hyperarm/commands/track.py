@@ -60,7 +60,10 @@ def register(sub) -> None:
     p.add_argument("--config", metavar="TOML", help="task file (see examples/)")
     p.add_argument("--out", metavar="DIR", help="output folder (default hyperarm-out)")
     p.add_argument(
-        "--force", action="store_true", help="write into an existing folder that holds other files"
+        "--force",
+        action="store_true",
+        help="write into an existing folder that holds files hyperarm did not write "
+        "(beside them: --force never replaces or deletes them)",
     )
     add_arm_options(p)
     g = p.add_argument_group("path (default: the arc of eq. 27, a_t = +x)")
@@ -229,12 +232,14 @@ def _table(result, every: int) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from .. import config
+    from .._io import check_run
 
     task = _task_from_args(args)
     arm = config.build_arm(task)
     path = config.build_path(task)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
+    check_run(folder, force=args.force, force_name="--force")  # before the run, not after
     if not args.quiet:
         print(
             f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
@@ -351,6 +356,7 @@ def _write(result, folder: str, out: dict, force: bool) -> list[str]:
             force=force,
             extra=extra,
             progress=bar,
+            force_name="--force",
         )
 
 

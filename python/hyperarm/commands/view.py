@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import pathlib
 import sys
 from typing import Optional
@@ -34,6 +35,9 @@ def add_trajectory_options(p: argparse.ArgumentParser, out_default: str, out_hel
         metavar="JSON",
         help="obstacles to draw: a JSON list of {'shape': 'sphere'|'capsule'|'box', ...} "
         "(default: those in summary.json, if any)",
+    )
+    p.add_argument(
+        "--force", action="store_true", help="replace an existing --out that hyperarm did not write"
     )
     add_arm_options(p)
 
@@ -116,24 +120,32 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from .._io import write_output_by
     from ..viz.viewer import write_html
 
     traj, arm, obstacles, out = load(args, "view.html")
     title = args.title or f"hyperarm: {traj.path}"
-    write_html(
-        arm,
-        traj.theta,
-        traj.target,
+    w = write_output_by(
         out,
-        title=title,
-        obstacles=obstacles,
-        pos_err=traj.pos_err,
-        dir_err=traj.dir_err,
-        t=traj.t,
-        node_ids=traj.node,
+        lambda p: write_html(
+            arm,
+            traj.theta,
+            traj.target,
+            p,
+            title=title,
+            obstacles=obstacles,
+            pos_err=traj.pos_err,
+            dir_err=traj.dir_err,
+            t=traj.t,
+            node_ids=traj.node,
+        ),
+        force=args.force,
+        force_name="--force",
     )
-    print(
-        f"wrote {out}: {len(traj.node)} nodes of {arm!r}, {out.stat().st_size // 1024} kB",
-        file=sys.stderr,
-    )
+    print(f"wrote {w.describe()}: {len(traj.node)} nodes of {arm!r}{size(w)}", file=sys.stderr)
     return 0
+
+
+def size(w) -> str:
+    """``, 12 kB``: the size of the file written (nothing for a special file)."""
+    return "" if w.special else f", {os.stat(w.real).st_size // 1024} kB"

@@ -40,7 +40,7 @@ from typing import List, Optional, Union
 import numpy as np
 
 from .. import _check
-from .._io import write_text_atomic
+from .._io import SIGNATURE, write_output
 
 __all__ = [
     "to_urdf",
@@ -189,7 +189,9 @@ def _urdf_cylinder(lines, ind, radius, length, z, material) -> None:
     ]
 
 
-def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str:
+def to_urdf(
+    arm, path: Optional[PathLike] = None, name: str = "hyperarm", force: bool = False
+) -> str:
     """The real arm as a URDF document (text); also written to ``path`` if given.
 
     2 * sum(n_i) revolute joints ``s{i}_j{j}_pitch`` / ``s{i}_j{j}_yaw`` in
@@ -200,8 +202,12 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     effort and velocity limits are placeholders (module docstring). ``name``
     (the robot's) follows :data:`hyperarm._check.NAME_RULE`: letters, digits,
     ``_``, ``-`` and ``.``, starting with a letter or ``_``, at most 64.
+    ``path`` is written by the write policy (:func:`hyperarm._io.write_output`):
+    an existing file hyperarm did not write is replaced only with ``force``;
+    a link is written through to its target, a special file directly.
     """
     name = _check.name("name", name)
+    force = _check.boolean("force", force)
     lines = _urdf_base(arm, name)
     parent, last_length = _urdf_chain(lines, arm)
     lines += [
@@ -216,7 +222,7 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     lines += ["  </link>", "</robot>", ""]
     text = "\n".join(lines)
     if path is not None:
-        write_text_atomic(path, text)
+        write_output(path, text, force=force)
     return text
 
 
@@ -227,7 +233,7 @@ def _urdf_base(arm, name: str) -> list[str]:
     base = np.asarray(arm.base)
     lines = [
         '<?xml version="1.0"?>',
-        f"<!-- {arm!r}, written by hyperarm (see docs/export.md).",
+        f"<!-- {SIGNATURE.decode()} (see docs/export.md): {arm!r}.",
         "     SI units (m, rad, kg). Masses, inertias, effort and velocity limits are",
         "     placeholders, not the real arm's. -->",
         f"<robot name={quoteattr(name)}>",
@@ -295,7 +301,9 @@ def _urdf_chain(lines: list[str], arm) -> tuple[str, float]:
     return parent, prev_len
 
 
-def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str:
+def to_mjcf(
+    arm, path: Optional[PathLike] = None, name: str = "hyperarm", force: bool = False
+) -> str:
     """The real arm as a MuJoCo MJCF document (text); also written to ``path`` if given.
 
     The same bodies and joint names as :func:`to_urdf` (hinge joints with
@@ -307,6 +315,7 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     collide. ``name`` (the model's) follows the rule of :func:`to_urdf`.
     """
     name = _check.name("name", name)
+    force = _check.boolean("force", force)
     lines = _mjcf_base(arm, name)
     equalities = _mjcf_chain(lines, arm)
     lines.append("  </worldbody>")
@@ -321,7 +330,7 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     lines += ["</mujoco>", ""]
     text = "\n".join(lines)
     if path is not None:
-        write_text_atomic(path, text)
+        write_output(path, text, force=force)
     return text
 
 
@@ -333,7 +342,7 @@ def _mjcf_base(arm, name: str) -> list[str]:
     r0, t0, _ = _sizes(arm)[0]
     quat = _v(rotation_to_quat(base[:3, :3]))
     return [
-        f"<!-- {arm!r}, written by hyperarm (see docs/export.md).",
+        f"<!-- {SIGNATURE.decode()} (see docs/export.md): {arm!r}.",
         "     SI units (m, rad, kg). Masses and inertias are placeholders, not the real arm's.",
         "     qpos order = Arm.expand(theta). -->",
         f"<mujoco model={quoteattr(name)}>",

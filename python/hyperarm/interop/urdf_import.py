@@ -46,7 +46,7 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
-from ..errors import ConfigError, HyperarmError, InputFileNotFoundError
+from ..errors import ConfigError, HyperarmError, InputError, InputFileNotFoundError
 from .export import rpy_to_rotation
 
 __all__ = ["arm_from_urdf", "urdf_arm_parameters", "TOL"]
@@ -125,7 +125,7 @@ class _Reader:
         except ET.ParseError as e:
             raise self.fail(f"not well-formed XML ({e})") from None
         except OSError as e:
-            raise self.fail(f"cannot read ({e.strerror or e})") from None
+            raise InputError(f"{self.path}: cannot read: {e.strerror or e}") from None
         if root.tag != "robot":
             raise self.fail(f"root element is <{root.tag}>, a URDF has <robot>")
         links = []
