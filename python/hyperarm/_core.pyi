@@ -9,6 +9,7 @@ from typing_extensions import disjoint_base
 __version__: str
 MAX_SEGMENTS: int
 MAX_SUBSEGMENTS: int
+MAX_AXES: int
 
 _ArrayLike = npt.ArrayLike
 _F64 = npt.NDArray[np.float64]

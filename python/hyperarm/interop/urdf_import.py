@@ -33,8 +33,13 @@ Geometric checks use a tolerance of :data:`TOL` (rad, and metres relative to
 the link length); a file hyperarm wrote reads back exactly.
 
 Any violation raises :class:`hyperarm.ConfigError` whose message starts with
-the file name and names the joint and the rule; a missing file raises
+the file name and names the joint and the rule (and at most
+:data:`NAMES_SHOWN` names where many are wrong); a missing file raises
 :class:`hyperarm.InputFileNotFoundError`.
+
+Reading takes time linear in the size of the file. A file over
+:data:`MAX_BYTES`, or with more links or joints than the largest arm has
+(:data:`MAX_ELEMENTS`), is refused before it is parsed or walked.
 """
 
 from __future__ import annotations
@@ -46,10 +51,21 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
+from .. import _core
 from ..errors import ConfigError, HyperarmError, InputError, InputFileNotFoundError
 from .export import rpy_to_rotation
 
-__all__ = ["arm_from_urdf", "urdf_arm_parameters", "TOL"]
+__all__ = ["arm_from_urdf", "urdf_arm_parameters", "TOL", "MAX_BYTES", "MAX_ELEMENTS"]
+
+#: The most links, and the most joints, a file may have: those of the largest
+#: arm (two links and two revolute joints per universal joint, ``MAX_AXES``
+#: axes) twice over, for the fixed frames a hand-made file adds.
+MAX_ELEMENTS = 2 * _core.MAX_AXES + 64
+#: The largest file read (bytes): four times hyperarm's own export of the
+#: largest arm (about 1 kB per axis).
+MAX_BYTES = 4 * 1024 * _core.MAX_AXES
+#: How many names a message lists at most.
+NAMES_SHOWN = 3
 
 #: Tolerance of the geometric checks (rad; metres, relative to max(1, L)).
 TOL = 1e-9
@@ -86,6 +102,13 @@ def _vec(v) -> str:
     return "(" + ", ".join(f"{x:.6g}" for x in v) + ")"
 
 
+def _names(names) -> str:
+    """At most :data:`NAMES_SHOWN` names, and how many there are in all."""
+    names = list(names)
+    shown = ", ".join(repr(n) for n in names[:NAMES_SHOWN])
+    return shown if len(names) <= NAMES_SHOWN else f"{shown}, ... ({len(names)} in all)"
+
+
 class _Reader:
     def __init__(self, path):
         self.path = os.fspath(path)
@@ -120,6 +143,12 @@ class _Reader:
             raise InputFileNotFoundError(f"URDF file not found: {self.path}")
         if os.path.isdir(self.path):
             raise self.fail("is a folder, not a URDF file")
+        size = os.path.getsize(self.path)
+        if size > MAX_BYTES:
+            raise self.fail(
+                f"is {size / 2**20:.0f} MiB: a URDF of the largest arm hyperarm builds "
+                f"is under {MAX_BYTES // 2**20} MiB"
+            )
         try:
             root = ET.parse(self.path).getroot()
         except ET.ParseError as e:
@@ -128,27 +157,34 @@ class _Reader:
             raise InputError(f"{self.path}: cannot read: {e.strerror or e}") from None
         if root.tag != "robot":
             raise self.fail(f"root element is <{root.tag}>, a URDF has <robot>")
-        links = []
-        for el in root.findall("link"):
+        link_els, joint_els = root.findall("link"), root.findall("joint")
+        for what, els in (("links", link_els), ("joints", joint_els)):
+            if len(els) > MAX_ELEMENTS:
+                raise self.fail(
+                    f"has {len(els)} {what}: an arm hyperarm builds has at most "
+                    f"{_core.MAX_AXES} axes and so at most {MAX_ELEMENTS} {what}"
+                )
+        links: Dict[str, None] = {}  # in file order, with fast lookup
+        for el in link_els:
             name = el.get("name")
             if not name:
                 raise self.fail("a <link> has no name")
             if name in links:
                 raise self.fail(f"link {name!r} is defined twice")
-            links.append(name)
+            links[name] = None
         if not links:
             raise self.fail("has no <link>")
         joints = {}
-        for el in root.findall("joint"):
+        for el in joint_els:
             joints_name = el.get("name")
             if not joints_name:
                 raise self.fail("a <joint> has no name")
             if joints_name in joints:
                 raise self.fail(f"joint {joints_name!r} is defined twice")
-            joints[joints_name] = self.joint(el, joints_name, set(links))
-        return links, joints
+            joints[joints_name] = self.joint(el, joints_name, links)
+        return list(links), joints
 
-    def joint(self, el, name: str, links: set) -> _Joint:
+    def joint(self, el, name: str, links) -> _Joint:
         what = f"joint {name!r}"
         type_ = el.get("type")
         if type_ is None:
@@ -265,7 +301,7 @@ class _Reader:
         if len(roots) != 1:
             if not roots:
                 raise self.fail("the joints form a loop (no root link)")
-            raise self.fail(f"several root links {roots}: a URDF is one tree")
+            raise self.fail(f"several root links ({_names(roots)}): a URDF is one tree")
         root = roots[0]
         seen = {root}
         stack = [root]
@@ -275,15 +311,34 @@ class _Reader:
                 stack.append(j.child)
         if len(seen) != len(links):
             lost = [link for link in links if link not in seen]
-            raise self.fail(f"links {lost} are not connected to the root link {root!r}")
+            raise self.fail(f"links {_names(lost)} are not connected to the root link {root!r}")
         return parent_joint, children, root
+
+    @staticmethod
+    def revolute_depths(joints) -> Dict[str, int]:
+        """How many revolute joints lie from the root down to each joint, itself
+        included (each joint's count from its parent's: linear in the joints)."""
+        by_child = {j.child: j for j in joints.values()}
+        depth: Dict[str, int] = {}
+        for start in joints.values():
+            chain = []
+            j = start
+            while j is not None and j.name not in depth:
+                chain.append(j)
+                j = by_child.get(j.parent)
+            above = 0 if j is None else depth[j.name]
+            for k in reversed(chain):
+                above += k.type == "revolute"
+                depth[k.name] = above
+        return depth
 
     def spine(self, joints, path_to) -> List[_Joint]:
         """The revolute joints in chain order, checked: one serial chain, an even number."""
         revolute = [j for j in joints.values() if j.type == "revolute"]
         if not revolute:
             raise self.fail("has no revolute joint")
-        tip = max(revolute, key=lambda j: sum(1 for p in path_to(j.child) if p.type == "revolute"))
+        depths = self.revolute_depths(joints)
+        tip = max(revolute, key=lambda j: depths[j.name])
         spine = [p for p in path_to(tip.child) if p.type == "revolute"]
         on_spine = {j.name for j in spine}
         for j in revolute:
@@ -323,7 +378,8 @@ class _Reader:
             if len(leaves) > 1:
                 names = sorted(c[-1].child for c in leaves)
                 raise self.fail(
-                    f"several links {names} follow the last revolute joint {last.name!r}: "
+                    f"several links ({_names(names)}) follow the last revolute joint "
+                    f"{last.name!r}: "
                     "name the end of the last link 'end_effector'"
                 )
             chain = leaves[0]
@@ -414,7 +470,8 @@ class _Reader:
         y = y - (y @ x) * x
         y = y / np.linalg.norm(y)
         f = np.eye(4)
-        f[:3, 0], f[:3, 1], f[:3, 2] = x, y, np.cross(x, y)
+        z = (x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0])
+        f[:3, 0], f[:3, 1], f[:3, 2] = x, y, z  # z = x cross y (np.cross is slow per call)
         f[:3, 3] = s * a1
         if np.abs(f - np.eye(4)).max() < _SNAP:
             f = np.eye(4)
