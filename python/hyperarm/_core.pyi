@@ -10,6 +10,7 @@ __version__: str
 MAX_SEGMENTS: int
 MAX_SUBSEGMENTS: int
 MAX_AXES: int
+CABLE_TOLERANCE: float
 
 _ArrayLike = npt.ArrayLike
 _F64 = npt.NDArray[np.float64]
@@ -75,6 +76,7 @@ class Arm:
         lengths: _ArrayLike,
         tolerance: Optional[float] = None,
         return_residual: Optional[bool] = None,
+        check_limits: Optional[bool] = None,
     ) -> Any: ...
 
 TRACK_OPTIONS: list[str]

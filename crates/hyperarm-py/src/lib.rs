@@ -39,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("MAX_AXES", hyperarm::MAX_AXES)?;
+    m.add("CABLE_TOLERANCE", hyperarm::cables::DEFAULT_CABLE_TOLERANCE)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
