@@ -334,3 +334,25 @@ def test_a_signal_stops_a_run_and_leaves_the_previous_output(tmp_path, sig, code
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
     assert _snapshot(out) == before and not _leftovers(out)
+
+
+@pytest.mark.parametrize("to", ["file", "pipe"])
+@pytest.mark.parametrize("name", ["/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"])
+def test_the_standard_output_is_written_in_place(name, to, tmp_path):
+    """--out /dev/stdout sent to a file or a pipe: the file or pipe gets the
+    model; the file is not replaced (nor refused as someone else's)."""
+    argv = [sys.executable, "-c", "import sys; from hyperarm.cli import main; sys.exit(main())"]
+    argv += ["urdf", "--segments", "1", "--subsegments", "2", "--out", name]
+    if to == "file":
+        out = tmp_path / "sent.urdf"
+        with open(out, "wb") as fh:
+            r = subprocess.run(argv, stdout=fh, stderr=subprocess.PIPE, check=False)
+        data = out.read_bytes()
+    else:
+        r = subprocess.run(argv, capture_output=True, check=False)
+        data = r.stdout
+    assert r.returncode == 0, r.stderr
+    assert (
+        data.startswith(b"<?xml") and ha.Arm(segments=1, subsegments=2).to_urdf() == data.decode()
+    )
+    assert b"special file: written directly" in r.stderr
