@@ -9,6 +9,7 @@ from typing_extensions import disjoint_base
 __version__: str
 MAX_SEGMENTS: int
 MAX_SUBSEGMENTS: int
+MAX_AXES: int
 CABLE_TOLERANCE: float
 
 _ArrayLike = npt.ArrayLike
@@ -84,6 +85,7 @@ TRACK_CHOICES: dict[str, list[str]]
 TRACK_DEFAULTS: dict[str, Any]
 PAPER_ARC: dict[str, Any]
 PAPER_DIRECTION: tuple[float, float, float]
+MAX_NODES: int
 
 def path_arc(
     centre: _ArrayLike,
@@ -150,7 +152,7 @@ class Tracker:
     def set_motion_reference(self, x: _ArrayLike) -> None: ...
 
 def link_clearances(
-    arm: Arm, theta: _ArrayLike, obstacles: Sequence[dict[str, Any]], link_radius: float = 0.0
+    arm: Arm, theta: _ArrayLike, obstacles: Sequence[dict[str, Any]], link_radius: float
 ) -> tuple[_F64, _F64, _F64, _F64]: ...
 def manipulability(arm: Arm, theta: _ArrayLike) -> tuple[float, _F64]: ...
 def resample(

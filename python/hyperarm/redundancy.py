@@ -54,7 +54,7 @@ def link_clearances(arm, theta, obstacles, link_radius: float = 0.0):
     gradients (L, M, N, 2), points (L, M, 3), normals (L, M, 3))`` for the L
     links and M obstacles. A distance is between the surfaces (m, negative
     when they overlap); ``points`` are the closest points on the links' axes."""
-    return _core.link_clearances(arm, theta, list(obstacles), float(link_radius))
+    return _core.link_clearances(arm, theta, obstacles, link_radius)
 
 
 def manipulability(arm, theta):

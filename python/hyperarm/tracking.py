@@ -14,7 +14,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core, results
+from . import _check, _core, results
 from .arm import Arm
 from .errors import InvalidParameterError
 from .paths import Path, paper_arc
@@ -166,23 +166,35 @@ class TrackResult:
         """Settings and figures of the run (JSON-friendly, SI units)."""
         return results.summary(self)
 
-    def to_csv(self, folder, cables: bool = True) -> list[str]:
-        """Writes trajectory.csv, joints.csv (and cables.csv) into ``folder``;
-        returns the file names. Files are complete or absent: see :func:`write_outputs`."""
+    def to_csv(self, folder, cables: bool = True, force: bool = False) -> list[str]:
+        """Writes trajectory.csv, joints.csv (and cables.csv) and summary.json
+        as the whole content of ``folder``; returns the file names. The rules
+        of :meth:`write` apply."""
         from . import outputs  # imported when used: it brings the pictures
 
-        return outputs.write_outputs(self, folder, plots=False, cables=cables, force=True)
+        cables = _check.boolean("cables", cables)
+        force = _check.boolean("force", force)
+        return outputs.write_outputs(self, folder, plots=False, cables=cables, force=force)
 
-    def plot(self, folder) -> list[str]:
-        """Writes errors.png, configurations.png and cables.png into ``folder``."""
+    def plot(self, folder, force: bool = False) -> list[str]:
+        """Writes errors.png, configurations.png and cables.png into ``folder``,
+        beside what it holds (a picture that hyperarm did not write is
+        replaced only with ``force=True``); returns the file names."""
         from . import outputs
 
-        return outputs.write_plots(self, folder)
+        force = _check.boolean("force", force)
+        return outputs.write_plots(self, folder, force=force)
 
     def write(self, folder, plots: bool = True, force: bool = False) -> list[str]:
-        """Writes every output of ``hyperarm track`` into ``folder``."""
+        """Writes every output of ``hyperarm track`` as the whole content of
+        ``folder`` (it then holds this run only, complete, or the previous one
+        if writing fails or is interrupted); returns the file names. A folder
+        holding files hyperarm did not write is refused unless ``force=True``,
+        which writes beside them and never replaces one (:func:`write_outputs`)."""
         from . import outputs
 
+        plots = _check.boolean("plots", plots)
+        force = _check.boolean("force", force)
         return outputs.write_outputs(self, folder, plots=plots, cables=True, force=force)
 
 
@@ -237,6 +249,7 @@ def track(
     """
     arm = Arm.paper() if arm is None else arm
     path = paper_arc() if path is None else path
+    _check_arm(arm)
     if not isinstance(path, Path):
         raise InvalidParameterError(
             f"path must be a hyperarm.paths.Path (arc, line, waypoints), got {type(path).__name__}"
@@ -285,6 +298,13 @@ def _result_from_core(
         obstacles=obstacles,
         avoidance={**AVOIDANCE_DEFAULTS, **(avoidance or {})} if obstacles else {},
     )
+
+
+def _check_arm(arm: Any) -> None:
+    if not isinstance(arm, _core.Arm):
+        raise InvalidParameterError(
+            f"arm must be a hyperarm.Arm, got {_check.shown(arm)} ({type(arm).__name__})"
+        )
 
 
 def _merged_options(options: dict[str, Any]) -> dict[str, Any]:
@@ -364,8 +384,7 @@ class Tracker(_core.Tracker):
         **options: Any,
     ) -> Tracker:
         arm = Arm.paper() if arm is None else arm
-        if not isinstance(arm, _core.Arm):
-            raise InvalidParameterError(f"arm must be a hyperarm.Arm, got {type(arm).__name__}")
+        _check_arm(arm)
         merged = _merged_options(options)
         obstacles = _checked_redundancy(objectives, obstacles, avoidance)
         return super().__new__(

@@ -5,7 +5,7 @@
 
 use crate::errors::{invalid, raise, Class};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyList, PyTuple};
+use pyo3::types::{PyBool, PyBytes, PyFloat, PyList, PyString, PyTuple};
 
 /// What a strict read wants, for the message.
 #[derive(Debug, Clone, Copy)]
@@ -34,15 +34,36 @@ impl Want {
     }
 }
 
-/// `name must be <what>, got <value>`.
-pub(crate) fn wrong(py: Python<'_>, name: &str, want: Want, v: &Bound<'_, PyAny>) -> PyErr {
-    let shown = v
+/// The longest value a message shows as it is; longer ones are cut.
+const SHOWN_MAX: usize = 40;
+
+/// A value as short text for a message: an integer of more than 16 digits
+/// in exponent form (`1e30`, `-1.234e44`), any other value by its `repr`,
+/// cut after [`SHOWN_MAX`] characters.
+pub(crate) fn shown(v: &Bound<'_, PyAny>) -> String {
+    let text = v
         .repr()
         .map(|r| r.to_string())
         .unwrap_or_else(|_| "?".into());
+    let digits = text.strip_prefix('-').unwrap_or(&text);
+    if !is_bool(v) && digits.len() > 16 && digits.bytes().all(|b| b.is_ascii_digit()) {
+        let sign = if text.starts_with('-') { "-" } else { "" };
+        let frac = digits[1..4].trim_end_matches('0');
+        let dot = if frac.is_empty() { "" } else { "." };
+        return format!("{sign}{}{dot}{frac}e{}", &digits[..1], digits.len() - 1);
+    }
+    if text.chars().count() > SHOWN_MAX {
+        let cut: String = text.chars().take(SHOWN_MAX - 3).collect();
+        return format!("{cut}...");
+    }
+    text
+}
+
+/// `name must be <what>, got <value>`.
+pub(crate) fn wrong(py: Python<'_>, name: &str, want: Want, v: &Bound<'_, PyAny>) -> PyErr {
     invalid(
         py,
-        format!("{name} must be {}, got {shown}", want.describe()),
+        format!("{name} must be {}, got {}", want.describe(), shown(v)),
     )
 }
 
@@ -56,11 +77,17 @@ fn is_bool(v: &Bound<'_, PyAny>) -> bool {
 
 /// A real number (a Python or numpy float or int, not a bool).
 pub(crate) fn number(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    if is_bool(v) || v.is_instance_of::<pyo3::types::PyString>() {
+    if is_bool(v) || v.is_instance_of::<PyString>() {
         return Err(wrong(py, name, Want::Number, v));
     }
-    v.extract::<f64>()
-        .map_err(|_| wrong(py, name, Want::Number, v))
+    v.extract::<f64>().map_err(|_| {
+        if v.hasattr("__index__").unwrap_or(false) {
+            // an integer beyond the range of a double
+            invalid(py, format!("{name} must be finite, got {}", shown(v)))
+        } else {
+            wrong(py, name, Want::Number, v)
+        }
+    })
 }
 
 /// An integer (a Python or numpy int, not a bool, a float or a string) in
@@ -75,7 +102,7 @@ pub(crate) fn integer_in(
     if is_bool(v) || v.is_instance_of::<PyFloat>() || !v.hasattr("__index__").unwrap_or(false) {
         return Err(wrong(py, name, Want::Integer, v));
     }
-    let shown = v.repr().map(|r| r.to_string()).unwrap_or_default();
+    let shown = shown(v);
     if v.lt(lo)? {
         return Err(invalid(py, format!("{name} must be >= {lo}, got {shown}")));
     }
@@ -121,7 +148,9 @@ pub(crate) fn per_segment<T: Copy>(
     name: &str,
     one: impl Fn(Python<'_>, &str, &Bound<'_, PyAny>) -> PyResult<T>,
 ) -> PyResult<(Vec<T>, bool)> {
-    let is_scalar = obj.is_instance_of::<pyo3::types::PyString>()
+    // a string has a length but is one (wrong) value, not a sequence
+    let is_scalar = obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyBytes>()
         || !(obj.is_instance_of::<PyList>()
             || obj.is_instance_of::<PyTuple>()
             || obj.hasattr("__len__").unwrap_or(false));
@@ -134,7 +163,10 @@ pub(crate) fn per_segment<T: Copy>(
         .map_err(|_| {
             invalid(
                 py,
-                format!("{name} must be a number or a sequence of {n} numbers (one per segment), got {obj}"),
+                format!(
+                    "{name} must be a number or a sequence of {n} numbers (one per segment), got {}",
+                    shown(obj)
+                ),
             )
         })?;
     if items.len() != n {

@@ -1,6 +1,6 @@
 //! Bindings of the paths (eqs. 25-27): the spatial arc, lines, waypoints,
 //! as arrays of target positions and unit directions; and the paper's arc,
-//! which Python reads from here (`PAPER_ARC`, `PAPER_DIRECTION`).
+//! which Python reads from here (`PAPER_ARC`, `PAPER_DIRECTION`, `MAX_NODES`).
 
 use crate::args;
 use crate::errors::{guard, invalid, raise, Class, IntoPyResult};
@@ -163,6 +163,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     d.set_item("eta_end", a.eta_end)?;
     d.set_item("nodes", a.nodes)?;
     m.add("PAPER_ARC", d)?;
+    m.add("MAX_NODES", paths::MAX_NODES)?;
     let DirectionRule::Fixed(dir) = paper_direction_rule() else {
         return Err(invalid(
             m.py(),

@@ -216,14 +216,13 @@ fn avoidance_from_py(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<
 /// gradients (links, obstacles, N, 2) m/rad, closest points (links,
 /// obstacles, 3) m, normals (links, obstacles, 3)).
 #[pyfunction]
-#[pyo3(signature = (arm, theta, obstacles, link_radius=0.0))]
 #[allow(clippy::type_complexity)]
 fn link_clearances<'py>(
     py: Python<'py>,
     arm: &Bound<'py, PyArm>,
     theta: &Bound<'py, PyAny>,
     obstacles: &Bound<'py, PyAny>,
-    link_radius: f64,
+    link_radius: &Bound<'py, PyAny>,
 ) -> PyResult<(
     Bound<'py, PyAny>,
     Bound<'py, PyAny>,
@@ -234,6 +233,7 @@ fn link_clearances<'py>(
         let a = arm.get();
         let t = a.read_theta(py, theta)?;
         let obs = obstacles_from_py(py, Some(obstacles))?;
+        let link_radius = args::number(py, "link_radius", link_radius)?;
         let c = a.arm.link_clearances(&t, &obs, link_radius).py_err(py)?;
         let links = a.arm.axis_count() / 2;
         let (n, m) = (a.n(), obs.len());

@@ -61,7 +61,10 @@ def register(sub) -> None:
     p.add_argument("--config", metavar="TOML", help="task file (see examples/)")
     p.add_argument("--out", metavar="DIR", help="output folder (default hyperarm-out)")
     p.add_argument(
-        "--force", action="store_true", help="write into an existing folder that holds other files"
+        "--force",
+        action="store_true",
+        help="write into an existing folder that holds files hyperarm did not write "
+        "(beside them: --force never replaces or deletes them)",
     )
     add_arm_options(p)
     g = p.add_argument_group("path (default: the arc of eq. 27, a_t = +x)")
@@ -235,6 +238,7 @@ def _table(result, every: int) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from .. import config
+    from .._io import check_run
 
     task, typed = _task_from_args(args)
     arm = config.build_arm(task)
@@ -242,6 +246,7 @@ def run(args: argparse.Namespace) -> int:
     _check_options(task, arm, typed)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
+    check_run(folder, force=args.force, force_name="--force")  # before the run, not after
     if not args.quiet:
         print(
             f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
@@ -379,6 +384,7 @@ def _write(result, folder: str, out: dict, force: bool) -> list[str]:
             force=force,
             extra=extra,
             progress=bar,
+            force_name="--force",
         )
 
 
