@@ -1,5 +1,5 @@
 """Forward kinematics of the paper's arm, two ways, and the exact mapping
-between them (the Python twin of crates/hyperarm/examples/01_forward_kinematics.rs).
+between them (the Python twin of crates/hyperarm-examples/examples/01_forward_kinematics.rs).
 
 The equivalent arm (eqs. 5-6) gives the end pose from the 2N = 10 coordinates
 q = [beta_1, alpha_1, ..., beta_5, alpha_5] in 10 closed-form products. The

@@ -1,5 +1,5 @@
 """The paper's simulation (section V), the Python twin of
-crates/hyperarm/examples/02_paper_simulation.rs.
+crates/hyperarm-examples/examples/02_paper_simulation.rs.
 
 The 5 x 6 arm tracks the spatial arc of eq. 27 (101 nodes, 0.1 s per node) by
 resolved rates (eqs. 13-19) in the Rust core, and every node is measured on

@@ -1,5 +1,5 @@
 """Cable space (beyond the paper, docs/cables.md), the Python twin of
-crates/hyperarm/examples/03_cables.rs: the drive-cable lengths of a
+crates/hyperarm-examples/examples/03_cables.rs: the drive-cable lengths of a
 configuration, their Jacobian, the motor commands, and the active angles back
 from measured lengths.
 

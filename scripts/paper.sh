@@ -7,8 +7,12 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 # shellcheck disable=SC1091
 . .venv/bin/activate
-if hyperarm track --help >/dev/null 2>&1; then
-    exec hyperarm track "$@"
+# a broken install fails here, loudly, rather than running something else
+if ! version="$(hyperarm --version 2>&1)"; then
+    echo "paper.sh: hyperarm is not working in .venv:" >&2
+    echo "$version" | sed 's/^/    /' >&2
+    echo "paper.sh: reinstall with 'rm -rf .venv && bash scripts/setup.sh'" >&2
+    exit 1
 fi
-hyperarm dh-table
-hyperarm fk
+echo "== Running the paper's simulation with $version: hyperarm track $*"
+exec hyperarm track "$@"

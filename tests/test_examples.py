@@ -2,7 +2,7 @@
 
 Each script runs with this interpreter in a subprocess, from an empty
 temporary folder, and must exit with code 0 and write nothing there. The
-Rust twins in crates/hyperarm/examples/ are run by scripts/test.sh.
+Rust twins in crates/hyperarm-examples/examples/ are run by scripts/test.sh.
 """
 
 from __future__ import annotations
@@ -14,13 +14,30 @@ import sys
 
 import pytest
 
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
-RUST_EXAMPLES = sorted((ROOT / "crates" / "hyperarm" / "examples").glob("*.rs"))
+RUST_EXAMPLES = sorted((ROOT / "crates" / "hyperarm-examples" / "examples").glob("*.rs"))
 
 
 def test_examples_exist():
     assert len(EXAMPLES) >= 4
+
+
+def test_rust_examples_build_light():
+    """The Rust examples live in a package that depends on hyperarm alone, so
+    building one does not compile the core's test and bench dependencies."""
+    assert len(RUST_EXAMPLES) >= 3
+    assert not (ROOT / "crates" / "hyperarm" / "examples").exists()
+    manifest = tomllib.loads((ROOT / "crates" / "hyperarm-examples" / "Cargo.toml").read_text())
+    assert list(manifest["dependencies"]) == ["hyperarm"]
+    assert "dev-dependencies" not in manifest
+    workspace = tomllib.loads((ROOT / "Cargo.toml").read_text())
+    assert "crates/hyperarm-examples" in workspace["workspace"]["members"]
 
 
 def test_every_rust_example_has_a_python_twin():

@@ -7,7 +7,7 @@
 //! rad, s. Exits non-zero if the analytic Jacobian disagrees with central
 //! differences or the inverse does not give the angles back.
 //!
-//! `cargo run -p hyperarm --example 03_cables`
+//! `cargo run -p hyperarm-examples --example 03_cables`
 
 use hyperarm::{Arm, CableModel};
 

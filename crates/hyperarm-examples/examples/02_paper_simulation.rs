@@ -7,7 +7,7 @@
 //! (printed in mm and deg). Exits non-zero if the paper's claim (< 0.01 mm,
 //! < 0.001 deg, every joint within +-15 deg) fails with the default settings.
 //!
-//! `cargo run --release -p hyperarm --example 02_paper_simulation`
+//! `cargo run --release -p hyperarm-examples --example 02_paper_simulation`
 
 use hyperarm::{
     paper_arc, track, Arm, Limits, RateSolver, SolverCoordinates, TaskRows, TrackOptions,

@@ -8,7 +8,7 @@
 //! every joint of a segment copies its first joint) must land on the same
 //! pose. Units: m and rad. Exits non-zero if the two poses differ.
 //!
-//! `cargo run -p hyperarm --example 01_forward_kinematics`
+//! `cargo run -p hyperarm-examples --example 01_forward_kinematics`
 
 use hyperarm::Arm;
 
