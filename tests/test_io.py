@@ -143,7 +143,7 @@ def test_prepare_accepts_empty_and_own_folders(tmp_path):
     _io.prepare_output_dir(str(out), force=False)
     assert (out / "summary.json").read_text() == "{}"
     # unless the caller wants every earlier run kept
-    with pytest.raises(ha.OutputError, match="holds the output of an earlier run; use --force"):
+    with pytest.raises(ha.OutputError, match="holds the output of an earlier run; pass force=True"):
         _io.prepare_output_dir(out, force=False, allow_previous=False)
     _io.prepare_output_dir(out, force=True, allow_previous=False)
 
@@ -155,7 +155,7 @@ def test_prepare_refuses_a_foreign_folder_unless_forced(tmp_path):
     with pytest.raises(ha.OutputError) as e:
         _io.prepare_output_dir(out, force=False)
     msg = str(e.value)
-    assert str(out) in msg and "not written by hyperarm" in msg and "--force" in msg
+    assert str(out) in msg and "not written by hyperarm" in msg and "pass force=True" in msg
     assert exit_code(e.value) == 4
     assert not (out / _io.MARKER).exists()
     _io.prepare_output_dir(out, force=True)

@@ -140,7 +140,16 @@ def test_dh_table(arm):
     np.testing.assert_allclose(np.sort(np.unique(np.degrees(t["alpha"]))), [-90, 0, 90])
     # eq. 1: the table's active index reproduces expand()
     theta = np.array([[0.1, -0.2], [0.05, 0.07], [-0.1, 0.2], [0.0, 0.1], [0.2, -0.15]])
-    np.testing.assert_array_equal(arm.expand(theta), theta[t["segment"], t["active"]])
+    np.testing.assert_array_equal(arm.expand(theta), theta[t["segment"], t["driven_by"]])
+
+
+def test_dh_table_active_is_a_deprecated_alias_of_driven_by(arm):
+    t = arm.dh_table()
+    assert "active" not in t.dtype.names and "driven_by" in t.dtype.names
+    with pytest.warns(DeprecationWarning, match="driven_by"):
+        old = t["active"]
+    np.testing.assert_array_equal(old, t["driven_by"])
+    assert t[7]["active"] == t[7]["driven_by"]  # a row reads the old name too
 
 
 def test_array_layouts_give_correct_results(arm, rng):

@@ -159,7 +159,9 @@ def prepare_output_dir(
                 why = "holds the output of an earlier run"
             else:
                 why = f"is not empty and was not written by hyperarm (no {MARKER} file)"
-            raise OutputError(f"output folder {shown} {why}; use --force to write into it anyway")
+            raise OutputError(
+                f"output folder {shown} {why}; pass force=True to write into it anyway"
+            )
     try:
         write_text_atomic(p / MARKER, MARKER_TEXT)
     except OutputError as e:

@@ -7,28 +7,48 @@ leading dimension k.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from . import _core
 from .errors import JointLimitError
 from .interop import export, urdf_import
 
-__all__ = ["Arm", "DH_DTYPE"]
+__all__ = ["Arm", "DH_DTYPE", "DHTable"]
 
-#: dtype of the structured array returned by :meth:`Arm.dh_table`.
+#: dtype of the structured array returned by :meth:`Arm.dh_table`. The field
+#: ``driven_by`` was called ``active`` before; that name still reads it (as
+#: the field's title) and is deprecated.
 DH_DTYPE = np.dtype(
     [
         ("segment", np.int64),
         ("joint", np.int64),
         ("axis", np.int64),
         ("kind", "U5"),
-        ("active", np.int64),
+        (("active", "driven_by"), np.int64),
         ("a", np.float64),
         ("alpha", np.float64),
         ("d", np.float64),
         ("theta_offset", np.float64),
     ]
 )
+
+
+class DHTable(np.ndarray):
+    """The structured array :meth:`Arm.dh_table` returns (dtype :data:`DH_DTYPE`);
+    reading the deprecated column name ``active`` warns and gives ``driven_by``."""
+
+    def __getitem__(self, key):
+        if isinstance(key, str) and key == "active":
+            warnings.warn(
+                "dh_table()['active'] is deprecated; use dh_table()['driven_by'] (which "
+                "active angle drives the axis: 0 for theta_i1, 1 for theta_i2)",
+                DeprecationWarning,
+                stacklevel=2,
+            )
+            key = "driven_by"
+        return super().__getitem__(key)
 
 
 class Arm(_core.Arm):
@@ -87,13 +107,17 @@ class Arm(_core.Arm):
     def dh_table(self) -> np.ndarray:
         """The standard DH table of the real arm, one row per revolute axis.
 
-        A structured array with fields ``segment, joint, axis`` (0-based),
-        ``kind`` (``"pitch"`` about y or ``"yaw"`` about x), ``active`` (0 for
-        theta_i1, 1 for theta_i2), ``a`` (m), ``alpha`` (rad), ``d`` (m),
-        ``theta_offset`` (rad). With ``dh_base()`` and ``dh_tool()``:
+        A structured array with fields ``segment, joint, axis`` (0-based:
+        segment i = 0..N-1, its universal joint j = 0..n-1, the axis 0 or 1 of
+        that joint), ``kind`` (``"pitch"`` about y or ``"yaw"`` about x),
+        ``driven_by`` (0-based: which of the segment's two active angles the
+        axis follows by eq. 1, 0 for theta_i1 and 1 for theta_i2; formerly
+        ``active``, a deprecated name that still reads it), ``a`` (m),
+        ``alpha`` (rad), ``d`` (m), ``theta_offset`` (rad). With ``dh_base()``
+        and ``dh_tool()``:
         ``T = dh_base @ prod_k DH(a_k, alpha_k, d_k, angle_k + offset_k) @ dh_tool``.
         """
-        return np.array(self._dh_rows(), dtype=DH_DTYPE)
+        return np.array(self._dh_rows(), dtype=DH_DTYPE).view(DHTable)
 
     @classmethod
     def from_urdf(cls, path) -> Arm:
@@ -135,4 +159,18 @@ class Arm(_core.Arm):
         lens = self.link_lengths
         s = subs[0] if len(set(subs)) == 1 else subs
         ln = lens[0] if len(set(lens)) == 1 else lens
-        return f"Arm(segments={self.segments}, subsegments={s}, link_length={ln})"
+        return (
+            f"Arm(segments={self.segments}, subsegments={s}, link_length={ln}, "
+            f"{self._limits_repr()})"
+        )
+
+    def _limits_repr(self) -> str:
+        """``joint_limit_deg=15`` when every axis has the same symmetric limit,
+        else the range of the per-axis limits in degrees."""
+        lim = np.degrees(self.joint_limits)
+        lo, hi = lim[..., 0], lim[..., 1]
+        if np.allclose(lo, -hi[0, 0], rtol=0, atol=1e-9) and np.allclose(
+            hi, hi[0, 0], rtol=0, atol=1e-9
+        ):
+            return f"joint_limit_deg={float(hi[0, 0]):.10g}"
+        return f"joint_limits=<per axis, {float(lo.min()):.4g} to {float(hi.max()):.4g} deg>"

@@ -90,8 +90,10 @@ def exit_code(exc: BaseException) -> int:
 
 def name_the_flag(msg: str, parser: argparse.ArgumentParser, argv: Sequence[str]) -> str:
     """``msg`` with a leading keyword (``gain must be ...``) replaced by the
-    flag the user typed for it (``--gain must be ...``), so that a message
-    from the API names what was typed on the command line."""
+    flag the user typed for it (``--gain must be ...``), and the advice to
+    pass a switch keyword (``pass force=True``) by the switch (``use
+    --force``), so that a message from the API names what is typed on the
+    command line."""
     command = next((a for a in argv if not a.startswith("-")), None)
     sub = next(
         (a.choices.get(command) for a in parser._actions if isinstance(a.choices, dict)),
@@ -99,6 +101,10 @@ def name_the_flag(msg: str, parser: argparse.ArgumentParser, argv: Sequence[str]
     )
     if sub is None:
         return msg
+    for action in sub._actions:
+        if action.option_strings and isinstance(action, argparse._StoreTrueAction):
+            # advice for a Python caller ("pass force=True") names the switch
+            msg = msg.replace(f"pass {action.dest}=True", f"use {action.option_strings[-1]}")
     for action in sub._actions:
         for flag in action.option_strings:
             typed = any(a == flag or a.startswith(flag + "=") for a in argv)

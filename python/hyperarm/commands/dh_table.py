@@ -24,11 +24,11 @@ def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     rows = arm.dh_table()
     if args.csv:
-        print("axis,segment,joint,k,kind,active,a_m,alpha_rad,d_m,theta_offset_rad")
+        print("axis,segment,joint,k,kind,driven_by,a_m,alpha_rad,d_m,theta_offset_rad")
         for i, r in enumerate(rows):
             print(
                 f"{i},{r['segment'] + 1},{r['joint'] + 1},{r['axis'] + 1},{r['kind']},"
-                f"theta_{r['segment'] + 1}_{r['active'] + 1},{r['a']!r},{r['alpha']!r},"
+                f"theta_{r['segment'] + 1}_{r['driven_by'] + 1},{r['a']!r},{r['alpha']!r},"
                 f"{r['d']!r},{r['theta_offset']!r}"
             )
         return 0
@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
         f" {'a (m)':>8} {'alpha (deg)':>12} {'d (m)':>6} {'offset':>7}"
     )
     for i, r in enumerate(rows):
-        driver = f"theta_{r['segment'] + 1}_{r['active'] + 1}"
+        driver = f"theta_{r['segment'] + 1}_{r['driven_by'] + 1}"
         print(
             f"{i:>5} {r['segment'] + 1:>4} {r['joint'] + 1:>5} {r['axis'] + 1:>2} "
             f"{r['kind']:>6} {driver:>11} "

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 import numpy as np
 
@@ -16,7 +17,8 @@ def register(sub) -> None:
         help="forward kinematics of the equivalent and the real arm",
         description="Forward kinematics of the equivalent arm (eqs. 5-6) for q = "
         "[beta_1, alpha_1, ...] (rad), the real active angles it maps to (eq. 24 with the "
-        "roll correction) and the full-chain pose of the real arm.",
+        "roll correction) and the full-chain pose of the real arm. The two end poses share "
+        "the position and the z axis; their x and y axes differ by a roll about z, by design.",
     )
     add_arm_options(p)
     p.add_argument(
@@ -50,4 +52,11 @@ def run(args: argparse.Namespace) -> int:
     dp = np.linalg.norm(te[:3, 3] - tr[:3, 3])
     dz = np.arccos(np.clip(te[:3, 2] @ tr[:3, 2], -1.0, 1.0))
     print(f"end position difference {dp:.3e} m, end direction difference {dz:.3e} rad")
+    r = te[:3, :3].T @ tr[:3, :3]
+    roll = math.atan2(r[1, 0], r[0, 0])
+    print(
+        f"end roll about z from the equivalent to the real frame {roll:.6f} rad "
+        f"({math.degrees(roll):.4f} deg): by design, the two models share the end position "
+        "and z axis, not x and y (docs/kinematics.md, the roll correction)"
+    )
     return 0
