@@ -213,7 +213,7 @@ def test_read_text(tmp_path):
     assert _io.read_text(p, "task file") == "a = 1\nb = '\u00e9'\n"
     with pytest.raises(ha.InputFileNotFoundError, match="missing.toml: task file not found"):
         _io.read_text(tmp_path / "missing.toml", "task file")
-    with pytest.raises(ha.InputFileNotFoundError, match="waypoint file not found"):
+    with pytest.raises(ha.InputFileNotFoundError, match="is a folder, expected a waypoint file"):
         _io.read_text(tmp_path, "waypoint file")  # a folder
     (tmp_path / "bad").write_bytes(b"\xff\xfe x")
     with pytest.raises(ha.ConfigError, match="cannot read the waypoint file"):

@@ -41,3 +41,36 @@ def test_fk_command_prints_the_roll_between_the_models(capsys):
                                    [0, 0, 1]], atol=1e-6)  # fmt: skip
     assert abs(float(m[1])) > 1e-3  # a real roll, not zero
     assert "by design" in out
+
+
+def _help(argv, capsys) -> str:
+    assert main([*argv, "--help"]) == 0
+    return capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command", [[], ["track"], ["fk"], ["dh-table"], ["view"]])
+def test_help_lists_the_exit_codes(command, capsys):
+    text = _help(command, capsys)
+    assert "exit codes:" in text
+    for code in ("0  success", "2  usage or input error", "3  planning failure", "4  I/O error"):
+        assert code in text
+
+
+def test_track_help_explains_the_choices_and_shows_the_core_defaults(capsys):
+    text = " ".join(_help(["track"], capsys).split())
+    d = ha.tracking.DEFAULTS
+    for flag, default in [
+        ("--coordinates", d["coordinates"]),
+        ("--task", d["task"]),
+        ("--solver", d["solver"]),
+        ("--gain", f"{d['gain']:g}"),
+        ("--dt", f"{d['dt']:g}"),
+        ("--damping", f"{d['damping']:g}"),
+        ("--tol-pos", f"{d['tol_pos']:g}"),
+        ("--tol-dir-deg", f"{math.degrees(d['tol_dir']):g}"),
+        ("--segments", "5"),
+        ("--joint-limit-deg", "15"),
+    ]:
+        part = text.split(flag + " ", 2)[-1][:400]
+        assert f"default {default}" in part, (flag, part)
+    assert "pseudo-inverse" in text and "eq. 17" in text and "chain-rule Jacobian" in text

@@ -174,7 +174,7 @@ def test_planning_failure_exits_3(tmp_path, capsys):
     "argv, fragment",
     [
         (["--dt", "0"], "dt must be > 0, got 0"),
-        (["--nodes", "0"], "path.nodes must be >= 2, got 0"),
+        (["--nodes", "0"], "--nodes must be >= 2, got 0"),
         (["--path", "arc"], "path.centre is required"),
         (["--centre", "1,2"], "expected 3 comma-separated numbers"),
         (["--centre", "1,2,z"], "--centre: expected x,y,z numbers, got '1,2,z'"),
@@ -217,7 +217,7 @@ def test_usage_errors_exit_2(tmp_path, capsys, argv, fragment):
         ("[solver.approach]\nrestarts = 1.5\n", "solver.approach.restarts must be an integer"),
         (
             "[arm]\nlink_length = -0.1\n",
-            "arm: link_length must be finite, > 0 and <= 1000 m, got -0.1",
+            "arm.link_length must be finite, > 0 and <= 1000 m, got -0.1",
         ),
         ("[output]\nprofile = 'cubic'\n", "output.profile must be one of"),
         ("[path]\nkind = 'waypoints'\nfile = 'missing.csv'\n", "waypoint file not found"),

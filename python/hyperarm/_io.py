@@ -35,6 +35,7 @@ __all__ = [
     "sync_folder",
     "prepare_output_dir",
     "read_text",
+    "not_a_file",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -171,13 +172,25 @@ def prepare_output_dir(
     return p
 
 
+def not_a_file(path: PathLike, what: str) -> InputFileNotFoundError:
+    """The error for an input ``path`` that is not a regular file: a folder
+    says it is a folder, anything else that it is not found or not a file
+    (``what`` names the file: ``"task file"``)."""
+    p = pathlib.Path(os.fspath(path))
+    if p.is_dir():
+        return InputFileNotFoundError(f"{p}: is a folder, expected a {what}")
+    if p.exists():
+        return InputFileNotFoundError(f"{p}: not a regular file, expected a {what}")
+    return InputFileNotFoundError(f"{p}: {what} not found")
+
+
 def read_text(path: PathLike, what: str) -> str:
     """The text of the UTF-8 file ``path``; ``what`` names the file in errors
     (``"task file"``): :class:`InputFileNotFoundError` when there is no such
     file, :class:`ConfigError` when it cannot be read or is not UTF-8."""
     p = pathlib.Path(os.fspath(path))
     if not p.is_file():
-        raise InputFileNotFoundError(f"{p}: {what} not found")
+        raise not_a_file(p, what)
     try:
         return p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:

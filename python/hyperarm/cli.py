@@ -46,7 +46,35 @@ class UsageError(HyperarmError, ValueError):
     """A command-line usage error."""
 
 
+#: The exit codes, as ``--help`` lists them (the module docstring explains them).
+EXIT_CODES_HELP = (
+    "exit codes:\n"
+    f"  {EXIT_OK}  success\n"
+    f"  {EXIT_INTERNAL}  internal error (a bug: please report it)\n"
+    f"  {EXIT_USAGE}  usage or input error (bad option, value, file content)\n"
+    f"  {EXIT_PLANNING}  planning failure (a node not reached, a target out of reach, "
+    "over the time limit)\n"
+    f"  {EXIT_IO}  I/O error (a file cannot be read or written)\n"
+    "  130  interrupted (Ctrl-C)"
+)
+
+
+class _Formatter(argparse.HelpFormatter):
+    """argparse's formatter, but a text that holds line breaks (the exit-code
+    table) is printed as written."""
+
+    def _fill_text(self, text, width, indent):
+        if "\n" in text:
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _Formatter)
+        kwargs.setdefault("epilog", EXIT_CODES_HELP)
+        super().__init__(*args, **kwargs)
+
     def error(self, message: str):  # one line, no usage dump
         where = self.prog[len("hyperarm") :].strip()
         raise UsageError(f"{where}: {message}" if where else message)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import pathlib
+import re
 import sys
 import warnings
 from dataclasses import dataclass, field
@@ -120,6 +121,44 @@ class TaskFile:
     output: dict[str, Any] = field(default_factory=dict)
     base_dir: pathlib.Path = field(default_factory=pathlib.Path.cwd)
     extra: dict[str, Any] = field(default_factory=dict)
+    #: The keys whose value was typed on the command line, and the flag that set
+    #: each (``{"solver.gain": "--gain"}``): their errors name the flag, not the
+    #: file (:meth:`error`).
+    flags: dict[str, str] = field(default_factory=dict)
+
+    def where(self, key: str) -> str:
+        """What the user typed to set ``key`` (``"solver.gain"``): its flag, or
+        the task file and the key (``"task.toml: solver.gain"``)."""
+        if key in self.flags:
+            return self.flags[key]
+        return key if self.source == "command line" else f"{self.source}: {key}"
+
+    def error(self, key: str, problem: str) -> ConfigError:
+        """A :class:`ConfigError` about ``key``, named as the user typed it."""
+        return ConfigError(f"{self.where(key)} {problem}")
+
+    def renamed(self, table: str, e: HyperarmError, keys: dict[str, str]) -> Optional[ConfigError]:
+        """``e``, an error of the API whose message starts with a keyword of
+        ``keys`` (API keyword -> key of ``table``), with that keyword named as
+        the user typed it (:meth:`where`); None if it starts with none."""
+        msg = _first_line(e)
+        m = re.match(r"[A-Za-z_][A-Za-z0-9_.]*", msg)
+        word = m.group(0) if m else ""
+        for kw, key in sorted(keys.items(), key=lambda kv: -len(kv[0])):
+            if word == kw or word.startswith(kw + ".") or msg.startswith(kw + "["):
+                return ConfigError(self.where(f"{table}.{key}") + msg[len(kw) :])
+        return None
+
+    def in_table(self, table: str, e: HyperarmError) -> HyperarmError:
+        """``e`` about the task's ``table``: as it is for the command line, else
+        naming the task file and the table."""
+        if self.source == "command line":
+            return e
+        return ConfigError(f"{self.source}: {table}: {_first_line(e)}")
+
+
+def _first_line(e: BaseException) -> str:
+    return str(e).splitlines()[0] if str(e) else type(e).__name__
 
 
 def __getattr__(name: str) -> Any:
@@ -237,13 +276,14 @@ def parse_task(
 
 
 def _check_values(task: TaskFile) -> None:
-    src = task.source
     p = task.path
     kind = p.get("kind", "paper-arc" if not p else None)
     if kind is None:
-        raise _err(src, "path.kind", f"is required when [path] is given; one of {list(PATH_KINDS)}")
+        raise task.error(
+            "path.kind", f"is required when [path] is given; one of {list(PATH_KINDS)}"
+        )
     if kind not in PATH_KINDS:
-        raise _err(src, "path.kind", f"must be one of {list(PATH_KINDS)}, got {kind!r}")
+        raise task.error("path.kind", f"must be one of {list(PATH_KINDS)}, got {kind!r}")
     p["kind"] = kind
     need = {"arc": ["centre", "normal", "radius"], "line": ["start", "end"], "waypoints": ["file"]}
     allowed = {
@@ -265,18 +305,18 @@ def _check_values(task: TaskFile) -> None:
     }[kind]
     for key in need.get(kind, []):
         if key not in p:
-            raise _err(src, f"path.{key}", f"is required for path.kind = {kind!r}")
+            raise task.error(f"path.{key}", f"is required for path.kind = {kind!r}")
     for key in p:
         if key not in allowed:
-            raise _err(src, f"path.{key}", f"does not apply to path.kind = {kind!r}")
+            raise task.error(f"path.{key}", f"does not apply to path.kind = {kind!r}")
     for a, b in (("eta_start", "eta_start_deg"), ("eta_end", "eta_end_deg")):
         if a in p and b in p:
-            raise _err(src, f"path.{a}", f"and path.{b} are both given; keep one")
+            raise task.error(f"path.{a}", f"and path.{b} are both given; keep one")
     if "nodes" in p and p["nodes"] < 2:
-        raise _err(src, "path.nodes", f"must be >= 2, got {p['nodes']}")
+        raise task.error("path.nodes", f"must be >= 2, got {p['nodes']}")
     s = task.solver
     if "tol_dir" in s and "tol_dir_deg" in s:
-        raise _err(src, "solver.tol_dir", "and solver.tol_dir_deg are both given; keep one")
+        raise task.error("solver.tol_dir", "and solver.tol_dir_deg are both given; keep one")
     for key, choices in (
         ("coordinates", ("joint", "equivalent")),
         ("task", ("pointing", "full")),
@@ -284,7 +324,7 @@ def _check_values(task: TaskFile) -> None:
         ("limits", ("exact", "eq29")),
     ):
         if key in s and s[key] not in choices:
-            raise _err(src, f"solver.{key}", f"must be one of {list(choices)}, got {s[key]!r}")
+            raise task.error(f"solver.{key}", f"must be one of {list(choices)}, got {s[key]!r}")
     for key in (
         "dt",
         "node_time",
@@ -297,22 +337,21 @@ def _check_values(task: TaskFile) -> None:
         "time_limit",
     ):
         if key in s and not s[key] > 0:
-            raise _err(src, f"solver.{key}", f"must be > 0, got {s[key]}")
+            raise task.error(f"solver.{key}", f"must be > 0, got {s[key]}")
     for key in ("damping", "max_damping"):
         if key in s and s[key] < 0:
-            raise _err(src, f"solver.{key}", f"must be >= 0, got {s[key]}")
+            raise task.error(f"solver.{key}", f"must be >= 0, got {s[key]}")
     o = task.output
     if "profile" in o and o["profile"] not in ("linear", "trapezoidal", "quintic"):
-        raise _err(
-            src,
+        raise task.error(
             "output.profile",
             f"must be one of ['linear', 'trapezoidal', 'quintic'], got {o['profile']!r}",
         )
     if "rate" in o and not o["rate"] > 0:
-        raise _err(src, "output.rate", f"must be > 0 Hz, got {o['rate']}")
+        raise task.error("output.rate", f"must be > 0 Hz, got {o['rate']}")
     a = task.arm
     if "joint_limit_deg" in a and "joint_limits" in a:
-        raise _err(src, "arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")
+        raise task.error("arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")
 
 
 def load_task(path) -> TaskFile:
@@ -328,7 +367,9 @@ def build_arm(task: TaskFile):
     try:
         return Arm(**task.arm)
     except HyperarmError as e:
-        raise ConfigError(f"{task.source}: arm: {e}") from e
+        raise task.renamed("arm", e, {k: k for k in SCHEMA["arm"]}) or task.in_table(
+            "arm", e
+        ) from e
 
 
 def build_path(task: TaskFile):
@@ -374,11 +415,14 @@ def build_path(task: TaskFile):
             f = task.base_dir / f
         return paths.read_waypoints(f, direction=direction or "tangent")
     except InputFileNotFoundError as e:
-        raise InputFileNotFoundError(f"{task.source}: path.file: {e}") from e
+        raise InputFileNotFoundError(f"{task.where('path.file')}: {e}") from e
     except ConfigError:
         raise
     except HyperarmError as e:
-        raise ConfigError(f"{task.source}: path: {e}") from e
+        # the core names a line's ends line.start / line.end, an arc's arc.normal
+        keys = {k: k for k in task.path}
+        keys.update({f"{kind}.{k}": k for k in task.path})
+        raise task.renamed("path", e, keys) or task.in_table("path", e) from e
 
 
 def solver_options(task: TaskFile) -> dict[str, Any]:

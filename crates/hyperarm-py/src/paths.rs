@@ -62,6 +62,13 @@ fn direction_rule(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<DirectionR
     }
 }
 
+/// The core's error about a direction rule (`direction rule Fixed`, its
+/// name for the variant) about the `direction` argument the user gave.
+fn direction_named(e: hyperarm::Error) -> hyperarm::Error {
+    e.renamed("direction rule Fixed", "direction")
+        .renamed("direction rule PerNode", "direction")
+}
+
 fn nodes_out<'py>(
     py: Python<'py>,
     nodes: &[Node],
@@ -107,6 +114,7 @@ fn path_arc<'py>(
             count(py, nodes)?,
             &rule,
         )
+        .map_err(direction_named)
         .py_err(py)?;
         nodes_out(py, &n)
     })
@@ -129,6 +137,7 @@ fn path_line<'py>(
             count(py, nodes)?,
             &rule,
         )
+        .map_err(direction_named)
         .py_err(py)?;
         nodes_out(py, &n)
     })
@@ -143,7 +152,9 @@ fn path_waypoints<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     guard(py, || {
         let rule = direction_rule(py, direction)?;
-        let n = paths::waypoints(&points(py, positions, "positions")?, &rule).py_err(py)?;
+        let n = paths::waypoints(&points(py, positions, "positions")?, &rule)
+            .map_err(direction_named)
+            .py_err(py)?;
         nodes_out(py, &n)
     })
 }

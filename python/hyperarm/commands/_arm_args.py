@@ -4,19 +4,43 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
+
 from ..arm import Arm
 
 
 def add_arm_options(p: argparse.ArgumentParser) -> None:
     """Adds --segments, --subsegments, --link-length, --joint-limit-deg."""
+    paper = Arm.paper()
+    limit = float(np.degrees(paper.joint_limits[0, 0, 1]))
     g = p.add_argument_group("arm (default: the paper's 5 x 6 prototype)")
-    g.add_argument("--segments", type=int, default=None, metavar="N", help="number of segments")
     g.add_argument(
-        "--subsegments", type=int, default=None, metavar="n", help="subsegments per segment"
+        "--segments",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"number of segments (default {paper.segments})",
     )
-    g.add_argument("--link-length", type=float, default=None, metavar="L", help="link length (m)")
     g.add_argument(
-        "--joint-limit-deg", type=float, default=None, metavar="DEG", help="axis limit (deg)"
+        "--subsegments",
+        type=int,
+        default=None,
+        metavar="n",
+        help=f"universal joints per segment (default {paper.subsegments[0]})",
+    )
+    g.add_argument(
+        "--link-length",
+        type=float,
+        default=None,
+        metavar="L",
+        help=f"length of every link (m, default {paper.link_lengths[0]:g})",
+    )
+    g.add_argument(
+        "--joint-limit-deg",
+        type=float,
+        default=None,
+        metavar="DEG",
+        help=f"symmetric limit of every axis (deg, default {limit:g})",
     )
 
 
@@ -24,14 +48,17 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
 ARM_KEYS = ("segments", "subsegments", "link_length", "joint_limit_deg")
 
 
-def apply_arm_options(args: argparse.Namespace, table: dict) -> None:
+def apply_arm_options(args: argparse.Namespace, table: dict, flags: dict | None = None) -> None:
     """Writes the arm options given on the command line into ``table`` (a task
     file's [arm] table), over its values; ``--joint-limit-deg`` replaces the
-    table's per-axis ``joint_limits``."""
+    table's per-axis ``joint_limits``. ``flags`` (a task's
+    :attr:`~hyperarm.config.TaskFile.flags`) records the flag of each key set."""
     for key in ARM_KEYS:
         v = getattr(args, key, None)
         if v is not None:
             table[key] = v
+            if flags is not None:
+                flags[f"arm.{key}"] = "--" + key.replace("_", "-")
             if key == "joint_limit_deg":
                 table.pop("joint_limits", None)
 

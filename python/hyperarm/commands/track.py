@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 
 import numpy as np
@@ -17,6 +18,7 @@ import numpy as np
 from ..errors import (
     ConfigError,
     HyperarmError,
+    JointLimitError,
     NotConvergedError,
     PlanningError,
     ShapeError,
@@ -63,45 +65,95 @@ def register(sub) -> None:
         "--force", action="store_true", help="write into an existing folder that holds other files"
     )
     add_arm_options(p)
+    _add_path_options(p)
+    _add_solver_options(p)
+    _add_output_options(p)
+    p.set_defaults(func=run)
+
+
+def _add_path_options(p) -> None:
     g = p.add_argument_group("path (default: the arc of eq. 27, a_t = +x)")
     g.add_argument("--path", choices=["paper-arc", "arc", "line", "waypoints"], default=None)
     g.add_argument("--centre", type=_xyz, metavar="X,Y,Z", help="arc centre O_c (m)")
     g.add_argument("--normal", type=_xyz, metavar="X,Y,Z", help="arc normal n_c")
     g.add_argument("--radius", type=_xyz, metavar="X,Y,Z", help="arc radius vector R_0 (m)")
     g.add_argument(
-        "--eta-deg", type=_start_end, metavar="START,END", help="central angle range (deg)"
+        "--eta-deg",
+        type=_start_end,
+        metavar="START,END",
+        help="central angle range (deg, default 0,90)",
     )
     g.add_argument("--start", type=_xyz, metavar="X,Y,Z", help="line start (m)")
     g.add_argument("--end", type=_xyz, metavar="X,Y,Z", help="line end (m)")
     g.add_argument("--waypoints", metavar="CSV", help="waypoint file: x,y,z[,ax,ay,az] (m)")
-    g.add_argument("--nodes", type=int, help="number of nodes (paper: 101)")
+    g.add_argument(
+        "--nodes", type=int, help="number of nodes, ends included (default 101, 21 for a line)"
+    )
     g.add_argument(
         "--direction",
         metavar="tangent|X,Y,Z",
-        help="target direction a_t: the path tangent or a fixed vector",
+        help="target direction a_t: the path tangent or a fixed vector (default: +x for the "
+        "paper's arc, the tangent for the other paths)",
     )
+
+
+def _add_solver_options(p) -> None:
+    d = _solver_defaults()
     s = p.add_argument_group("solver (default: the paper scenario, see docs/tracking.md)")
-    s.add_argument("--coordinates", choices=["joint", "equivalent"])
-    s.add_argument("--task", choices=["pointing", "full"], dest="task_rows")
-    s.add_argument("--solver", choices=["dls", "pinv", "adaptive"])
-    s.add_argument("--damping", type=float, help="DLS damping lambda")
-    s.add_argument("--gain", type=float, help="K_p (1/s)")
-    s.add_argument("--dt", type=float, help="Euler step (s)")
-    s.add_argument("--node-time", type=float, help="time per node (s, paper: 0.1)")
+    s.add_argument(
+        "--coordinates",
+        choices=["joint", "equivalent"],
+        help="what the solver integrates: 'joint', the real active angles theta with the "
+        "chain-rule Jacobian, or 'equivalent', the paper's (beta, alpha) of eq. 13 "
+        f"(default {d['coordinates']})",
+    )
+    s.add_argument(
+        "--task",
+        choices=["pointing", "full"],
+        dest="task_rows",
+        help="the task rows: 'pointing', the end position and its z axis (5 rows), or "
+        f"'full', eq. 17 (6 rows) (default {d['task']})",
+    )
+    s.add_argument(
+        "--solver",
+        choices=["dls", "pinv", "adaptive"],
+        help="how the rates are solved: 'dls', damped least squares (--damping); 'pinv', "
+        "the pseudo-inverse of eq. 18; 'adaptive', damping raised near singularities "
+        f"(default {d['solver']})",
+    )
+    s.add_argument("--damping", type=float, help=f"DLS damping lambda (default {d['damping']:g})")
+    s.add_argument("--gain", type=float, help=f"K_p (1/s, default {d['gain']:g})")
+    s.add_argument("--dt", type=float, help=f"Euler step (s, default {d['dt']:g})")
+    s.add_argument("--node-time", type=float, help=f"time per node (s, default {d['node_time']:g})")
     s.add_argument(
         "--stop-at-tolerance",
         action="store_true",
         default=None,
-        help="stop a node's steps once within tolerance",
+        help="stop a node's steps once within tolerance (default: every node runs "
+        "node-time / dt steps)",
     )
-    s.add_argument("--tol-pos", type=float, help="position tolerance (m)")
-    s.add_argument("--tol-dir-deg", type=float, help="direction tolerance (deg)")
+    s.add_argument(
+        "--tol-pos",
+        type=float,
+        help=f"position tolerance, on the full chain (m, default {d['tol_pos']:g})",
+    )
+    s.add_argument(
+        "--tol-dir-deg",
+        type=float,
+        help=f"direction tolerance (deg, default {math.degrees(d['tol_dir']):g})",
+    )
     s.add_argument(
         "--limits",
         choices=["exact", "eq29"],
-        help="exact per-axis limits (eq. 28) or the paper's (beta, alpha) box (eq. 29)",
+        help="exact per-axis limits (eq. 28) or the paper's (beta, alpha) box (eq. 29) "
+        f"(default {d['limits']})",
     )
-    s.add_argument("--start-pose", metavar="T11,T12,...", help="start active angles (rad)")
+    s.add_argument(
+        "--start-pose",
+        metavar="T11,T12,...",
+        help="start active angles theta_1_1,theta_1_2,...,theta_N_2 (rad, default the "
+        "straight arm)",
+    )
     s.add_argument(
         "--time-limit",
         type=float,
@@ -110,6 +162,9 @@ def register(sub) -> None:
         f"{DEFAULT_TIME_LIMIT:g}, or solver.time_limit of the task file); a run over it "
         "stops with exit code 3",
     )
+
+
+def _add_output_options(p) -> None:
     o = p.add_argument_group("outputs")
     o.add_argument("--rate", type=float, help="also write samples.csv at this rate (Hz)")
     o.add_argument(
@@ -121,23 +176,30 @@ def register(sub) -> None:
     o.add_argument("--animate", action="store_true", help="also write arm.gif")
     o.add_argument("--html", action="store_true", help="also write view.html")
     o.add_argument("--quiet", action="store_true", help="no table on the terminal")
-    p.set_defaults(func=run)
+
+
+def _solver_defaults() -> dict:
+    """The core's defaults of the tracking options (for --help)."""
+    from ..tracking import DEFAULTS
+
+    return DEFAULTS
 
 
 def _task_from_args(args):
     from .. import config
 
     task = config.load_task(args.config) if args.config else config.TaskFile(source="command line")
-    apply_arm_options(args, task.arm)
-    _apply_path_options(args, task.path)
-    _apply_solver_options(args, task.solver)
-    _apply_output_options(args, task.output)
+    apply_arm_options(args, task.arm, task.flags)
+    _apply_path_options(args, task.path, task.flags)
+    _apply_solver_options(args, task.solver, task.flags)
+    _apply_output_options(args, task.output, task.flags)
     config._check_values(task)
     return task
 
 
-def _apply_path_options(args, pth: dict) -> None:
-    """The path options over the task file's [path] table (another kind replaces it)."""
+def _apply_path_options(args, pth: dict, flags: dict) -> None:
+    """The path options over the task file's [path] table (another kind replaces it);
+    ``flags`` records the flag of each key set."""
     cli_path = {
         "centre": args.centre,
         "normal": args.normal,
@@ -152,23 +214,30 @@ def _apply_path_options(args, pth: dict) -> None:
     elif args.waypoints and pth.get("kind") != "waypoints":
         pth.clear()
         pth["kind"] = "waypoints"
+    if args.path is not None:
+        flags["path.kind"] = "--path"
     if args.waypoints:
         pth["file"] = args.waypoints
+        flags["path.file"] = "--waypoints"
     if args.eta_deg:
         pth.pop("eta_start", None)
         pth.pop("eta_end", None)
         pth["eta_start_deg"], pth["eta_end_deg"] = args.eta_deg
+        flags["path.eta_start_deg"] = flags["path.eta_end_deg"] = "--eta-deg"
     for k, v in cli_path.items():
         if v is not None:
             pth[k] = v
+            flags[f"path.{k}"] = f"--{k}"
     if args.direction is not None:
         pth["direction"] = "tangent" if args.direction == "tangent" else _xyz(args.direction)
+        flags["path.direction"] = "--direction"
     if pth and "kind" not in pth:
         pth["kind"] = "paper-arc"
 
 
-def _apply_solver_options(args, s: dict) -> None:
-    """The solver options over the task file's [solver] table."""
+def _apply_solver_options(args, s: dict, flags: dict) -> None:
+    """The solver options over the task file's [solver] table; ``flags`` records
+    the flag of each key set."""
     for cli, key in (
         ("coordinates", "coordinates"),
         ("task_rows", "task"),
@@ -186,24 +255,29 @@ def _apply_solver_options(args, s: dict) -> None:
         v = getattr(args, cli)
         if v is not None:
             s[key] = v
+            flag = "--task" if cli == "task_rows" else "--" + cli.replace("_", "-")
+            flags[f"solver.{key}"] = flag
             if key == "tol_dir_deg":
                 s.pop("tol_dir", None)
     s.setdefault("time_limit", DEFAULT_TIME_LIMIT)
     if args.start_pose:
         try:
-            s["start"] = np.array([float(x) for x in args.start_pose.split(",")]).reshape(-1, 2)
+            s["start"] = [float(x) for x in args.start_pose.split(",")]  # (2N,): _start_pose
         except ValueError as e:
             raise ShapeError(
                 f"--start-pose: expected 2N comma-separated angles (rad), got {args.start_pose!r}"
             ) from e
+        flags["solver.start"] = "--start-pose"
 
 
-def _apply_output_options(args, out: dict) -> None:
-    """The output options over the task file's [output] table."""
+def _apply_output_options(args, out: dict, flags: dict) -> None:
+    """The output options over the task file's [output] table; ``flags`` records
+    the flag of each key set."""
     for cli, key in (("out", "dir"), ("rate", "rate"), ("profile", "profile")):
         v = getattr(args, cli)
         if v is not None:
             out[key] = v
+            flags[f"output.{key}"] = f"--{cli}"
     if args.no_plots:
         out["plots"] = False
     if args.animate:
@@ -233,6 +307,7 @@ def run(args: argparse.Namespace) -> int:
     task = _task_from_args(args)
     arm = config.build_arm(task)
     path = config.build_path(task)
+    options, redundancy = _checked_options(task, arm)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
     if not args.quiet:
@@ -240,7 +315,7 @@ def run(args: argparse.Namespace) -> int:
             f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
             f"target direction: {path.direction_rule}"
         )
-    result = _track(task, arm, path)
+    result = _track(task, arm, path, options, redundancy)
     for hook in task.extra.get("_post_track", []):
         hook(result)
     if out.get("rate"):
@@ -260,23 +335,76 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _track(task, arm, path):
-    """:func:`hyperarm.track` with the task's options; errors name what to change."""
-    from .. import config
-    from ..tracking import track
+def _start_pose(task, arm) -> None:
+    """``--start-pose`` (2N angles, rad) as the (N, 2) start of the task's solver."""
+    if task.flags.get("solver.start") != "--start-pose":
+        return
+    flat, n = task.solver["start"], arm.segments
+    if len(flat) != 2 * n:
+        raise ShapeError(
+            f"--start-pose: expected {2 * n} comma-separated angles (rad), theta_1_1,"
+            f"theta_1_2,...,theta_{n}_2 for the {n} segments of the arm, got {len(flat)}"
+        )
+    task.solver["start"] = np.array(flat).reshape(n, 2)
 
+
+def _checked_options(task, arm):
+    """The :func:`hyperarm.track` options and the redundancy arguments of the task,
+    checked (by making a :class:`~hyperarm.Tracker` with them) before the run
+    starts; errors name the flag or the task file's key."""
+    from .. import config
+    from ..tracking import Tracker
+
+    _start_pose(task, arm)
     options = config.solver_options(task)
     redundancy = config.redundancy_options(task)
+    try:
+        Tracker(arm, **redundancy, **options)
+    except HyperarmError as e:
+        raise _in_user_terms(task, arm, e, redundancy) from e
+    return options, redundancy
+
+
+#: The solver keys of a task whose :func:`hyperarm.track` keyword differs.
+_TRACK_KEYWORD = {"method": "solver", "tol_dir_deg": "tol_dir"}
+
+
+def _in_user_terms(task, arm, e: HyperarmError, redundancy: dict) -> HyperarmError:
+    """``e``, an error of :func:`hyperarm.track` about an option, naming the
+    flag or the task file's key that set it."""
+    msg = str(e).splitlines()[0] if str(e) else ""
+    m = re.match(r"start\[(\d+)\]\[(\d+)\]", msg)
+    if m and task.flags.get("solver.start") == "--start-pose":
+        i, k = int(m[1]), int(m[2])
+        text = f"--start-pose angle {2 * i + k + 1} (theta_{i + 1}_{k + 1}){msg[m.end() :]}"
+        if isinstance(e, JointLimitError) and i < arm.segments and k < 2:
+            lo, hi = np.degrees(arm.joint_limits[i, k])
+            text += f" = [{lo:g}, {hi:g}] deg"
+        return type(e)(text)
+    keys = {_TRACK_KEYWORD.get(k, k): k for k in task.solver if k != "approach"}
+    keys.update({f"approach_{k}": f"approach.{k}" for k in task.solver.get("approach", {})})
+    renamed = task.renamed("solver", e, keys)
+    if renamed is not None:
+        return renamed
+    # not a solver option: a bad [objectives] / [[obstacle]] / [avoidance]
+    # value the core found (e.g. a preferred posture of the wrong size)
+    if redundancy and task.source != "command line":
+        return ConfigError(f"{task.source}: {msg}")
+    return e
+
+
+def _track(task, arm, path, options: dict, redundancy: dict):
+    """:func:`hyperarm.track` with the task's checked options; errors name what to change."""
+    from ..tracking import track
+
     try:
         return track(arm, path, **redundancy, **options)
     except TimeLimitError as e:
         raise TimeLimitError(f"{e} (raise --time-limit or solver.time_limit)") from e
     except HyperarmError as e:
-        # a bad [objectives] / [[obstacle]] / [avoidance] value the core found
-        # (e.g. a preferred posture of the wrong size): name the file
-        if redundancy and not isinstance(e, PlanningError) and task.source != "command line":
-            raise ConfigError(f"{task.source}: {e}") from e
-        raise
+        if isinstance(e, PlanningError):
+            raise
+        raise _in_user_terms(task, arm, e, redundancy) from e
 
 
 def _add_samples(result, rate: float, profile: str) -> None:

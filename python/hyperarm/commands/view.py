@@ -8,7 +8,8 @@ import pathlib
 import sys
 from typing import Optional
 
-from ..errors import ConfigError, InputFileNotFoundError
+from .._io import not_a_file
+from ..errors import ConfigError
 from ._arm_args import add_arm_options
 
 DEFAULT_TRAJECTORY = "hyperarm-out"
@@ -42,7 +43,7 @@ def add_trajectory_options(p: argparse.ArgumentParser, out_default: str, out_hel
 def _read_obstacles(path: str) -> list:
     p = pathlib.Path(path)
     if not p.is_file():
-        raise InputFileNotFoundError(f"obstacles file not found: {p}")
+        raise not_a_file(p, "obstacles file")
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
