@@ -89,8 +89,9 @@ def _clearance(arm, theta, obstacles, link_radius):
 
 
 def _read(path):
+    """(header, data) of a CSV written by hyperarm, past its comment line."""
     with open(path) as f:
-        rows = list(csv.reader(f))
+        rows = [r for r in csv.reader(f) if not r[0].startswith("#")]
     return rows[0], np.array(rows[1:], dtype=float)
 
 

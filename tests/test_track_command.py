@@ -18,8 +18,9 @@ EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
 
 
 def _read(path):
+    """(header, data) of a CSV written by hyperarm, past its comment line."""
     with open(path) as f:
-        rows = list(csv.reader(f))
+        rows = [r for r in csv.reader(f) if not r[0].startswith("#")]
     return rows[0], np.array(rows[1:], dtype=float)
 
 
@@ -74,15 +75,29 @@ def test_trajectory_csv_columns_and_full_chain_values(paper_run):
 
 def test_joints_and_cables_csv(paper_run):
     cols, data = _read(paper_run / "joints.csv")
-    assert cols[0] == "node" and len(cols) == 61 and data.shape == (101, 61)
+    assert cols[:2] == ["node", "t"] and len(cols) == 62 and data.shape == (101, 62)
     arm = ha.Arm.paper()
     _, traj = _read(paper_run / "trajectory.csv")
+    np.testing.assert_array_equal(data[:, 1], traj[:, 1])  # the same times
     theta = traj[:, -10:].reshape(101, 5, 2)
-    np.testing.assert_array_equal(data[:, 1:], np.array([arm.expand(t) for t in theta]))
+    np.testing.assert_array_equal(data[:, 2:], np.array([arm.expand(t) for t in theta]))
     cols, data = _read(paper_run / "cables.csv")
     assert cols[:2] == ["node", "t"] and "length_1_1" in cols and "motor_speed_5_3" in cols
     lengths = data[:, 2:17].reshape(101, 5, 3)
     np.testing.assert_allclose(lengths, arm.cable_lengths(theta), atol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["trajectory.csv", "joints.csv", "cables.csv"])
+def test_csv_files_state_the_version_and_units(paper_run, name):
+    first = (paper_run / name).read_text().splitlines()[0]
+    assert first.startswith(f"# hyperarm {ha.__version__}; units: ")
+    assert "t in s" in first and " rad" in first
+
+
+def test_summary_states_the_version_and_units(paper_run):
+    s = json.loads((paper_run / "summary.json").read_text())
+    assert s["hyperarm_version"] == ha.__version__
+    assert s["units"]["length"] == "m" and s["units"]["angle"] == "rad"
 
 
 def test_summary(paper_run):

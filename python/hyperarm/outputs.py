@@ -83,12 +83,18 @@ def write_outputs(
     def text_job(text_fn):
         return lambda p: write_text_atomic(p, text_fn())
 
-    jobs.append(("trajectory.csv", text_job(lambda: csv_text(*results.trajectory_table(result)))))
-    jobs.append(("joints.csv", text_job(lambda: csv_text(*results.joints_table(result)))))
+    def table_job(name, table_fn, int_columns=1):
+        units = results.UNITS.get(name)
+        return text_job(lambda: csv_text(*table_fn(), int_columns=int_columns, units=units))
+
+    jobs.append(
+        ("trajectory.csv", table_job("trajectory.csv", lambda: results.trajectory_table(result)))
+    )
+    jobs.append(("joints.csv", table_job("joints.csv", lambda: results.joints_table(result))))
     if cables:
-        jobs.append(("cables.csv", text_job(lambda: csv_text(*results.cables_table(result)))))
-    for key, (cols, data) in result.extra.get("tables", {}).items():
-        jobs.append((key, text_job(lambda c=cols, d=data: csv_text(c, d, int_columns=0))))
+        jobs.append(("cables.csv", table_job("cables.csv", lambda: results.cables_table(result))))
+    for key, table in result.extra.get("tables", {}).items():
+        jobs.append((key, table_job(key, lambda t=table: t, int_columns=0)))
     jobs.append(("summary.json", text_job(lambda: summary_text(results.summary(result)))))
     if plots:
         jobs.extend(_plot_jobs(result))

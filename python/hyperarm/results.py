@@ -30,6 +30,8 @@ from .interop.export import joint_names
 
 __all__ = [
     "TRAJECTORY_COLUMNS",
+    "UNITS",
+    "SUMMARY_UNITS",
     "OBJECTIVE_COLUMNS",
     "CLEARANCE_COLUMNS",
     "trajectory_table",
@@ -65,6 +67,28 @@ OBJECTIVE_COLUMNS = [
 ]
 #: ... and, after those, when obstacles are given.
 CLEARANCE_COLUMNS = ["min_clearance"]
+
+#: The units of the columns of each CSV file, as its first line states them
+#: (``# hyperarm 0.1.0; units: ...``, see :func:`csv_text`).
+UNITS = {
+    "trajectory.csv": "node 0-based; t in s; px, py, pz (target and reached) in m; "
+    "ax, ay, az unit vectors; pos_err in m; dir_err in rad; beta_i, alpha_i, theta_i_k in rad; "
+    "objective_* without unit; min_clearance in m",
+    "joints.csv": "node 0-based; t in s; every axis angle in rad, in DH-table order",
+    "cables.csv": "node 0-based; t in s; length, change in m; velocity in m/s; "
+    "motor_angle in rad; motor_speed in rad/s",
+    "samples.csv": "t in s; theta_i_k in rad; theta_dot_i_k in rad/s",
+}
+
+#: The units of summary.json's values (its ``units`` entry).
+SUMMARY_UNITS = {
+    "length": "m",
+    "angle": "rad",
+    "time": "s",
+    "gain": "1/s",
+    "rate": "Hz",
+    "note": "every value is SI; only keys ending in _deg are in degrees",
+}
 
 
 # ---------------------------------------------------------------------------
@@ -102,7 +126,8 @@ def trajectory_table(result) -> tuple[list[str], np.ndarray]:
 def joints_table(result) -> tuple[list[str], np.ndarray]:
     """The rows of joints.csv: every axis angle in DH-table order (eq. 1)."""
     angles = np.array([result.arm.expand(t) for t in result.theta])
-    return ["node", *joint_names(result.arm)], np.column_stack([np.arange(len(angles)), angles])
+    cols = ["node", "t", *joint_names(result.arm)]
+    return cols, np.column_stack([np.arange(len(angles)), result.t, angles])
 
 
 def cables(result) -> dict[str, np.ndarray]:
@@ -160,6 +185,8 @@ def summary(result) -> dict[str, Any]:
     """Settings and figures of the run (JSON-friendly, SI units): summary.json."""
     arm, options = result.arm, result.options
     return {
+        "hyperarm_version": _core.__version__,
+        "units": SUMMARY_UNITS,
         "ok": bool(result.ok),
         "arm": {
             "segments": arm.segments,
@@ -261,10 +288,16 @@ def jsonable(obj: Any) -> Any:
 # the bytes of the files
 
 
-def csv_text(columns: list[str], data: np.ndarray, int_columns: int = 1) -> str:
+def csv_text(
+    columns: list[str], data: np.ndarray, int_columns: int = 1, units: Optional[str] = None
+) -> str:
     """CSV with a header; the first ``int_columns`` columns as integers, the rest
-    with full double precision (``repr``)."""
-    lines = [",".join(columns)]
+    with full double precision (``repr``). With ``units`` (e.g. ``UNITS[name]``)
+    the header is preceded by one comment line ``# hyperarm <version>; units:
+    <units>``: read such a file with ``pandas.read_csv(f, comment="#")`` or
+    ``numpy.genfromtxt(f, delimiter=",", skip_header=1, names=True)``."""
+    lines = [f"# hyperarm {_core.__version__}; units: {units}"] if units else []
+    lines.append(",".join(columns))
     for row in data:
         head = [str(int(v)) for v in row[:int_columns]]
         tail = [repr(float(v)) for v in row[int_columns:]]
@@ -378,7 +411,8 @@ def read_trajectory(path: PathLike) -> Trajectory:
 def _csv_rows(p: pathlib.Path) -> list[list[str]]:
     try:
         with open(p, newline="", encoding="utf-8") as fh:
-            return list(csv.reader(fh))
+            # the comment line (version and units) before the header is skipped
+            return [r for r in csv.reader(fh) if not (r and r[0].startswith("#"))]
     except UnicodeDecodeError as e:
         raise ConfigError(f"{p}: not a UTF-8 text file ({e.reason})") from e
     except csv.Error as e:
