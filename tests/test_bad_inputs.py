@@ -276,7 +276,7 @@ API_CASES = [
         "outdir-foreign",
         lambda t: _io.prepare_output_dir(_foreign_folder(t), force=False),
         ha.OutputError,
-        "use --force",
+        "pass force=True",
     ),
     # paths and tracking
     (

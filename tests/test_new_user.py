@@ -74,3 +74,35 @@ def test_track_help_explains_the_choices_and_shows_the_core_defaults(capsys):
         part = text.split(flag + " ", 2)[-1][:400]
         assert f"default {default}" in part, (flag, part)
     assert "pseudo-inverse" in text and "eq. 17" in text and "chain-rule Jacobian" in text
+
+
+def test_track_table_shows_and_marks_the_worst_nodes(tmp_path, capsys):
+    # 23 nodes: rows every 2nd node, so a worst node at an odd index is added
+    argv = ["track", "--nodes", "23", "--out", str(tmp_path / "o"), "--no-plots"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    s = ha.results.read_trajectory(tmp_path / "o")
+    for err, name in (
+        (s.pos_err, "largest position error"),
+        (s.dir_err, "largest direction error"),
+    ):
+        i = int(np.argmax(err))
+        row = [ln for ln in out.splitlines() if ln.split()[:1] == [str(i)]]
+        assert row and name in row[0], out
+
+
+def test_track_writes_a_line_per_stage_when_not_on_a_terminal(tmp_path, capsys):
+    assert main(["track", "--nodes", "23", "--out", str(tmp_path / "o"), "--no-plots"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert [ln.split(":")[0] for ln in err] == ["tracking", "writing outputs"], err
+    assert re.fullmatch(r"tracking: 23/23 done in \d+\.\ds", err[0])
+    assert re.fullmatch(r"writing outputs: 4/4 done in \d+\.\ds", err[1])
+
+
+def test_track_refuses_a_foreign_output_folder_before_the_run(tmp_path, capsys):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "thesis.tex").write_text("precious")
+    assert main(["track", "--out", str(tmp_path / "mine")]) == 4
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith("hyperarm: error: output folder")
+    assert "--force" in err and "tracking" not in err

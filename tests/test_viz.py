@@ -123,11 +123,19 @@ def test_progress_draws_only_when_enabled():
     assert any(ln.startswith("outputs 1/2 | frames [") and "4/4" in ln for ln in lines)
     assert lines[-1].startswith("outputs [") and "2/2 100%" in lines[-1]
     assert nest.getvalue().count("\n") == 1 and nest.getvalue().endswith("\n")
-    quiet = io.StringIO()  # not a terminal: nothing at all
-    with progress(3, "frames", stream=quiet) as bar:
+    log = io.StringIO()  # not a terminal: one line per stage, when it is done
+    with progress(3, "frames", stream=log) as bar:
+        bar.update(3)
+    assert re.fullmatch(r"frames: 3/3 done in \d+\.\ds\n", log.getvalue())
+    assert bar.count == 3
+    failed = io.StringIO()  # a stage that fails writes nothing (the error says why)
+    with pytest.raises(KeyError), progress(3, "frames", stream=failed) as bar:
+        raise KeyError("x")
+    assert failed.getvalue() == ""
+    quiet = io.StringIO()  # disabled: nothing at all
+    with progress(3, "frames", stream=quiet, enabled=False) as bar:
         bar.update(3)
     assert quiet.getvalue() == ""
-    assert bar.count == 3
 
 
 # ---------------------------------------------------------------------------

@@ -34,6 +34,7 @@ __all__ = [
     "write_text_atomic",
     "sync_folder",
     "prepare_output_dir",
+    "check_output_dir",
     "read_text",
     "not_a_file",
 ]
@@ -125,6 +126,40 @@ def write_text_atomic(path: PathLike, text: str, encoding: str = "utf-8") -> Non
     write_bytes_atomic(path, text.encode(encoding))
 
 
+def check_output_dir(
+    path: PathLike, force: bool = False, allow_previous: bool = True
+) -> pathlib.Path:
+    """The refusals of :func:`prepare_output_dir`, without making or writing
+    anything (to check an output folder before a long run); returns ``path``."""
+    p = pathlib.Path(os.fspath(path))
+    shown = os.fspath(path)
+    if p.exists() and not p.is_dir():
+        raise OutputError(f"output folder {shown} exists and is not a folder")
+    if not p.exists():
+        parent = p.absolute().parent
+        while not parent.exists() and parent != parent.parent:
+            parent = parent.parent
+        if not parent.is_dir():
+            raise OutputError(f"cannot create output folder {shown}: {parent} is not a folder")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise OutputError(f"cannot create output folder {shown}: {parent} is not writable")
+    else:
+        try:
+            entries = [e.name for e in os.scandir(p) if not e.name.startswith(_TMP_PREFIX)]
+        except OSError as e:
+            raise OutputError(f"cannot read output folder {shown}: {_reason(e)}") from e
+        ours = MARKER in entries
+        if entries and not force and not (ours and allow_previous):
+            if ours:
+                why = "holds the output of an earlier run"
+            else:
+                why = f"is not empty and was not written by hyperarm (no {MARKER} file)"
+            raise OutputError(
+                f"output folder {shown} {why}; pass force=True to write into it anyway"
+            )
+    return p
+
+
 def prepare_output_dir(
     path: PathLike, force: bool = False, allow_previous: bool = True
 ) -> pathlib.Path:
@@ -140,29 +175,13 @@ def prepare_output_dir(
     Every refusal and failure raises :class:`OutputError` naming the path
     (exit code 4 on the command line).
     """
-    p = pathlib.Path(os.fspath(path))
+    p = check_output_dir(path, force, allow_previous)
     shown = os.fspath(path)
-    if p.exists() and not p.is_dir():
-        raise OutputError(f"output folder {shown} exists and is not a folder")
     if not p.exists():
         try:
             p.mkdir(parents=True, exist_ok=True)
         except OSError as e:
             raise OutputError(f"cannot create output folder {shown}: {_reason(e)}") from e
-    else:
-        try:
-            entries = [e.name for e in os.scandir(p) if not e.name.startswith(_TMP_PREFIX)]
-        except OSError as e:
-            raise OutputError(f"cannot read output folder {shown}: {_reason(e)}") from e
-        ours = MARKER in entries
-        if entries and not force and not (ours and allow_previous):
-            if ours:
-                why = "holds the output of an earlier run"
-            else:
-                why = f"is not empty and was not written by hyperarm (no {MARKER} file)"
-            raise OutputError(
-                f"output folder {shown} {why}; pass force=True to write into it anyway"
-            )
     try:
         write_text_atomic(p / MARKER, MARKER_TEXT)
     except OutputError as e:

@@ -107,6 +107,8 @@ def _stage(folder: pathlib.Path, jobs, progress=None) -> list[str]:
         staging = pathlib.Path(tempfile.mkdtemp(dir=folder, prefix=".staging-"))
     except OSError as e:
         raise OutputError(f"{folder}: cannot write the output folder ({e.strerror})") from e
+    if progress is not None:
+        progress.total = len(jobs)
     try:
         for name, job in jobs:
             job(staging / name)

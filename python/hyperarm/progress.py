@@ -6,8 +6,11 @@
 ...         bar.update()
 
 The bar is drawn only when the stream (standard error by default) is a
-terminal, so logs, pipes and test output stay clean. It redraws at most ten
-times a second and ends with one final line, ``label [####] 3/3 100% 0.4s``.
+terminal. It redraws at most ten times a second and ends with one final
+line, ``label [####] 3/3 100% 0.4s``. On anything else (a log file, a pipe,
+CI) each bar writes one line when its stage is done, ``label: 3/3 done in
+0.4s``, and nothing while it runs, so logs stay short; ``enabled=False``
+writes nothing at all.
 
 Bars nest: a bar opened while another is drawing shares its line
 (``writing outputs 6/9 | animate arm.gif [###---] 12/60 ...``) and, when it
@@ -42,9 +45,12 @@ class Progress:
         self.count = 0
         self.info = ""
         self.stream = sys.stderr if stream is None else stream
+        #: one line when done, for a stream that is not a terminal
+        self.lines = False
         if enabled is None:
             isatty = getattr(self.stream, "isatty", None)
             enabled = bool(isatty and isatty())
+            self.lines = not enabled
         self.enabled = enabled
         self._start = time.monotonic()
         self._last = -1.0
@@ -87,11 +93,22 @@ class Progress:
         except (OSError, ValueError):  # closed or broken stream: stop drawing
             self.enabled = False
 
-    def close(self) -> None:
-        """Draws the final state and ends the line (once)."""
+    def close(self, done: bool = True) -> None:
+        """Draws the final state and ends the line (once); for a stream that is
+        not a terminal, writes the stage's one line (if ``done``)."""
         if self._closed:
             return
         self._closed = True
+        if self.lines and done:
+            counts = f"{self.count}/{self.total}" if self.total else f"{self.count}"
+            info = f" ({self.info})" if self.info else ""
+            try:
+                self.stream.write(
+                    f"{self.label}: {counts} done in {time.monotonic() - self._start:.1f}s{info}\n"
+                )
+                self.stream.flush()
+            except (OSError, ValueError):
+                pass
         if self.enabled:
             self._draw(time.monotonic())
         outer = None
@@ -117,8 +134,8 @@ class Progress:
             self._draw(time.monotonic())
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, *exc) -> None:
+        self.close(done=exc_type is None)
 
 
 def progress(
@@ -130,6 +147,7 @@ def progress(
     """A progress bar over ``total`` steps, as a context manager.
 
     ``stream`` defaults to ``sys.stderr``; ``enabled`` defaults to whether the
-    stream is a terminal. ``bar.update(n=1, info="")`` advances it.
+    stream is a terminal (if not, one line is written when the stage is done;
+    ``enabled=False``: nothing). ``bar.update(n=1, info="")`` advances it.
     """
     return Progress(total, label, stream=stream, enabled=enabled)

@@ -292,11 +292,20 @@ def _table(result, every: int) -> str:
         f"{'max |theta| (deg)':>18}"
     ]
     k = len(result.pos_err)
-    for i in sorted(set(range(0, k, every)) | {k - 1}):
+    worst = {}  # the nodes of the largest errors are always shown, and marked
+    for name, err in (
+        ("largest position error", result.pos_err),
+        ("largest direction error", result.dir_err),
+    ):
+        if k and np.any(np.isfinite(err)):
+            i = int(np.nanargmax(err))
+            worst[i] = f"{worst[i]}, {name}" if i in worst else name
+    for i in sorted(set(range(0, k, every)) | {k - 1} | set(worst)):
+        mark = f"  <- {worst[i]}" if i in worst else ""
         lines.append(
             f"{i:>5} {result.t[i]:>7.2f} {result.pos_err[i] * 1e3:>13.3e} "
             f"{math.degrees(result.dir_err[i]):>14.3e} {result.iterations[i]:>6d} "
-            f"{math.degrees(np.max(np.abs(result.theta[i]))):>18.3f}"
+            f"{math.degrees(np.max(np.abs(result.theta[i]))):>18.3f}{mark}"
         )
     return "\n".join(lines)
 
@@ -310,12 +319,19 @@ def run(args: argparse.Namespace) -> int:
     options, redundancy = _checked_options(task, arm)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
+    from .._io import check_output_dir
+
+    check_output_dir(folder, args.force)  # a folder it may not write is refused before the run
     if not args.quiet:
         print(
             f"hyperarm track: {arm!r}, {path.kind} path with {len(path)} nodes, "
             f"target direction: {path.direction_rule}"
         )
-    result = _track(task, arm, path, options, redundancy)
+    from ..progress import progress
+
+    with progress(len(path), "tracking") as bar:
+        result = _track(task, arm, path, options, redundancy)
+        bar.update(len(path))
     for hook in task.extra.get("_post_track", []):
         hook(result)
     if out.get("rate"):
