@@ -106,3 +106,22 @@ def test_track_refuses_a_foreign_output_folder_before_the_run(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert out == "" and err.startswith("hyperarm: error: output folder")
     assert "--force" in err and "tracking" not in err
+
+
+def test_sim_extra_brings_both_simulators_and_the_readme_says_so():
+    import pathlib
+    import sys
+
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+    root = pathlib.Path(__file__).resolve().parent.parent
+    extras = tomllib.loads((root / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"
+    ]
+    names = {re.split(r"[<>=\[; ]", d)[0] for d in extras["sim"]}
+    assert names == {"pin", "mujoco"}
+    # the test extra (which CI installs) covers them, so the sim extra is exercised
+    assert names <= {re.split(r"[<>=\[; ]", d)[0] for d in extras["test"]}
+    assert "hyperarm[sim]" in (root / "README.md").read_text()
