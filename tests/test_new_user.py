@@ -125,3 +125,22 @@ def test_sim_extra_brings_both_simulators_and_the_readme_says_so():
     # the test extra (which CI installs) covers them, so the sim extra is exercised
     assert names <= {re.split(r"[<>=\[; ]", d)[0] for d in extras["test"]}
     assert "hyperarm[sim]" in (root / "README.md").read_text()
+
+
+@pytest.mark.parametrize("max_nodes", [1, 7, 23, 500])
+def test_view_subsamples_a_long_trajectory(tmp_path, capsys, max_nodes):
+    import json
+
+    assert main(["track", "--nodes", "23", "--out", str(tmp_path / "o"), "--no-plots"]) == 0
+    page = tmp_path / f"v{max_nodes}.html"
+    argv = ["view", "--trajectory", str(tmp_path / "o"), "--out", str(page)]
+    assert main([*argv, "--max-nodes", str(max_nodes)]) == 0
+    text = page.read_text()
+    data = json.loads(re.search(r'id="data"[^>]*>(.*?)</script>', text, re.S).group(1))
+    want = ha.viz.animate.frame_nodes(23, max_nodes)  # evenly spaced, ends included
+    assert data["nodes"] == len(want) == min(max_nodes, 23)
+    traj = ha.results.read_trajectory(tmp_path / "o")
+    pts = np.array(data["points"]).reshape(len(want), -1, 3)[:, -1]
+    np.testing.assert_allclose(pts, traj.position[want], atol=1e-6)
+    assert main([*argv, "--max-nodes", "0"]) == 2
+    assert "--max-nodes must be >= 1, got 0" in capsys.readouterr().err

@@ -117,28 +117,56 @@ def register(sub) -> None:
     )
     add_trajectory_options(p, "view.html", "output HTML file")
     p.add_argument("--title", default=None, help="page title (default: from the file name)")
+    p.add_argument(
+        "--max-nodes",
+        type=int,
+        default=None,
+        metavar="K",
+        help="show at most K nodes, evenly spaced, first and last included (default: every "
+        "node; the page takes about 1 kB per node)",
+    )
     p.set_defaults(func=run)
+
+
+def _subsample(traj, max_nodes: Optional[int]):
+    """The node indices shown: all, or ``max_nodes`` evenly spaced ones (as
+    ``hyperarm animate`` picks its frames)."""
+    import numpy as np
+
+    from ..viz.animate import frame_nodes
+
+    if max_nodes is None:
+        return np.arange(len(traj.node))
+    if max_nodes < 1:
+        raise ConfigError(f"--max-nodes must be >= 1, got {max_nodes}")
+    return frame_nodes(len(traj.node), max_nodes)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..viz.viewer import write_html
 
     traj, arm, obstacles, out = load(args, "view.html")
+    idx = _subsample(traj, args.max_nodes)
     title = args.title or f"hyperarm: {traj.path}"
+
+    def pick(v):
+        return None if v is None else v[idx]
+
     write_html(
         arm,
-        traj.theta,
-        traj.target,
+        traj.theta[idx],
+        traj.target[idx],
         out,
         title=title,
         obstacles=obstacles,
-        pos_err=traj.pos_err,
-        dir_err=traj.dir_err,
-        t=traj.t,
-        node_ids=traj.node,
+        pos_err=pick(traj.pos_err),
+        dir_err=pick(traj.dir_err),
+        t=traj.t[idx],
+        node_ids=traj.node[idx],
     )
+    shown = f"{len(idx)} of {len(traj.node)}" if len(idx) < len(traj.node) else f"{len(idx)}"
     print(
-        f"wrote {out}: {len(traj.node)} nodes of {arm!r}, {out.stat().st_size // 1024} kB",
+        f"wrote {out}: {shown} nodes of {arm!r}, {out.stat().st_size // 1024} kB",
         file=sys.stderr,
     )
     return 0
