@@ -19,7 +19,7 @@ from . import results
 from ._io import prepare_output_dir, sync_folder, write_text_atomic
 from .errors import OutputError
 from .results import csv_text, summary_text
-from .viz.plots import plot_cables, plot_configurations, plot_errors
+from .viz.plots import limit_events, plot_cables, plot_configurations, plot_errors
 
 __all__ = ["write_outputs", "write_plots"]
 
@@ -48,6 +48,8 @@ def _plot_jobs(result) -> list[Job]:
                 p,
                 tolerance_pos=tol["tol_pos"],
                 tolerance_dir=tol["tol_dir"],
+                paper=True,
+                limit_events=limit_events(result.theta, result.arm.joint_limits),
             ),
         ),
         (
