@@ -96,7 +96,12 @@ class Arm(_core.Arm):
         with ``return_residual=True`` the pair ``(theta, residual)``, the largest
         cable-length residual in m. Raises ``InvalidParameterError`` when no
         configuration fits within ``tolerance`` (m; raise it for measured, noisy
-        lengths)."""
+        lengths).
+
+        Noise in the lengths grows along the arm, about five times per segment
+        (a segment's cables cross every proximal joint): on the paper's arm,
+        1 um of length noise is worth 0.04 mrad on segment 1 and up to
+        0.03 rad (1.8 deg) on segment 5 (docs/cables.md, "Conditioning")."""
         return super().joint_angles_from_cables(lengths, tolerance, return_residual)
 
     @classmethod
