@@ -381,8 +381,10 @@ def _checked_options(task, arm):
     return options, redundancy
 
 
-#: The solver keys of a task whose :func:`hyperarm.track` keyword differs.
-_TRACK_KEYWORD = {"method": "solver", "tol_dir_deg": "tol_dir"}
+#: The solver keys of a task whose :func:`hyperarm.track` keyword differs
+#: (not tol_dir_deg: an error about tol_dir gives its value in rad, which
+#: must not be shown as the degrees typed).
+_TRACK_KEYWORD = {"method": "solver"}
 
 
 def _in_user_terms(task, arm, e: HyperarmError, redundancy: dict) -> HyperarmError:
