@@ -127,3 +127,49 @@ def test_test_script_step_prints_one_line_and_logs_the_rest(tmp_path):
     assert "progress" not in r.stdout
     assert "FAILED (exit 3" in r.stdout and "boom" in r.stdout
     assert "progress 500" in (tmp_path / "01-noisy.log").read_text()
+
+
+def test_test_script_runs_every_step_with_a_short_screen(tmp_path):
+    """test.sh end to end with stand-in tools: one line per step on screen,
+    the tools' chatter in the logs only, and what it installs said first."""
+    proj = tmp_path / "proj"
+    (proj / "scripts").mkdir(parents=True)
+    (proj / "fuzz").mkdir()
+    (proj / "crates" / "hyperarm-examples" / "examples").mkdir(parents=True)
+    (proj / "crates" / "hyperarm-examples" / "examples" / "01_x.rs").write_text("")
+    shutil.copy(ROOT / "scripts" / "test.sh", proj / "scripts" / "test.sh")
+    tools = tmp_path / "bin"
+    tools.mkdir()
+    log = tmp_path / "calls.log"
+    chatter = 'for i in $(seq 300); do echo "#$i NEW cov: $i ft: $i"; done\n'
+    _exe(
+        tools / "cargo",
+        f'echo "cargo $*" >> "{log}"\n'
+        'if [ "$1 $2" = "fuzz --version" ]; then exit 1; fi\n'
+        'if [ "$1 $2" = "fuzz list" ]; then echo target_a; exit 0; fi\n'
+        'if [ "$1" = test ]; then echo "test result: ok. 12 passed"; fi\n'
+        'if [ "$1 $2" = "fuzz run" ]; then ' + chatter.strip() + '; echo "Done 4242 runs"; fi\n'
+        "exit 0\n",
+    )
+    for name in ("ruff", "python"):
+        _exe(tools / name, f'echo "{name} $*" >> "{log}"\necho "5 passed in 0.1s"\n')
+    _exe(proj / "scripts" / "setup.sh", "exit 0\n")
+    _exe(proj / "scripts" / "install-chromium.sh", 'echo "chromium: found /usr/bin/chromium"\n')
+    venv = proj / ".venv" / "bin"
+    venv.mkdir(parents=True)
+    (venv / "activate").write_text("true\n")
+    env = {**os.environ, "PATH": f"{tools}:{os.environ['PATH']}"}
+    r = subprocess.run(
+        [BASH, str(proj / "scripts" / "test.sh")], capture_output=True, text=True, env=env,
+        timeout=120,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = r.stdout
+    assert "installing cargo-fuzz" in out and "outside the project" in out
+    assert "cargo install cargo-fuzz" in log.read_text()
+    for name in ("cargo-test", "rust-examples", "fuzz-target_a", "ruff-check", "pytest"):
+        assert any(ln.startswith(name) and "ok (" in ln for ln in out.splitlines()), out
+    assert "test result: ok. 12 passed" in out and "Done 4242 runs" in out  # summaries
+    assert "NEW cov" not in out and len(out.splitlines()) < 40
+    logs = proj / "target" / "test-logs"
+    assert "#300 NEW cov" in next(logs.glob("*-fuzz-target_a.log")).read_text()
