@@ -12,6 +12,7 @@ from hyperarm.cli import EXIT_IO, EXIT_USAGE, main
 
 ZEROS = ",".join(["0"] * 10)
 BAD_START = "2," + ",".join(["0"] * 9)
+ARC = ["--path", "arc", "--centre", "0.3,0,1.5", "--normal", "0,0,1", "--radius", "0.3,0,0"]
 
 # (argv, exit code, fragments the one-line message holds, fragments it must not)
 CASES = [
@@ -32,6 +33,9 @@ CASES = [
     (["--node-time", "0.0001"], EXIT_USAGE, ["--node-time must be"], ["node_time"]),
     (["--path", "line", "--start", "0,0,0", "--end", "0,0,0"], EXIT_USAGE,
      ["--end must be a finite point different"], ["path:", "command line"]),
+    ([*ARC, "--eta-deg", "10,10"], EXIT_USAGE,
+     ["--eta-deg must be different from the start, 10 deg, got 10 deg"], ["rad", "arc."]),
+    ([*ARC, "--eta-deg", "nan,10"], EXIT_USAGE, ["--eta-deg must be finite (deg)"], ["rad"]),
 ]  # fmt: skip
 
 

@@ -395,6 +395,7 @@ def build_path(task: TaskFile):
                 direction=paths.PAPER_DIRECTION if direction is None else direction,
             )
         if kind == "arc":
+            _check_eta_deg(task, p)
             start = p["eta_start"] if "eta_start" in p else math.radians(p.get("eta_start_deg", 0))
             end = p["eta_end"] if "eta_end" in p else math.radians(p.get("eta_end_deg", 90))
             return paths.arc(
@@ -423,6 +424,20 @@ def build_path(task: TaskFile):
         keys = {k: k for k in task.path}
         keys.update({f"{kind}.{k}": k for k in task.path})
         raise task.renamed("path", e, keys) or task.in_table("path", e) from e
+
+
+def _check_eta_deg(task: TaskFile, p: dict) -> None:
+    """The arc's central angles typed in degrees, checked in degrees (the core
+    checks them again in rad, and would report them so)."""
+    for key in ("eta_start_deg", "eta_end_deg"):
+        if key in p and not math.isfinite(p[key]):
+            raise task.error(f"path.{key}", f"must be finite (deg), got {p[key]}")
+    if "eta_start_deg" in p and "eta_end_deg" in p and p["eta_start_deg"] == p["eta_end_deg"]:
+        raise task.error(
+            "path.eta_end_deg",
+            f"must be different from the start, {p['eta_start_deg']:g} deg, got "
+            f"{p['eta_end_deg']:g} deg",
+        )
 
 
 def solver_options(task: TaskFile) -> dict[str, Any]:
