@@ -567,7 +567,7 @@ CLI_CASES = [
     ("csv-text", ["track", "--waypoints", "{t}/text.csv"], EXIT_USAGE, "not a number: 'one'"),
     ("csv-single", ["track", "--waypoints", "{t}/single.csv"], EXIT_USAGE, "at least 2"),
     ("csv-missing", ["track", "--waypoints", "{t}/none.csv"], EXIT_IO, "waypoint file not found"),
-    ("nodes-0", ["track", "--nodes", "0"], EXIT_USAGE, "path.nodes must be >= 2, got 0"),
+    ("nodes-0", ["track", "--nodes", "0"], EXIT_USAGE, "--nodes must be >= 2, got 0"),
     ("dt-0", ["track", "--dt", "0"], EXIT_USAGE, "--dt must be finite and > 0 s, got 0"),
     (
         "gain-negative",
@@ -633,7 +633,7 @@ CLI_CASES = [
         EXIT_USAGE,
         "--damping must be finite and >= 0, got -1",
     ),
-    ("rate-0", ["track", "--rate", "0"], EXIT_USAGE, "output.rate must be > 0 Hz"),
+    ("rate-0", ["track", "--rate", "0"], EXIT_USAGE, "--rate must be > 0 Hz"),
     (
         "node-time",
         ["track", "--node-time", "0.0001", "--dt", "0.001"],
@@ -642,12 +642,12 @@ CLI_CASES = [
     ),
     ("direction-zero", ["track", "--direction", "0,0,0"], EXIT_USAGE, "non-zero vector"),
     ("direction-text", ["track", "--direction", "1,x,0"], EXIT_USAGE, "expected x,y,z numbers"),
-    ("start-shape", ["track", "--start-pose", "1,2,3"], EXIT_USAGE, "--start-pose: expected 2N"),
+    ("start-shape", ["track", "--start-pose", "1,2,3"], EXIT_USAGE, "--start-pose: expected 10"),
     (
         "start-limits",
         ["track", "--start-pose", "0.9" + ",0" * 9],
         EXIT_USAGE,
-        "start[0][0] = 0.9 rad is outside the joint limit",
+        "--start-pose angle 1 (theta_1_1) = 0.9 rad is outside the joint limit",
     ),
     ("out-foreign", ["track", "--out", "{t}/theirs"], EXIT_IO, "not written by hyperarm"),
     ("out-unwritable", ["track", "--out", "/proc/self/hyperarm"], EXIT_IO, "/proc/self/hyperarm"),

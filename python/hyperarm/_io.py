@@ -68,6 +68,7 @@ __all__ = [
     "check_run",
     "write_run",
     "add_files",
+    "not_a_file",
     "read_text",
     "read_csv_rows",
     "read_json",
@@ -506,6 +507,8 @@ def _survey(folder: PathLike) -> _Folder:
 
 
 def _run_jobs(where: str, jobs: Sequence[Job], progress) -> None:
+    if progress is not None:
+        progress.total = len(jobs)
     for name, job in jobs:
         job(pathlib.Path(where) / name)
         if progress is not None:
@@ -516,8 +519,17 @@ def check_run(folder: PathLike, *, force: bool = False, force_name: str = "force
     """Refuses, by the policy of :func:`write_run`, to write a run into
     ``folder``: a file; a folder holding files hyperarm did not write,
     unless ``force``. Call it before the work, so that the refusal comes
-    before the minutes of a run; :func:`write_run` checks again."""
+    before the minutes of a run; :func:`write_run` checks again. A missing
+    folder must be creatable: its nearest existing parent a writable folder."""
     f = _survey(folder)
+    if not f.exists:
+        parent = os.path.dirname(f.real)
+        while parent and not os.path.exists(parent) and parent != os.path.dirname(parent):
+            parent = os.path.dirname(parent)
+        if not os.path.isdir(parent):
+            raise OutputError(f"cannot create output folder {f.shown}: {parent} is not a folder")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise OutputError(f"cannot create output folder {f.shown}: {parent} is not writable")
     if f.foreign and not force:
         shown = ", ".join(f.foreign[:3]) + (", ..." if len(f.foreign) > 3 else "")
         why = "is not empty and was not written by hyperarm" if f.listed is None else "holds"
@@ -672,6 +684,18 @@ def add_files(
 # ---------------------------------------------------------------- reading
 
 
+def not_a_file(path: PathLike, what: str) -> InputFileNotFoundError:
+    """The error for an input ``path`` that is not a regular file: a folder
+    says it is a folder, anything else that it is not found or not a file
+    (``what`` names the file: ``"task file"``)."""
+    p = pathlib.Path(os.fspath(path))
+    if p.is_dir():
+        return InputFileNotFoundError(f"{p}: is a folder, expected a {what}")
+    if p.exists():
+        return InputFileNotFoundError(f"{p}: not a regular file, expected a {what}")
+    return InputFileNotFoundError(f"{p}: {what} not found")
+
+
 def read_text(path: PathLike, what: str) -> str:
     """The text of the UTF-8 file ``path``; ``what`` names the file in errors
     (``"task file"``): :class:`InputFileNotFoundError` when there is no such
@@ -679,10 +703,8 @@ def read_text(path: PathLike, what: str) -> str:
     :class:`ConfigError` when it is not UTF-8. Within :func:`run_inputs` the
     file becomes an input of the run."""
     p = pathlib.Path(os.fspath(path))
-    if p.is_dir():
-        raise InputFileNotFoundError(f"{p}: is a folder, not a {what}")
     if not p.is_file():
-        raise InputFileNotFoundError(f"{p}: {what} not found")
+        raise not_a_file(p, what)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as e:

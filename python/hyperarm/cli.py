@@ -75,7 +75,36 @@ def _sigterm_as_interrupt():
         signal.signal(signal.SIGTERM, old)
 
 
+#: The exit codes, as ``--help`` lists them (the module docstring explains them).
+EXIT_CODES_HELP = (
+    "exit codes:\n"
+    f"  {EXIT_OK}  success\n"
+    f"  {EXIT_INTERNAL}  internal error (a bug: please report it)\n"
+    f"  {EXIT_USAGE}  usage or input error (bad option, value, file content)\n"
+    f"  {EXIT_PLANNING}  planning failure (a node not reached, a target out of reach, "
+    "over the time limit)\n"
+    f"  {EXIT_IO}  I/O error (a file cannot be read or written)\n"
+    "  130  interrupted (Ctrl-C)\n"
+    "  143  terminated (SIGTERM)"
+)
+
+
+class _Formatter(argparse.HelpFormatter):
+    """argparse's formatter, but a text that holds line breaks (the exit-code
+    table) is printed as written."""
+
+    def _fill_text(self, text, width, indent):
+        if "\n" in text:
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _Formatter)
+        kwargs.setdefault("epilog", EXIT_CODES_HELP)
+        super().__init__(*args, **kwargs)
+
     def error(self, message: str):  # one line, no usage dump
         where = self.prog[len("hyperarm") :].strip()
         raise UsageError(f"{where}: {message}" if where else message)
@@ -119,8 +148,10 @@ def exit_code(exc: BaseException) -> int:
 
 def name_the_flag(msg: str, parser: argparse.ArgumentParser, argv: Sequence[str]) -> str:
     """``msg`` with a leading keyword (``gain must be ...``) replaced by the
-    flag the user typed for it (``--gain must be ...``), so that a message
-    from the API names what was typed on the command line."""
+    flag the user typed for it (``--gain must be ...``), and the advice to
+    pass a switch keyword (``pass force=True``) by the switch (``use
+    --force``), so that a message from the API names what is typed on the
+    command line."""
     command = next((a for a in argv if not a.startswith("-")), None)
     sub = next(
         (a.choices.get(command) for a in parser._actions if isinstance(a.choices, dict)),
@@ -128,6 +159,10 @@ def name_the_flag(msg: str, parser: argparse.ArgumentParser, argv: Sequence[str]
     )
     if sub is None:
         return msg
+    for action in sub._actions:
+        if action.option_strings and isinstance(action, argparse._StoreTrueAction):
+            # advice for a Python caller ("pass force=True") names the switch
+            msg = msg.replace(f"pass {action.dest}=True", f"use {action.option_strings[-1]}")
     for action in sub._actions:
         for flag in action.option_strings:
             typed = any(a == flag or a.startswith(flag + "=") for a in argv)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import pathlib
+import re
 import sys
 import warnings
 from dataclasses import dataclass, field
@@ -127,6 +128,44 @@ class TaskFile:
     output: dict[str, Any] = field(default_factory=dict)
     base_dir: pathlib.Path = field(default_factory=pathlib.Path.cwd)
     extra: dict[str, Any] = field(default_factory=dict)
+    #: The keys whose value was typed on the command line, and the flag that set
+    #: each (``{"solver.gain": "--gain"}``): their errors name the flag, not the
+    #: file (:meth:`error`).
+    flags: dict[str, str] = field(default_factory=dict)
+
+    def where(self, key: str) -> str:
+        """What the user typed to set ``key`` (``"solver.gain"``): its flag, or
+        the task file and the key (``"task.toml: solver.gain"``)."""
+        if key in self.flags:
+            return self.flags[key]
+        return key if self.source == "command line" else f"{self.source}: {key}"
+
+    def error(self, key: str, problem: str) -> ConfigError:
+        """A :class:`ConfigError` about ``key``, named as the user typed it."""
+        return ConfigError(f"{self.where(key)} {problem}")
+
+    def renamed(self, table: str, e: HyperarmError, keys: dict[str, str]) -> Optional[ConfigError]:
+        """``e``, an error of the API whose message starts with a keyword of
+        ``keys`` (API keyword -> key of ``table``), with that keyword named as
+        the user typed it (:meth:`where`); None if it starts with none."""
+        msg = _first_line(e)
+        m = re.match(r"[A-Za-z_][A-Za-z0-9_.]*", msg)
+        word = m.group(0) if m else ""
+        for kw, key in sorted(keys.items(), key=lambda kv: -len(kv[0])):
+            if word == kw or word.startswith(kw + ".") or msg.startswith(kw + "["):
+                return ConfigError(self.where(f"{table}.{key}") + msg[len(kw) :])
+        return None
+
+    def in_table(self, table: str, e: HyperarmError) -> HyperarmError:
+        """``e`` about the task's ``table``: as it is for the command line, else
+        naming the task file and the table."""
+        if self.source == "command line":
+            return e
+        return ConfigError(f"{self.source}: {table}: {_first_line(e)}")
+
+
+def _first_line(e: BaseException) -> str:
+    return str(e).splitlines()[0] if str(e) else type(e).__name__
 
 
 def __getattr__(name: str) -> Any:
@@ -246,13 +285,14 @@ def parse_task(
 
 
 def _check_values(task: TaskFile) -> None:
-    src = task.source
     p = task.path
     kind = p.get("kind", "paper-arc" if not p else None)
     if kind is None:
-        raise _err(src, "path.kind", f"is required when [path] is given; one of {list(PATH_KINDS)}")
+        raise task.error(
+            "path.kind", f"is required when [path] is given; one of {list(PATH_KINDS)}"
+        )
     if kind not in PATH_KINDS:
-        raise _err(src, "path.kind", f"must be one of {list(PATH_KINDS)}, got {kind!r}")
+        raise task.error("path.kind", f"must be one of {list(PATH_KINDS)}, got {kind!r}")
     p["kind"] = kind
     need = {"arc": ["centre", "normal", "radius"], "line": ["start", "end"], "waypoints": ["file"]}
     allowed = {
@@ -274,38 +314,39 @@ def _check_values(task: TaskFile) -> None:
     }[kind]
     for key in need.get(kind, []):
         if key not in p:
-            raise _err(src, f"path.{key}", f"is required for path.kind = {kind!r}")
+            raise task.error(f"path.{key}", f"is required for path.kind = {kind!r}")
     for key in p:
         if key not in allowed:
-            raise _err(src, f"path.{key}", f"does not apply to path.kind = {kind!r}")
+            raise task.error(f"path.{key}", f"does not apply to path.kind = {kind!r}")
     for a, b in (("eta_start", "eta_start_deg"), ("eta_end", "eta_end_deg")):
         if a in p and b in p:
-            raise _err(src, f"path.{a}", f"and path.{b} are both given; keep one")
+            raise task.error(f"path.{a}", f"and path.{b} are both given; keep one")
     if "nodes" in p and p["nodes"] < 2:
-        raise _err(src, "path.nodes", f"must be >= 2, got {p['nodes']}")
+        raise task.error("path.nodes", f"must be >= 2, got {p['nodes']}")
     s = task.solver
     if "tol_dir" in s and "tol_dir_deg" in s:
-        raise _err(src, "solver.tol_dir", "and solver.tol_dir_deg are both given; keep one")
+        raise task.error("solver.tol_dir", "and solver.tol_dir_deg are both given; keep one")
     if "tol_dir_deg" in s and not (math.isfinite(s["tol_dir_deg"]) and s["tol_dir_deg"] > 0):
-        raise _err(src, "solver.tol_dir_deg", f"must be finite and > 0 deg, got {s['tol_dir_deg']}")
+        raise task.error(
+            "solver.tol_dir_deg", f"must be finite and > 0 deg, got {s['tol_dir_deg']}"
+        )
     approach = s.get("approach", {})
     for option, choices in _core.TRACK_CHOICES.items():
         table, key = (approach, option[9:]) if option.startswith("approach_") else (s, option)
         key = "method" if option == "solver" else key
         if key in table and table[key] not in choices:
-            raise _err(src, toml_key(option), f"must be one of {choices}, got {table[key]!r}")
+            raise task.error(toml_key(option), f"must be one of {choices}, got {table[key]!r}")
     o = task.output
     if "profile" in o and o["profile"] not in ("linear", "trapezoidal", "quintic"):
-        raise _err(
-            src,
+        raise task.error(
             "output.profile",
             f"must be one of ['linear', 'trapezoidal', 'quintic'], got {o['profile']!r}",
         )
     if "rate" in o and not o["rate"] > 0:
-        raise _err(src, "output.rate", f"must be > 0 Hz, got {o['rate']}")
+        raise task.error("output.rate", f"must be > 0 Hz, got {o['rate']}")
     a = task.arm
     if "joint_limit_deg" in a and "joint_limits" in a:
-        raise _err(src, "arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")
+        raise task.error("arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")
 
 
 def load_task(path) -> TaskFile:
@@ -321,7 +362,9 @@ def build_arm(task: TaskFile):
     try:
         return Arm(**task.arm)
     except HyperarmError as e:
-        raise ConfigError(f"{task.source}: arm: {e}") from e
+        raise task.renamed("arm", e, {k: k for k in SCHEMA["arm"]}) or task.in_table(
+            "arm", e
+        ) from e
 
 
 def build_path(task: TaskFile):
@@ -347,6 +390,7 @@ def build_path(task: TaskFile):
                 direction=paths.PAPER_DIRECTION if direction is None else direction,
             )
         if kind == "arc":
+            _check_eta_deg(task, p)
             start = p["eta_start"] if "eta_start" in p else math.radians(p.get("eta_start_deg", 0))
             end = p["eta_end"] if "eta_end" in p else math.radians(p.get("eta_end_deg", 90))
             return paths.arc(
@@ -367,25 +411,28 @@ def build_path(task: TaskFile):
             f = task.base_dir / f
         return paths.read_waypoints(f, direction=direction or "tangent")
     except InputFileNotFoundError as e:
-        raise InputFileNotFoundError(f"{task.source}: path.file: {e}") from e
+        raise InputFileNotFoundError(f"{task.where('path.file')}: {e}") from e
     except ConfigError:
         raise
     except HyperarmError as e:
-        raise ConfigError(f"{task.source}: path: {e}") from e
+        # the core names a line's ends line.start / line.end, an arc's arc.normal
+        keys = {k: k for k in task.path}
+        keys.update({f"{kind}.{k}": k for k in task.path})
+        raise task.renamed("path", e, keys) or task.in_table("path", e) from e
 
 
-def option_error(task: TaskFile, error: HyperarmError, typed: frozenset = frozenset()) -> Exception:
-    """``error`` (the core refusing a :func:`~hyperarm.track` option, named by
-    its keyword) as the task file's key: ``task.toml: solver.gain must ...``;
-    unchanged for an option in ``typed`` (given on the command line, where
-    the flag is named) or a task without a file."""
-    msg = str(error)
-    for option in sorted(_core.TRACK_OPTIONS, key=len, reverse=True):
-        if msg.startswith((option + " ", option + "[")):
-            if option in typed or task.source == "command line":
-                return error
-            return ConfigError(f"{task.source}: {toml_key(option)}{msg[len(option) :]}")
-    return error
+def _check_eta_deg(task: TaskFile, p: dict) -> None:
+    """The arc's central angles typed in degrees, checked in degrees (the core
+    checks them again in rad, and would report them so)."""
+    for key in ("eta_start_deg", "eta_end_deg"):
+        if key in p and not math.isfinite(p[key]):
+            raise task.error(f"path.{key}", f"must be finite (deg), got {p[key]}")
+    if "eta_start_deg" in p and "eta_end_deg" in p and p["eta_start_deg"] == p["eta_end_deg"]:
+        raise task.error(
+            "path.eta_end_deg",
+            f"must be different from the start, {p['eta_start_deg']:g} deg, got "
+            f"{p['eta_end_deg']:g} deg",
+        )
 
 
 def solver_options(task: TaskFile) -> dict[str, Any]:

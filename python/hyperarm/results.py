@@ -30,6 +30,8 @@ from .interop.export import joint_names
 
 __all__ = [
     "TRAJECTORY_COLUMNS",
+    "UNITS",
+    "SUMMARY_UNITS",
     "OBJECTIVE_COLUMNS",
     "CLEARANCE_COLUMNS",
     "trajectory_table",
@@ -67,6 +69,29 @@ OBJECTIVE_COLUMNS = [
 #: ... and, after those, when obstacles are given.
 CLEARANCE_COLUMNS = ["min_clearance"]
 
+#: The units of the columns of each CSV file, as its first line states them
+#: (``# hyperarm 0.1.0; units: ...``, see :func:`csv_text`).
+UNITS = {
+    "trajectory.csv": "node 0-based; t in s; px, py, pz (target and reached) in m; "
+    "ax, ay, az unit vectors; pos_err in m; dir_err in rad; beta_i, alpha_i, theta_i_k in rad; "
+    "objective_* without unit; min_clearance in m",
+    "joints.csv": "node 0-based; t in s; every axis angle in rad, in DH-table order",
+    "cables.csv": "node 0-based; t in s; length, change in m; velocity in m/s; "
+    "motor_angle in rad; motor_speed in rad/s",
+    "samples.csv": "t in s; theta_i_k in rad; theta_dot_i_k in rad/s",
+}
+
+#: The units of summary.json's values (its ``units`` entry).
+SUMMARY_UNITS = {
+    "length": "m",
+    "angle": "rad",
+    "time": "s",
+    "gain": "1/s",
+    "rate": "Hz",
+    "note": "every value is SI; only keys ending in _deg are in degrees",
+}
+
+
 # ---------------------------------------------------------------------------
 # the tables and the summary of a result
 
@@ -102,7 +127,8 @@ def trajectory_table(result) -> tuple[list[str], np.ndarray]:
 def joints_table(result) -> tuple[list[str], np.ndarray]:
     """The rows of joints.csv: every axis angle in DH-table order (eq. 1)."""
     angles = np.array([result.arm.expand(t) for t in result.theta])
-    return ["node", *joint_names(result.arm)], np.column_stack([np.arange(len(angles)), angles])
+    cols = ["node", "t", *joint_names(result.arm)]
+    return cols, np.column_stack([np.arange(len(angles)), result.t, angles])
 
 
 def cables(result) -> dict[str, np.ndarray]:
@@ -160,6 +186,8 @@ def summary(result) -> dict[str, Any]:
     """Settings and figures of the run (JSON-friendly, SI units): summary.json."""
     arm, options = result.arm, result.options
     return {
+        "hyperarm_version": _core.__version__,
+        "units": SUMMARY_UNITS,
         "ok": bool(result.ok),
         "arm": {
             "segments": arm.segments,
@@ -261,10 +289,16 @@ def jsonable(obj: Any) -> Any:
 # the bytes of the files
 
 
-def csv_text(columns: list[str], data: np.ndarray, int_columns: int = 1) -> str:
+def csv_text(
+    columns: list[str], data: np.ndarray, int_columns: int = 1, units: Optional[str] = None
+) -> str:
     """CSV with a header; the first ``int_columns`` columns as integers, the rest
-    with full double precision (``repr``)."""
-    lines = [",".join(columns)]
+    with full double precision (``repr``). With ``units`` (e.g. ``UNITS[name]``)
+    the header is preceded by one comment line ``# hyperarm <version>; units:
+    <units>``: read such a file with ``pandas.read_csv(f, comment="#")`` or
+    ``numpy.genfromtxt(f, delimiter=",", skip_header=1, names=True)``."""
+    lines = [f"# hyperarm {_core.__version__}; units: {units}"] if units else []
+    lines.append(",".join(columns))
     for row in data:
         head = [str(int(v)) for v in row[:int_columns]]
         tail = [repr(float(v)) for v in row[int_columns:]]
@@ -383,7 +417,8 @@ def read_trajectory(path: PathLike) -> Trajectory:
     for anything malformed.
     """
     p = _trajectory_csv(path)
-    rows = read_csv_rows(p, "trajectory file")
+    # the comment line (version and units) before the header is left out
+    rows = [r for r in read_csv_rows(p, "trajectory file") if not r[1][0].startswith("#")]
     header = _header(p, rows)
     nseg = _theta_segments(p, header)
     columns = _Columns(p, header, *_numbers(p, header, rows[1:]))
