@@ -52,6 +52,21 @@ pub enum Error {
         /// Upper bound (rad).
         upper: f64,
     },
+    /// No cable tensions within their bounds hold the arm: the cable that
+    /// would have to leave them, the tension it would need and the bound.
+    #[error("cable {cable} of segment {segment} would need a tension of {} N to hold the pose{}, {} {field} = {limit} N by {} N", short(*.required), if *.required < 0.0 { " (it would have to push)" } else { "" }, if *.required < *.limit { "below" } else { "above" }, short((*.required - *.limit).abs()))]
+    CableTension {
+        /// The bound crossed: `min_tension` or `max_tension`.
+        field: String,
+        /// Segment of the cable (0-based).
+        segment: usize,
+        /// Cable within its segment (0-based).
+        cable: usize,
+        /// The tension it would need (N); negative: pushing.
+        required: f64,
+        /// The bound (N).
+        limit: f64,
+    },
     /// A wall-clock budget ran out before the work was done.
     #[error("{field} exceeded: {elapsed:.3e} s elapsed > {field} = {limit} s, after {nodes_done} of {nodes} nodes")]
     TimeLimit {

@@ -9,6 +9,8 @@
 //!   [`timing`]: time scaling of the per-node joint trajectory.
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured lengths.
+//! - [`statics`]: beyond the paper, the mass model, gravity and payload
+//!   torques, inverse dynamics, and the cable tensions that hold the arm.
 //! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
 //! - [`redundancy`]: beyond the paper, secondary objectives in the null
 //!   space of the task and obstacle avoidance ([`tracking::track_with`]).
@@ -24,6 +26,7 @@ pub mod frame;
 pub mod math;
 pub mod paths;
 pub mod redundancy;
+pub mod statics;
 pub mod timing;
 pub mod tracking;
 
@@ -46,6 +49,10 @@ pub use redundancy::links::LinkClearance;
 pub use redundancy::objectives::{ObjectiveValues, Objectives};
 pub use redundancy::obstacles::{Avoidance, Clearance, Contact, Obstacle};
 pub use redundancy::Redundancy;
+pub use statics::{
+    LinkMass, MassModel, Payload, Shortfall, StaticsWorkspace, TensionBound, TensionLimits,
+    TensionPath, TensionWorkspace,
+};
 #[allow(deprecated)]
 pub use tracking::Task;
 pub use tracking::{

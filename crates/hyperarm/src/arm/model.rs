@@ -7,6 +7,8 @@
 
 use crate::error::{short, Error, Result};
 use crate::frame::Frame;
+use crate::statics::mass::{check_gravity, LinkMass, MassModel};
+use nalgebra::Vector3;
 use std::f64::consts::FRAC_PI_2;
 
 /// Largest number of segments a model may have.
@@ -109,12 +111,14 @@ impl Segment {
     }
 }
 
-/// The arm: its segments and the pose of its base in the world.
+/// The arm: its segments, the pose of its base in the world, and its mass
+/// model (by default [`MassModel::default_for_lengths`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Arm {
     segments: Vec<Segment>,
     base: Frame,
     axes: usize,
+    mass: MassModel,
 }
 
 impl Arm {
@@ -185,10 +189,12 @@ impl Arm {
             ));
         }
         validate_base(&base)?;
+        let lengths: Vec<f64> = segments.iter().map(|s| s.link_length).collect();
         Ok(Arm {
             segments,
             base,
             axes,
+            mass: MassModel::default_for_lengths(&lengths),
         })
     }
 
@@ -211,12 +217,60 @@ impl Arm {
             segments: vec![Segment::paper(); 5],
             base: Frame::identity(),
             axes: 60,
+            mass: MassModel::default_for_lengths(&[0.1; 5]),
         }
     }
 
-    /// The same arm with another base pose.
+    /// The same arm (and mass model) with another base pose.
     pub fn with_base(&self, base: Frame) -> Result<Self> {
-        Arm::new(self.segments.clone(), base)
+        let mut arm = Arm::new(self.segments.clone(), base)?;
+        arm.mass = self.mass.clone();
+        Ok(arm)
+    }
+
+    /// The mass model: the links of each segment and gravity.
+    pub fn mass_model(&self) -> &MassModel {
+        &self.mass
+    }
+
+    /// The same arm with another mass model.
+    ///
+    /// # Errors
+    /// As [`MassModel::validate`]: fields named `mass_model.segments[i].mass`,
+    /// `.com[k]`, `.inertia`, `mass_model.gravity[k]`.
+    pub fn with_mass_model(&self, mass: MassModel) -> Result<Self> {
+        mass.validate(self.segment_count())?;
+        let mut arm = self.clone();
+        arm.mass = mass;
+        Ok(arm)
+    }
+
+    /// The same arm with the links of segment `segment` (0-based) replaced.
+    ///
+    /// # Errors
+    /// `segment` out of range, or as [`LinkMass::validate`] with the field
+    /// `mass_model.segments[segment]`.
+    pub fn with_segment_mass(&self, segment: usize, link: LinkMass) -> Result<Self> {
+        let n = self.segment_count();
+        if segment >= n {
+            return Err(Error::invalid("segment", segment, format!("< {n} (N)")));
+        }
+        link.validate(&format!("mass_model.segments[{segment}]"))?;
+        let mut arm = self.clone();
+        arm.mass.segments[segment] = link;
+        Ok(arm)
+    }
+
+    /// The same arm under another gravity vector (m/s^2, world frame).
+    ///
+    /// # Errors
+    /// A non-finite component or a magnitude above
+    /// [`crate::statics::MAX_GRAVITY`], naming `mass_model.gravity`.
+    pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Self> {
+        check_gravity(&gravity)?;
+        let mut arm = self.clone();
+        arm.mass.gravity = gravity;
+        Ok(arm)
     }
 
     /// The segments, base to tip.

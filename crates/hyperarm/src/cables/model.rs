@@ -335,33 +335,31 @@ impl CableModel {
         piece(&rot.odd, &rot.d_odd, self.holes[c], sr.h1, sr.h2)
     }
 
+    /// Lengths (and the Jacobian) segment by segment: the rotations of
+    /// segment s are made once, then every cable that crosses it (those of
+    /// segments >= s) adds its pieces there. Each length is summed in the
+    /// order of its joints, base to tip; nothing is allocated.
     fn evaluate(&self, theta: &[[f64; 2]], lengths: &mut [f64], mut jac: Option<&mut [f64]>) {
-        let (n, k, dof) = (
-            self.arm.segment_count(),
-            self.routing.cables,
-            self.arm.dof(),
-        );
-        let rots: Vec<JointRotations> = theta.iter().map(|t| JointRotations::new(*t)).collect();
+        let (k, dof) = (self.routing.cables, self.arm.dof());
+        let nc = self.cable_count();
         if let Some(j) = jac.as_deref_mut() {
             j.fill(0.0);
         }
-        for i in 0..n {
-            for m in 0..k {
-                let c = i * k + m;
-                let mut l = self.constant[i];
-                for (s, rot) in rots.iter().enumerate().take(i) {
-                    let (p, g) = self.segment_pieces(s, rot, c);
-                    l += p;
-                    if let Some(j) = jac.as_deref_mut() {
-                        j[c * dof + 2 * s] = g[0];
-                        j[c * dof + 2 * s + 1] = g[1];
-                    }
-                }
-                let (p, g) = self.own_piece(i, &rots[i], c);
-                lengths[c] = l + p;
+        for (c, l) in lengths[..nc].iter_mut().enumerate() {
+            *l = self.constant[c / k];
+        }
+        for (s, t) in theta.iter().enumerate().take(self.arm.segment_count()) {
+            let rot = JointRotations::new(*t);
+            for c in s * k..nc {
+                let (p, g) = if c < (s + 1) * k {
+                    self.own_piece(s, &rot, c)
+                } else {
+                    self.segment_pieces(s, &rot, c)
+                };
+                lengths[c] += p;
                 if let Some(j) = jac.as_deref_mut() {
-                    j[c * dof + 2 * i] = g[0];
-                    j[c * dof + 2 * i + 1] = g[1];
+                    j[c * dof + 2 * s] = g[0];
+                    j[c * dof + 2 * s + 1] = g[1];
                 }
             }
         }

@@ -13,4 +13,5 @@ mod obstacles;
 mod properties;
 mod redundancy;
 mod regressions;
+mod statics;
 mod tracking;
