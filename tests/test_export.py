@@ -331,7 +331,10 @@ def test_urdf_layout(tmp_path):
     assert revolute[:4] == ["s1_j1_pitch", "s1_j1_yaw", "s1_j2_yaw", "s1_j2_pitch"]
     assert {"base_link", "base", "end_effector", "s1_j1_cross", "s2_link3"} <= set(links)
     assert len(links) == 3 + arm.axis_count
-    for link in root.findall("link"):  # every link has a (placeholder) mass and inertia
+    for link in root.findall("link"):  # every moving link has a mass and an inertia
+        if link.get("name") in ("base_link", "end_effector"):
+            assert link.find("inertial") is None
+            continue
         assert float(link.find("inertial/mass").get("value")) > 0
         assert float(link.find("inertial/inertia").get("ixx")) > 0
     for name in revolute:

@@ -13,13 +13,14 @@ cable-driven segmented hyper-redundant manipulators by kinematic equivalence.
 
 from . import paths
 from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
-from .arm import DH_DTYPE, Arm
+from .arm import DEFAULT_MIN_TENSION, DH_DTYPE, Arm
 from .errors import *  # noqa: F403
 from .errors import __all__ as _errors_all
 from .tracking import Tracker, TrackResult, track
 
 __all__ = [
     "Arm",
+    "DEFAULT_MIN_TENSION",
     "DH_DTYPE",
     "MAX_SEGMENTS",
     "MAX_SUBSEGMENTS",

@@ -9,6 +9,8 @@ from typing_extensions import disjoint_base
 __version__: str
 MAX_SEGMENTS: int
 MAX_SUBSEGMENTS: int
+DEFAULT_MIN_TENSION: float
+STANDARD_GRAVITY: float
 
 _ArrayLike = npt.ArrayLike
 _F64 = npt.NDArray[np.float64]
@@ -24,6 +26,10 @@ class Arm:
         joint_limits: Optional[_ArrayLike] = None,
         base: Optional[_ArrayLike] = None,
         cables: Optional[dict[str, Any]] = None,
+        link_mass: Optional[Union[float, Sequence[float]]] = None,
+        link_com: Optional[_ArrayLike] = None,
+        link_inertia: Optional[_ArrayLike] = None,
+        gravity: Optional[_ArrayLike] = None,
     ) -> Arm: ...
     @property
     def segments(self) -> int: ...
@@ -68,6 +74,54 @@ class Arm:
     def cable_jacobian(self, theta: _ArrayLike) -> _F64: ...
     def cable_velocities(self, theta: _ArrayLike, theta_dot: _ArrayLike) -> _F64: ...
     def motor_angles(self, theta: _ArrayLike) -> _F64: ...
+    @property
+    def link_masses(self) -> _F64: ...
+    @property
+    def link_coms(self) -> _F64: ...
+    @property
+    def link_inertias(self) -> _F64: ...
+    @property
+    def gravity(self) -> _F64: ...
+    def gravity_torques(self, theta: _ArrayLike, payload: Optional[Any] = None) -> _F64: ...
+    def axis_gravity_torques(self, theta: _ArrayLike, payload: Optional[Any] = None) -> _F64: ...
+    def inverse_dynamics(
+        self,
+        theta: _ArrayLike,
+        theta_dot: _ArrayLike,
+        theta_ddot: _ArrayLike,
+        payload: Optional[Any] = None,
+    ) -> _F64: ...
+    def axis_inverse_dynamics(
+        self,
+        theta: _ArrayLike,
+        theta_dot: _ArrayLike,
+        theta_ddot: _ArrayLike,
+        payload: Optional[Any] = None,
+    ) -> _F64: ...
+    def cable_tensions(
+        self,
+        theta: _ArrayLike,
+        payload: Optional[Any] = None,
+        min_tension: Optional[float] = None,
+        max_tension: Optional[float] = None,
+    ) -> _F64: ...
+    def cable_tensions_along(
+        self,
+        theta: _ArrayLike,
+        payload: Optional[Any] = None,
+        min_tension: Optional[float] = None,
+        max_tension: Optional[float] = None,
+    ) -> dict[str, Any]: ...
+    def cable_tensions_for_torques(
+        self,
+        theta: _ArrayLike,
+        torques: _ArrayLike,
+        min_tension: Optional[float] = None,
+        max_tension: Optional[float] = None,
+    ) -> _F64: ...
+    def motor_torques(self, tensions: _ArrayLike) -> _F64: ...
+    def centre_of_mass(self, theta: _ArrayLike, payload: Optional[Any] = None) -> _F64: ...
+    def total_mass(self, payload: Optional[Any] = None) -> float: ...
     def motor_speeds(self, theta: _ArrayLike, theta_dot: _ArrayLike) -> _F64: ...
     def joint_angles_from_cables(
         self,

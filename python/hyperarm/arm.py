@@ -13,7 +13,10 @@ from . import _core
 from .errors import JointLimitError
 from .interop import export, urdf_import
 
-__all__ = ["Arm", "DH_DTYPE"]
+__all__ = ["Arm", "DH_DTYPE", "DEFAULT_MIN_TENSION"]
+
+#: The default pretension of every cable (N), from the core.
+DEFAULT_MIN_TENSION = _core.DEFAULT_MIN_TENSION
 
 #: dtype of the structured array returned by :meth:`Arm.dh_table`.
 DH_DTYPE = np.dtype(
@@ -41,6 +44,10 @@ class Arm(_core.Arm):
     others copy its angles (eq. 1). ``joint_limit_deg`` is the symmetric limit
     of every axis in degrees (eq. 28); ``joint_limits`` (rad, shape (N, 2, 2))
     overrides it per segment and axis. ``base`` is the 4x4 pose of the base.
+    The mass model (``docs/statics.md``): ``link_mass`` (kg), ``link_com`` (m,
+    link frame, (3,)) and ``link_inertia`` (kg m^2 about the centre, (3, 3)),
+    each once or one per segment, and ``gravity`` (m/s^2, (3,), world frame);
+    by default an aluminium tube per link and ``(0, 0, -9.81)``.
 
     Kinematics (see the methods for shapes):
 
@@ -63,12 +70,49 @@ class Arm(_core.Arm):
         joint_limits=None,
         base=None,
         cables=None,
+        link_mass=None,
+        link_com=None,
+        link_inertia=None,
+        gravity=None,
     ):
         # every argument is checked by the core's bindings (types strictly:
         # a bool is not a number, a float not an integer)
         return super().__new__(
-            cls, segments, subsegments, link_length, joint_limit_deg, joint_limits, base, cables
+            cls,
+            segments,
+            subsegments,
+            link_length,
+            joint_limit_deg,
+            joint_limits,
+            base,
+            cables,
+            link_mass,
+            link_com,
+            link_inertia,
+            gravity,
         )
+
+    def gravity_torques(self, theta, payload=None):
+        """The torques (N m) that hold the arm and ``payload`` at rest against
+        gravity, on the active angles: theta (N, 2) rad -> (N, 2); (k, N, 2) ->
+        (k, N, 2) on all cores. The torque gravity exerts is the negative (see
+        ``docs/statics.md``). ``payload``: ``None``, a mass in kg (a point at the
+        end), or a dict with ``mass`` (kg), ``com`` (m, end frame) and
+        ``inertia`` (kg m^2)."""
+        return super().gravity_torques(theta, payload)
+
+    def axis_gravity_torques(self, theta, payload=None):
+        """The holding torques (N m) on every axis of the real chain, in
+        DH-table order: theta (N, 2) -> (2 sum n_i,); (k, N, 2) -> (k, 2 sum n_i)."""
+        return super().axis_gravity_torques(theta, payload)
+
+    def cable_tensions(self, theta, payload=None, min_tension=None, max_tension=None):
+        """The cable tensions (N) that hold the arm and ``payload`` at theta:
+        (N, 2) -> (N, k); (K, N, 2) -> (K, N, k) on all cores. Every tension lies
+        in ``[min_tension, max_tension]`` (default :data:`DEFAULT_MIN_TENSION` and
+        no maximum); raises :class:`CableTensionError` naming the cable, the
+        tension it would need and the bound when none do."""
+        return super().cable_tensions(theta, payload, min_tension, max_tension)
 
     def joint_angles_from_cables(self, lengths, tolerance=1e-9, return_residual=False):
         """The active angles theta (N, 2) in rad whose cable lengths fit ``lengths``

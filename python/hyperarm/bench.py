@@ -253,6 +253,10 @@ class PinocchioArm:
         self.pin.updateFramePlacement(self.model, self.data, self.fid)
         return self.data.oMf[self.fid]
 
+    def gravity(self, q: Optional[np.ndarray] = None) -> np.ndarray:
+        q = self.q if q is None else q
+        return self.pin.computeGeneralizedGravity(self.model, self.data, q)
+
     def jacobian(self, q: Optional[np.ndarray] = None) -> np.ndarray:
         q = self.q if q is None else q
         return self.pin.computeFrameJacobian(
@@ -491,6 +495,9 @@ def _rust_rows(table: _Table, arm: Arm) -> None:
             None,
         ),
         ("scenario", "paper scenario: approach + 101 nodes", "paper_scenario", 20, None),
+        ("gravity", "gravity torques (N, 2)", "gravity_torques", 50_000, None),
+        ("axis_gravity", "gravity torques, every axis", "axis_gravity_torques", 50_000, None),
+        ("tensions", "cable tensions of one pose (+ gravity, J_c)", "cable_tensions", 50_000, None),
     ]
     for key, label, name, count, products in rust_rows:
         table.row(key, label, "Rust", rust_timer(name, table.calls(count)), products)
@@ -536,6 +543,14 @@ def _python_rows(table: _Table, arm: Arm) -> None:
         ),
         ("py_joint_angles", "arm.joint_angles(q)", lambda: arm.joint_angles(Q), 30_000, None),
         (
+            "py_axis_gravity",
+            "arm.axis_gravity_torques",
+            lambda: arm.axis_gravity_torques(theta),
+            30_000,
+            None,
+        ),
+        ("py_tensions", "arm.cable_tensions", lambda: arm.cable_tensions(theta), 20_000, None),
+        (
             "py_step",
             "resolved-rate step in Python, hyperarm + numpy DLS",
             hyperarm_python_step(arm),
@@ -564,6 +579,7 @@ def _pinocchio_rows(table: _Table, arm: Arm) -> None:
             pa = PinocchioArm(arm, mimic, folder)
             what = f"Pinocchio, nq = {pa.nq}"
             timed = [
+                (f"pin_{tag}_gravity", "computeGeneralizedGravity", pa.gravity, 30_000),
                 (f"pin_{tag}_fk", "FK + frame placement", pa.fk, 30_000),
                 (f"pin_{tag}_jacobian", "computeFrameJacobian", pa.jacobian, 30_000),
             ]
@@ -628,6 +644,13 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
         ),
         ("py_tracker_step", "step", "hyperarm.Tracker.step (Python) / tracking step (Rust)"),
         ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
+        ("pin_full_gravity", "axis_gravity", "Pinocchio gravity nq=60 (Python) / Rust"),
+        ("pin_mimic_gravity", "gravity", "Pinocchio gravity nq=10 (Python) / Rust"),
+        (
+            "pin_full_gravity",
+            "py_axis_gravity",
+            "Pinocchio gravity nq=60 / arm.axis_gravity_torques",
+        ),
     ]
     out = [
         {"label": label, "num": a, "den": b, "ratio": by[a] / by[b]}

@@ -74,6 +74,10 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "joint_limits": list,
         "base": list,
         "cables": dict,
+        "link_mass": _LIST_OR_NUM,
+        "link_com": list,
+        "link_inertia": list,
+        "gravity": _VEC,
     },
     "arm.cables": {
         "count": int,
@@ -208,6 +212,9 @@ def _register_redundancy_tables() -> None:
     from .redundancy import TABLES
 
     EXTRA_TABLES.update(TABLES)
+    from .statics import TABLES as STATICS_TABLES
+
+    EXTRA_TABLES.update(STATICS_TABLES)
 
 
 _register_redundancy_tables()

@@ -25,6 +25,7 @@ __all__ = [
     "NotConvergedError",
     "TimeLimitError",
     "InternalError",
+    "CableTensionError",
 ]
 
 
@@ -83,3 +84,9 @@ class TimeLimitError(PlanningError, TimeoutError):
 
 class InternalError(HyperarmError):
     """A bug in hyperarm; please report it with the message."""
+
+
+class CableTensionError(HyperarmError, ValueError):
+    """No cable tensions within ``min_tension`` and ``max_tension`` hold a pose;
+    the message names the cable and segment, the tension it would need and the
+    bound it would cross."""

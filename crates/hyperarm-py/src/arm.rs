@@ -211,7 +211,7 @@ impl PyArm {
     /// `joint_limits` (rad, shape (N, 2, 2): per segment `[[lo1, hi1], [lo2,
     /// hi2]]` for theta_i1 and theta_i2) overrides it. `base` is a 4x4 pose.
     #[new]
-    #[pyo3(signature = (segments=None, subsegments=None, link_length=None, joint_limit_deg=None, joint_limits=None, base=None, cables=None))]
+    #[pyo3(signature = (segments=None, subsegments=None, link_length=None, joint_limit_deg=None, joint_limits=None, base=None, cables=None, link_mass=None, link_com=None, link_inertia=None, gravity=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -222,6 +222,10 @@ impl PyArm {
         joint_limits: Option<&Bound<'_, PyAny>>,
         base: Option<&Bound<'_, PyAny>>,
         cables: Option<&Bound<'_, PyAny>>,
+        link_mass: Option<&Bound<'_, PyAny>>,
+        link_com: Option<&Bound<'_, PyAny>>,
+        link_inertia: Option<&Bound<'_, PyAny>>,
+        gravity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         guard(py, || {
             let five = 5i64.into_pyobject(py)?.into_any();
@@ -242,6 +246,8 @@ impl PyArm {
             let arm = Arm::new(segs, base)
                 .map_err(|e| e.map_field(|f| arm_field(f, scalar, from_degrees)))
                 .py_err(py)?;
+            let arm =
+                crate::mass::with_mass_args(py, arm, link_mass, link_com, link_inertia, gravity)?;
             let cables = routing_from_py(py, &arm, cables)?;
             Ok(PyArm { arm, cables })
         })

@@ -5,7 +5,10 @@
 //! inside the eq. 29 cone of every segment.
 
 use crate::errors::{guard, invalid};
-use hyperarm::{paper_arc, track, Arm, TrackOptions, Tracker};
+use hyperarm::{
+    paper_arc, track, Arm, CableModel, Payload, StaticsWorkspace, TensionLimits, TensionWorkspace,
+    TrackOptions, Tracker,
+};
 use pyo3::prelude::*;
 use std::hint::black_box;
 use std::time::Instant;
@@ -14,7 +17,7 @@ use std::time::Instant;
 const Q: [f64; 10] = [0.3, 0.2, -1.0, 0.1, 0.5, 0.15, 2.0, 0.05, -0.4, 0.2];
 
 /// The names `_bench` accepts.
-const NAMES: [&str; 16] = [
+const NAMES: [&str; 19] = [
     "sin_cos_std",
     "sin_cos",
     "equivalent_fk",
@@ -30,6 +33,9 @@ const NAMES: [&str; 16] = [
     "equivalent",
     "tracking_step",
     "paper_scenario",
+    "gravity_torques",
+    "axis_gravity_torques",
+    "cable_tensions",
     "noop",
 ];
 
@@ -74,6 +80,9 @@ fn run(name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
             batch(&arm, name, iterations, repeats)
         }
         "tracking_step" | "paper_scenario" => tracking(&arm, name, iterations, repeats),
+        "gravity_torques" | "axis_gravity_torques" | "cable_tensions" => {
+            statics(&arm, name, iterations, repeats)
+        }
         _ => single(&arm, name, iterations, repeats),
     }
 }
@@ -127,6 +136,54 @@ fn tracking(arm: &Arm, name: &str, iterations: usize, repeats: usize) -> Option<
         let node = &nodes[(i / 100) % nodes.len()];
         black_box(tracker.step(black_box(&mut x), node).ok());
     }))
+}
+
+/// The statics of one configuration, no payload, with their workspaces:
+/// the holding torques on the active angles or on every axis, or the cable
+/// tensions (gravity torques, cable Jacobian and the per-segment QPs;
+/// pretension [`hyperarm::DEFAULT_MIN_TENSION`], no maximum).
+fn statics(arm: &Arm, name: &str, iterations: usize, repeats: usize) -> Option<Vec<f64>> {
+    let theta = arm.joint_angles(&Q).ok()?;
+    let payload = Payload::none();
+    let t = match name {
+        "gravity_torques" => {
+            let mut ws = StaticsWorkspace::new(arm);
+            let mut out = vec![[0.0; 2]; arm.segment_count()];
+            time(iterations, repeats, |_| {
+                arm.gravity_torques_unchecked(black_box(&theta), &payload, &mut ws, &mut out);
+            })
+        }
+        "axis_gravity_torques" => {
+            let mut ws = StaticsWorkspace::new(arm);
+            let mut out = vec![0.0; arm.axis_count()];
+            time(iterations, repeats, |_| {
+                black_box(
+                    arm.axis_gravity_torques_into(black_box(&theta), &payload, &mut ws, &mut out)
+                        .ok(),
+                );
+            })
+        }
+        _ => {
+            let model = CableModel::default_for(arm).ok()?;
+            let limits = TensionLimits::new(hyperarm::DEFAULT_MIN_TENSION, f64::INFINITY).ok()?;
+            let mut ws = TensionWorkspace::new(&model);
+            let mut out = vec![0.0; model.cable_count()];
+            time(iterations, repeats, |_| {
+                black_box(
+                    model
+                        .cable_tensions_into(
+                            black_box(&theta),
+                            &payload,
+                            &limits,
+                            &mut ws,
+                            &mut out,
+                        )
+                        .ok(),
+                );
+            })
+        }
+    };
+    Some(t)
 }
 
 /// The kernels of one configuration.

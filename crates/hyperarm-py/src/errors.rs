@@ -26,12 +26,14 @@ pub(crate) enum Class {
     TimeLimit,
     /// `InternalError`: a bug.
     Internal,
+    /// `CableTensionError`: no cable tensions within their bounds hold a pose.
+    CableTension,
     /// `HyperarmError`: anything else.
     Hyperarm,
 }
 
 impl Class {
-    const ALL: [Class; 8] = [
+    const ALL: [Class; 9] = [
         Class::InvalidParameter,
         Class::NonFinite,
         Class::Shape,
@@ -40,6 +42,7 @@ impl Class {
         Class::TimeLimit,
         Class::Internal,
         Class::Hyperarm,
+        Class::CableTension,
     ];
 
     fn name(self) -> &'static str {
@@ -52,6 +55,7 @@ impl Class {
             Class::TimeLimit => "TimeLimitError",
             Class::Internal => "InternalError",
             Class::Hyperarm => "HyperarmError",
+            Class::CableTension => "CableTensionError",
         }
     }
 }
@@ -114,6 +118,7 @@ fn class_of(e: &Error) -> Class {
         Error::ShapeMismatch { .. } => Class::Shape,
         Error::JointLimit { .. } => Class::JointLimit,
         Error::TimeLimit { .. } => Class::TimeLimit,
+        Error::CableTension { .. } => Class::CableTension,
         _ => Class::Hyperarm,
     }
 }

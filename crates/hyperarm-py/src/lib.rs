@@ -15,11 +15,13 @@ mod bench;
 mod cables;
 mod errors;
 mod interrupt;
+mod mass;
 mod numpy_io;
 mod options;
 mod paths;
 mod redundancy;
 mod routing;
+mod statics;
 mod tracker;
 mod tracking;
 
@@ -36,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     redundancy::register(m)?;
     options::register(m)?;
     bench::register(m)?;
+    statics::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -51,7 +51,7 @@ pub use redundancy::obstacles::{Avoidance, Clearance, Contact, Obstacle};
 pub use redundancy::Redundancy;
 pub use statics::{
     LinkMass, MassModel, Payload, Shortfall, StaticsWorkspace, TensionBound, TensionLimits,
-    TensionPath, TensionWorkspace,
+    TensionPath, TensionWorkspace, DEFAULT_MIN_TENSION,
 };
 #[allow(deprecated)]
 pub use tracking::Task;

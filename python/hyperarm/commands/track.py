@@ -250,6 +250,8 @@ def run(args: argparse.Namespace) -> int:
     result = _track(task, arm, path)
     for hook in task.extra.get("_post_track", []):
         hook(result)
+    if out.get("cables", True):
+        _add_tensions(task, result)
     if out.get("rate"):
         _add_samples(result, float(out["rate"]), out.get("profile", "quintic"))
     names = _write(result, folder, out, force=args.force)
@@ -307,6 +309,28 @@ def _track(task, arm, path):
         raise
 
 
+def _add_tensions(task, result) -> None:
+    """The tensions along the nodes with the task's ``[statics]`` table, kept in
+    ``result.extra["tensions"]``; a bad value names the task file."""
+    from ..statics import tensions_along
+
+    try:
+        along = tensions_along(result.arm, result.theta, task.extra.get("statics"))
+    except HyperarmError as e:
+        raise ConfigError(f"{task.source}: statics: {e}") from e
+    result.extra["_tensions"] = along
+    held = [i for i, f in enumerate(along["feasible"]) if f]
+    result.extra["tensions"] = {
+        "nodes_held": len(held),
+        "max_tension": float(np.nanmax(along["tensions"][held])) if held else None,
+        "not_held": [
+            {"node": i, **{k: s[k] for k in ("segment", "cable", "bound", "required", "limit")}}
+            for i, s in enumerate(along["shortfalls"])
+            if s is not None
+        ],
+    }
+
+
 def _add_samples(result, rate: float, profile: str) -> None:
     """Adds samples.csv (theta and theta_dot at ``rate`` Hz) to the result's tables."""
     t, th, td = result.resample(rate, profile)
@@ -362,6 +386,41 @@ def _extra_files(result, out: dict) -> list:
     return extra
 
 
+def _tension_files(result, plots: bool) -> list:
+    """tensions.csv (and tensions.png): the cable tensions and motor torques that
+    hold the arm at every node, with the task's ``[statics]`` table."""
+    from .._io import write_text_atomic
+    from ..results import csv_text
+    from ..statics import tensions_along, tensions_table
+
+    along = result.extra.get("_tensions")
+    if along is None:
+        along = tensions_along(result.arm, result.theta)
+    files = [
+        (
+            "tensions.csv",
+            lambda p: write_text_atomic(p, csv_text(*tensions_table(result.t, along))),
+        )
+    ]
+    if plots:
+        from ..viz.plots import plot_cables
+
+        files.append(
+            (
+                "tensions.png",
+                lambda p: plot_cables(
+                    result.t,
+                    along["tensions"],
+                    p,
+                    title="Cable tensions that hold the arm at each node",
+                    scale=1.0,
+                    unit="N",
+                ),
+            )
+        )
+    return files
+
+
 def _write(result, folder: str, out: dict, force: bool) -> list[str]:
     """Writes every output into ``folder`` with a progress bar; returns the file names."""
     from ..outputs import write_outputs
@@ -369,6 +428,8 @@ def _write(result, folder: str, out: dict, force: bool) -> list[str]:
 
     extra = _extra_files(result, out)
     plots = out.get("plots", True)
+    if out.get("cables", True):
+        extra += _tension_files(result, plots)
     n_files = 5 + (3 if plots else 0) + len(extra) + len(result.extra.get("tables", {}))
     with progress(n_files, "writing outputs") as bar:
         return write_outputs(
@@ -406,4 +467,13 @@ def _report(result, path, names: list[str], folder: str) -> None:
             f"(link {result.clearance_link[i]}, obstacle {result.clearance_obstacle[i]}), "
             f"requested {result.avoidance.get('clearance', 0.0) * 1e3:.3f} mm"
         )
+    along = result.extra.get("_tensions")
+    if along is not None:
+        from ..statics import shortfall_lines
+
+        held = sum(along["feasible"])
+        top = float(np.nanmax(along["tensions"])) if held else float("nan")
+        print(f"cable tensions: {held} of {len(along['feasible'])} nodes held, largest {top:.4g} N")
+        for line in shortfall_lines(along):
+            print(f"  not held: {line}")
     print(f"wrote {', '.join(names)} to {folder}/")

@@ -22,10 +22,14 @@ arm exactly:
   ``end_effector``) at the end of the last link, with the orientation of the
   last link: its pose is :meth:`Arm.fk_joints`.
 
-The masses and inertias are **placeholders** (:data:`PLACEHOLDER_MASS`,
-:data:`PLACEHOLDER_INERTIA`), not the real arm's: they are there only because
-simulators reject massless moving links. The same goes for the ``effort`` and
-``velocity`` of the URDF limits. The visuals are simple shapes scaled by the
+Every link ``s{i}_link{j}`` carries the arm's mass model (``arm.link_masses``,
+``arm.link_coms``, ``arm.link_inertias``, see ``docs/statics.md``); the
+intermediate links carry :data:`CROSS_MASS` with :data:`CROSS_INERTIA`
+(MuJoCo rejects massless moving bodies), too small to change a torque by
+more than a part in 1e11. The
+``base`` link keeps :data:`PLACEHOLDER_MASS` (it is fixed to the world). The
+``effort`` and ``velocity`` of the URDF limits are placeholders. The MJCF
+also carries the drive cables (:func:`to_mjcf`). The visuals are simple shapes scaled by the
 link length: a disk per universal joint and a cylinder per link.
 
 See ``docs/export.md``.
@@ -49,6 +53,9 @@ __all__ = [
     "PLACEHOLDER_INERTIA",
     "PLACEHOLDER_EFFORT",
     "PLACEHOLDER_VELOCITY",
+    "CROSS_MASS",
+    "CROSS_INERTIA",
+    "JOINT_DAMPING",
 ]
 
 #: Mass of every link (kg): a placeholder so that simulators accept the model.
@@ -59,6 +66,18 @@ PLACEHOLDER_INERTIA = 1e-6
 PLACEHOLDER_EFFORT = 1.0
 #: ``velocity`` of every URDF joint limit (rad/s): a placeholder.
 PLACEHOLDER_VELOCITY = 1.0
+
+#: Mass of every intermediate body between the two axes of a universal joint
+#: (kg), in the URDF and the MJCF: MuJoCo needs a mass on every moving body.
+#: It moves a torque by a part in 1e11 of the default arm's.
+CROSS_MASS = 1e-12
+#: Principal moment of inertia of every intermediate body (kg m^2).
+CROSS_INERTIA = 1e-14
+#: Viscous damping of every MJCF hinge (N m s/rad). It changes no static
+#: balance; it slows the growth of small errors, because constant cable
+#: tensions (force control) give a held pose no stiffness of its own
+#: (docs/statics.md).
+JOINT_DAMPING = 1.0
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -167,13 +186,14 @@ def _sizes(arm):
     return [(0.3 * L, 0.04 * L, 0.06 * L) for L in arm.link_lengths]
 
 
-def _urdf_inertial(lines, ind, com_z: float = 0.0) -> None:
-    i = _f(PLACEHOLDER_INERTIA)
+def _urdf_inertial(lines, ind, mass=PLACEHOLDER_MASS, com=(0.0, 0.0, 0.0), inertia=None) -> None:
+    i = np.eye(3) * PLACEHOLDER_INERTIA if inertia is None else np.asarray(inertia)
     lines += [
         f"{ind}<inertial>",
-        f'{ind}  <origin xyz="0 0 {_f(com_z)}" rpy="0 0 0"/>',
-        f'{ind}  <mass value="{_f(PLACEHOLDER_MASS)}"/>',
-        f'{ind}  <inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/>',
+        f'{ind}  <origin xyz="{_v(com)}" rpy="0 0 0"/>',
+        f'{ind}  <mass value="{_f(mass)}"/>',
+        f'{ind}  <inertia ixx="{_f(i[0, 0])}" ixy="{_f(i[0, 1])}" ixz="{_f(i[0, 2])}" '
+        f'iyy="{_f(i[1, 1])}" iyz="{_f(i[1, 2])}" izz="{_f(i[2, 2])}"/>',
         f"{ind}</inertial>",
     ]
 
@@ -195,8 +215,9 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     chain order (:func:`joint_names`), the passive ones as ``<mimic>`` of their
     segment's active joint of the same kind (eq. 1), limits from
     ``arm.joint_limits``, the base pose in the fixed joint ``base_joint`` and
-    the frame ``end_effector`` at the end of the last link. Masses, inertias,
-    effort and velocity limits are placeholders (module docstring).
+    the frame ``end_effector`` at the end of the last link. The links carry the
+    arm's masses and inertias; effort and velocity limits are placeholders
+    (module docstring).
     """
     lines = _urdf_base(arm, name)
     parent, last_length = _urdf_chain(lines, arm)
@@ -208,7 +229,6 @@ def to_urdf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
         "  </joint>",
         '  <link name="end_effector">',
     ]
-    _urdf_inertial(lines, "    ")
     lines += ["  </link>", "</robot>", ""]
     text = "\n".join(lines)
     if path is not None:
@@ -224,15 +244,14 @@ def _urdf_base(arm, name: str) -> list[str]:
     lines = [
         '<?xml version="1.0"?>',
         f"<!-- {arm!r}, written by hyperarm (see docs/export.md).",
-        "     SI units (m, rad, kg). Masses, inertias, effort and velocity limits are",
-        "     placeholders, not the real arm's. -->",
+        "     SI units (m, rad, kg). The links carry the arm's mass model; effort and",
+        "     velocity limits are placeholders. -->",
         f"<robot name={quoteattr(name)}>",
         '  <material name="active"><color rgba="0.9 0.45 0.1 1"/></material>',
         '  <material name="passive"><color rgba="0.6 0.6 0.65 1"/></material>',
         '  <material name="link"><color rgba="0.25 0.3 0.4 1"/></material>',
         '  <link name="base_link">',
     ]
-    _urdf_inertial(lines, "    ")
     lines.append("  </link>")
     roll, pitch, yaw = rotation_to_rpy(base[:3, :3])
     lines += [
@@ -254,6 +273,7 @@ def _urdf_chain(lines: list[str], arm) -> tuple[str, float]:
     """Appends the revolute joints and their links; returns the last link and its length (m)."""
     lim = np.asarray(arm.joint_limits)
     sizes = _sizes(arm)
+    masses, coms, inertias = arm.link_masses, arm.link_coms, arm.link_inertias
     parent = "base"
     prev_len = 0.0  # the joint centre is prev_len along the parent link's z
     for i, (n, L) in enumerate(zip(arm.subsegments, arm.link_lengths), start=1):
@@ -279,9 +299,10 @@ def _urdf_chain(lines: list[str], arm) -> tuple[str, float]:
                 lines.append("  </joint>")
                 lines.append(f'  <link name="{child}">')
                 if child == cross:
-                    _urdf_inertial(lines, "    ")
+                    _urdf_inertial(lines, "    ", CROSS_MASS, inertia=np.eye(3) * CROSS_INERTIA)
                 else:
-                    _urdf_inertial(lines, "    ", 0.5 * L)
+                    if masses[i - 1] > 0:
+                        _urdf_inertial(lines, "    ", masses[i - 1], coms[i - 1], inertias[i - 1])
                     mat = "active" if j == 1 else "passive"
                     _urdf_cylinder(lines, "    ", r_disk, t_disk, 0.0, mat)
                     _urdf_cylinder(lines, "    ", r_rod, L, 0.5 * L, "link")
@@ -299,11 +320,21 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
     equality constraints ``<joint joint1="passive" joint2="active"
     polycoef="0 1 0 0 0"/>``, the base pose on the body ``base`` and the site
     ``end_effector`` at the end of the last link. ``qpos`` is in the order of
-    :meth:`Arm.expand`. Masses and inertias are placeholders; geoms do not
-    collide.
+    :meth:`Arm.expand`. The links carry the arm's mass model, every hinge a
+    viscous damping of :data:`JOINT_DAMPING`; geoms do not collide.
+
+    The drive cables are spatial tendons ``cable_s{i}_c{m}`` (0-based segment
+    and cable, as :meth:`Arm.cable_lengths`) through sites at their holes
+    (``h{i}_{m}_...``, the routing of ``docs/cables.md``: the lower and upper
+    disk of every universal joint they cross), each with a motor
+    ``motor_s{i}_c{m}`` of ``gear="-1"``: its ``ctrl`` is the cable tension in
+    N (>= 0 pulls), so ``qfrc_actuator = -J_c^T t`` as in
+    :meth:`Arm.cable_tensions`. The tendon lengths differ from
+    :meth:`Arm.cable_lengths` by a constant (MuJoCo starts at the first site).
     """
     lines = _mjcf_base(arm, name)
-    equalities = _mjcf_chain(lines, arm)
+    holes = _HoleSites(arm)
+    equalities = _mjcf_chain(lines, arm, holes)
     lines.append("  </worldbody>")
     if equalities:
         lines.append("  <equality>")
@@ -313,6 +344,7 @@ def to_mjcf(arm, path: Optional[PathLike] = None, name: str = "hyperarm") -> str
                 'polycoef="0 1 0 0 0"/>'
             )
         lines.append("  </equality>")
+    lines += _mjcf_tendons(arm, holes)
     lines += ["</mujoco>", ""]
     text = "\n".join(lines)
     if path is not None:
@@ -329,7 +361,8 @@ def _mjcf_base(arm, name: str) -> list[str]:
     quat = _v(rotation_to_quat(base[:3, :3]))
     return [
         f"<!-- {arm!r}, written by hyperarm (see docs/export.md).",
-        "     SI units (m, rad, kg). Masses and inertias are placeholders, not the real arm's.",
+        "     SI units (m, rad, kg). The links carry the arm's mass model; the drive",
+        "     cables are spatial tendons with motors (actuator ctrl = tension, N).",
         "     qpos order = Arm.expand(theta). -->",
         f"<mujoco model={quoteattr(name)}>",
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
@@ -350,13 +383,15 @@ def _mjcf_base(arm, name: str) -> list[str]:
     ]
 
 
-def _mjcf_chain(lines: list[str], arm) -> list[tuple[str, str]]:
+def _mjcf_chain(lines: list[str], arm, holes) -> list[tuple[str, str]]:
     """Appends the nested bodies of the chain, the end site and the closing tags of
     the bodies; returns the (passive, active) joint pairs of eq. 1."""
     lim = np.asarray(arm.joint_limits)
     sizes = _sizes(arm)
-    m, inert = _f(PLACEHOLDER_MASS), _v([PLACEHOLDER_INERTIA] * 3)
+    cross = f'mass="{_f(CROSS_MASS)}" diaginertia="{_v([CROSS_INERTIA] * 3)}"'
+    masses, coms, inertias = arm.link_masses, arm.link_coms, arm.link_inertias
     ind = "      "
+    holes.lower(lines, ind, "base", 0.0, 0, 0)
     depth = 1
     prev_len = 0.0
     equalities = []
@@ -369,13 +404,25 @@ def _mjcf_chain(lines: list[str], arm) -> list[tuple[str, str]]:
                 z = prev_len if k == 0 else 0.0
                 lo, hi = lo_hi[kind]
                 jname = f"s{i}_j{j}_{kind}"
+                if k == 0 or masses[i - 1] <= 0:
+                    inertial = f'{ind}  <inertial pos="0 0 0" {cross}/>'
+                else:
+                    c, a = coms[i - 1], inertias[i - 1]
+                    full = _v([a[0, 0], a[1, 1], a[2, 2], a[0, 1], a[0, 2], a[1, 2]])
+                    inertial = (
+                        f'{ind}  <inertial pos="{_v(c)}" mass="{_f(masses[i - 1])}" '
+                        f'fullinertia="{full}"/>'
+                    )
                 lines += [
                     f'{ind}<body name="{body}" pos="0 0 {_f(z)}">',
-                    f'{ind}  <inertial pos="0 0 {_f(0.5 * L if k == 1 else 0.0)}" mass="{m}" '
-                    f'diaginertia="{inert}"/>',
+                    inertial,
                     f'{ind}  <joint name="{jname}" type="hinge" axis="{_v(axis)}" '
-                    f'limited="true" range="{_f(lo)} {_f(hi)}"/>',
+                    f'limited="true" range="{_f(lo)} {_f(hi)}" damping="{_f(JOINT_DAMPING)}"/>',
                 ]
+                if k == 1:
+                    holes.upper(lines, ind + "  ", body, i - 1, j - 1)
+                    nxt = (i - 1, j) if j < n else (i, 0)
+                    holes.lower(lines, ind + "  ", body, L, *nxt)
                 if k == 1:
                     mat = "active" if j == 1 else "passive"
                     lines += [
@@ -397,3 +444,63 @@ def _mjcf_chain(lines: list[str], arm) -> list[tuple[str, str]]:
         lines.append(f"{ind}</body>")
         depth -= 1
     return equalities
+
+
+class _HoleSites:
+    """The sites of the cable holes: for every universal joint a cable crosses, one
+    on its lower disk (in the body before the joint) and one on its upper disk
+    (in the link after it); ``path[c]`` lists the sites of cable c in order."""
+
+    def __init__(self, arm):
+        self.n = arm.segments
+        self.k = arm.cables_per_segment
+        self.angles = np.asarray(arm.cable_hole_angles())
+        r = arm.cable_routing
+        self.radius, self.h1, self.h2 = r["hole_radius"], r["h1"], r["h2"]
+        self.path = {(i, m): [] for i in range(self.n) for m in range(self.k)}
+        self.size = 0.05 * min(arm.link_lengths)
+
+    def _site(self, lines, ind, name, cable, z) -> None:
+        i, m = cable
+        r, phi = self.radius[i], self.angles[i, m]
+        pos = (r * math.cos(phi), r * math.sin(phi), z)
+        lines.append(f'{ind}<site name="{name}" pos="{_v(pos)}" size="{_f(self.size)}"/>')
+        self.path[cable].append(name)
+
+    def lower(self, lines, ind, body, z_centre, seg, joint) -> None:
+        """The lower-disk holes of joint ``joint`` of segment ``seg`` (0-based),
+        whose centre is ``z_centre`` along the z of ``body``: every cable of
+        segments >= seg (only segment seg's own at its first joint and beyond it
+        none)."""
+        if seg >= self.n:
+            return
+        segs = range(seg, self.n) if joint == 0 else range(seg + 1, self.n)
+        for i in segs:
+            for m in range(self.k):
+                name = f"h{i}_{m}_s{seg}_j{joint}_lo"
+                self._site(lines, ind, name, (i, m), z_centre - self.h1[seg])
+
+    def upper(self, lines, ind, body, seg, joint) -> None:
+        """The upper-disk holes of joint ``joint`` of segment ``seg`` in its link."""
+        segs = range(seg, self.n) if joint == 0 else range(seg + 1, self.n)
+        for i in segs:
+            for m in range(self.k):
+                name = f"h{i}_{m}_s{seg}_j{joint}_up"
+                self._site(lines, ind, name, (i, m), self.h2[seg])
+
+
+def _mjcf_tendons(arm, holes) -> list[str]:
+    """The ``<tendon>`` and ``<actuator>`` sections: one spatial tendon per cable
+    through its hole sites (``holes``, filled by the chain) and a motor on it
+    (ctrl = tension, N)."""
+    width = _f(0.01 * min(arm.link_lengths))
+    lines = ["  <tendon>"]
+    for (i, m), sites in holes.path.items():
+        lines.append(f'    <spatial name="cable_s{i}_c{m}" width="{width}">')
+        lines += [f'      <site site="{s}"/>' for s in sites]
+        lines.append("    </spatial>")
+    lines += ["  </tendon>", "  <actuator>"]
+    for i, m in holes.path:
+        lines.append(f'    <motor name="motor_s{i}_c{m}" tendon="cable_s{i}_c{m}" gear="-1"/>')
+    lines.append("  </actuator>")
+    return lines

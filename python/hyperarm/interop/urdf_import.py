@@ -86,6 +86,9 @@ def _vec(v) -> str:
     return "(" + ", ".join(f"{x:.6g}" for x in v) + ")"
 
 
+_INERTIA_ATTRS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
 class _Reader:
     def __init__(self, path):
         self.path = os.fspath(path)
@@ -350,13 +353,59 @@ class _Reader:
             )
         base = base0 @ frames[0]
         base[3] = [0.0, 0.0, 0.0, 1.0]
-        return {
+        params = {
             "segments": len(subsegments),
             "subsegments": subsegments,
             "link_length": link_length,
             "joint_limits": limits,
             "base": base,
         }
+        firsts = [b.child for p, (a, b) in enumerate(pairs) if j_of[p] == 0]
+        params.update(self.masses(firsts))
+        return params
+
+    def masses(self, links) -> dict:
+        """``link_mass``, ``link_com`` and ``link_inertia`` per segment from the
+        ``<inertial>`` of each segment's first link (its frame: origin at the
+        joint centre, z along the link, as :func:`hyperarm.interop.export.to_urdf`
+        writes it; a link without one has no mass); empty when no link has one."""
+        root = ET.parse(self.path).getroot()
+        by_name = {el.get("name"): el for el in root.findall("link")}
+        mass, com, inertia = [], [], []
+        found = False
+        for name in links:
+            el = by_name[name].find("inertial")
+            if el is None:
+                mass.append(0.0)
+                com.append([0.0, 0.0, 0.0])
+                inertia.append(np.zeros((3, 3)))
+                continue
+            found = True
+            what = f"link {name!r} <inertial>"
+            m_el = el.find("mass")
+            if m_el is None:
+                raise self.fail(f"{what}: no <mass>")
+            mass.append(self.number(m_el, "value", f"{what} <mass>"))
+            o = el.find("origin")
+            xyz = self.floats(None if o is None else o.get("xyz"), 3, f"{what} xyz", [0, 0, 0])
+            rpy = self.floats(None if o is None else o.get("rpy"), 3, f"{what} rpy", [0, 0, 0])
+            i_el = el.find("inertia")
+            if i_el is None:
+                raise self.fail(f"{what}: no <inertia>")
+            v = {a: self.number(i_el, a, f"{what} <inertia>", 0.0) for a in _INERTIA_ATTRS}
+            i = np.array(
+                [
+                    [v["ixx"], v["ixy"], v["ixz"]],
+                    [v["ixy"], v["iyy"], v["iyz"]],
+                    [v["ixz"], v["iyz"], v["izz"]],
+                ]
+            )
+            r = rpy_to_rotation(*rpy)
+            com.append(list(xyz))
+            inertia.append(r @ i @ r.T)
+        if not found:
+            return {}
+        return {"link_mass": mass, "link_com": com, "link_inertia": np.array(inertia)}
 
     def segments(self, pairs) -> tuple[List[int], List[int]]:
         """The segment (0-based) of each universal joint and its place in the segment
@@ -573,7 +622,9 @@ def urdf_arm_parameters(path) -> dict:
     """The keyword arguments of :class:`hyperarm.Arm` that a URDF file describes.
 
     ``segments``, ``subsegments`` (list), ``link_length`` (list, m),
-    ``joint_limits`` ((N, 2, 2) rad) and ``base`` ((4, 4)). Raises
+    ``joint_limits`` ((N, 2, 2) rad) and ``base`` ((4, 4)), and when the links
+    carry ``<inertial>`` elements ``link_mass`` (kg), ``link_com`` (m) and
+    ``link_inertia`` (kg m^2) per segment. Raises
     :class:`hyperarm.ConfigError` for a file that is not an arm of this family.
     """
     return _Reader(path).read()

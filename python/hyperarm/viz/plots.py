@@ -248,13 +248,23 @@ def plot_configurations(
 # cables
 
 
-def plot_cables(t, displacements, path: PathLike, *, title: Optional[str] = None) -> pathlib.Path:
+def plot_cables(
+    t,
+    displacements,
+    path: PathLike,
+    *,
+    title: Optional[str] = None,
+    scale: float = 1e3,
+    unit: str = "mm",
+) -> pathlib.Path:
     """Writes the cable displacements per node, one panel per segment.
 
     ``t`` (nodes,): node indices (integers) or times in s; ``displacements``
     (nodes, N, k) in m, e.g. ``arm.cable_displacements(theta)`` per node, drawn
     in mm (positive = paid out, as :meth:`Arm.cable_displacements` defines it).
-    The figure is :func:`cables_size` (N) inches at 100 dpi.
+    The figure is :func:`cables_size` (N) inches at 100 dpi. Any other
+    per-cable quantity can be drawn with its ``scale`` (values times it) and
+    ``unit`` (e.g. tensions: ``scale=1.0, unit="N"``).
     """
     d = np.asarray(displacements, dtype=np.float64)
     if d.ndim != 3 or d.shape[0] < 1:
@@ -267,9 +277,11 @@ def plot_cables(t, displacements, path: PathLike, *, title: Optional[str] = None
         colors = [f"C{j % 10}" for j in range(k)]
         for i, ax in enumerate(axes):
             for j in range(k):
-                ax.plot(x, d[:, i, j] * 1e3, color=colors[j], linewidth=1.3, label=f"cable {j + 1}")
+                ax.plot(
+                    x, d[:, i, j] * scale, color=colors[j], linewidth=1.3, label=f"cable {j + 1}"
+                )
             ax.axhline(0.0, color="0.5", linewidth=0.6)
-            ax.set_ylabel(f"segment {i + 1}\n(mm)")
+            ax.set_ylabel(f"segment {i + 1}\n({unit})")
             ax.grid(True, alpha=0.4)
         h_in = fig.get_figheight()
         handles, labels = axes[0].get_legend_handles_labels()

@@ -73,4 +73,4 @@ pub use mass::{
     DEFAULT_TUBE_WALL_PER_LINK, MAX_COM_OFFSET, MAX_GRAVITY, MAX_MASS, STANDARD_GRAVITY,
 };
 pub use path::TensionPath;
-pub use tensions::{Shortfall, TensionBound, TensionLimits, TensionWorkspace};
+pub use tensions::{Shortfall, TensionBound, TensionLimits, TensionWorkspace, DEFAULT_MIN_TENSION};

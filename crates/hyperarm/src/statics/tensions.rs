@@ -15,6 +15,11 @@ use crate::arm::model::Arm;
 use crate::cables::CableModel;
 use crate::error::{check_finite, short, Error, Result};
 
+/// The default pretension (N): the smallest tension of every cable when none
+/// is given, enough to keep a cable taut on its drum and through its holes;
+/// set it to the hardware's.
+pub const DEFAULT_MIN_TENSION: f64 = 5.0;
+
 /// Bounds on every cable tension (N): a pretension (cables only pull) and a
 /// maximum.
 #[derive(Debug, Clone, Copy, PartialEq)]
