@@ -4,6 +4,8 @@ the exported tendons, the mass model through the URDF, and bad input."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -296,3 +298,32 @@ def test_bad_statics_input_names_the_field(call, match):
     arm = ha.Arm.paper()
     with pytest.raises(ha.HyperarmError, match=match):
         call(arm, np.zeros((5, 2)))
+
+
+def test_track_writes_the_tensions_and_names_the_nodes_not_held(tmp_path, capsys):
+    from hyperarm.cli import main
+
+    out = tmp_path / "out"
+    args = ["track", "--out", str(out), "--no-plots"]
+    assert main([*args, "--payload-mass", "0.1"]) == 0
+    lines = (out / "tensions.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    rows = np.array([[float(x) for x in r.split(",")] for r in lines[1:]])
+    assert len(rows) == 101 and header[-3:] == ["held", "binding_segment", "binding_cable"]
+    tensions = rows[:, 2 : 2 + 15]
+    assert np.all(rows[:, -3] == 1) and np.all(tensions >= ha.DEFAULT_MIN_TENSION)
+    # the same nodes with the payload, recomputed through the API
+    names = (out / "joints.csv").read_text().splitlines()[0].split(",")
+    joints = np.loadtxt(out / "joints.csv", delimiter=",", skiprows=1, ndmin=2)
+    active = [names.index(f"s{i}_j1_{k}") for i in range(1, 6) for k in ("pitch", "yaw")]
+    theta = joints[:, active].reshape(-1, 5, 2)
+    assert np.allclose(tensions.reshape(-1, 5, 3), ha.Arm.paper().cable_tensions(theta, 0.1))
+    # a maximum below what the first node needs: reported, not an error
+    limit = 0.5 * float(tensions.max())
+    capsys.readouterr()
+    assert main([*args, "--force", "--payload-mass", "0.1", "--max-tension", repr(limit)]) == 0
+    printed = capsys.readouterr().out
+    assert "not held: node" in printed and "max_tension" in printed
+    summary = json.loads((out / "summary.json").read_text())["tensions"]
+    assert summary["nodes_held"] < 101
+    assert all(s["required"] > limit for s in summary["not_held"] if s["bound"] == "max_tension")

@@ -111,6 +111,10 @@ def register(sub) -> None:
         f"{DEFAULT_TIME_LIMIT:g}, or solver.time_limit of the task file); a run over it "
         "stops with exit code 3",
     )
+    st = p.add_argument_group("statics (tensions.csv; task file: [statics], docs/statics.md)")
+    st.add_argument("--payload-mass", type=float, help="payload at the end (kg)")
+    st.add_argument("--min-tension", type=float, help="pretension of every cable (N)")
+    st.add_argument("--max-tension", type=float, help="largest tension of every cable (N)")
     o = p.add_argument_group("outputs")
     o.add_argument("--rate", type=float, help="also write samples.csv at this rate (Hz)")
     o.add_argument(
@@ -133,6 +137,9 @@ def _task_from_args(args):
     _apply_path_options(args, task.path)
     typed = _apply_solver_options(args, task.solver)
     _apply_output_options(args, task.output)
+    for key in ("payload_mass", "min_tension", "max_tension"):
+        if getattr(args, key) is not None:
+            task.extra.setdefault("statics", {})[key] = getattr(args, key)
     config._check_values(task)
     return task, frozenset(typed)
 
