@@ -327,3 +327,18 @@ def test_track_writes_the_tensions_and_names_the_nodes_not_held(tmp_path, capsys
     summary = json.loads((out / "summary.json").read_text())["tensions"]
     assert summary["nodes_held"] < 101
     assert all(s["required"] > limit for s in summary["not_held"] if s["bound"] == "max_tension")
+
+
+def test_tensions_along_a_motion_balance_the_inverse_dynamics():
+    arm = ha.Arm.paper()
+    rng = np.random.default_rng(8)
+    theta = 0.02 * rng.uniform(-1, 1, (4, 5, 2))
+    td, tdd = rng.uniform(-0.5, 0.5, (2, 4, 5, 2))
+    path = arm.cable_tensions_along(theta, 0.1, theta_dot=td, theta_ddot=tdd)
+    for i in range(4):
+        tau = arm.inverse_dynamics(theta[i], td[i], tdd[i], 0.1)
+        assert np.allclose(path["torques"][i], tau, rtol=1e-12, atol=1e-12)
+        jac = arm.cable_jacobian(theta[i])
+        assert _rel(-jac.T @ path["tensions"][i].ravel(), tau.ravel()) < 1e-9
+    with pytest.raises(ha.HyperarmError, match="give both"):
+        arm.cable_tensions_along(theta, theta_dot=td)

@@ -111,6 +111,8 @@ class Arm:
         payload: Optional[Any] = None,
         min_tension: Optional[float] = None,
         max_tension: Optional[float] = None,
+        theta_dot: Optional[_ArrayLike] = None,
+        theta_ddot: Optional[_ArrayLike] = None,
     ) -> dict[str, Any]: ...
     def cable_tensions_for_torques(
         self,

@@ -154,6 +154,28 @@ impl PyArm {
             .py_err(py)?;
         Ok((batch, path))
     }
+
+    /// The tensions of a motion: K configurations with their rates and
+    /// accelerations, each (K, N, 2), through the inverse dynamics.
+    fn motion_path(
+        &self,
+        py: Python<'_>,
+        motion: [&Bound<'_, PyAny>; 3],
+        payload: &Payload,
+        (lo, hi): (f64, f64),
+    ) -> PyResult<TensionPath> {
+        let n = self.n();
+        let mut data = Vec::with_capacity(3);
+        for (obj, name) in motion.iter().zip(["theta", "theta_dot", "theta_ddot"]) {
+            let input = read(py, obj, name)?;
+            batch_shape(py, &input, name, &[n, 2], "rad, rad/s, rad/s^2")?;
+            data.push(input.data);
+        }
+        let (t, td, tdd) = (as_pairs(&data[0]), as_pairs(&data[1]), as_pairs(&data[2]));
+        let model: &CableModel = &self.cables;
+        py.detach(|| model.cable_tensions_along_motion(t, td, tdd, payload, lo, hi))
+            .py_err(py)
+    }
 }
 
 #[pymethods]
@@ -339,8 +361,11 @@ impl PyArm {
     /// the segments of a configuration that cannot be held), `motor_torques`
     /// (K, N, k) N m, `feasible` (list of K bools) and `shortfalls` (per
     /// configuration `None` or a dict: `segment`, `cable`, `bound`,
-    /// `required`, `limit`, `excess`, `message`).
-    #[pyo3(signature = (theta, payload=None, min_tension=None, max_tension=None))]
+    /// `required`, `limit`, `excess`, `message`). With `theta_dot` (rad/s)
+    /// and `theta_ddot` (rad/s^2), each (K, N, 2), the torques are the
+    /// inverse dynamics of that motion instead of the holding torques.
+    #[pyo3(signature = (theta, payload=None, min_tension=None, max_tension=None, theta_dot=None, theta_ddot=None))]
+    #[allow(clippy::too_many_arguments)]
     fn cable_tensions_along<'py>(
         &self,
         py: Python<'py>,
@@ -348,6 +373,8 @@ impl PyArm {
         payload: Option<&Bound<'py, PyAny>>,
         min_tension: Option<&Bound<'py, PyAny>>,
         max_tension: Option<&Bound<'py, PyAny>>,
+        theta_dot: Option<&Bound<'py, PyAny>>,
+        theta_ddot: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(py, || {
             let p = read_payload(py, payload)?;
@@ -359,7 +386,17 @@ impl PyArm {
             )?;
             let hi = read_bound(py, "max_tension", max_tension, f64::INFINITY)?;
             let (n, k) = (self.n(), self.cables.cables_per_segment());
-            let (_, path) = self.tension_path(py, theta, &p, (lo, hi))?;
+            let given = |o: Option<&Bound<'py, PyAny>>| o.filter(|o| !o.is_none()).cloned();
+            let path = match (given(theta_dot), given(theta_ddot)) {
+                (None, None) => self.tension_path(py, theta, &p, (lo, hi))?.1,
+                (Some(td), Some(tdd)) => self.motion_path(py, [theta, &td, &tdd], &p, (lo, hi))?,
+                _ => {
+                    return Err(invalid(
+                        py,
+                        "theta_dot and theta_ddot: give both (a motion) or neither (at rest)",
+                    ))
+                }
+            };
             let kc = path.configurations;
             let d = PyDict::new(py);
             d.set_item(
