@@ -96,7 +96,7 @@ def test_track_writes_a_line_per_stage_when_not_on_a_terminal(tmp_path, capsys):
     err = capsys.readouterr().err.splitlines()
     assert [ln.split(":")[0] for ln in err] == ["tracking", "writing outputs"], err
     assert re.fullmatch(r"tracking: 23/23 done in \d+\.\ds", err[0])
-    assert re.fullmatch(r"writing outputs: 4/4 done in \d+\.\ds", err[1])
+    assert re.fullmatch(r"writing outputs: (\d+)/\1 done in \d+\.\ds", err[1])
 
 
 def test_track_refuses_a_foreign_output_folder_before_the_run(tmp_path, capsys):

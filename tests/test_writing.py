@@ -209,7 +209,14 @@ def test_a_run_never_leaves_files_of_an_older_one(tmp_path):
     assert _track(out) == 0
     names = set(os.listdir(out))
     assert "samples.csv" not in names and "view.html" not in names
-    assert names == {_io.MARKER, "trajectory.csv", "joints.csv", "cables.csv", "summary.json"}
+    assert names == {
+        _io.MARKER,
+        "trajectory.csv",
+        "joints.csv",
+        "cables.csv",
+        "tensions.csv",
+        "summary.json",
+    }
     assert not _leftovers(out)
 
 

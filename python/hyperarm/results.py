@@ -79,6 +79,9 @@ UNITS = {
     "cables.csv": "node 0-based; t in s; length, change in m; velocity in m/s; "
     "motor_angle in rad; motor_speed in rad/s",
     "samples.csv": "t in s; theta_i_k in rad; theta_dot_i_k in rad/s",
+    "tensions.csv": "node 0-based; t in s; tension_i_m in N and motor_torque_i_m in N m "
+    "(segment i, cable m, 1-based); held 1 or 0; binding_segment, binding_cable 1-based "
+    "(0 when held)",
 }
 
 #: The units of summary.json's values (its ``units`` entry).

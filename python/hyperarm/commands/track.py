@@ -166,6 +166,10 @@ def _add_solver_options(p) -> None:
         f"{DEFAULT_TIME_LIMIT:g}, or solver.time_limit of the task file); a run over it "
         "stops with exit code 3",
     )
+    st = p.add_argument_group("statics (tensions.csv; task file: [statics], docs/statics.md)")
+    st.add_argument("--payload-mass", type=float, help="payload at the end (kg)")
+    st.add_argument("--min-tension", type=float, help="pretension of every cable (N)")
+    st.add_argument("--max-tension", type=float, help="largest tension of every cable (N)")
 
 
 def _add_output_options(p) -> None:
@@ -197,6 +201,9 @@ def _task_from_args(args):
     _apply_path_options(args, task.path, task.flags)
     _apply_solver_options(args, task.solver, task.flags)
     _apply_output_options(args, task.output, task.flags)
+    for key in ("payload_mass", "min_tension", "max_tension"):
+        if getattr(args, key) is not None:
+            task.extra.setdefault("statics", {})[key] = getattr(args, key)
     config._check_values(task)
     return task
 
@@ -338,6 +345,8 @@ def run(args: argparse.Namespace) -> int:
         bar.update(len(path))
     for hook in task.extra.get("_post_track", []):
         hook(result)
+    if out.get("cables", True):
+        _add_tensions(task, result)
     if out.get("rate"):
         _add_samples(result, float(out["rate"]), out.get("profile", "quintic"))
     names = _write(result, folder, out, force=args.force)
@@ -429,6 +438,28 @@ def _track(task, arm, path, options: dict, redundancy: dict):
         raise _in_user_terms(task, arm, e, redundancy) from e
 
 
+def _add_tensions(task, result) -> None:
+    """The tensions along the nodes with the task's ``[statics]`` table, kept in
+    ``result.extra["tensions"]``; a bad value names the task file."""
+    from ..statics import tensions_along
+
+    try:
+        along = tensions_along(result.arm, result.theta, task.extra.get("statics"))
+    except HyperarmError as e:
+        raise ConfigError(f"{task.source}: statics: {e}") from e
+    result.extra["_tensions"] = along
+    held = [i for i, f in enumerate(along["feasible"]) if f]
+    result.extra["tensions"] = {
+        "nodes_held": len(held),
+        "max_tension": float(np.nanmax(along["tensions"][held])) if held else None,
+        "not_held": [
+            {"node": i, **{k: s[k] for k in ("segment", "cable", "bound", "required", "limit")}}
+            for i, s in enumerate(along["shortfalls"])
+            if s is not None
+        ],
+    }
+
+
 def _add_samples(result, rate: float, profile: str) -> None:
     """Adds samples.csv (theta and theta_dot at ``rate`` Hz) to the result's tables."""
     t, th, td = result.resample(rate, profile)
@@ -484,6 +515,43 @@ def _extra_files(result, out: dict) -> list:
     return extra
 
 
+def _tension_files(result, plots: bool) -> list:
+    """tensions.csv (and tensions.png): the cable tensions and motor torques that
+    hold the arm at every node, with the task's ``[statics]`` table."""
+    from .._io import write_text_atomic
+    from ..results import UNITS, csv_text
+    from ..statics import tensions_along, tensions_table
+
+    along = result.extra.get("_tensions")
+    if along is None:
+        along = tensions_along(result.arm, result.theta)
+    files = [
+        (
+            "tensions.csv",
+            lambda p: write_text_atomic(
+                p, csv_text(*tensions_table(result.t, along), units=UNITS["tensions.csv"])
+            ),
+        )
+    ]
+    if plots:
+        from ..viz.plots import plot_cables
+
+        files.append(
+            (
+                "tensions.png",
+                lambda p: plot_cables(
+                    result.t,
+                    along["tensions"],
+                    p,
+                    title="Cable tensions that hold the arm at each node",
+                    scale=1.0,
+                    unit="N",
+                ),
+            )
+        )
+    return files
+
+
 def _write(result, folder: str, out: dict, force: bool) -> list[str]:
     """Writes every output into ``folder`` with a progress bar; returns the file names."""
     from ..outputs import write_outputs
@@ -491,6 +559,8 @@ def _write(result, folder: str, out: dict, force: bool) -> list[str]:
 
     extra = _extra_files(result, out)
     plots = out.get("plots", True)
+    if out.get("cables", True):
+        extra += _tension_files(result, plots)
     n_files = 5 + (3 if plots else 0) + len(extra) + len(result.extra.get("tables", {}))
     with progress(n_files, "writing outputs") as bar:
         return write_outputs(
@@ -529,4 +599,13 @@ def _report(result, path, names: list[str], folder: str) -> None:
             f"(link {result.clearance_link[i]}, obstacle {result.clearance_obstacle[i]}), "
             f"requested {result.avoidance.get('clearance', 0.0) * 1e3:.3f} mm"
         )
+    along = result.extra.get("_tensions")
+    if along is not None:
+        from ..statics import shortfall_lines
+
+        held = sum(along["feasible"])
+        top = float(np.nanmax(along["tensions"])) if held else float("nan")
+        print(f"cable tensions: {held} of {len(along['feasible'])} nodes held, largest {top:.4g} N")
+        for line in shortfall_lines(along):
+            print(f"  not held: {line}")
     print(f"wrote {', '.join(names)} to {folder}/")
