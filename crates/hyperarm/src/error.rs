@@ -66,6 +66,14 @@ pub enum Error {
         /// Nodes asked for.
         nodes: usize,
     },
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What the operating system said.
+        message: String,
+    },
 }
 
 /// A float as text, in exponent form when very large or very small (`1.8e308`

@@ -10,6 +10,9 @@
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured lengths.
 //! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
+//! - [`reach`]: beyond the paper, inverse kinematics for any position,
+//!   pointing direction or pose, the workspace map, and why a target is
+//!   out of reach.
 //! - [`redundancy`]: beyond the paper, secondary objectives in the null
 //!   space of the task and obstacle avoidance ([`tracking::track_with`]).
 //! - [`math`]: SIMD lanes (one `f64`, or four or eight lanes, bit for bit the
@@ -23,6 +26,7 @@ pub mod error;
 pub mod frame;
 pub mod math;
 pub mod paths;
+pub mod reach;
 pub mod redundancy;
 pub mod timing;
 pub mod tracking;
@@ -42,6 +46,7 @@ pub use arm::{
 pub use error::{Error, Result};
 pub use frame::Frame;
 pub use paths::{paper_arc, Arc, DirectionRule, Node};
+pub use reach::{ik_many, IkFailure, IkOptions, IkResult, IkSolver, IkTarget, Workspace};
 pub use redundancy::links::LinkClearance;
 pub use redundancy::objectives::{ObjectiveValues, Objectives};
 pub use redundancy::obstacles::{Avoidance, Clearance, Contact, Obstacle};

@@ -310,12 +310,21 @@ fn validate_base(base: &Frame) -> Result<()> {
             format!("within +-{MAX_BASE_OFFSET} m per axis"),
         ));
     }
+    check_rotation("base rotation", r)
+}
+
+/// Checks that `r` (finite) is a proper rotation: `|R^T R - I| <= 1e-9`
+/// entry by entry and `det R > 0`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `field`, with both figures.
+pub(crate) fn check_rotation(field: &str, r: &nalgebra::Matrix3<f64>) -> Result<()> {
     let err = (r.transpose() * r - nalgebra::Matrix3::identity())
         .abs()
         .max();
-    if err > 1e-9 || r.determinant() <= 0.0 {
+    if err.is_nan() || err > 1e-9 || r.determinant() <= 0.0 {
         return Err(Error::invalid(
-            "base rotation",
+            field,
             format!(
                 "a matrix with |R^T R - I| = {err:.1e}, det = {:.6}",
                 r.determinant()

@@ -45,7 +45,7 @@
 //! ```
 
 pub mod approach;
-mod budget;
+pub(crate) mod budget;
 mod constraints;
 pub mod options;
 mod prioritised;

@@ -11,6 +11,7 @@ mod golden;
 mod kinematics;
 mod obstacles;
 mod properties;
+mod reach;
 mod redundancy;
 mod regressions;
 mod tracking;

@@ -1,0 +1,192 @@
+//! The workspace map: every voxel it holds is reachable, it fills with the
+//! samples, its dexterity and slices agree with the map, and its file
+//! round-trips and refuses damage.
+
+use crate::common::{random_theta, uniform_arm, Rng};
+use hyperarm::nalgebra::Vector3;
+use hyperarm::reach::{IkOptions, IkTarget, Workspace, WorkspaceOptions};
+use hyperarm::Arm;
+
+fn build(arm: &Arm, h: f64, samples: u64) -> Workspace {
+    let o = WorkspaceOptions {
+        samples,
+        ..WorkspaceOptions::default()
+    };
+    Workspace::build(arm, h, &o).unwrap()
+}
+
+#[test]
+fn the_map_holds_the_ends_of_random_configurations() {
+    let arm = uniform_arm(3, 4, 0.1);
+    let coarse = build(&arm, 0.02, 1 << 18);
+    let w = build(&arm, 0.02, 1 << 22);
+    let mut rng = Rng(0x3a_0001);
+    let (mut held, mut held_coarse, n) = (0, 0, 2000);
+    for _ in 0..n {
+        let th = random_theta(&mut rng, 3, 15f64.to_radians());
+        let p = arm.fk_joints(&th).unwrap().translation;
+        held += usize::from(w.contains(&p));
+        held_coarse += usize::from(coarse.contains(&p));
+        assert!(w.dexterity(&p) <= 1.0);
+        assert_eq!(w.contains(&p), w.dexterity(&p) > 0.0);
+    }
+    // the voxels no sample hit are few, and fewer with more samples
+    assert!(held as f64 >= 0.97 * n as f64, "{held} of {n}");
+    assert!(held > held_coarse, "{held} vs {held_coarse}");
+    // the base's own column below it is not reached; far away neither
+    assert!(!w.contains(&Vector3::new(0.0, 0.0, -0.6)));
+    assert!(!w.contains(&Vector3::new(5.0, 0.0, 0.0)));
+    assert_eq!(w.dexterity(&Vector3::new(5.0, 0.0, 0.0)), 0.0);
+}
+
+#[test]
+fn every_voxel_held_is_reachable() {
+    // the centres of held voxels are within a voxel's half-diagonal of a
+    // point the solver reaches
+    let arm = uniform_arm(3, 4, 0.1);
+    let h = 0.04;
+    let w = build(&arm, h, 1 << 20);
+    let slice = w.slice(0.7);
+    let radial = Vector3::from(slice.radial);
+    let axis = Vector3::from(slice.axis);
+    let centre = Vector3::from(slice.centre);
+    let mut checked = 0;
+    for j in (0..slice.dims[1]).step_by(3) {
+        for i in (0..slice.dims[0]).step_by(3) {
+            if slice.dexterity[j * slice.dims[0] + i] == 0.0 {
+                continue;
+            }
+            let s = slice.origin[0] + i as f64 * h;
+            let t = slice.origin[1] + j as f64 * h;
+            let p = centre + radial * s + axis * t;
+            let r = arm
+                .ik(&IkTarget::position_only(p).unwrap(), &IkOptions::default())
+                .unwrap();
+            let d = if r.ok { 0.0 } else { r.pos_err };
+            assert!(d <= 0.5 * 3f64.sqrt() * h + 1e-9, "{p:?}: {d}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 10, "{checked}");
+}
+
+#[test]
+fn the_volume_grows_with_the_samples_and_the_map_is_reproducible() {
+    let arm = uniform_arm(3, 4, 0.1);
+    let a = build(&arm, 0.03, 1 << 16);
+    let b = build(&arm, 0.03, 1 << 20);
+    assert!(b.volume() >= a.volume());
+    assert!(b.reached_voxels() > a.reached_voxels());
+    assert_eq!(build(&arm, 0.03, 1 << 16), a);
+    let (lo, hi) = b.bounds().unwrap();
+    for k in 0..3 {
+        assert!(lo[k] >= -arm.reach() - 0.03 && hi[k] <= arm.reach() + 0.03);
+    }
+    // the whole reach sphere bounds the volume
+    assert!(b.volume() < 4.0 / 3.0 * std::f64::consts::PI * arm.reach().powi(3));
+}
+
+#[test]
+fn the_tip_of_the_straight_arm_is_less_dexterous_than_the_best_voxel() {
+    let arm = uniform_arm(3, 4, 0.1);
+    let w = build(&arm, 0.03, 1 << 22);
+    let tip = Vector3::new(0.0, 0.0, arm.reach() - 0.005);
+    let s = w.slice(0.0);
+    let best = s.dexterity.iter().copied().fold(0.0, f64::max);
+    assert!(w.dexterity(&tip) > 0.0);
+    assert!(
+        w.dexterity(&tip) < 0.5 * best,
+        "{} vs {best}",
+        w.dexterity(&tip)
+    );
+    assert!(best <= 1.0);
+}
+
+#[test]
+fn a_slice_agrees_with_the_map() {
+    let arm = uniform_arm(2, 3, 0.1);
+    let w = build(&arm, 0.03, 1 << 18);
+    let s = w.slice(0.0);
+    assert_eq!(s.dexterity.len(), s.dims[0] * s.dims[1]);
+    let mut any = false;
+    for j in 0..s.dims[1] {
+        for i in 0..s.dims[0] {
+            let p = Vector3::new(
+                s.origin[0] + i as f64 * s.resolution,
+                0.0,
+                s.origin[1] + j as f64 * s.resolution,
+            );
+            assert_eq!(s.dexterity[j * s.dims[0] + i], w.dexterity(&p));
+            any |= w.contains(&p);
+        }
+    }
+    assert!(any);
+}
+
+#[test]
+fn files_round_trip_and_refuse_damage() {
+    let arm = uniform_arm(2, 3, 0.1);
+    let w = build(&arm, 0.03, 1 << 18);
+    let bytes = w.to_bytes();
+    assert_eq!(Workspace::from_bytes(&bytes).unwrap(), w);
+    let dir = std::env::temp_dir().join(format!("hyperarm-ws-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("map.ws");
+    w.save(&path).unwrap();
+    assert_eq!(Workspace::load(&path).unwrap(), w);
+    std::fs::remove_dir_all(&dir).unwrap();
+    let mut bad = bytes.clone();
+    bad[8] = 9; // version
+    assert!(Workspace::from_bytes(&bad)
+        .unwrap_err()
+        .to_string()
+        .contains("version"));
+    let cut = &bytes[..bytes.len() - 1];
+    assert!(Workspace::from_bytes(cut).is_err());
+    let mut long = bytes.clone();
+    long.push(0);
+    assert!(Workspace::from_bytes(&long).is_err());
+    assert!(Workspace::from_bytes(b"nonsense").is_err());
+    let e = Workspace::load("/nonexistent/dir/map.ws")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("map.ws"), "{e}");
+}
+
+#[test]
+fn a_resolution_needing_too_much_memory_is_refused_before_work() {
+    let arm = Arm::paper();
+    for (h, o) in [
+        (1e-5, WorkspaceOptions::default()),
+        (
+            0.01,
+            WorkspaceOptions {
+                max_memory: 1000,
+                ..WorkspaceOptions::default()
+            },
+        ),
+    ] {
+        let e = Workspace::build(&arm, h, &o).unwrap_err().to_string();
+        assert!(e.contains("resolution") && e.contains("max_memory"), "{e}");
+    }
+    for h in [0.0, -0.1, f64::NAN] {
+        let e = Workspace::build(&arm, h, &WorkspaceOptions::default()).unwrap_err();
+        assert!(e.to_string().contains("resolution"), "{e}");
+    }
+    let o = WorkspaceOptions {
+        direction_bins: 33,
+        ..WorkspaceOptions::default()
+    };
+    assert!(Workspace::build(&arm, 0.1, &o)
+        .unwrap_err()
+        .to_string()
+        .contains("direction_bins"));
+    let o = WorkspaceOptions {
+        samples: 0,
+        ..WorkspaceOptions::default()
+    };
+    assert!(Workspace::build(&arm, 0.1, &o)
+        .unwrap_err()
+        .to_string()
+        .contains("samples"));
+}
