@@ -16,17 +16,24 @@ from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DH_DTYPE, Arm
 from .errors import *  # noqa: F403
 from .errors import __all__ as _errors_all
+from .reach import IKResult, ik, ik_many
 from .tracking import Tracker, TrackResult, track
+from .workspace import Workspace, workspace
 
 __all__ = [
     "Arm",
     "DH_DTYPE",
+    "IKResult",
     "MAX_SEGMENTS",
     "MAX_SUBSEGMENTS",
     "TrackResult",
     "Tracker",
+    "Workspace",
     "__version__",
+    "ik",
+    "ik_many",
     "paths",
     "track",
+    "workspace",
     *_errors_all,
 ]

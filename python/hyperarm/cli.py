@@ -39,7 +39,18 @@ EXIT_PLANNING = 3
 EXIT_IO = 4
 
 #: Sub-command modules, in the order ``--help`` lists them.
-COMMANDS = ["track", "dh_table", "fk", "urdf", "mjcf", "view", "animate", "bench"]
+COMMANDS = [
+    "track",
+    "dh_table",
+    "fk",
+    "ik",
+    "workspace",
+    "urdf",
+    "mjcf",
+    "view",
+    "animate",
+    "bench",
+]
 
 
 class UsageError(HyperarmError, ValueError):

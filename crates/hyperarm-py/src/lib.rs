@@ -6,7 +6,8 @@
 //! `options` (the track options, read and exported once), `batch` (the
 //! batch engine), `numpy_io` (arrays in and out), `args` (strict scalar
 //! arguments), `errors` (the exception classes), `interrupt` (Ctrl-C),
-//! `bench` (timings for `hyperarm bench`).
+//! `bench` (timings for `hyperarm bench`), `reach` (inverse kinematics and
+//! the class `Workspace`).
 
 mod args;
 mod arm;
@@ -18,6 +19,7 @@ mod interrupt;
 mod numpy_io;
 mod options;
 mod paths;
+mod reach;
 mod redundancy;
 mod routing;
 mod tracker;
@@ -36,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     redundancy::register(m)?;
     options::register(m)?;
     bench::register(m)?;
+    reach::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -22,6 +22,7 @@ from ..errors import (
     PlanningError,
     ShapeError,
     TimeLimitError,
+    UnreachableError,
 )
 from ._arm_args import add_arm_options, apply_arm_options
 
@@ -238,8 +239,10 @@ def run(args: argparse.Namespace) -> int:
 
     task, typed = _task_from_args(args)
     arm = config.build_arm(task)
+    _refuse_paper_arc(args, arm)
     path = config.build_path(task)
     _check_options(task, arm, typed)
+    _check_reach(arm, path)
     out = task.output
     folder = out.get("dir", "hyperarm-out")
     if not args.quiet:
@@ -265,6 +268,62 @@ def run(args: argparse.Namespace) -> int:
             else "tracking failed"
         )
     return 0
+
+
+def _is_paper_arm(arm) -> bool:
+    from ..arm import Arm
+
+    paper = Arm.paper()
+    return (
+        arm.segments == paper.segments
+        and list(arm.subsegments) == list(paper.subsegments)
+        and np.array_equal(arm.link_lengths, paper.link_lengths)
+        and np.array_equal(arm.joint_limits, paper.joint_limits)
+        and np.array_equal(arm.base, paper.base)
+    )
+
+
+def _refuse_paper_arc(args, arm) -> None:
+    """No path given and an arm that is not the paper's: the default path, the
+    paper's arc, was made for the paper's arm; refuse it with a hint."""
+    from .. import config
+
+    given = args.path is not None or bool(args.waypoints)
+    if not given and args.config:
+        given = bool(config.load_task(args.config).path)
+    if given or _is_paper_arm(arm):
+        return
+    raise UnreachableError(
+        f"no path given: the default path is the paper's arc, made for the paper's "
+        f"5 x 6 arm, and this arm ({arm!r}) is another; give a path "
+        f"(--path line --start X,Y,Z --end X,Y,Z, --path arc ..., --waypoints FILE, or a "
+        f"[path] table in the task file); `hyperarm workspace` shows what the arm reaches "
+        f"and `hyperarm ik --position X,Y,Z` checks one target"
+    )
+
+
+def _check_reach(arm, path) -> None:
+    """Solves every node by global inverse kinematics (docs/reach.md) before
+    the run and names, on stderr, the nodes the arm cannot reach (beyond its
+    reach, outside its joint-limited workspace, or not with the node's
+    direction) with the reason; the run then goes ahead (its outputs record
+    the failures)."""
+    from ..reach import ik_many
+
+    r = ik_many(arm, path.positions, path.directions)
+    final = ("beyond_reach", "outside_workspace", "direction_unreachable")
+    bad = [i for i, why in enumerate(r.reason) if why is not None and why["kind"] in final]
+    if not bad:
+        return
+    print(
+        f"hyperarm: warning: {len(bad)} of {len(path)} nodes cannot be reached "
+        f"(checked by inverse kinematics before tracking):",
+        file=sys.stderr,
+    )
+    for i in bad[:10]:
+        print(f"hyperarm:   node {i}: {r.reason[i]['message']}", file=sys.stderr)
+    if len(bad) > 10:
+        print(f"hyperarm:   ... and {len(bad) - 10} more", file=sys.stderr)
 
 
 def _check_options(task, arm, typed: frozenset) -> None:

@@ -80,6 +80,7 @@ def html_document(
     dir_err=None,
     t=None,
     node_ids=None,
+    lines=None,
 ) -> str:
     """The text of the viewer page: one self-contained HTML document showing the
     arm in 3D over the nodes.
@@ -87,7 +88,8 @@ def html_document(
     ``thetas`` (nodes, N, 2): the real active angles in rad; ``target_points``
     (nodes, 3) in m; ``obstacles``: dicts as in :mod:`hyperarm.viz.geometry`;
     ``pos_err`` (m) and ``dir_err`` (rad), ``t`` (s) and ``node_ids``, each
-    (nodes,), are shown in the readout when given. The document holds every
+    (nodes,), are shown in the readout when given; ``lines``: more polylines
+    ((k, 3) arrays, m) drawn as the obstacles are (a workspace's outlines). The document holds every
     joint position per node, rounded to 1 micrometre.
     """
     th = checked_thetas(arm, thetas)
@@ -111,7 +113,7 @@ def html_document(
         "t": _optional("t", t, nodes),
         "pos_err": _optional("pos_err", pos_err, nodes),
         "dir_err": _optional("dir_err", dir_err, nodes),
-        "obstacles": [_flat(ln) for ln in obstacle_lines(obstacles)],
+        "obstacles": [_flat(ln) for ln in [*obstacle_lines(obstacles), *(lines or [])]],
     }
     payload = json.dumps(data, separators=(",", ":"), allow_nan=False)
     payload = payload.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")

@@ -21,7 +21,7 @@ use crate::arm::model::Arm;
 use crate::error::{short, Error, Result};
 use crate::frame::Frame;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 
 /// Proximal configurations per batch.
 const PROXIMAL: usize = 64;
@@ -235,6 +235,21 @@ impl Workspace {
     /// `options.max_memory` bytes (the message gives the finest resolution
     /// within it); `direction_bins` not in 1..=32; `samples` 0.
     pub fn build(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Workspace> {
+        Workspace::build_until(arm, resolution, options, &AtomicBool::new(false))
+    }
+
+    /// [`Workspace::build`] that another thread can stop (an interrupt) by
+    /// raising `stop`, read before every batch.
+    ///
+    /// # Errors
+    /// Those of [`Workspace::build`]; [`Error::Interrupted`] with the
+    /// batches done, once `stop` was raised.
+    pub fn build_until(
+        arm: &Arm,
+        resolution: f64,
+        options: &WorkspaceOptions,
+        stop: &AtomicBool,
+    ) -> Result<Workspace> {
         let grid = grid(arm, resolution, options)?;
         let parts = split(arm)?;
         let bins = DirectionBins::new(options.direction_bins);
@@ -244,10 +259,22 @@ impl Workspace {
             .collect();
         let per = (PROXIMAL * DISTAL) as u64;
         let batches = options.samples.div_ceil(per);
+        let done = AtomicU64::new(0);
         (0..batches).into_par_iter().for_each(|b| {
+            if stop.load(Ordering::Relaxed) {
+                return;
+            }
             let mut rng = batch_rng(options.seed, b);
             batch(&parts, arm.base(), &grid, &bins, &mut rng, &masks);
+            done.fetch_add(1, Ordering::Relaxed);
         });
+        let done = done.into_inner();
+        if done < batches {
+            return Err(Error::Interrupted {
+                nodes_done: usize::try_from(done).unwrap_or(usize::MAX),
+                nodes: usize::try_from(batches).unwrap_or(usize::MAX),
+            });
+        }
         Ok(crop(arm, &grid, &masks, bins.len(), batches * per))
     }
 }

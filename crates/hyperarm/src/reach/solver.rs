@@ -13,8 +13,14 @@ use crate::arm::model::Arm;
 use crate::error::{Error, Result};
 use crate::tracking::budget::Budget;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
+
+/// The stop flag of a single solve's budget: never raised (a solve is
+/// short; [`IkSolver::solve_many_until`] checks its own flag between
+/// targets).
+static NEVER: AtomicBool = AtomicBool::new(false);
 
 /// The solver of one arm with one set of options (Pinocchio's Model/Data
 /// split: the arm, the options and the seed table never change; the
@@ -141,6 +147,35 @@ impl IkSolver {
             .collect()
     }
 
+    /// [`IkSolver::solve_many`] that another thread can stop (an
+    /// interrupt) by raising `stop`: the targets not yet started are
+    /// skipped once it is raised (a started solve runs to its end).
+    ///
+    /// # Errors
+    /// [`Error::Interrupted`] with the number of targets solved, once
+    /// `stop` was raised.
+    pub fn solve_many_until(
+        &self,
+        targets: &[IkTarget],
+        stop: &AtomicBool,
+    ) -> Result<Vec<IkResult>> {
+        let out: Vec<Option<IkResult>> = targets
+            .par_iter()
+            .map_init(
+                || self.clone(),
+                |s, t| (!stop.load(Ordering::Relaxed)).then(|| s.solve(t)),
+            )
+            .collect();
+        let done = out.iter().filter(|r| r.is_some()).count();
+        if done < targets.len() {
+            return Err(Error::Interrupted {
+                nodes_done: done,
+                nodes: targets.len(),
+            });
+        }
+        Ok(out.into_iter().flatten().collect())
+    }
+
     /// The solve: the search, then the diagnosis of a failure, then the
     /// result measured on the full chain.
     fn run(&mut self, target: &IkTarget, seed: Option<&[[f64; 2]]>, out: &mut IkResult) {
@@ -148,7 +183,7 @@ impl IkSolver {
         let s = &mut self.search;
         s.iterations = 0;
         s.timed_out = false;
-        let mut budget = Budget::new(s.options.time_limit);
+        let mut budget = Budget::new(s.options.time_limit, &NEVER);
         let attempts = 1 + s.options.max_restarts;
         let distance = (target.position() - s.arm.base().translation).norm();
         let (restarts, reason) = if distance > s.arm.reach() + s.options.tol_pos {

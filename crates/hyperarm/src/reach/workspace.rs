@@ -181,6 +181,21 @@ impl Workspace {
         }
     }
 
+    /// The centres of the reached voxels (m, world frame) and their
+    /// dexterities, x fastest, then y, then z.
+    pub fn reached_centres(&self) -> (Vec<[f64; 3]>, Vec<f64>) {
+        let mut centres = Vec::with_capacity(self.reached);
+        let mut dexterity = Vec::with_capacity(self.reached);
+        let [nx, ny, _] = self.dims;
+        for (i, &c) in self.cells.iter().enumerate() {
+            if c > 0 {
+                centres.push(self.centre([i % nx, (i / nx) % ny, i / (nx * ny)]));
+                dexterity.push(c as f64 / self.bins as f64);
+            }
+        }
+        (centres, dexterity)
+    }
+
     /// The centre of the reached voxel nearest `p` and its distance (m);
     /// `None` when no voxel is reached. Searched in cubic shells about the
     /// voxel of `p` (clamped into the map) until no nearer centre can lie

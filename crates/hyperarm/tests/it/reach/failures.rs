@@ -210,3 +210,32 @@ fn a_map_of_another_arm_is_refused() {
         .to_string();
     assert!(e.contains("workspace"), "{e}");
 }
+
+#[test]
+fn a_raised_stop_flag_interrupts_before_any_work() {
+    use std::sync::atomic::AtomicBool;
+    let arm = Arm::paper();
+    let solver = IkSolver::new(&arm, IkOptions::default()).unwrap();
+    let t = [IkTarget::position_only(Vector3::new(0.1, 0.0, 2.0)).unwrap(); 4];
+    let stop = AtomicBool::new(true);
+    let e = solver.solve_many_until(&t, &stop).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            hyperarm::Error::Interrupted {
+                nodes_done: 0,
+                nodes: 4
+            }
+        ),
+        "{e}"
+    );
+    let ok = solver
+        .solve_many_until(&t, &AtomicBool::new(false))
+        .unwrap();
+    assert!(ok.iter().all(|r| r.ok));
+    let w = Workspace::build_until(&arm, 0.1, &WorkspaceOptions::default(), &stop);
+    assert!(matches!(
+        w,
+        Err(hyperarm::Error::Interrupted { nodes_done: 0, .. })
+    ));
+}

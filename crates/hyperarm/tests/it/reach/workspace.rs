@@ -190,3 +190,16 @@ fn a_resolution_needing_too_much_memory_is_refused_before_work() {
         .to_string()
         .contains("samples"));
 }
+
+#[test]
+fn the_reached_centres_are_the_held_voxels() {
+    let arm = uniform_arm(2, 3, 0.1);
+    let w = build(&arm, 0.04, 1 << 18);
+    let (c, d) = w.reached_centres();
+    assert_eq!(c.len(), w.reached_voxels());
+    for (p, x) in c.iter().zip(&d) {
+        let p = Vector3::from(*p);
+        assert!(w.contains(&p));
+        assert_eq!(w.dexterity(&p), *x);
+    }
+}
