@@ -212,3 +212,37 @@ def test_cli_track_names_the_unreachable_nodes(tmp_path, capsys):
 
 def test_unreachable_error_class():
     assert issubclass(UnreachableError, ha.HyperarmError)
+
+
+def test_module_examples_run():
+    import doctest
+    import importlib
+
+    for name in ("hyperarm.reach", "hyperarm.workspace"):
+        m = importlib.import_module(name)
+        r = doctest.testmod(m)
+        assert r.attempted >= 2 and r.failed == 0, m.__name__
+
+
+def test_ik_benchmark_rows():
+    from hyperarm import bench_ik
+
+    arm = ha.Arm.paper()
+    p, a = bench_ik.targets(arm, 20)
+    rows = bench_ik.hyperarm_rows(arm, p, a)
+    assert rows["solved"] == 1.0
+    assert 0 < rows["median_us"] <= rows["p99_us"]
+    pin = bench_ik.pinocchio_rows(arm, p[:2], a[:2])
+    assert pin is not None and 0 < pin["median_us"] and 0 <= pin["solved"] <= 1
+    u = bench_ik.unreachable_rows(arm)
+    for kind, row in u.items():
+        assert row["wrong_ok"] == 0 and row["right_reason"] == row["targets"], kind
+    text = bench_ik.format_report(
+        {
+            "targets": 20,
+            "pinocchio_targets": 2,
+            "arms": {"paper": {"hyperarm": rows}},
+            "unreachable": u,
+        }
+    )
+    assert "paper" in text and "wrongly ok" in text

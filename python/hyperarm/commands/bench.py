@@ -15,8 +15,9 @@ def register(sub) -> None:
         "(the traditional 2*N*n DH products and the fastest full chain), both Jacobians, the "
         "mapping, one tracking step and the paper scenario, in Rust and from Python; batch "
         "throughput on one and on all cores; and, when Pinocchio is installed (pip install "
-        ".[bench]), the same arm in Pinocchio from hyperarm's URDF. Prints a table of medians "
-        "and the ratios between them (see docs/performance.md).",
+        ".[bench]), the same arm in Pinocchio from hyperarm's URDF; then the inverse-kinematics "
+        "benchmark (random reachable targets, cold start, three arms, against a Pinocchio loop). "
+        "Prints a table of medians and the ratios between them (see docs/performance.md).",
     )
     p.add_argument("--quick", action="store_true", help="fewer and shorter repetitions (tests, CI)")
     p.add_argument("--json", metavar="FILE", default=None, help="also write the results as JSON")
@@ -24,6 +25,9 @@ def register(sub) -> None:
         "--no-pinocchio", action="store_true", help="leave Pinocchio out even if installed"
     )
     p.add_argument("--no-batch", action="store_true", help="leave the batch throughput out")
+    p.add_argument(
+        "--no-ik", action="store_true", help="leave the inverse-kinematics benchmark out"
+    )
     p.set_defaults(func=run)
 
 
@@ -44,6 +48,11 @@ def run(args: argparse.Namespace) -> int:
 
     result = bench.run(quick=args.quick, pinocchio=not args.no_pinocchio, batch=not args.no_batch)
     print(bench.format_report(result))
+    if not args.no_ik:
+        from .. import bench_ik
+
+        result["ik"] = bench_ik.run(quick=args.quick, pinocchio=not args.no_pinocchio)
+        print(bench_ik.format_report(result["ik"]))
     if args.json:
         write_text_atomic(args.json, json.dumps(_finite(result), indent=2) + "\n")
         print(f"results written to {args.json}")

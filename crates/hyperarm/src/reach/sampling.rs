@@ -34,7 +34,7 @@ const BYTES_PER_VOXEL: f64 = 5.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorkspaceOptions {
     /// Configurations sampled, rounded up to whole batches of 65 536
-    /// (default 2^30).
+    /// (default 2^26; docs/reach.md has how the map fills with them).
     pub samples: u64,
     /// Direction bins of the dexterity, in 1..=32 (default 32).
     pub direction_bins: usize,
@@ -48,7 +48,7 @@ pub struct WorkspaceOptions {
 impl Default for WorkspaceOptions {
     fn default() -> Self {
         WorkspaceOptions {
-            samples: 1 << 30,
+            samples: 1 << 26,
             direction_bins: MAX_DIRECTION_BINS,
             seed: 0x005e_ed0f_3ac4,
             max_memory: 2 << 30,
