@@ -20,7 +20,7 @@
 use super::directions::MAX_DIRECTION_BINS;
 use super::workspace::Workspace;
 use crate::arm::model::MAX_SEGMENTS;
-use crate::error::{short, Error, Result};
+use crate::error::{short, Error, Result, Shown};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"HYARMWS\0";
@@ -120,7 +120,7 @@ struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
-    fn bad(&self, field: &str, value: impl std::fmt::Display, rule: impl Into<String>) -> Error {
+    fn bad(&self, field: &str, value: impl Shown, rule: impl Into<String>) -> Error {
         Error::invalid(format!("{}: {field}", self.what), value, rule)
     }
 
@@ -255,7 +255,7 @@ fn decode(r: &Reader, payload: &[u8], voxels: usize, bins: usize) -> Result<Vec<
         if let Some(v) = lit.iter().find(|&&v| v == 0 || v as usize > bins) {
             return Err(r.bad(
                 "payload",
-                v,
+                u32::from(*v),
                 format!("a count of bins reached in 1..={bins}"),
             ));
         }
