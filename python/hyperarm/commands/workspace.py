@@ -69,7 +69,8 @@ def _slices_picture(ws, path: pathlib.Path) -> None:
         im = ax.imshow(d, origin="lower", extent=s.extent, vmin=0.0, vmax=1.0, cmap="viridis")
         ax.set_title(f"azimuth {az:g} deg")
         ax.set_xlabel("radial (m)")
-        ax.set_ylabel("along the base axis (m)")
+        if k == 0:
+            ax.set_ylabel("along the base axis (m)")
         ax.set_aspect("equal")
     fig.colorbar(im, ax=fig.axes, shrink=0.8, label="dexterity (share of directions)")
     save(fig, path)
