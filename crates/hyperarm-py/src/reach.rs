@@ -18,7 +18,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList};
 use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// The keys of the options of `ik`.
 const IK_KEYS: [&str; 7] = [
@@ -237,6 +237,45 @@ fn results_dict<'py>(py: Python<'py>, n: usize, rs: &[IkResult]) -> PyResult<Bou
     Ok(out)
 }
 
+/// The last solver built, reused while the arm and the options (but the
+/// warm start) stay the same: its seed table costs thousands of full-chain
+/// evaluations, a solve tens.
+static LAST_SOLVER: Mutex<Option<IkSolver>> = Mutex::new(None);
+
+/// A solver of `arm` with `options`: a clone of the last one when it has the
+/// same arm and options (the seed table shared), else a new one.
+fn cached_solver(arm: &hyperarm::Arm, options: IkOptions) -> hyperarm::Result<IkSolver> {
+    let same = |s: &IkSolver| {
+        s.arm() == arm
+            && IkOptions {
+                seed: None,
+                ..s.options().clone()
+            } == IkOptions {
+                seed: None,
+                ..options.clone()
+            }
+    };
+    let mut last = LAST_SOLVER.lock().unwrap_or_else(|e| e.into_inner());
+    let mut solver = match last.as_ref().filter(|s| same(s)) {
+        Some(s) => s.clone(),
+        None => {
+            let fresh = IkSolver::new(
+                arm,
+                IkOptions {
+                    seed: None,
+                    ..options.clone()
+                },
+            )?;
+            *last = Some(fresh.clone());
+            fresh
+        }
+    };
+    drop(last);
+    solver.set_seed(options.seed)?;
+    solver.set_workspace(None)?;
+    Ok(solver)
+}
+
 /// Inverse kinematics of one target or a batch (see `hyperarm.ik`): a dict
 /// of arrays with one row per target, and whether the input was one target.
 #[pyfunction]
@@ -262,7 +301,7 @@ fn ik<'py>(
             o.seed = Some(a.read_pairs(py, s, "seed", "active angles of the warm start, rad")?);
         }
         let (ts, one) = targets(py, positions, directions, rotations)?;
-        let mut solver = IkSolver::new(&a.arm, o).py_err(py)?;
+        let mut solver = cached_solver(&a.arm, o).py_err(py)?;
         if let Some(w) = workspace {
             solver
                 .set_workspace(Some(Arc::clone(&w.get().map)))

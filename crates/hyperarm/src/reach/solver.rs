@@ -68,6 +68,21 @@ impl IkSolver {
         Ok(())
     }
 
+    /// Sets the warm start of [`IkSolver::solve`] ([`IkOptions::seed`]).
+    ///
+    /// # Errors
+    /// [`Error::ShapeMismatch`] or [`Error::NonFinite`] naming `seed`.
+    pub fn set_seed(&mut self, seed: Option<Vec<[f64; 2]>>) -> Result<()> {
+        if let Some(s) = &seed {
+            self.search
+                .arm
+                .check_theta(s)
+                .map_err(|e| e.renamed("theta", "seed"))?;
+        }
+        self.search.options.seed = seed;
+        Ok(())
+    }
+
     /// The workspace map of the diagnosis, if any.
     pub fn workspace(&self) -> Option<&Workspace> {
         self.workspace.as_deref()

@@ -135,6 +135,12 @@ fn a_warm_start_at_the_solution_takes_no_iteration() {
     };
     let r = arm.ik(&t, &o).unwrap();
     assert!(r.ok && r.iterations == 0);
+    // ... and set on a built solver
+    solver.set_seed(Some(th.clone())).unwrap();
+    assert_eq!(solver.solve(&t).iterations, 0);
+    assert!(solver.set_seed(Some(vec![[0.0; 2]; 2])).is_err());
+    solver.set_seed(None).unwrap();
+    assert!(solver.options().seed.is_none());
 }
 
 #[test]
