@@ -300,7 +300,8 @@ def _check_values(task: TaskFile) -> None:
         )
     if kind not in PATH_KINDS:
         raise task.error("path.kind", f"must be one of {list(PATH_KINDS)}, got {kind!r}")
-    p["kind"] = kind
+    if p:
+        p["kind"] = kind  # no [path] stays no path: the default, the paper's arc
     need = {"arc": ["centre", "normal", "radius"], "line": ["start", "end"], "waypoints": ["file"]}
     allowed = {
         "paper-arc": {"kind", "direction", "nodes"},

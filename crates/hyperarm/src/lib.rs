@@ -12,6 +12,9 @@
 //! - [`statics`]: beyond the paper, the mass model, gravity and payload
 //!   torques, inverse dynamics, and the cable tensions that hold the arm.
 //! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
+//! - [`reach`]: beyond the paper, inverse kinematics for any position,
+//!   pointing direction or pose, the workspace map, and why a target is
+//!   out of reach.
 //! - [`redundancy`]: beyond the paper, secondary objectives in the null
 //!   space of the task and obstacle avoidance ([`tracking::track_with`]).
 //! - [`math`]: SIMD lanes (one `f64`, or four or eight lanes, bit for bit the
@@ -25,6 +28,7 @@ pub mod error;
 pub mod frame;
 pub mod math;
 pub mod paths;
+pub mod reach;
 pub mod redundancy;
 pub mod statics;
 pub mod timing;
@@ -45,6 +49,7 @@ pub use arm::{
 pub use error::{Error, Result};
 pub use frame::Frame;
 pub use paths::{paper_arc, Arc, DirectionRule, Node};
+pub use reach::{ik_many, IkFailure, IkOptions, IkResult, IkSolver, IkTarget, Workspace};
 pub use redundancy::links::LinkClearance;
 pub use redundancy::objectives::{ObjectiveValues, Objectives};
 pub use redundancy::obstacles::{Avoidance, Clearance, Contact, Obstacle};
