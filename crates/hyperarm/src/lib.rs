@@ -10,6 +10,9 @@
 //! - [`cables`]: cable space (not in the paper): drive-cable lengths, their
 //!   Jacobian, motor commands, and joint angles from measured lengths.
 //! - [`tracking`]: resolved-rate tracking (eqs. 13-19) checked on the full chain.
+//! - [`motion`]: beyond the paper, one timed trajectory a controller can run:
+//!   through the nodes without stopping, within speed and acceleration limits,
+//!   on the task path between the nodes, sampled at a control rate.
 //! - [`redundancy`]: beyond the paper, secondary objectives in the null
 //!   space of the task and obstacle avoidance ([`tracking::track_with`]).
 //! - [`math`]: SIMD lanes (one `f64`, or four or eight lanes, bit for bit the
@@ -22,6 +25,7 @@ pub mod cables;
 pub mod error;
 pub mod frame;
 pub mod math;
+pub mod motion;
 pub mod paths;
 pub mod redundancy;
 pub mod timing;

@@ -1,5 +1,6 @@
-//! Cable space: drive-cable lengths, their Jacobian, motor commands and the
-//! inverse (active joint angles from measured cable lengths).
+//! Cable space: drive-cable lengths, their Jacobian, motor commands, their
+//! speeds and accelerations along a motion, and the inverse (active joint
+//! angles from measured cable lengths).
 //!
 //! The paper stops at joint angles (eq. 24); a cable-driven arm is commanded
 //! in cable displacements. This module is the model of that last step. It is
@@ -56,10 +57,12 @@
 
 mod fit;
 mod model;
+mod rates;
 mod routing;
 
 pub use fit::{CableFit, CableSolveOptions, DEFAULT_CABLE_TOLERANCE};
 pub use model::{CableModel, CableState};
+pub use rates::AngleMotion;
 pub use routing::{
     CableRouting, SegmentRouting, DEFAULT_CABLES, DEFAULT_DISK_OFFSET_PER_LINK,
     DEFAULT_DRUM_RADIUS, DEFAULT_HOLE_RADIUS_PER_LINK, MAX_CABLES, MAX_RADIUS, MIN_DRUM_RADIUS,

@@ -9,6 +9,7 @@ mod common;
 mod cables;
 mod golden;
 mod kinematics;
+mod motion;
 mod obstacles;
 mod properties;
 mod redundancy;
