@@ -45,20 +45,24 @@ pub(crate) fn rest_to_rest(length: f64, duration: f64) -> TimeLaw {
 
 /// Peak speed of the rest-to-rest quintic over its average speed.
 pub const QUINTIC_PEAK: f64 = 1.875;
+/// Peak acceleration of the rest-to-rest quintic over `travel / duration^2`
+/// (`10 / sqrt(3)`).
+pub const QUINTIC_PEAK_ACCEL: f64 = 5.773_502_691_896_258;
+/// Peak active-angle speed of the approach with fixed timing when no
+/// duration is given (rad/s); a joint speed limit below it takes its place.
+pub const DEFAULT_APPROACH_SPEED: f64 = 0.5;
 
-/// The default approach duration with fixed timing (s): a whole number of
-/// node times, at least two, such that the approach's peak active-angle
-/// speed (`QUINTIC_PEAK` times the largest change `travel` over the
-/// duration) is at most the path phase's largest change of an active angle
-/// between two nodes, `per_node`, over one node time.
-pub(crate) fn approach_duration(travel: f64, per_node: f64, node_time: f64) -> f64 {
+/// The default approach duration with fixed timing (s): the shortest whole
+/// number of node times, at least two, in which the rest-to-rest quintic
+/// over the largest active-angle change `travel` (rad) peaks at no more
+/// than `speed` (rad/s) and `accel` (rad/s^2, may be infinite).
+pub(crate) fn approach_duration(travel: f64, speed: f64, accel: f64, node_time: f64) -> f64 {
     if travel <= 0.0 {
         return 0.0;
     }
-    let nodes = if per_node > 0.0 {
-        (QUINTIC_PEAK * travel / per_node).ceil().max(2.0)
-    } else {
-        2.0
-    };
-    nodes.min(1e9) * node_time
+    let mut d = QUINTIC_PEAK * travel / speed;
+    if accel.is_finite() {
+        d = d.max((QUINTIC_PEAK_ACCEL * travel / accel).sqrt());
+    }
+    (d / node_time).ceil().clamp(2.0, 1e9) * node_time
 }

@@ -158,6 +158,17 @@ impl MotionLimits {
         ]
     }
 
+    /// The smallest active-angle speed and acceleration limits (rad/s,
+    /// rad/s^2; infinite where unset).
+    pub fn smallest_joint_limits(&self) -> (f64, f64) {
+        let least = |b: &Option<Bound>| match b {
+            None => f64::INFINITY,
+            Some(Bound::All(v)) => *v,
+            Some(Bound::Each(vs)) => vs.iter().copied().fold(f64::INFINITY, f64::min),
+        };
+        (least(&self.velocity), least(&self.acceleration))
+    }
+
     /// Whether an acceleration limit is set (the time-optimal timing needs
     /// one).
     pub fn has_acceleration(&self) -> bool {

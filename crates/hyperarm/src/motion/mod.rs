@@ -52,7 +52,7 @@ pub mod trajectory;
 mod verify;
 
 pub use axes::AxisTrajectory;
-pub use fixed::QUINTIC_PEAK;
+pub use fixed::{DEFAULT_APPROACH_SPEED, QUINTIC_PEAK, QUINTIC_PEAK_ACCEL};
 pub use limits::{Bound, LimitKind, MotionLimits};
 pub use optimal::{MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN};
 pub use options::{

@@ -56,9 +56,10 @@ pub struct MotionOptions {
     pub fail_on_limit: bool,
     /// The approach's duration (s, finite and > 0). `None` (default): the
     /// time-optimal approach with [`Timing::TimeOptimal`]; with
-    /// [`Timing::NodeTime`] a whole number of node times (at least two)
-    /// such that its peak active-angle speed is at most the path phase's
-    /// largest active-angle change per node time.
+    /// [`Timing::NodeTime`] the shortest whole number of node times (at
+    /// least two) in which its peak active-angle speed is at most the
+    /// smallest joint speed limit and [`super::DEFAULT_APPROACH_SPEED`], and
+    /// its peak acceleration at most the smallest joint acceleration limit.
     pub approach_time: Option<f64>,
     /// Poses the approach passes through on its way from the start pose to
     /// node 0 (N active pairs each, within eq. 28; default none: straight in
@@ -71,8 +72,10 @@ pub struct MotionOptions {
     /// default 0.001 deg, the paper's).
     pub tol_dir: f64,
     /// Largest excess of an active angle beyond eq. 28 between the knots
-    /// (rad, >= 0; default 1e-9): the spline through knots at a joint limit
-    /// bulges beyond it, refinement brings it back within this.
+    /// (rad, >= 0; default 0.001 deg, the paper's angular tolerance): the
+    /// spline through knots where the tracked angles run into a joint limit
+    /// rounds that corner and bulges beyond the limit, refinement brings it
+    /// back within this.
     pub limit_tolerance: f64,
     /// The cable routing for cable and motor commands (default
     /// [`CableRouting::default_for`] the arm).
@@ -101,7 +104,7 @@ impl Default for MotionOptions {
             approach_via: Vec::new(),
             tol_pos: 1e-5,
             tol_dir: 1e-3f64.to_radians(),
-            limit_tolerance: 1e-9,
+            limit_tolerance: 1e-3f64.to_radians(),
             routing: None,
             grid_per_interval: 4,
             checks_per_interval: 8,

@@ -91,6 +91,24 @@ impl Planner {
         &self.options
     }
 
+    /// The flag that stops [`Planner::plan_nodes`] from another thread (an
+    /// interrupt): raise it and the plan returns [`Error::Interrupted`] at
+    /// its next check (between refinement rounds and phases), lowering it.
+    pub fn stop_flag(&self) -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+        self.corrector.stop_flag()
+    }
+
+    fn stopped(&self) -> Result<()> {
+        let flag = self.corrector.stop_flag();
+        if flag.swap(false, std::sync::atomic::Ordering::Relaxed) {
+            return Err(Error::Interrupted {
+                nodes_done: 0,
+                nodes: 0,
+            });
+        }
+        Ok(())
+    }
+
     /// Tracks `path`'s nodes ([`Tracker::track`] with the planner's tracking
     /// options and redundancy), then plans the motion.
     ///
@@ -115,13 +133,43 @@ impl Planner {
     /// limit and the binding limit.
     pub fn plan(&mut self, path: &TaskPath, result: &TrackResult) -> Result<Motion> {
         self.check_result(path, result)?;
-        let dof = self.cables.arm().dof();
+        let theta: Vec<Vec<[f64; 2]>> = result.nodes.iter().map(|n| n.theta.clone()).collect();
+        self.plan_nodes(path, &theta)
+    }
+
+    /// The motion through the node angles `theta` (one N-pair pose per node
+    /// of `path`, e.g. a tracking run's), from the planner's start pose: the
+    /// core call of a controller (plan once, then [`Motion::sample`] at
+    /// every tick). The node errors of the report are measured here, on the
+    /// full chain.
+    ///
+    /// # Errors
+    /// [`Error::ShapeMismatch`] for a count other than the path's nodes or
+    /// poses of another arm; [`Error::NonFinite`] for a non-finite angle;
+    /// [`Error::Interrupted`] when [`Planner::stop_flag`] was raised; with
+    /// fixed timing and [`MotionOptions::fail_on_limit`],
+    /// [`Error::InvalidParameter`] naming `node_time` (or `approach_time`),
+    /// its value, the time that keeps every limit and the binding limit.
+    pub fn plan_nodes(&mut self, path: &TaskPath, theta: &[Vec<[f64; 2]>]) -> Result<Motion> {
+        let arm = self.cables.arm();
+        if theta.len() != path.node_count() {
+            return Err(Error::shape(
+                "theta (nodes)",
+                format!("{} poses (the nodes of the path)", path.node_count()),
+                theta.len().to_string(),
+            ));
+        }
+        for (i, t) in theta.iter().enumerate() {
+            arm.check_theta(t)
+                .map_err(|e| e.renamed("theta", &format!("theta[{i}]")))?;
+        }
+        let dof = arm.dof();
+        let node_err = node_errors(arm, path, theta);
         let mut knots = Knots {
             s: (0..path.node_count()).map(|i| i as f64).collect(),
-            theta: result
-                .nodes
+            theta: theta
                 .iter()
-                .flat_map(|n| n.theta.as_flattened().to_vec())
+                .flat_map(|t| t.as_flattened().to_vec())
                 .collect(),
             is_node: vec![true; path.node_count()],
         };
@@ -132,6 +180,7 @@ impl Planner {
         let (mut rounds, mut inserted) = (0, 0);
         let max = self.options.max_refinements;
         while rounds < max {
+            self.stopped()?;
             let bad = refiner(
                 &self.cables,
                 &mut self.corrector,
@@ -162,7 +211,8 @@ impl Planner {
         };
         let mut buffer = sampler.new_sample();
         let per_node = largest_node_change(&knots, dof);
-        let (approach, a_check) = self.approach(&sampler, result, per_node, &mut buffer)?;
+        self.stopped()?;
+        let (approach, a_check) = self.approach(&sampler, &theta[0], per_node, &mut buffer)?;
         let (path_phase, p_check) = loop {
             let (plan, check) =
                 self.path_phase(&sampler, &knots, approach.duration(), &mut buffer)?;
@@ -183,7 +233,7 @@ impl Planner {
             }
         };
         let report = self.report(
-            result,
+            node_err,
             (&approach, &a_check),
             (&path_phase, &p_check),
             (rounds, inserted),
@@ -247,7 +297,7 @@ impl Planner {
     fn approach(
         &self,
         sampler: &Sampler<'_>,
-        result: &TrackResult,
+        node0: &[[f64; 2]],
         per_node: f64,
         buffer: &mut MotionSample,
     ) -> Result<(PhasePlan, PhaseCheck)> {
@@ -260,7 +310,7 @@ impl Planner {
             .unwrap_or_else(|| vec![[0.0; 2]; arm.segment_count()]);
         let mut poses = vec![start];
         poses.extend(self.options.approach_via.iter().cloned());
-        poses.push(result.nodes[0].theta.clone());
+        poses.push(node0.to_vec());
         let travel = (0..dof)
             .map(|j| {
                 poses
@@ -290,7 +340,9 @@ impl Planner {
             _ if travel == 0.0 => (fixed(0.0), None),
             (Some(t), _) => (fixed(t), None),
             (None, Timing::NodeTime(t)) => {
-                (fixed(fixed::approach_duration(travel, per_node, t)), None)
+                let (v, a) = self.options.limits.smallest_joint_limits();
+                let v = v.min(fixed::DEFAULT_APPROACH_SPEED);
+                (fixed(fixed::approach_duration(travel, v, a, t)), None)
             }
             (None, Timing::TimeOptimal) => {
                 // as many grid intervals as the path phase has per node
@@ -442,7 +494,7 @@ impl Planner {
     /// The report of the two checked phases.
     fn report(
         &self,
-        result: &TrackResult,
+        node_err: (f64, f64),
         (approach, a): (&PhasePlan, &PhaseCheck),
         (path, p): (&PhasePlan, &PhaseCheck),
         (rounds, inserted): (usize, usize),
@@ -481,8 +533,8 @@ impl Planner {
             within_tolerance: deviation.position <= self.options.tol_pos
                 && deviation.direction <= self.options.tol_dir,
             deviation,
-            node_pos_err: result.max_pos_err(),
-            node_dir_err: result.max_dir_err(),
+            node_pos_err: node_err.0,
+            node_dir_err: node_err.1,
             tol_pos: self.options.tol_pos,
             tol_dir: self.options.tol_dir,
             inserted_knots: inserted,
@@ -562,6 +614,21 @@ fn refiner<'a>(
         tol: [options.tol_pos, options.tol_dir, options.limit_tolerance],
         checks: options.checks_per_interval,
     }
+}
+
+/// The largest full-chain position (m) and direction (rad) errors of the
+/// node poses `theta` against `path`'s nodes.
+fn node_errors(arm: &Arm, path: &TaskPath, theta: &[Vec<[f64; 2]>]) -> (f64, f64) {
+    theta
+        .iter()
+        .zip(path.nodes())
+        .fold((0.0, 0.0), |(p, d), (t, n)| {
+            let f = arm.fk_joints_unchecked(t);
+            (
+                p.max((f.translation - n.position).norm()),
+                d.max(crate::frame::angle_between(&f.z_axis(), &n.direction)),
+            )
+        })
 }
 
 /// The largest change of an active angle between two neighbouring nodes.

@@ -56,16 +56,13 @@ fn passes_every_node_at_its_time_with_the_tracked_angles() {
     }
 }
 
-#[test]
-fn speed_and_acceleration_are_continuous_through_the_nodes() {
-    let (_, m) = paper_motion();
-    let mut a = m.new_sample();
-    let mut b = m.new_sample();
-    let eps = 1e-7;
+/// The change of the speeds and of the accelerations across the node
+/// times and the start of the path, summed, over `[t - eps, t + eps]`.
+fn jumps(m: &hyperarm::motion::Motion, eps: f64) -> [f64; 2] {
+    let (mut a, mut b) = (m.new_sample(), m.new_sample());
     let mut times = m.report().node_times.clone();
     times.push(m.report().approach_duration);
-    let mut worst = [0.0f64; 2];
-    let mut scale = [0.0f64; 2];
+    let mut sum = [0.0; 2];
     for t in times {
         if t - eps < 0.0 || t + eps > m.duration() {
             continue;
@@ -77,21 +74,22 @@ fn speed_and_acceleration_are_continuous_through_the_nodes() {
             (a.theta_ddot.as_flattened(), b.theta_ddot.as_flattened()),
         ];
         for (k, (x, y)) in pairs.into_iter().enumerate() {
-            for (p, q) in x.iter().zip(y) {
-                worst[k] = worst[k].max((p - q).abs());
-                scale[k] = scale[k].max(p.abs());
-            }
+            sum[k] += x.iter().zip(y).map(|(p, q)| (p - q).abs()).sum::<f64>();
         }
     }
-    // a jump would be of the order of the value itself; continuity leaves
-    // the change over 2e-7 s (jerk times 2e-7)
-    assert!(scale[0] > 0.0 && scale[1] > 0.0, "{scale:?}");
-    assert!(worst[0] < 1e-6 * scale[0], "speed jumps by {}", worst[0]);
-    assert!(
-        worst[1] < 1e-4 * scale[1],
-        "acceleration jumps by {}",
-        worst[1]
-    );
+    sum
+}
+
+#[test]
+fn speed_and_acceleration_are_continuous_through_the_nodes() {
+    // continuous: the change across a node shrinks with the window (by
+    // 100 from 1e-5 s to 1e-7 s); a jump would stay
+    let (_, m) = paper_motion();
+    let (wide, narrow) = (jumps(m, 1e-5), jumps(m, 1e-7));
+    for k in 0..2 {
+        assert!(wide[k] > 0.0, "{wide:?}");
+        assert!(narrow[k] < 0.05 * wide[k], "{k}: {narrow:?} vs {wide:?}");
+    }
 }
 
 #[test]
