@@ -54,7 +54,7 @@ mod verify;
 pub use axes::AxisTrajectory;
 pub use fixed::{DEFAULT_APPROACH_SPEED, QUINTIC_PEAK, QUINTIC_PEAK_ACCEL};
 pub use limits::{Bound, LimitKind, MotionLimits};
-pub use optimal::{MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN};
+pub use optimal::{MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN, SLOWDOWN_MARGIN};
 pub use options::{
     MotionOptions, Timing, MAX_MOTION_SAMPLES, MAX_RATE, MAX_REFINEMENTS, MAX_SUBDIVISIONS,
 };

@@ -26,6 +26,10 @@ use crate::error::Result;
 pub const MAX_REPAIRS: usize = 8;
 /// Most uniform slow-downs after the repair.
 pub const MAX_SLOWDOWNS: usize = 4;
+/// A uniform slow-down divides the time by the largest ratio and this much
+/// more: the samples of the slowed phase fall elsewhere on the path, where
+/// the peak may be a hair higher than at the samples before.
+pub const SLOWDOWN_MARGIN: f64 = 1e-4;
 /// The repair lowers a limit by the excess and this much more.
 pub const REPAIR_MARGIN: f64 = 1e-3;
 

@@ -18,7 +18,7 @@
 
 use super::fixed;
 use super::limits::Quantity;
-use super::optimal::{self, Scales, MAX_REPAIRS, MAX_SLOWDOWNS};
+use super::optimal::{self, Scales, MAX_REPAIRS, MAX_SLOWDOWNS, SLOWDOWN_MARGIN};
 use super::options::{MotionOptions, Timing};
 use super::path::TaskPath;
 use super::refine::{Knots, Refiner};
@@ -177,33 +177,8 @@ impl Planner {
             obstacles: self.redundancy.obstacles.clone(),
             avoidance: self.redundancy.avoidance,
         });
-        let (mut rounds, mut inserted) = (0, 0);
+        let (mut rounds, mut inserted) = self.refine(path, obstacles.as_ref(), &mut knots)?;
         let max = self.options.max_refinements;
-        while rounds < max {
-            self.stopped()?;
-            let bad = refiner(
-                &self.cables,
-                &mut self.corrector,
-                &self.options,
-                (path, obstacles.as_ref()),
-            )
-            .failing(&knots.spline(dof)?);
-            if bad.is_empty() {
-                break;
-            }
-            let added = refiner(
-                &self.cables,
-                &mut self.corrector,
-                &self.options,
-                (path, obstacles.as_ref()),
-            )
-            .split(&mut knots, &bad)?;
-            rounds += 1;
-            inserted += added;
-            if added == 0 {
-                break;
-            }
-        }
         let sampler = Sampler {
             cables: &self.cables,
             path,
@@ -246,6 +221,39 @@ impl Planner {
             obstacles,
             report,
         })
+    }
+
+    /// Refines the knots until the spline's check points keep the
+    /// tolerances (at most `max_refinements` rounds): (rounds, knots
+    /// inserted).
+    fn refine(
+        &mut self,
+        path: &TaskPath,
+        obstacles: Option<&ObstacleCheck>,
+        knots: &mut Knots,
+    ) -> Result<(usize, usize)> {
+        let dof = self.cables.arm().dof();
+        let (mut rounds, mut inserted) = (0, 0);
+        while rounds < self.options.max_refinements {
+            self.stopped()?;
+            let mut r = refiner(
+                &self.cables,
+                &mut self.corrector,
+                &self.options,
+                (path, obstacles),
+            );
+            let bad = r.failing(&knots.spline(dof)?);
+            if bad.is_empty() {
+                break;
+            }
+            let added = r.split(knots, &bad)?;
+            rounds += 1;
+            inserted += added;
+            if added == 0 {
+                break;
+            }
+        }
+        Ok((rounds, inserted))
     }
 
     fn check_result(&self, path: &TaskPath, result: &TrackResult) -> Result<()> {
@@ -438,24 +446,37 @@ impl Planner {
             is_node,
             topp: None,
         };
-        let mut check;
-        let mut repairs = 0;
-        loop {
+        // the repair lowers the limits where a sample exceeds one; it is
+        // kept while it shortens the phase that the uniform slow-down then
+        // makes feasible, the best plan is kept
+        let needed = |p: &PhasePlan, c: &PhaseCheck| {
+            p.duration() * c.speed_ratio.max(c.accel_ratio.sqrt()).max(1.0)
+        };
+        let mut best: Option<(PhasePlan, PhaseCheck, f64)> = None;
+        for _ in 0..=MAX_REPAIRS {
             let (problem, profile, law) = optimal::solve(&rows, &self.quantities, &scales, &stop)?;
             plan.law = law;
             plan.topp = Some((problem, profile));
-            check = self.check(sampler, phase, &plan, buffer)?;
-            if repairs >= MAX_REPAIRS || !scales.repair(&check) {
+            let check = self.check(sampler, phase, &plan, buffer)?;
+            let d = needed(&plan, &check);
+            if best.as_ref().is_some_and(|b| d >= b.2) {
                 break;
             }
-            repairs += 1;
+            let again = scales.repair(&check);
+            best = Some((plan.clone(), check, d));
+            if !again {
+                break;
+            }
         }
+        let Some((mut plan, mut check, _)) = best else {
+            return Err(Error::invalid("timing", "optimal", "a phase to time"));
+        };
         for _ in 0..MAX_SLOWDOWNS {
             let f = check.speed_ratio.max(check.accel_ratio.sqrt());
             if f <= 1.0 {
                 break;
             }
-            plan.law = plan.law.slowed(f * (1.0 + 1e-9));
+            plan.law = plan.law.slowed(f * (1.0 + SLOWDOWN_MARGIN));
             check = self.check(sampler, phase, &plan, buffer)?;
         }
         Ok((plan, check))
