@@ -16,6 +16,7 @@ from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DH_DTYPE, Arm
 from .errors import *  # noqa: F403
 from .errors import __all__ as _errors_all
+from .motion import Motion
 from .tracking import Tracker, TrackResult, track
 
 __all__ = [
@@ -23,6 +24,7 @@ __all__ = [
     "DH_DTYPE",
     "MAX_SEGMENTS",
     "MAX_SUBSEGMENTS",
+    "Motion",
     "TrackResult",
     "Tracker",
     "__version__",

@@ -158,4 +158,17 @@ def resample(
     profile: Optional[str] = None,
     accel_fraction: Optional[float] = None,
 ) -> tuple[_F64, _F64, _F64]: ...
+
+MOTION_DEFAULTS: dict[str, Any]
+DEFAULT_APPROACH_SPEED: float
+
+def plan_motion(
+    arm: Arm,
+    path: dict[str, Any],
+    theta: _ArrayLike,
+    start: Optional[_ArrayLike],
+    options: dict[str, Any],
+    obstacles: Optional[Sequence[dict[str, Any]]] = None,
+    avoidance: Optional[dict[str, Any]] = None,
+) -> dict[str, Any]: ...
 def _panic(message: str) -> None: ...

@@ -162,6 +162,21 @@ class TrackResult:
         (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
         return results.resample(self, rate, profile, accel_fraction)
 
+    def motion(self, rate: Optional[float] = None, **options: Any):
+        """The motion a controller runs through these nodes: one continuous
+        trajectory from the start pose, C2 in the active angles, within the
+        limits given (``max_joint_speed``, ``max_joint_accel``,
+        ``max_cable_speed``, ``max_motor_speed``, ``max_motor_accel``, or
+        ``limits={...}``), timed by ``node_time`` (default this run's) or
+        ``timing="optimal"``, checked on the full chain at ``rate`` Hz
+        (default 1000) against the continuous task path: a
+        :class:`~hyperarm.motion.Motion` (docs/motion.md). Unlike
+        :meth:`resample`, which interpolates the node angles per node and
+        stops (quintic) or kinks (linear) at every node."""
+        from . import motion
+
+        return motion.plan(self, rate, **options)
+
     def summary(self) -> dict[str, Any]:
         """Settings and figures of the run (JSON-friendly, SI units)."""
         return results.summary(self)

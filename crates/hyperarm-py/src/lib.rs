@@ -15,6 +15,7 @@ mod bench;
 mod cables;
 mod errors;
 mod interrupt;
+mod motion;
 mod numpy_io;
 mod options;
 mod paths;
@@ -36,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     redundancy::register(m)?;
     options::register(m)?;
     bench::register(m)?;
+    motion::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
