@@ -501,6 +501,7 @@ def _python_rows(table: _Table, arm: Arm) -> None:
     eq_products, chain_products = _products(arm)
     theta = arm.joint_angles(Q)
     angles = arm.expand(theta)
+    paper = track()
     # (key, label, call, calls, 4x4 products)
     python_rows = [
         ("py_fk", "arm.fk(q)", lambda: arm.fk(Q), 50_000, eq_products),
@@ -550,6 +551,13 @@ def _python_rows(table: _Table, arm: Arm) -> None:
             None,
         ),
         ("py_scenario", "paper scenario: hyperarm.tracking.track()", track, 10, None),
+        (
+            "py_motion",
+            "paper scenario's motion at 1 kHz: result.motion(rate=1000)",
+            lambda: paper.motion(rate=1000.0),
+            10,
+            None,
+        ),
     ]
     for key, label, fn, count, products in python_rows:
         table.row(key, label, "Python", python_timer(fn, table.calls(count)), products)
@@ -628,6 +636,7 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
         ),
         ("py_tracker_step", "step", "hyperarm.Tracker.step (Python) / tracking step (Rust)"),
         ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
+        ("py_motion", "py_scenario", "motion plan at 1 kHz / tracking of the paper scenario"),
     ]
     out = [
         {"label": label, "num": a, "den": b, "ratio": by[a] / by[b]}

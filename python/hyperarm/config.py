@@ -106,6 +106,12 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "cables": bool,
         "rate": _NUM,
         "profile": str,
+        "timing": str,
+        "max_joint_speed": _LIST_OR_NUM,
+        "max_joint_accel": _LIST_OR_NUM,
+        "max_cable_speed": _LIST_OR_NUM,
+        "max_motor_speed": _LIST_OR_NUM,
+        "max_motor_accel": _LIST_OR_NUM,
         "animate": bool,
         "html": bool,
     },
@@ -293,11 +299,12 @@ def _check_values(task: TaskFile) -> None:
         if key in table and table[key] not in choices:
             raise _err(src, toml_key(option), f"must be one of {choices}, got {table[key]!r}")
     o = task.output
-    if "profile" in o and o["profile"] not in ("linear", "trapezoidal", "quintic"):
+    profiles = ["smooth", "linear", "trapezoidal", "quintic"]
+    if "profile" in o and o["profile"] not in profiles:
+        raise _err(src, "output.profile", f"must be one of {profiles}, got {o['profile']!r}")
+    if "timing" in o and o["timing"] not in ("node_time", "optimal"):
         raise _err(
-            src,
-            "output.profile",
-            f"must be one of ['linear', 'trapezoidal', 'quintic'], got {o['profile']!r}",
+            src, "output.timing", f"must be one of ['node_time', 'optimal'], got {o['timing']!r}"
         )
     if "rate" in o and not o["rate"] > 0:
         raise _err(src, "output.rate", f"must be > 0 Hz, got {o['rate']}")

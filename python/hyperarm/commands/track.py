@@ -9,6 +9,7 @@ which overrides the defaults.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 
@@ -45,6 +46,29 @@ def _floats(text: str, n: int, what: str) -> list[float]:
 
 def _xyz(text: str) -> list[float]:
     return _floats(text, 3, "x,y,z")
+
+
+#: The profiles of --rate; the first is the default.
+PROFILES = ("smooth", "linear", "trapezoidal", "quintic")
+#: The limit flags of the smooth profile (``--max-<flag>``) and their units.
+MOTION_FLAGS = {
+    "joint-speed": "rad/s",
+    "joint-accel": "rad/s^2",
+    "cable-speed": "m/s",
+    "motor-speed": "rad/s",
+    "motor-accel": "rad/s^2",
+}
+
+
+def _limit_value(text: str):
+    """One number, or comma-separated numbers (one per joint or cable)."""
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a number or comma-separated numbers, got {text!r}"
+        ) from None
+    return values[0] if len(values) == 1 else values
 
 
 def _start_end(text: str) -> list[float]:
@@ -111,18 +135,43 @@ def register(sub) -> None:
         f"{DEFAULT_TIME_LIMIT:g}, or solver.time_limit of the task file); a run over it "
         "stops with exit code 3",
     )
+    _add_output_options(p)
+    p.set_defaults(func=run)
+
+
+def _add_output_options(p) -> None:
+    """The outputs group of ``hyperarm track``, with the motion of ``--rate``."""
     o = p.add_argument_group("outputs")
-    o.add_argument("--rate", type=float, help="also write samples.csv at this rate (Hz)")
+    o.add_argument(
+        "--rate",
+        type=float,
+        help="also write the motion at this control rate (Hz): samples.csv, trajectory.json, "
+        "motion.png (docs/motion.md)",
+    )
     o.add_argument(
         "--profile",
-        choices=["linear", "trapezoidal", "quintic"],
-        help="time scaling between nodes for --rate (default quintic)",
+        choices=list(PROFILES),
+        help="the motion for --rate: smooth (default: from the start pose through every node "
+        "without stopping, C2, on the path between the nodes, within the limits below), or "
+        "the node angles resampled per node (linear, trapezoidal, quintic: stops at every node)",
     )
+    o.add_argument(
+        "--timing",
+        choices=["node_time", "optimal"],
+        help="smooth profile: --node-time per node (default) or as fast as the limits allow",
+    )
+    for flag, unit in MOTION_FLAGS.items():
+        o.add_argument(
+            f"--max-{flag}",
+            type=_limit_value,
+            metavar="V[,V...]",
+            help=f"smooth profile: largest {flag.replace('-', ' ')} ({unit}; one value, or one "
+            "per active angle / per cable)",
+        )
     o.add_argument("--no-plots", action="store_true", help="skip the PNG pictures")
     o.add_argument("--animate", action="store_true", help="also write arm.gif")
     o.add_argument("--html", action="store_true", help="also write view.html")
     o.add_argument("--quiet", action="store_true", help="no table on the terminal")
-    p.set_defaults(func=run)
 
 
 def _task_from_args(args):
@@ -206,10 +255,13 @@ def _apply_solver_options(args, s: dict) -> set:
 
 def _apply_output_options(args, out: dict) -> None:
     """The output options over the task file's [output] table."""
-    for cli, key in (("out", "dir"), ("rate", "rate"), ("profile", "profile")):
+    pairs = [("out", "dir"), ("rate", "rate"), ("profile", "profile"), ("timing", "timing")]
+    pairs += [(f"max_{f.replace('-', '_')}",) * 2 for f in MOTION_FLAGS]
+    for cli, key in pairs:
         v = getattr(args, cli)
         if v is not None:
             out[key] = v
+            out.setdefault("_flags", set()).add(key)
     if args.no_plots:
         out["plots"] = False
     if args.animate:
@@ -251,7 +303,11 @@ def run(args: argparse.Namespace) -> int:
     for hook in task.extra.get("_post_track", []):
         hook(result)
     if out.get("rate"):
-        _add_samples(result, float(out["rate"]), out.get("profile", "quintic"))
+        profile = out.get("profile", PROFILES[0])
+        if profile == "smooth":
+            _add_motion(result, float(out["rate"]), out)
+        else:
+            _add_samples(result, float(out["rate"]), profile)
     names = _write(result, folder, out, force=args.force)
     if not args.quiet:
         _report(result, path, names, folder)
@@ -318,11 +374,55 @@ def _add_samples(result, rate: float, profile: str) -> None:
     result.extra["samples"] = {"rate_hz": rate, "profile": profile, "count": len(t)}
 
 
+def _add_motion(result, rate: float, out: dict) -> None:
+    """Plans the motion at ``rate`` Hz with the limits of ``out`` and adds
+    samples.csv, trajectory.json and motion.png to the outputs; errors name
+    the flag (or the task-file key) the user typed."""
+    keys = [f"max_{f.replace('-', '_')}" for f in MOTION_FLAGS] + ["timing"]
+    options = {k: out[k] for k in keys if k in out}
+    try:
+        m = result.motion(rate, **options)
+    except HyperarmError as e:
+        text = str(e)
+        for k in sorted(options, key=len, reverse=True):
+            typed = f"--{k.replace('_', '-')}" if k in out.get("_flags", ()) else f"output.{k}"
+            text = text.replace(k, typed, 1) if text.startswith(k) else text
+        if text.startswith("rate"):
+            text = ("--rate" if "rate" in out.get("_flags", ()) else "output.rate") + text[4:]
+        raise type(e)(text) from e
+    result.extra.setdefault("tables", {})["samples.csv"] = m.samples_table()
+    result.extra["_motion"] = m
+    result.extra["motion"] = m.summary()
+    result.extra["samples"] = {"rate_hz": rate, "profile": "smooth", "count": len(m.t)}
+
+
+def _motion_files(result, plots: bool) -> list:
+    """trajectory.json and motion.png of a planned motion: (name, writer) pairs."""
+    m = result.extra.get("_motion")
+    if m is None:
+        return []
+    from .._io import write_text_atomic
+
+    files = [
+        (
+            "trajectory.json",
+            lambda p: write_text_atomic(
+                p, json.dumps(m.joint_trajectory(), separators=(",", ":")) + "\n"
+            ),
+        )
+    ]
+    if plots:
+        from ..viz.motion_plot import plot_motion
+
+        files.append(("motion.png", lambda p: plot_motion(m, p)))
+    return files
+
+
 def _extra_files(result, out: dict) -> list:
     """The viewer and the animation, when the task asks for them: (name, writer) pairs."""
     arm, targets = result.arm, result.path.positions
     obstacles = result.extra.get("obstacles")
-    extra = []
+    extra = _motion_files(result, out.get("plots", True))
     if out.get("html"):
         from ..viz.viewer import write_html
 

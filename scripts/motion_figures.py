@@ -1,0 +1,99 @@
+"""Prints the measured figures of docs/motion.md: the time to plan the paper
+scenario's motion at 1 kHz from Python (median of repeats) beside toppra on
+the same joint path and limits, and the largest deviation from the arc
+between the nodes of the resampled node angles and of the planned motion."""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+
+import hyperarm as ha
+from hyperarm.paths import PAPER_ARC
+
+
+def median_time(fn, repeats: int = 15) -> float:
+    fn()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def circle_distance(arm, theta) -> float:
+    """Largest distance of the end points from the circle of the arc (closest point)."""
+    a = PAPER_ARC
+    c, n, r = (np.asarray(a[k], dtype=float) for k in ("centre", "normal", "radius"))
+    n = n / np.linalg.norm(n)
+    d = np.array([arm.fk_joints(th)[:3, 3] for th in theta]) - c
+    h = d @ n
+    radial = np.linalg.norm(d - np.outer(h, n), axis=1)
+    return float(np.hypot(h, radial - np.linalg.norm(r)).max())
+
+
+def toppra_plan(nodes: np.ndarray, v: float, a: float):
+    ss = np.arange(len(nodes), dtype=float) * 0.01
+    path = toppra.SplineInterpolator(ss, nodes)
+    dof = nodes.shape[1]
+    cons = [
+        toppra.constraint.JointVelocityConstraint(np.tile([-v, v], (dof, 1))),
+        toppra.constraint.JointAccelerationConstraint(np.tile([-a, a], (dof, 1))),
+    ]
+    grid = np.linspace(0, ss[-1], 4 * (len(ss) - 1) + 1)
+    traj = toppra.algorithm.TOPPRA(
+        cons, path, gridpoints=grid, solver_wrapper="seidel"
+    ).compute_trajectory(0, 0)
+    t = np.arange(0.0, traj.duration, 1e-3)
+    traj(t)
+    return traj
+
+
+def main() -> None:
+    r = ha.track()
+    m = r.motion(rate=1000.0)
+    fixed = median_time(lambda: r.motion(rate=1000.0))
+    print(
+        f"fixed 0.1 s per node at 1 kHz: median {fixed * 1e3:.2f} ms "
+        f"(core plan {m.plan_time * 1e3:.2f} ms), {len(m.t)} samples, "
+        f"{m.report['inserted_knots']} knots inserted"
+    )
+    for rate, profile in ((100.0, "linear"), (100.0, "quintic"), (1000.0, "quintic")):
+        t, th, _ = r.resample(rate, profile)
+        dev = circle_distance(r.arm, th)
+        print(f"resample {profile} {rate:g} Hz: max distance from the arc {dev * 1e3:.4f} mm")
+    print(
+        f"motion 1 kHz: max deviation {m.max_deviation[0] * 1e3:.6f} mm, "
+        f"{np.degrees(m.max_deviation[1]):.3e} deg; "
+        f"node errors {m.report['node_pos_err'] * 1e3:.6f} mm; max distance from the arc "
+        f"{circle_distance(r.arm, m.theta[m.phase == 1]) * 1e3:.6f} mm"
+    )
+    v, a = 0.05, 0.05
+
+    def optimal():
+        return r.motion(rate=1000.0, timing="optimal", max_joint_speed=v, max_joint_accel=a)
+
+    opt = optimal()
+    ours = median_time(optimal, 5)
+    nodes = np.asarray(r.theta).reshape(len(r.theta), -1)
+    theirs = median_time(lambda: toppra_plan(nodes, v, a), 5)
+    traj = toppra_plan(nodes, v, a)
+    t = np.arange(0.0, traj.duration, 1e-3)
+    path_phase = opt.report["duration"] - opt.report["approach_duration"]
+    print(
+        f"time-optimal (v = {v}, a = {a}): hyperarm median {ours * 1e3:.2f} ms "
+        f"(core {opt.plan_time * 1e3:.2f} ms), path phase {path_phase:.4f} s, "
+        f"approach {opt.report['approach_duration']:.4f} s, "
+        f"max |a| {np.abs(opt.theta_ddot).max():.5f}; toppra {theirs * 1e3:.2f} ms, "
+        f"{traj.duration:.4f} s, max |a| at 1 kHz {np.abs(traj(t, 2)).max():.5f}"
+    )
+
+
+if __name__ == "__main__":
+    main()
