@@ -276,3 +276,30 @@ fn a_step_with_objectives_and_obstacles_does_not_allocate() {
         assert!(*e < 1e-3, "node {i}: {e}");
     }
 }
+
+#[test]
+fn sampling_a_motion_does_not_allocate() {
+    use hyperarm::motion::{plan_motion, MotionOptions, TaskPath};
+    let arm = Arm::paper();
+    let (_, m) = plan_motion(
+        &arm,
+        &TaskPath::paper(),
+        &TrackOptions::default(),
+        &hyperarm::Redundancy::default(),
+        &MotionOptions::default(),
+    )
+    .unwrap();
+    let mut x = m.new_sample();
+    let d = m.duration();
+    // the approach, a node, between nodes, the end
+    for t in [
+        0.0,
+        0.3 * m.report().approach_duration,
+        m.report().node_times[7],
+        0.77 * d,
+        d,
+    ] {
+        assert_eq!(allocations(|| m.sample(t, &mut x).unwrap()), 0, "t = {t}");
+        sink(x.theta[0]);
+    }
+}
