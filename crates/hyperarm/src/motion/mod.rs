@@ -20,6 +20,12 @@
 //! - [`trajectory`], [`sample`], [`axes`]: the result and its samples;
 //! - [`report`]: what a plan measured.
 //!
+//! The call of a control loop is two steps: plan once
+//! ([`Planner::new`], then [`Planner::plan_nodes`] with the node angles of a
+//! tracking run, or [`plan_motion`] for both), then at every tick
+//! [`Motion::sample`] at the time `t` into a buffer made once by
+//! [`Motion::new_sample`] (no allocation; `t` in `[0, duration]`).
+//!
 //! `docs/motion.md` has the method, its guarantees and the measured
 //! figures.
 //!
