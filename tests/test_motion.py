@@ -203,3 +203,12 @@ def test_track_command_names_a_bad_limit_on_one_line(tmp_path, capsys, flags, ne
     err = capsys.readouterr().err.strip()
     assert code != 0 and needle in err and len(err.splitlines()) == 1, err
     assert not (out / "samples.csv").exists()
+
+
+def test_obstacles_are_checked_at_every_sample():
+    sphere = {"shape": "sphere", "center": [0.0, 0.9, 1.0], "radius": 0.05}
+    r = ha.track(obstacles=[sphere])
+    m = r.motion(rate=1000.0)
+    # the closest approach over the samples is no farther than over the nodes
+    assert m.report["min_clearance"] <= float(np.min(r.min_clearance)) + 1e-12
+    assert m.report["clearance_violations"] == 0 and m.report["ok"]
