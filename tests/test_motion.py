@@ -185,6 +185,14 @@ def test_track_command_writes_the_motion(tmp_path):
     with open(out / "samples.csv", newline="") as f:
         head = next(csv.reader(f))
     assert head[:3] == ["t", "phase", "theta_1_1"]
+    assert len(json.loads((out / "trajectory.json").read_text())["joint_names"]) == 10
+    out2 = tmp_path / "all"
+    assert (
+        main(["track", "--rate", "100", "--all-axes", "--no-plots", "--out", str(out2), "--quiet"])
+        == 0
+    )
+    names = json.loads((out2 / "trajectory.json").read_text())["joint_names"]
+    assert names == joint_names(ha.Arm.paper())
 
 
 @pytest.mark.parametrize(

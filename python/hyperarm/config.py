@@ -107,6 +107,7 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "rate": _NUM,
         "profile": str,
         "timing": str,
+        "all_axes": bool,
         "max_joint_speed": _LIST_OR_NUM,
         "max_joint_accel": _LIST_OR_NUM,
         "max_cable_speed": _LIST_OR_NUM,

@@ -160,6 +160,11 @@ def _add_output_options(p) -> None:
         choices=["node_time", "optimal"],
         help="smooth profile: --node-time per node (default) or as fast as the limits allow",
     )
+    o.add_argument(
+        "--all-axes",
+        action="store_true",
+        help="trajectory.json with every axis of the full chain, not only the active joints",
+    )
     for flag, unit in MOTION_FLAGS.items():
         o.add_argument(
             f"--max-{flag}",
@@ -264,6 +269,8 @@ def _apply_output_options(args, out: dict) -> None:
             out.setdefault("_flags", set()).add(key)
     if args.no_plots:
         out["plots"] = False
+    if args.all_axes:
+        out["all_axes"] = True
     if args.animate:
         out["animate"] = True
     if args.html:
@@ -396,7 +403,7 @@ def _add_motion(result, rate: float, out: dict) -> None:
     result.extra["samples"] = {"rate_hz": rate, "profile": "smooth", "count": len(m.t)}
 
 
-def _motion_files(result, plots: bool) -> list:
+def _motion_files(result, plots: bool, all_axes: bool) -> list:
     """trajectory.json and motion.png of a planned motion: (name, writer) pairs."""
     m = result.extra.get("_motion")
     if m is None:
@@ -407,7 +414,7 @@ def _motion_files(result, plots: bool) -> list:
         (
             "trajectory.json",
             lambda p: write_text_atomic(
-                p, json.dumps(m.joint_trajectory(), separators=(",", ":")) + "\n"
+                p, json.dumps(m.joint_trajectory(all_axes), separators=(",", ":")) + "\n"
             ),
         )
     ]
@@ -422,7 +429,7 @@ def _extra_files(result, out: dict) -> list:
     """The viewer and the animation, when the task asks for them: (name, writer) pairs."""
     arm, targets = result.arm, result.path.positions
     obstacles = result.extra.get("obstacles")
-    extra = _motion_files(result, out.get("plots", True))
+    extra = _motion_files(result, out.get("plots", True), out.get("all_axes", False))
     if out.get("html"):
         from ..viz.viewer import write_html
 
