@@ -163,6 +163,11 @@ def test_writes_samples_and_a_joint_trajectory(motion, tmp_path):
     p = msg["points"][1234]
     assert p["time_from_start"] == {"sec": 1, "nanosec": 234_000_000}
     assert len(p["positions"]) == len(p["velocities"]) == len(p["accelerations"]) == 10
+    theirs = tmp_path / "theirs"
+    theirs.mkdir()
+    (theirs / "notes.txt").write_text("mine")
+    with pytest.raises(ha.OutputError):
+        motion.write(theirs, plots=False)
     full = motion.joint_trajectory(all_axes=True)
     assert full["joint_names"] == all_names
     np.testing.assert_allclose(

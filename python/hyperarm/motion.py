@@ -21,7 +21,7 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
-from ._io import write_text_atomic
+from ._io import prepare_output_dir, write_text_atomic
 from .results import csv_text
 
 #: The core's motion defaults (the paper scenario at 1 kHz, 0.1 s per node).
@@ -184,11 +184,14 @@ class Motion:
         r = {k: v for k, v in r.items() if not (isinstance(v, float) and not math.isfinite(v))}
         return {"rate": self.rate, "plan_time": self.plan_time, "options": self.options, **r}
 
-    def write(self, folder, plots: bool = True, all_axes: bool = False) -> list[str]:
+    def write(
+        self, folder, plots: bool = True, all_axes: bool = False, force: bool = False
+    ) -> list[str]:
         """Writes samples.csv, trajectory.json and (with ``plots``)
-        motion.png into ``folder`` (created if missing); returns the names."""
-        p = pathlib.Path(folder)
-        p.mkdir(parents=True, exist_ok=True)
+        motion.png into ``folder`` (created if missing; a folder holding
+        files hyperarm did not write is refused unless ``force``, see
+        :func:`~hyperarm._io.prepare_output_dir`); returns the names."""
+        p = prepare_output_dir(pathlib.Path(folder), force)
         written = []
         write_text_atomic(p / "samples.csv", csv_text(*self.samples_table(), int_columns=0))
         written.append("samples.csv")
