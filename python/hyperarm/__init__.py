@@ -16,6 +16,7 @@ from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DEFAULT_MIN_TENSION, DH_DTYPE, Arm
 from .errors import *  # noqa: F403
 from .errors import __all__ as _errors_all
+from .motion import Motion
 from .reach import IKResult, ik, ik_many
 from .tracking import Tracker, TrackResult, track
 from .workspace import Workspace, workspace
@@ -27,6 +28,7 @@ __all__ = [
     "IKResult",
     "MAX_SEGMENTS",
     "MAX_SUBSEGMENTS",
+    "Motion",
     "TrackResult",
     "Tracker",
     "Workspace",

@@ -78,7 +78,9 @@ UNITS = {
     "joints.csv": "node 0-based; t in s; every axis angle in rad, in DH-table order",
     "cables.csv": "node 0-based; t in s; length, change in m; velocity in m/s; "
     "motor_angle in rad; motor_speed in rad/s",
-    "samples.csv": "t in s; theta_i_k in rad; theta_dot_i_k in rad/s",
+    "samples.csv": "t in s; phase 0 approach, 1 path; theta_i_k in rad, theta_dot_i_k in "
+    "rad/s, theta_ddot_i_k in rad/s^2; px, py, pz and deviation in m; ax, ay, az unit vectors; "
+    "cable lengths in m, cable speeds in m/s; motor angles in rad, motor speeds in rad/s",
     "tensions.csv": "node 0-based; t in s; tension_i_m in N and motor_torque_i_m in N m "
     "(segment i, cable m, 1-based); held 1 or 0; binding_segment, binding_cable 1-based "
     "(0 when held)",

@@ -17,6 +17,7 @@ mod cables;
 mod errors;
 mod interrupt;
 mod mass;
+mod motion;
 mod numpy_io;
 mod options;
 mod paths;
@@ -42,6 +43,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     bench::register(m)?;
     statics::register(m)?;
     reach::register(m)?;
+    motion::register(m)?;
     m.add("MAX_SEGMENTS", hyperarm::MAX_SEGMENTS)?;
     m.add("MAX_SUBSEGMENTS", hyperarm::MAX_SUBSEGMENTS)?;
     m.add("MAX_AXES", hyperarm::MAX_AXES)?;

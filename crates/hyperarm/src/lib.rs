@@ -15,6 +15,9 @@
 //! - [`reach`]: beyond the paper, inverse kinematics for any position,
 //!   pointing direction or pose, the workspace map, and why a target is
 //!   out of reach.
+//! - [`motion`]: beyond the paper, one timed trajectory a controller can run:
+//!   through the nodes without stopping, within speed and acceleration limits,
+//!   on the task path between the nodes, sampled at a control rate.
 //! - [`redundancy`]: beyond the paper, secondary objectives in the null
 //!   space of the task and obstacle avoidance ([`tracking::track_with`]).
 //! - [`math`]: SIMD lanes (one `f64`, or four or eight lanes, bit for bit the
@@ -27,6 +30,7 @@ pub mod cables;
 pub mod error;
 pub mod frame;
 pub mod math;
+pub mod motion;
 pub mod paths;
 pub mod reach;
 pub mod redundancy;
