@@ -1,0 +1,408 @@
+//! The tracker handle: the resolved-rate loop (eqs. 13-19) one step at a
+//! time for a control loop, its approach to the first node, and the
+//! conversions of its state.
+
+use crate::arm::{arm_of, pairs, HyperarmArm, HyperarmErrors};
+use crate::ffi::{self, input, output, value, write_optional};
+use crate::options::HyperarmTrackOptions;
+use crate::paths::HyperarmNode;
+use crate::status::{guard, CResult, HyperarmStatus};
+use hyperarm::tracking::{TrackOptions, Tracker};
+use hyperarm::Arm;
+
+/// The resolved-rate loop with its buffers, for one arm (a copy of it) and
+/// one set of options. Not thread-safe: one thread at a time may use a
+/// tracker (several trackers may run on several threads at once).
+pub struct HyperarmTracker {
+    tracker: Tracker,
+}
+
+/// What `hyperarm_tracker_approach_restarts` did.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct HyperarmApproach {
+    /// Euler steps, restarts included.
+    pub iterations: usize,
+    /// Whether the model errors met half the tolerances.
+    pub converged: bool,
+    /// Restarts used (0: the approach from the given state converged).
+    pub restarts: usize,
+}
+
+/// Fills `*out` with the default options: the paper scenario (active-angle
+/// coordinates, the pointing task, damped least squares with `lambda =
+/// 1e-4`, the exact joint limits, `K_p = 100 1/s`, `dt = 1 ms`, 0.1 s per
+/// node, tolerances 1e-6 m and 1e-4 deg; the approach with `K_p = 5 1/s`,
+/// `dt = 10 ms`, `lambda = 0.01`, at most 20 000 steps and 4 restarts).
+///
+/// # Safety
+/// `out` points to writable options.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_track_options_default(
+    out: *mut HyperarmTrackOptions,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: as the function's contract, checked for NULL.
+        *unsafe { ffi::place(out, "out") }? = (&TrackOptions::default()).into();
+        Ok(())
+    })
+}
+
+/// The core's options of `options` (NULL: the defaults) and `start` (NULL:
+/// the straight arm; else 2N active angles, rad).
+///
+/// # Safety
+/// `options` is NULL or valid; `start` is NULL or points to `start_len`
+/// doubles.
+unsafe fn core_options(
+    arm: &Arm,
+    options: *const HyperarmTrackOptions,
+    start: *const f64,
+    start_len: usize,
+) -> CResult<TrackOptions> {
+    let start = if start.is_null() {
+        None
+    } else {
+        let what = format!("2N active angles, N = {}", arm.segment_count());
+        // SAFETY: as the function's contract.
+        let s = unsafe { input(start, start_len, "start", arm.dof(), &what) }?;
+        Some(pairs(s).to_vec())
+    };
+    if options.is_null() {
+        return Ok(TrackOptions {
+            start,
+            ..TrackOptions::default()
+        });
+    }
+    // SAFETY: as the function's contract.
+    unsafe { value(options, "options") }?.to_core(start)
+}
+
+/// Builds a tracker for `arm` (copied: the arm may be freed after) with
+/// `options` (NULL: the defaults) and the start pose `start` (NULL: the
+/// straight arm; else `start_len` = 2N active angles within eq. 28, rad)
+/// and stores the handle in `*out`. Allocates every buffer of the loop.
+///
+/// # Errors
+/// `HYPERARM_STATUS_INVALID_PARAMETER` naming the option (`dt`,
+/// `gains.position`, `approach.solver.damping`, ...), its value and the
+/// rule; `HYPERARM_STATUS_JOINT_LIMIT` for a start outside eq. 28;
+/// `HYPERARM_STATUS_BUFFER_LENGTH`, `HYPERARM_STATUS_NULL_POINTER`.
+///
+/// # Safety
+/// `arm` is a live handle; `options` is NULL or valid options; `start` is
+/// NULL or points to `start_len` doubles; `out` to a writable pointer.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_new(
+    arm: *const HyperarmArm,
+    options: *const HyperarmTrackOptions,
+    start: *const f64,
+    start_len: usize,
+    out: *mut *mut HyperarmTracker,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let a = unsafe { arm_of(arm) }?;
+        // SAFETY: as above.
+        let opts = unsafe { core_options(a, options, start, start_len) }?;
+        let tracker = Tracker::new(a, opts)?;
+        // SAFETY: as above.
+        unsafe { ffi::give(out, HyperarmTracker { tracker }, "out") }
+    })
+}
+
+/// Frees a tracker; NULL is a no-op.
+///
+/// # Safety
+/// `tracker` is NULL or a handle not freed yet, used by no other thread.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_free(tracker: *mut HyperarmTracker) {
+    let _ = std::panic::catch_unwind(|| {
+        // SAFETY: as the function's contract.
+        unsafe { ffi::take(tracker) }
+    });
+}
+
+/// The tracker behind a handle.
+///
+/// # Safety
+/// `t` is NULL or a live handle used by no other thread.
+unsafe fn tracker_of<'a>(t: *mut HyperarmTracker) -> CResult<&'a mut Tracker> {
+    // SAFETY: as the function's contract.
+    Ok(&mut unsafe { ffi::place(t, "tracker") }?.tracker)
+}
+
+/// The options of a tracker (its start pose is `hyperarm_tracker_initial_state`).
+///
+/// # Safety
+/// `tracker` is a live handle; `out` points to writable options.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_options(
+    tracker: *mut HyperarmTracker,
+    out: *mut HyperarmTrackOptions,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        // SAFETY: as above.
+        *unsafe { ffi::place(out, "out") }? = t.options().into();
+        Ok(())
+    })
+}
+
+/// Replaces the options (and the start pose, as `hyperarm_tracker_new`)
+/// of a tracker: dt, gains, tolerances, solver, ... On an error the tracker
+/// keeps its options. Allocates the new buffers (not for a control loop's
+/// hot path).
+///
+/// # Errors
+/// As `hyperarm_tracker_new`.
+///
+/// # Safety
+/// `tracker` is a live handle; `options` and `start` as
+/// `hyperarm_tracker_new`.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_set_options(
+    tracker: *mut HyperarmTracker,
+    options: *const HyperarmTrackOptions,
+    start: *const f64,
+    start_len: usize,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        let arm = t.arm().clone();
+        // SAFETY: as above.
+        let opts = unsafe { core_options(&arm, options, start, start_len) }?;
+        *t = Tracker::new(&arm, opts)?;
+        Ok(())
+    })
+}
+
+/// The number of values of a state, 2N.
+///
+/// # Safety
+/// `tracker` is a live handle; `out` points to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_dof(
+    tracker: *mut HyperarmTracker,
+    out: *mut usize,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        // SAFETY: as above.
+        *unsafe { ffi::place(out, "out") }? = t.arm().dof();
+        Ok(())
+    })
+}
+
+/// The start state (2N values) into `x`: the start pose (or the straight
+/// arm) in the tracker's coordinates.
+///
+/// # Safety
+/// `tracker` is a live handle; `x` points to `x_len` writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_initial_state(
+    tracker: *mut HyperarmTracker,
+    x: *mut f64,
+    x_len: usize,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        let dof = t.arm().dof();
+        // SAFETY: as above.
+        let x = unsafe { output(x, x_len, "x", dof, "the state, 2N") }?;
+        x.copy_from_slice(&t.initial_state());
+        Ok(())
+    })
+}
+
+/// The tracker, its state `x` (read and written) and the target node.
+///
+/// # Safety
+/// As the entry points that take them.
+unsafe fn loop_args<'a>(
+    tracker: *mut HyperarmTracker,
+    x: *mut f64,
+    x_len: usize,
+    target: *const HyperarmNode,
+) -> CResult<(&'a mut Tracker, &'a mut [f64], hyperarm::paths::Node)> {
+    // SAFETY: as the function's contract, each pointer checked.
+    let t = unsafe { tracker_of(tracker) }?;
+    let dof = t.arm().dof();
+    // SAFETY: as above.
+    let x = unsafe { output(x, x_len, "x", dof, "the state, 2N") }?;
+    // SAFETY: as above.
+    let node = unsafe { value(target, "target") }?.node()?;
+    Ok((t, x, node))
+}
+
+/// Errors of the core about the state, named as the C argument.
+fn state_error(e: hyperarm::Error) -> crate::status::Failure {
+    e.renamed("state", "x").into()
+}
+
+/// One Euler step of eq. 19 from the state `x` (2N values, updated in
+/// place) towards `target` with the tracking gains, dt and solver, the
+/// joint limits enforced; `errors` (may be NULL) gets the equivalent
+/// model's errors at `x` before the step (m, rad). No allocation; the same
+/// numbers as a tracking run's steps, bit for bit.
+///
+/// # Errors
+/// `HYPERARM_STATUS_BUFFER_LENGTH`, `HYPERARM_STATUS_NON_FINITE` (a state
+/// or target holding NaN or an infinity; `x` is then left as it was),
+/// `HYPERARM_STATUS_INVALID_PARAMETER` (a zero target direction),
+/// `HYPERARM_STATUS_NULL_POINTER`.
+///
+/// # Safety
+/// `tracker` is a live handle used by no other thread; `x` points to
+/// `x_len` writable doubles; `target` to a node; `errors` is NULL or
+/// writable.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_step(
+    tracker: *mut HyperarmTracker,
+    x: *mut f64,
+    x_len: usize,
+    target: *const HyperarmNode,
+    errors: *mut HyperarmErrors,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let (t, x, node) = unsafe { loop_args(tracker, x, x_len, target) }?;
+        let e = t.step(x, &node).map_err(state_error)?;
+        let e = HyperarmErrors {
+            position: e.pos_err,
+            direction: e.dir_err,
+        };
+        // SAFETY: as above.
+        unsafe { write_optional(errors, e, "errors") }
+    })
+}
+
+/// The approach from `x` (updated in place) to `target`: steps with the
+/// approach's gains, dt and solver until the errors are within half the
+/// tolerances, the loop stalls, or `approach.max_iterations`. `steps` and
+/// `converged` (each may be NULL) get the steps taken and whether it met
+/// the tolerances. The approach of a tracking run without its restarts.
+///
+/// # Errors
+/// As `hyperarm_tracker_step`.
+///
+/// # Safety
+/// As `hyperarm_tracker_step`; `steps` and `converged` are NULL or
+/// writable.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_approach(
+    tracker: *mut HyperarmTracker,
+    x: *mut f64,
+    x_len: usize,
+    target: *const HyperarmNode,
+    steps: *mut usize,
+    converged: *mut bool,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let (t, x, node) = unsafe { loop_args(tracker, x, x_len, target) }?;
+        let (n, ok) = t.approach(x, &node).map_err(state_error)?;
+        // SAFETY: as above.
+        unsafe {
+            write_optional(steps, n, "steps")?;
+            write_optional(converged, ok, "converged")
+        }
+    })
+}
+
+/// `hyperarm_tracker_approach`, then, while it fails and the target is
+/// within reach, again from the straight arm and from seeded poses within
+/// eq. 28 (`approach.restarts` in all), as a tracking run does; `x` gets
+/// the first converged state, else the closest. `out` (may be NULL) gets
+/// what it did.
+///
+/// # Errors
+/// As `hyperarm_tracker_step`.
+///
+/// # Safety
+/// As `hyperarm_tracker_step`; `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_approach_restarts(
+    tracker: *mut HyperarmTracker,
+    x: *mut f64,
+    x_len: usize,
+    target: *const HyperarmNode,
+    out: *mut HyperarmApproach,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let (t, x, node) = unsafe { loop_args(tracker, x, x_len, target) }?;
+        let a = t.approach_with_restarts(x, &node).map_err(state_error)?;
+        let a = HyperarmApproach {
+            iterations: a.iterations,
+            converged: a.converged,
+            restarts: a.restarts,
+        };
+        // SAFETY: as above.
+        unsafe { write_optional(out, a, "out") }
+    })
+}
+
+/// The equivalent model's errors of the state `x` (not changed) against
+/// `target`, no step (m, rad).
+///
+/// # Safety
+/// As `hyperarm_tracker_step`; `errors` points to writable errors.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_measure(
+    tracker: *mut HyperarmTracker,
+    x: *const f64,
+    x_len: usize,
+    target: *const HyperarmNode,
+    errors: *mut HyperarmErrors,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        let dof = t.arm().dof();
+        // SAFETY: as above.
+        let x = unsafe { input(x, x_len, "x", dof, "the state, 2N") }?;
+        // SAFETY: as above.
+        let node = unsafe { value(target, "target") }?.node()?;
+        // SAFETY: as above.
+        let out = unsafe { ffi::place(errors, "errors") }?;
+        let e = t.measure(x, &node).map_err(state_error)?;
+        *out = HyperarmErrors {
+            position: e.pos_err,
+            direction: e.dir_err,
+        };
+        Ok(())
+    })
+}
+
+/// The real active angles `theta` (2N, rad) of the state `x` (2N): a copy
+/// in joint coordinates, the mapping of eqs. 20-24 in equivalent ones.
+///
+/// # Safety
+/// `tracker` is a live handle; `x` points to `x_len` doubles, `theta` to
+/// `theta_len` writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_theta(
+    tracker: *mut HyperarmTracker,
+    x: *const f64,
+    x_len: usize,
+    theta: *mut f64,
+    theta_len: usize,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        let dof = t.arm().dof();
+        // SAFETY: as above.
+        let x = unsafe { input(x, x_len, "x", dof, "the state, 2N") }?;
+        // SAFETY: as above.
+        let out = unsafe { output(theta, theta_len, "theta", dof, "2N active angles") }?;
+        let th = t.theta_of(x).map_err(state_error)?;
+        out.copy_from_slice(th.as_flattened());
+        Ok(())
+    })
+}
