@@ -10,6 +10,7 @@ echo "== Rust: format, lints, tests"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test -p hyperarm --locked
+cargo test -p hyperarm-c --locked
 for ex in crates/hyperarm/examples/*.rs; do cargo run -q -p hyperarm --profile test --example "$(basename "$ex" .rs)" --locked; done
 
 echo "== Fuzz targets (fuzz/, docs/errors.md): replay the stored inputs, build, run each for a while"

@@ -61,7 +61,19 @@ def c_output(libs, tmp_path_factory) -> str:
     exe = tmp_path_factory.mktemp("c") / "paper_loop"
     src = ROOT / "examples" / "c" / "paper_loop.c"
     flags = ["-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", f"-I{INCLUDE}"]
-    _run(["gcc", *flags, str(src), str(libs["staticlib"]), "-lpthread", "-ldl", "-lm", "-o", str(exe)])
+    _run(
+        [
+            "gcc",
+            *flags,
+            str(src),
+            str(libs["staticlib"]),
+            "-lpthread",
+            "-ldl",
+            "-lm",
+            "-o",
+            str(exe),
+        ]
+    )
     return _run([str(exe)])
 
 
@@ -189,7 +201,19 @@ def read_arm(lib, path: pathlib.Path):
 
 @pytest.mark.parametrize(
     "args",
-    [[], ["--segments", "3", "--subsegments", "5", "--link-length", "0.07", "--joint-limit-deg", "20"]],
+    [
+        [],
+        [
+            "--segments",
+            "3",
+            "--subsegments",
+            "5",
+            "--link-length",
+            "0.07",
+            "--joint-limit-deg",
+            "20",
+        ],
+    ],
 )
 def test_an_exported_urdf_reads_back_as_its_arm(lib, tmp_path, args):
     out = tmp_path / "arm.urdf"
@@ -208,12 +232,23 @@ def test_an_exported_urdf_reads_back_as_its_arm(lib, tmp_path, args):
 @pytest.mark.parametrize(
     ("edit", "says"),
     [
-        (lambda t: t.replace('"s1_j1_yaw" type="revolute"', '"s1_j1_yaw" type="prismatic"'),
-         "joint \"s1_j1_yaw\" is prismatic"),
-        (lambda t: t.replace('<mimic joint="s1_j1_pitch" multiplier="1"', '<mimic joint="s1_j1_pitch" multiplier="2"', 1),
-         "must mimic \"s1_j1_pitch\""),
+        (
+            lambda t: t.replace('"s1_j1_yaw" type="revolute"', '"s1_j1_yaw" type="prismatic"'),
+            'joint "s1_j1_yaw" is prismatic',
+        ),
+        (
+            lambda t: t.replace(
+                '<mimic joint="s1_j1_pitch" multiplier="1"',
+                '<mimic joint="s1_j1_pitch" multiplier="2"',
+                1,
+            ),
+            'must mimic "s1_j1_pitch"',
+        ),
         (lambda t: t.replace("<robot", "<rob", 1), "not well-formed XML"),
-        (lambda t: t.replace('<axis xyz="0 1 0"/>', '<axis xyz="0 0 1"/>', 1), "turns about +y (pitch)"),
+        (
+            lambda t: t.replace('<axis xyz="0 1 0"/>', '<axis xyz="0 0 1"/>', 1),
+            "turns about +y (pitch)",
+        ),
     ],
 )
 def test_a_urdf_that_is_not_a_hyperarm_chain_is_refused(lib, tmp_path, edit, says):
@@ -234,5 +269,8 @@ def test_bad_arguments_are_typed_errors_with_the_value_and_the_bound(lib, tmp_pa
     assert message(lib) == "joint_limit must be finite, >= 0 and < pi/2 rad, got 2"
     assert lib.hyperarm_arm_new(5, 6, 0.1, 0.2, None) == 1
     assert message(lib) == "out must not be NULL"
-    assert lib.hyperarm_arm_from_urdf_file(str(tmp_path / "none.urdf").encode(), ctypes.byref(arm)) == 7
+    assert (
+        lib.hyperarm_arm_from_urdf_file(str(tmp_path / "none.urdf").encode(), ctypes.byref(arm))
+        == 7
+    )
     assert "none.urdf: cannot read" in message(lib)

@@ -40,7 +40,7 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
-from . import __version__, _core
+from . import __version__, _core, bench_c
 from .arm import Arm
 from .interop.export import joint_names, to_urdf
 from .paths import paper_arc
@@ -374,7 +374,11 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
     _python_rows(table, arm)
     if pinocchio and _pinocchio() is not None:
         _pinocchio_rows(table, arm)
+    c_rows = bench_c.add_rows(table.row, table.calls(50_000), quick)
     by = table.time(repeats)
+    if callable(c_rows):
+        c_rows(table.rows)
+        by = {r["key"]: r["ns"] for r in table.rows}
     batches = _batches(20_000 if quick else 200_000, repeats) if batch else {}
     ratios = compute_ratios(by, batches)
     return {
@@ -388,6 +392,11 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
             "repeats": repeats,
             "quick": quick,
             "q": Q.tolist(),
+            "c_rows": "library built in the "
+            + ("test" if quick else "release")
+            + " profile, each step timed alone"
+            if callable(c_rows)
+            else f"not measured: {c_rows}",
         },
         "rows": table.rows,
         "batch": batches,
@@ -627,6 +636,8 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
             "Pinocchio+numpy DLS step / hyperarm.Tracker.step (Python)",
         ),
         ("py_tracker_step", "step", "hyperarm.Tracker.step (Python) / tracking step (Rust)"),
+        ("c_step", "step", "tracking step from C / in Rust"),
+        ("py_tracker_step", "c_step", "hyperarm.Tracker.step (Python) / tracking step from C"),
         ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
     ]
     out = [
@@ -728,6 +739,7 @@ def format_report(result: dict[str, Any]) -> str:
         f"pinocchio {m['pinocchio'] or 'not installed'}; {m['platform']}",
         f"medians of {s['repeats']} runs of N calls each{' (--quick)' if s['quick'] else ''}, "
         "in interleaved rounds; ratios from this run",
+        f"C rows: {s.get('c_rows', 'not measured')}",
         "",
         "| what | where | median | 4x4 products |",
         "|---|---|---:|---|",
