@@ -202,11 +202,69 @@ typedef uint32_t HyperarmSolverKind;
 #endif // __cplusplus
 
 /**
+ * Values of `HyperarmMotionOptions.timing`.
+ */
+enum HyperarmTiming
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * A fixed time per node (`node_time`; the paper's 0.1 s), every limit
+   * checked and reported (the default).
+   */
+  HYPERARM_TIMING_NODE_TIME = 0,
+  /**
+   * As fast as the limits allow (time-optimal path parameterisation);
+   * needs an acceleration limit.
+   */
+  HYPERARM_TIMING_TIME_OPTIMAL = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum HyperarmTiming HyperarmTiming;
+#else
+typedef uint32_t HyperarmTiming;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Values of the `interpolation` of `hyperarm_motion_plan_waypoints`.
+ */
+enum HyperarmInterpolation
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * Straight segments between the waypoints.
+   */
+  HYPERARM_INTERPOLATION_POLYLINE = 0,
+  /**
+   * A C2 cubic spline through the waypoints.
+   */
+  HYPERARM_INTERPOLATION_SPLINE = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum HyperarmInterpolation HyperarmInterpolation;
+#else
+typedef uint32_t HyperarmInterpolation;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An arm: N segments of n_i subsegments (universal joints and links) and
  * its base pose. Immutable once built: every function taking a
  * `const HyperarmArm *` may be called from several threads at once.
  */
 typedef struct HyperarmArm HyperarmArm;
+
+/**
+ * A planned motion and the buffer it is sampled into. Immutable but for
+ * that buffer: one thread at a time per motion.
+ */
+typedef struct HyperarmMotion HyperarmMotion;
 
 /**
  * The resolved-rate loop with its buffers, for one arm (a copy of it) and
@@ -267,6 +325,78 @@ typedef struct HyperarmErrors {
    */
   double direction;
 } HyperarmErrors;
+
+/**
+ * Speed and acceleration limits, one value for all active angles (or
+ * cables, or motors); 0 means not limited, any other value must be finite
+ * and > 0.
+ */
+typedef struct HyperarmMotionLimits {
+  /**
+   * Largest active-angle speed (rad/s).
+   */
+  double velocity;
+  /**
+   * Largest active-angle acceleration (rad/s^2).
+   */
+  double acceleration;
+  /**
+   * Largest drive-cable speed (m/s).
+   */
+  double cable_speed;
+  /**
+   * Largest motor speed, cable speed / drum radius (rad/s).
+   */
+  double motor_speed;
+  /**
+   * Largest motor acceleration (rad/s^2).
+   */
+  double motor_acceleration;
+} HyperarmMotionLimits;
+
+/**
+ * The settings of a motion plan. Fill them with
+ * `hyperarm_motion_options_default` (the paper scenario at 1 kHz: 0.1 s
+ * per node through the nodes, no limits, tolerances 0.01 mm and 0.001 deg).
+ */
+typedef struct HyperarmMotionOptions {
+  /**
+   * Control rate the motion is checked at (Hz, > 0).
+   */
+  double rate;
+  /**
+   * A `HyperarmTiming` value.
+   */
+  uint32_t timing;
+  /**
+   * Time per node of the fixed timing (s, > 0).
+   */
+  double node_time;
+  /**
+   * Stop at every node (default false).
+   */
+  bool stops;
+  /**
+   * The limits (default none).
+   */
+  struct HyperarmMotionLimits limits;
+  /**
+   * With the fixed timing, fail instead of reporting a limit exceeded.
+   */
+  bool fail_on_limit;
+  /**
+   * The approach's duration (s, > 0), or 0 to let the planner choose.
+   */
+  double approach_time;
+  /**
+   * Largest deviation of the end point from the path at any sample (m).
+   */
+  double tol_pos;
+  /**
+   * Largest deviation of the end direction from the path's (rad).
+   */
+  double tol_dir;
+} HyperarmMotionOptions;
 
 /**
  * A rate solver: `kind` (a `HyperarmSolverKind`) and its parameters; the
@@ -392,6 +522,88 @@ typedef struct HyperarmTrackOptions {
    */
   double time_limit;
 } HyperarmTrackOptions;
+
+/**
+ * What a plan measured.
+ */
+typedef struct HyperarmMotionReport {
+  /**
+   * Duration of the whole motion (s); samples are taken in [0, duration].
+   */
+  double duration;
+  /**
+   * Duration of the approach (s); the path phase starts then.
+   */
+  double approach_duration;
+  /**
+   * Samples at the plan's rate.
+   */
+  size_t samples;
+  /**
+   * Largest distance of the end point from the path over the samples (m).
+   */
+  double max_pos_deviation;
+  /**
+   * Largest angle of the end direction from the path's (rad).
+   */
+  double max_dir_deviation;
+  /**
+   * Largest full-chain errors at the nodes (m, rad).
+   */
+  double node_pos_err;
+  /**
+   * See `node_pos_err`.
+   */
+  double node_dir_err;
+  /**
+   * Whether every sample of the path phase is within the tolerances.
+   */
+  bool within_tolerance;
+  /**
+   * The largest |value| / limit over the samples and limits (0 without).
+   */
+  double max_limit_ratio;
+  /**
+   * How many quantities exceed a limit somewhere.
+   */
+  size_t limit_excesses;
+  /**
+   * Whether the motion keeps the tolerances, the joint limits and every
+   * speed and acceleration limit at every sample.
+   */
+  bool ok;
+} HyperarmMotionReport;
+
+/**
+ * The motion at one time (its angle arrays are separate buffers).
+ */
+typedef struct HyperarmMotionPoint {
+  /**
+   * Time (s).
+   */
+  double t;
+  /**
+   * 0 on the approach, 1 on the path.
+   */
+  uint32_t phase;
+  /**
+   * End position by the full chain (m).
+   */
+  double position[3];
+  /**
+   * End z-axis by the full chain.
+   */
+  double direction[3];
+  /**
+   * Distance from the path's position at the same path parameter (m);
+   * NaN on the approach.
+   */
+  double pos_deviation;
+  /**
+   * Angle from the path's direction (rad); NaN on the approach.
+   */
+  double dir_deviation;
+} HyperarmMotionPoint;
 
 /**
  * What `hyperarm_tracker_approach_restarts` did.
@@ -590,6 +802,107 @@ enum HyperarmStatus hyperarm_arm_equivalent(const struct HyperarmArm *arm,
                                             size_t q_len);
 
 /**
+ * Fills `*out` with the default motion options (the paper scenario at
+ * 1 kHz).
+ *
+ * # Safety
+ * `out` points to writable options.
+ */
+enum HyperarmStatus hyperarm_motion_options_default(struct HyperarmMotionOptions *out);
+
+/**
+ * Plans the motion of the paper's path (the arc of eq. 27, 101 nodes,
+ * `a_t` = +x) with `arm`: the tracking run with `track` (NULL: defaults)
+ * from `start` (NULL: the straight arm; else 2N active angles), then one
+ * C2 trajectory from the start pose through every node with `options`
+ * (NULL: defaults), checked at every sample of `options.rate` against the
+ * continuous path. Stores a new handle in `*out` (free it with
+ * `hyperarm_motion_free`). Allocates; takes milliseconds.
+ *
+ * # Errors
+ * `HYPERARM_STATUS_INVALID_PARAMETER` naming the option, its value and the
+ * bound (`rate`, `node_time`, `limits.velocity`, ..., or a fixed timing
+ * that breaks a limit with `fail_on_limit`); the errors of
+ * `hyperarm_tracker_new`.
+ *
+ * # Safety
+ * `arm` is a live handle; `track`, `options` NULL or valid; `start` NULL
+ * or `start_len` doubles; `out` a writable pointer.
+ */
+enum HyperarmStatus hyperarm_motion_plan_paper(const struct HyperarmArm *arm,
+                                               const struct HyperarmTrackOptions *track,
+                                               const double *start,
+                                               size_t start_len,
+                                               const struct HyperarmMotionOptions *options,
+                                               struct HyperarmMotion **out);
+
+/**
+ * `hyperarm_motion_plan_paper` along waypoints: `count` positions (m,
+ * `positions_len` = 3 count, x y z each) joined by a polyline or a spline
+ * (`interpolation`, a `HyperarmInterpolation`), the end z-axis along the
+ * fixed `direction` (3 values) or, when `direction` is NULL, the path's
+ * tangent.
+ *
+ * # Errors
+ * As `hyperarm_motion_plan_paper`; `HYPERARM_STATUS_INVALID_PARAMETER` for
+ * fewer than 2 waypoints or two equal neighbours.
+ *
+ * # Safety
+ * As `hyperarm_motion_plan_paper`; `positions` points to `positions_len`
+ * doubles, `direction` is NULL or points to 3.
+ */
+enum HyperarmStatus hyperarm_motion_plan_waypoints(const struct HyperarmArm *arm,
+                                                   const struct HyperarmTrackOptions *track,
+                                                   const double *start,
+                                                   size_t start_len,
+                                                   const double *positions,
+                                                   size_t positions_len,
+                                                   const double *direction,
+                                                   uint32_t interpolation,
+                                                   const struct HyperarmMotionOptions *options,
+                                                   struct HyperarmMotion **out);
+
+/**
+ * Frees a motion; NULL is a no-op.
+ *
+ * # Safety
+ * `motion` is NULL or a handle not freed yet, used by no other thread.
+ */
+void hyperarm_motion_free(struct HyperarmMotion *motion);
+
+/**
+ * What the plan measured: durations, the largest deviation from the path
+ * over every sample beside the node errors, the limits.
+ *
+ * # Safety
+ * `motion` is a live handle; `out` points to a writable report.
+ */
+enum HyperarmStatus hyperarm_motion_report(const struct HyperarmMotion *motion,
+                                           struct HyperarmMotionReport *out);
+
+/**
+ * The motion at time `t` (s, in [0, duration]): `point` (may be NULL),
+ * and the active angles, their speeds and accelerations into `theta`,
+ * `theta_dot`, `theta_ddot` (each NULL or 2N values, rad, rad/s,
+ * rad/s^2; `len` = 2N). No allocation.
+ *
+ * # Errors
+ * `HYPERARM_STATUS_INVALID_PARAMETER` naming `t` for a time outside the
+ * motion or not finite; `HYPERARM_STATUS_BUFFER_LENGTH`.
+ *
+ * # Safety
+ * `motion` is a live handle used by no other thread; each buffer NULL or
+ * `len` writable doubles; `point` NULL or writable.
+ */
+enum HyperarmStatus hyperarm_motion_sample(struct HyperarmMotion *motion,
+                                           double t,
+                                           struct HyperarmMotionPoint *point,
+                                           double *theta,
+                                           double *theta_dot,
+                                           double *theta_ddot,
+                                           size_t len);
+
+/**
  * The paper's path (eqs. 25-27): the arc of eq. 27 (centre (0.35, -0.05,
  * 1.45) m, radius 0.3 m, 0 to 100 deg) in 101 nodes with `a_t` = world +x
  * at every node, the targets of the paper scenario. Stores the number of nodes (101) in
@@ -614,6 +927,9 @@ enum HyperarmStatus hyperarm_paper_arc(struct HyperarmNode *nodes, size_t capaci
  * (to ask for the length). The message is UTF-8, one line, and stays until
  * the next failing call of the same thread; it is empty before any failure.
  * Thread-safe: every thread has its own message.
+ *
+ * # Safety
+ * `buffer` is NULL or points to `capacity` writable bytes.
  */
 size_t hyperarm_last_error_message(char *buffer, size_t capacity);
 

@@ -100,6 +100,34 @@ fn the_hot_path_does_not_allocate() {
             ));
         });
         assert_eq!(kinematics, 0);
+        // sampling a planned motion
+        let mut m = null_mut();
+        ok(crate::motion::hyperarm_motion_plan_paper(
+            arm,
+            null(),
+            null(),
+            0,
+            null(),
+            &mut m,
+        ));
+        let mut point = crate::motion::HyperarmMotionPoint::default();
+        let sampling = allocations(|| {
+            for k in 0..200 {
+                let t = 0.05 * k as f64;
+                let s = crate::motion::hyperarm_motion_sample(
+                    m,
+                    t,
+                    &mut point,
+                    theta.as_mut_ptr(),
+                    q.as_mut_ptr(),
+                    null_mut(),
+                    10,
+                );
+                ok(s);
+            }
+        });
+        assert_eq!(sampling, 0, "200 samples allocated {sampling} times");
+        crate::motion::hyperarm_motion_free(m);
         // the counter does see the calls that allocate
         let mut t2 = null_mut();
         assert!(allocations(|| ok(hyperarm_tracker_new(arm, null(), null(), 0, &mut t2))) > 0);

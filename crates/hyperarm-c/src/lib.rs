@@ -1,7 +1,7 @@
 //! The C ABI of hyperarm: the arm (from parameters or a hyperarm URDF), the
 //! forward kinematics of both models, the mapping between them, the
-//! resolved-rate tracker (`step` allocation-free, `approach`) and the
-//! paper's path, for control loops written in C or C++. The header
+//! resolved-rate tracker (`step` allocation-free, `approach`), the
+//! paper's path and planned motions sampled at any time (allocation-free), for control loops written in C or C++. The header
 //! `include/hyperarm.h` is generated from this crate by cbindgen;
 //! `docs/c-api.md` tells how to build, link and call it.
 //!
@@ -14,6 +14,7 @@
 
 pub mod arm;
 mod ffi;
+pub mod motion;
 pub mod options;
 pub mod paths;
 pub mod status;
@@ -24,6 +25,10 @@ pub mod urdf;
 mod alloc_tests;
 
 pub use arm::{HyperarmArm, HyperarmErrors, HyperarmSegment};
+pub use motion::{
+    HyperarmInterpolation, HyperarmMotion, HyperarmMotionLimits, HyperarmMotionOptions,
+    HyperarmMotionPoint, HyperarmMotionReport, HyperarmTiming,
+};
 pub use options::{
     HyperarmApproachOptions, HyperarmCoordinates, HyperarmGains, HyperarmLimits, HyperarmSolver,
     HyperarmSolverKind, HyperarmTask, HyperarmTrackOptions,

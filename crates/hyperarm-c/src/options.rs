@@ -229,7 +229,7 @@ impl From<&TrackOptions> for HyperarmTrackOptions {
 impl HyperarmTrackOptions {
     /// The core's options with the start pose `start` (checked by the
     /// tracker); an unknown choice is an error naming the field.
-    pub(crate) fn to_core(&self, start: Option<Vec<[f64; 2]>>) -> CResult<TrackOptions> {
+    pub(crate) fn to_core(self, start: Option<Vec<[f64; 2]>>) -> CResult<TrackOptions> {
         let a = &self.approach;
         Ok(TrackOptions {
             coordinates: choice(

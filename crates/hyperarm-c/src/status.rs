@@ -128,8 +128,14 @@ pub(crate) fn guard(body: impl FnOnce() -> CResult<()>) -> HyperarmStatus {
 /// (to ask for the length). The message is UTF-8, one line, and stays until
 /// the next failing call of the same thread; it is empty before any failure.
 /// Thread-safe: every thread has its own message.
+///
+/// # Safety
+/// `buffer` is NULL or points to `capacity` writable bytes.
 #[no_mangle]
-pub extern "C" fn hyperarm_last_error_message(buffer: *mut c_char, capacity: usize) -> usize {
+pub unsafe extern "C" fn hyperarm_last_error_message(
+    buffer: *mut c_char,
+    capacity: usize,
+) -> usize {
     catch_unwind(|| {
         LAST_ERROR.with(|m| {
             let m = m.borrow();
@@ -176,9 +182,14 @@ mod tests {
     use super::*;
 
     fn message() -> String {
-        let n = hyperarm_last_error_message(std::ptr::null_mut(), 0);
+        // SAFETY: NULL with capacity 0, then a buffer of its length.
+        let n = unsafe { hyperarm_last_error_message(std::ptr::null_mut(), 0) };
         let mut buf = vec![0 as c_char; n + 1];
-        assert_eq!(hyperarm_last_error_message(buf.as_mut_ptr(), buf.len()), n);
+        // SAFETY: as above.
+        assert_eq!(
+            unsafe { hyperarm_last_error_message(buf.as_mut_ptr(), buf.len()) },
+            n
+        );
         let bytes: Vec<u8> = buf[..n].iter().map(|&c| c as u8).collect();
         assert_eq!(buf[n], 0);
         String::from_utf8(bytes).unwrap_or_default()
@@ -197,7 +208,8 @@ mod tests {
         assert_eq!(s, HyperarmStatus::InvalidParameter);
         assert_eq!(message(), "dt must be finite and > 0 s, got 0");
         let mut buf = [1 as c_char; 4];
-        let n = hyperarm_last_error_message(buf.as_mut_ptr(), buf.len());
+        // SAFETY: a buffer of its length.
+        let n = unsafe { hyperarm_last_error_message(buf.as_mut_ptr(), buf.len()) };
         assert_eq!(n, "dt must be finite and > 0 s, got 0".len());
         assert_eq!(buf.map(|c| c as u8), *b"dt \0");
         // a success leaves the message of the last failure

@@ -54,7 +54,7 @@ pub unsafe extern "C" fn hyperarm_track_options_default(
 /// # Safety
 /// `options` is NULL or valid; `start` is NULL or points to `start_len`
 /// doubles.
-unsafe fn core_options(
+pub(crate) unsafe fn core_options(
     arm: &Arm,
     options: *const HyperarmTrackOptions,
     start: *const f64,

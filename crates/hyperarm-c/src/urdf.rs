@@ -264,7 +264,7 @@ impl<'a> Reader<'a> {
         if revolute.is_empty() {
             return Err(self.fail("has no revolute joint"));
         }
-        if revolute.len() % 2 == 1 {
+        if !revolute.len().is_multiple_of(2) {
             return Err(self.fail(format!(
                 "has {} revolute joints: a universal joint has two axes, so a hyperarm URDF \
                  has an even number of them",
@@ -307,12 +307,12 @@ impl<'a> Reader<'a> {
         active: [&str; 2],
     ) -> CResult<()> {
         let (pitch, yaw) = (Vector3::y(), Vector3::x());
-        let want = if j % 2 == 0 {
+        let want = if j.is_multiple_of(2) {
             [pitch, yaw]
         } else {
             [yaw, pitch]
         };
-        let kinds = if j % 2 == 0 {
+        let kinds = if j.is_multiple_of(2) {
             ["pitch", "yaw"]
         } else {
             ["yaw", "pitch"]
@@ -433,7 +433,11 @@ pub(crate) fn arm_from_urdf(text: &str, source: &str) -> CResult<Arm> {
         }
         let s = segs.current.as_mut().ok_or_else(|| r.fail("no segment"))?;
         s.subsegments += 1;
-        let kinds = if j_in_seg % 2 == 0 { [0, 1] } else { [1, 0] };
+        let kinds = if j_in_seg.is_multiple_of(2) {
+            [0, 1]
+        } else {
+            [1, 0]
+        };
         for (jt, k) in [(a, kinds[0]), (b, kinds[1])] {
             s.limits.lower[k] = s.limits.lower[k].max(jt.limit[0]);
             s.limits.upper[k] = s.limits.upper[k].min(jt.limit[1]);
