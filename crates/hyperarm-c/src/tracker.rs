@@ -406,3 +406,102 @@ pub unsafe extern "C" fn hyperarm_tracker_theta(
         Ok(())
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arm::hyperarm_arm_new;
+    use crate::status::hyperarm_last_error_message;
+    use std::ptr::{null, null_mut};
+
+    fn message() -> String {
+        let mut buf = vec![0 as std::ffi::c_char; 512];
+        // SAFETY: a buffer of its length.
+        let n = unsafe { hyperarm_last_error_message(buf.as_mut_ptr(), 512) };
+        buf[..n.min(511)].iter().map(|&c| c as u8 as char).collect()
+    }
+
+    #[test]
+    fn bad_calls_are_statuses_with_messages_and_leave_the_state() {
+        // SAFETY: every pointer is valid for its call or NULL on purpose.
+        unsafe {
+            let mut arm = null_mut();
+            assert_eq!(
+                hyperarm_arm_new(5, 6, 0.1, 0.26, &mut arm),
+                HyperarmStatus::Ok
+            );
+            let mut opts: HyperarmTrackOptions = (&TrackOptions::default()).into();
+            assert_eq!(
+                hyperarm_track_options_default(&mut opts),
+                HyperarmStatus::Ok
+            );
+            opts.gains.position = 5000.0;
+            let mut t = null_mut();
+            let s = hyperarm_tracker_new(arm, &opts, null(), 0, &mut t);
+            assert_eq!(s, HyperarmStatus::InvalidParameter);
+            assert_eq!(
+                message(),
+                "gains.position must be finite, > 0 and < 2 / dt = 2000 1/s, got 5000"
+            );
+            let start = [0.5; 10];
+            let s = hyperarm_tracker_new(arm, null(), start.as_ptr(), 10, &mut t);
+            assert_eq!(s, HyperarmStatus::JointLimit);
+            assert!(
+                message().starts_with("start[0][0] = 0.5 rad"),
+                "{}",
+                message()
+            );
+            assert_eq!(
+                hyperarm_tracker_new(arm, null(), null(), 0, &mut t),
+                HyperarmStatus::Ok
+            );
+            let mut x = [0.01; 10];
+            let node = HyperarmNode {
+                position: [f64::NAN, 0.0, 1.0],
+                direction: [1.0, 0.0, 0.0],
+            };
+            let s = hyperarm_tracker_step(t, x.as_mut_ptr(), 10, &node, null_mut());
+            assert_eq!(s, HyperarmStatus::NonFinite);
+            assert!(
+                message().starts_with("target.position[0] must be finite"),
+                "{}",
+                message()
+            );
+            assert_eq!(x, [0.01; 10]);
+            let node = HyperarmNode {
+                position: [0.0, 0.0, 1.0],
+                direction: [0.0; 3],
+            };
+            let s = hyperarm_tracker_step(t, x.as_mut_ptr(), 10, &node, null_mut());
+            assert_eq!(s, HyperarmStatus::InvalidParameter, "{}", message());
+            let s = hyperarm_tracker_step(t, x.as_mut_ptr(), 9, &node, null_mut());
+            assert_eq!(s, HyperarmStatus::BufferLength);
+            assert!(
+                message().starts_with("x: expected 10 values"),
+                "{}",
+                message()
+            );
+            let s = hyperarm_tracker_step(t, null_mut(), 10, &node, null_mut());
+            assert_eq!(s, HyperarmStatus::NullPointer);
+            assert_eq!(message(), "x must not be NULL");
+            x[3] = f64::INFINITY;
+            let good = HyperarmNode {
+                position: [0.0, 0.0, 1.0],
+                direction: [1.0, 0.0, 0.0],
+            };
+            let s = hyperarm_tracker_step(t, x.as_mut_ptr(), 10, &good, null_mut());
+            assert_eq!(s, HyperarmStatus::NonFinite);
+            assert!(
+                message().starts_with("x[3] must be finite"),
+                "{}",
+                message()
+            );
+            assert_eq!(
+                hyperarm_tracker_step(null_mut(), x.as_mut_ptr(), 10, &good, null_mut()),
+                HyperarmStatus::NullPointer
+            );
+            hyperarm_tracker_free(t);
+            crate::arm::hyperarm_arm_free(arm);
+        }
+    }
+}
