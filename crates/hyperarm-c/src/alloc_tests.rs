@@ -26,113 +26,134 @@ fn the_counter_counts() {
     assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 10]))), 1);
 }
 
-#[test]
-fn the_hot_path_does_not_allocate() {
-    // SAFETY: every pointer below is valid for the call, every length right.
-    unsafe {
-        let mut arm = null_mut();
-        ok(hyperarm_arm_new(5, 6, 0.1, 15f64.to_radians(), &mut arm));
-        let mut nodes = vec![HyperarmNode::default(); 101];
+/// The paper's arm, its 101 nodes, a tracker and its state after the
+/// approach to node 0.
+struct Setup {
+    arm: *mut HyperarmArm,
+    nodes: Vec<HyperarmNode>,
+    tracker: *mut HyperarmTracker,
+    x: [f64; 10],
+}
+
+impl Setup {
+    fn new() -> Self {
+        let mut s = Setup {
+            arm: null_mut(),
+            nodes: vec![HyperarmNode::default(); 101],
+            tracker: null_mut(),
+            x: [0.0; 10],
+        };
         let mut count = 0;
-        ok(hyperarm_paper_arc(
-            nodes.as_mut_ptr(),
-            nodes.len(),
-            &mut count,
-        ));
-        let mut t = null_mut();
-        ok(hyperarm_tracker_new(arm, null(), null(), 0, &mut t));
-        let mut x = [0.0; 10];
-        ok(hyperarm_tracker_initial_state(t, x.as_mut_ptr(), 10));
-        ok(hyperarm_tracker_approach(
-            t,
-            x.as_mut_ptr(),
-            10,
-            &nodes[0],
-            null_mut(),
-            null_mut(),
-        ));
-        let mut e = HyperarmErrors::default();
-        let steps = allocations(|| {
-            for k in 0..2000 {
-                let node = &nodes[1 + k / 100];
-                ok(hyperarm_tracker_step(t, x.as_mut_ptr(), 10, node, &mut e));
-            }
-        });
-        assert_eq!(steps, 0, "2000 steps allocated {steps} times");
-        assert!(e.position < 1e-5, "the loop tracks: {e:?}");
-        let (mut frame, mut q, mut theta) = ([0.0; 16], [0.0; 10], [0.0; 10]);
-        let kinematics = allocations(|| {
-            ok(hyperarm_tracker_measure(
-                t,
-                x.as_ptr(),
-                10,
-                &nodes[20],
-                &mut e,
+        // SAFETY: every pointer is valid for its call, every length right.
+        unsafe {
+            ok(hyperarm_arm_new(5, 6, 0.1, 15f64.to_radians(), &mut s.arm));
+            ok(hyperarm_paper_arc(s.nodes.as_mut_ptr(), 101, &mut count));
+            ok(hyperarm_tracker_new(
+                s.arm,
+                null(),
+                null(),
+                0,
+                &mut s.tracker,
             ));
-            ok(hyperarm_arm_equivalent(
-                arm,
-                x.as_ptr(),
-                10,
-                q.as_mut_ptr(),
+            ok(hyperarm_tracker_initial_state(
+                s.tracker,
+                s.x.as_mut_ptr(),
                 10,
             ));
-            ok(hyperarm_arm_joint_angles(
-                arm,
-                q.as_ptr(),
+            let x = s.x.as_mut_ptr();
+            ok(hyperarm_tracker_approach(
+                s.tracker,
+                x,
                 10,
-                theta.as_mut_ptr(),
-                10,
+                &s.nodes[0],
+                null_mut(),
+                null_mut(),
             ));
-            ok(hyperarm_arm_fk(arm, q.as_ptr(), 10, frame.as_mut_ptr(), 16));
-            ok(hyperarm_arm_fk_joints(
-                arm,
-                x.as_ptr(),
-                10,
-                frame.as_mut_ptr(),
-                16,
-            ));
-            ok(hyperarm_arm_node_errors(
-                arm,
-                x.as_ptr(),
-                10,
-                &nodes[20],
-                &mut e,
-            ));
-        });
-        assert_eq!(kinematics, 0);
-        // sampling a planned motion
-        let mut m = null_mut();
-        ok(crate::motion::hyperarm_motion_plan_paper(
-            arm,
-            null(),
-            null(),
-            0,
-            null(),
-            &mut m,
-        ));
-        let mut point = crate::motion::HyperarmMotionPoint::default();
-        let sampling = allocations(|| {
-            for k in 0..200 {
-                let t = 0.05 * k as f64;
-                let s = crate::motion::hyperarm_motion_sample(
-                    m,
-                    t,
-                    &mut point,
-                    theta.as_mut_ptr(),
-                    q.as_mut_ptr(),
-                    null_mut(),
-                    10,
-                );
-                ok(s);
-            }
-        });
-        assert_eq!(sampling, 0, "200 samples allocated {sampling} times");
-        crate::motion::hyperarm_motion_free(m);
-        // the counter does see the calls that allocate
-        let mut t2 = null_mut();
-        assert!(allocations(|| ok(hyperarm_tracker_new(arm, null(), null(), 0, &mut t2))) > 0);
-        hyperarm_tracker_free(t2);
-        hyperarm_tracker_free(t);
-        hyperarm_arm_free(arm);
+        }
+        s
     }
+}
+
+impl Drop for Setup {
+    fn drop(&mut self) {
+        // SAFETY: the handles of Setup::new, freed once.
+        unsafe {
+            hyperarm_tracker_free(self.tracker);
+            hyperarm_arm_free(self.arm);
+        }
+    }
+}
+
+#[test]
+fn tracker_steps_do_not_allocate() {
+    let mut s = Setup::new();
+    let mut e = HyperarmErrors::default();
+    let steps = allocations(|| {
+        for k in 0..2000 {
+            let node = &s.nodes[1 + k / 100];
+            // SAFETY: valid handles and buffers.
+            ok(unsafe { hyperarm_tracker_step(s.tracker, s.x.as_mut_ptr(), 10, node, &mut e) });
+        }
+    });
+    assert_eq!(steps, 0, "2000 steps allocated {steps} times");
+    assert!(e.position < 1e-5, "the loop tracks: {e:?}");
+    // the counter does see the calls that allocate
+    let mut t2 = null_mut();
+    // SAFETY: valid handles.
+    let n = allocations(|| ok(unsafe { hyperarm_tracker_new(s.arm, null(), null(), 0, &mut t2) }));
+    assert!(n > 0);
+    // SAFETY: the handle just made.
+    unsafe { hyperarm_tracker_free(t2) };
+}
+
+#[test]
+fn kinematics_and_the_mapping_do_not_allocate() {
+    let s = Setup::new();
+    let (mut frame, mut q, mut theta) = ([0.0; 16], [0.0; 10], [0.0; 10]);
+    let mut e = HyperarmErrors::default();
+    let (x, node) = (s.x.as_ptr(), &s.nodes[20]);
+    // SAFETY: valid handles and buffers of the right lengths.
+    let n = allocations(|| unsafe {
+        ok(hyperarm_tracker_measure(s.tracker, x, 10, node, &mut e));
+        ok(hyperarm_arm_equivalent(s.arm, x, 10, q.as_mut_ptr(), 10));
+        ok(hyperarm_arm_joint_angles(
+            s.arm,
+            q.as_ptr(),
+            10,
+            theta.as_mut_ptr(),
+            10,
+        ));
+        ok(hyperarm_arm_fk(
+            s.arm,
+            q.as_ptr(),
+            10,
+            frame.as_mut_ptr(),
+            16,
+        ));
+        ok(hyperarm_arm_fk_joints(s.arm, x, 10, frame.as_mut_ptr(), 16));
+        ok(hyperarm_arm_node_errors(s.arm, x, 10, node, &mut e));
+    });
+    assert_eq!(n, 0);
+}
+
+#[test]
+fn sampling_a_motion_does_not_allocate() {
+    use crate::motion::{hyperarm_motion_free, hyperarm_motion_plan_paper, hyperarm_motion_sample};
+    let s = Setup::new();
+    let mut m = null_mut();
+    // SAFETY: a valid arm handle.
+    ok(unsafe { hyperarm_motion_plan_paper(s.arm, null(), null(), 0, null(), &mut m) });
+    let mut point = crate::motion::HyperarmMotionPoint::default();
+    let (mut th, mut thd, mut thdd) = ([0.0; 10], [0.0; 10], [0.0; 10]);
+    let n = allocations(|| {
+        for k in 0..200 {
+            let t = 0.05 * k as f64;
+            let (a, b, c) = (th.as_mut_ptr(), thd.as_mut_ptr(), thdd.as_mut_ptr());
+            // SAFETY: a valid motion and buffers of 2N values.
+            ok(unsafe { hyperarm_motion_sample(m, t, &mut point, a, b, c, 10) });
+        }
+    });
+    assert_eq!(n, 0, "200 samples allocated {n} times");
+    // SAFETY: the handle just made.
+    unsafe { hyperarm_motion_free(m) };
 }
