@@ -208,3 +208,19 @@ def test_rows_are_timed_in_interleaved_rounds():
     # each timer's repeats: k=0 -> 1, 4, 7; k=1 -> 12, 15, 18; k=2 -> 23, 26, 29
     assert bench.time_in_rounds(timers, 3) == [4.0, 15.0, 26.0]
     assert calls == [0, 1, 2] * 3
+
+
+def test_bench_times_the_step_from_c_beside_rust_and_python(quick_run):
+    """The C rows are there (this checkout has cargo and a C compiler): the
+    median, the 99th percentile and the mean of single steps, each finite and
+    positive, the percentile at or above the median; the ratios name them."""
+    text, result = quick_run
+    assert result["settings"]["c_rows"].startswith("library built"), result["settings"]
+    rows = {r["key"]: r for r in result["rows"]}
+    for key in ("c_step", "c_step_p99", "c_step_mean"):
+        ns = rows[key]["ns"]
+        assert rows[key]["where"] == "C" and math.isfinite(ns) and ns > 0, (key, ns)
+        assert rows[key]["label"] in text
+    assert rows["c_step_p99"]["ns"] >= rows["c_step"]["ns"]
+    labels = {r["label"] for r in result["ratios"]}
+    assert "tracking step from C (mean) / in Rust" in labels

@@ -2,8 +2,10 @@
  * The time of one tracking step from C (hyperarm bench): the paper's arm
  * and arc, the approach to node 0, then STEPS steps, 100 towards each node
  * in turn (the loop the Rust row "tracking_step" times), each step timed
- * on its own with CLOCK_MONOTONIC after a warm-up. Prints the median and
- * the 99th percentile in ns (the clock reads are included: tens of ns).
+ * on its own with CLOCK_MONOTONIC after a warm-up. Prints the median, the
+ * 99th percentile and the mean in ns (the clock reads are included: tens
+ * of ns; the mean, like the Rust row's time per step, includes the rare
+ * long steps a busy machine causes).
  *
  * Usage: step_bench [STEPS]   (default 50000)
  */
@@ -66,9 +68,14 @@ int main(int argc, char **argv) {
         ns[i] = now_ns() - t0;
         check(s, "step");
     }
+    double total = 0.0;
+    for (long i = 0; i < steps; i++) {
+        total += ns[i];
+    }
     qsort(ns, (size_t)steps, sizeof *ns, by_value);
     printf("median_ns %.1f\n", ns[steps / 2]);
     printf("p99_ns %.1f\n", ns[(long)(0.99 * (double)(steps - 1))]);
+    printf("mean_ns %.1f\n", total / (double)steps);
     free(ns);
     free(nodes);
     hyperarm_tracker_free(tracker);

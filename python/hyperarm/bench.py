@@ -636,8 +636,12 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
             "Pinocchio+numpy DLS step / hyperarm.Tracker.step (Python)",
         ),
         ("py_tracker_step", "step", "hyperarm.Tracker.step (Python) / tracking step (Rust)"),
-        ("c_step", "step", "tracking step from C / in Rust"),
-        ("py_tracker_step", "c_step", "hyperarm.Tracker.step (Python) / tracking step from C"),
+        ("c_step_mean", "step", "tracking step from C (mean) / in Rust"),
+        (
+            "py_tracker_step",
+            "c_step_mean",
+            "hyperarm.Tracker.step (Python) / tracking step from C (mean)",
+        ),
         ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
     ]
     out = [

@@ -69,11 +69,13 @@ def c_compiler() -> Optional[str]:
 
 class StepTimer:
     """One repeat runs the compiled program: the median of its steps (ns); the
-    99th percentiles of the repeats are kept in :attr:`p99`."""
+    99th percentiles and the means of the repeats are kept in :attr:`p99` and
+    :attr:`mean`."""
 
     def __init__(self, exe: pathlib.Path, steps: int) -> None:
         self.exe, self.steps = exe, steps
         self.p99: list[float] = []
+        self.mean: list[float] = []
 
     def __call__(self) -> float:
         out = subprocess.run(
@@ -81,6 +83,7 @@ class StepTimer:
         )
         values = dict(line.split() for line in out.stdout.splitlines())
         self.p99.append(float(values["p99_ns"]))
+        self.mean.append(float(values["mean_ns"]))
         return float(values["median_ns"])
 
 
@@ -109,27 +112,32 @@ def step_timer(steps: int, profile: str) -> Union[StepTimer, str]:
 #: The rows' labels.
 MEDIAN_LABEL = "one tracking step from C: hyperarm_tracker_step, median"
 P99_LABEL = "one tracking step from C: hyperarm_tracker_step, 99th percentile"
+MEAN_LABEL = "one tracking step from C: hyperarm_tracker_step, mean (as the Rust row)"
 
 
 def add_rows(row: Callable[..., None], steps: int, quick: bool) -> Union[Callable, str]:
     """Registers the C median row through ``row(key, label, where, timer)`` (the
     library built in the test profile for a quick run, else in release). Returns
-    the function that appends the 99th-percentile row to the timed rows, or why
-    there are no C rows."""
+    the function that appends the 99th-percentile and mean rows to the timed
+    rows, or why there are no C rows."""
     timer = step_timer(steps, "test" if quick else "release")
     if isinstance(timer, str):
         return timer
     row("c_step", MEDIAN_LABEL, "C", timer)
 
     def finish(rows: list[dict[str, Any]]) -> None:
-        rows.append(
-            {
-                "key": "c_step_p99",
-                "label": P99_LABEL,
-                "where": "C",
-                "ns": float(statistics.median(timer.p99)),
-                "products": None,
-            }
-        )
+        for key, label, values in (
+            ("c_step_p99", P99_LABEL, timer.p99),
+            ("c_step_mean", MEAN_LABEL, timer.mean),
+        ):
+            rows.append(
+                {
+                    "key": key,
+                    "label": label,
+                    "where": "C",
+                    "ns": float(statistics.median(values)),
+                    "products": None,
+                }
+            )
 
     return finish
