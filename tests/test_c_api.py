@@ -56,10 +56,9 @@ def _run(cmd: list[str], **kw) -> str:
     return out.stdout
 
 
-@pytest.fixture(scope="module")
-def c_output(libs, tmp_path_factory) -> str:
-    exe = tmp_path_factory.mktemp("c") / "paper_loop"
-    src = ROOT / "examples" / "c" / "paper_loop.c"
+def _compile_c(name: str, libs, tmp_path_factory) -> pathlib.Path:
+    exe = tmp_path_factory.mktemp("c") / name
+    src = ROOT / "examples" / "c" / f"{name}.c"
     flags = ["-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", f"-I{INCLUDE}"]
     _run(
         [
@@ -74,7 +73,12 @@ def c_output(libs, tmp_path_factory) -> str:
             str(exe),
         ]
     )
-    return _run([str(exe)])
+    return exe
+
+
+@pytest.fixture(scope="module")
+def c_output(libs, tmp_path_factory) -> str:
+    return _run([str(_compile_c("paper_loop", libs, tmp_path_factory))])
 
 
 @pytest.fixture(scope="module")
@@ -104,6 +108,18 @@ def bits(values) -> list[str]:
 @pytest.fixture(scope="module")
 def python_run():
     return ha.track()
+
+
+def test_a_motion_sampled_from_c_at_1_khz_stays_on_the_path(libs, tmp_path_factory):
+    out = parse(_run([str(_compile_c("motion_sample", libs, tmp_path_factory))]))
+    (duration,), (dev,) = out["duration"], out["sampled_max_pos_deviation"]
+    assert out["samples"] == [np.floor(duration * 1000.0) + 1]
+    assert 0 < out["path_samples"][0] < out["samples"][0]
+    # the samples of the loop are the plan's own: the same largest deviation
+    assert dev == out["report_max_pos_deviation"][0] and out["report_within_tolerance"] == [1]
+    assert dev <= 1e-5
+    path = ha.paths.paper_arc()
+    assert np.linalg.norm(np.array(out["end_position"]) - path.positions[-1]) < 1e-5
 
 
 def test_the_c_loop_reaches_the_python_numbers_bit_for_bit(c_output, python_run):
