@@ -524,3 +524,133 @@ pub unsafe extern "C" fn hyperarm_arm_from_urdf_text(
         unsafe { ffi::give(out, HyperarmArm { arm }, "out") }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A universal joint: two revolute joints from `parent`, the first at
+    /// `z` along the parent link, pitch then yaw (`odd`) or yaw then pitch.
+    fn joint_pair(s: usize, j: usize, parent: &str, z: f64, limits: [f64; 2]) -> (String, String) {
+        let (kinds, axes) = if j % 2 == 1 {
+            (["pitch", "yaw"], ["0 1 0", "1 0 0"])
+        } else {
+            (["yaw", "pitch"], ["1 0 0", "0 1 0"])
+        };
+        let (cross, link) = (format!("s{s}_j{j}_cross"), format!("s{s}_link{j}"));
+        let mut text = String::new();
+        for (k, (kind, child)) in kinds.iter().zip([&cross, &link]).enumerate() {
+            let from = if k == 0 {
+                parent.to_string()
+            } else {
+                cross.clone()
+            };
+            let mimic = if j > 1 {
+                format!("<mimic joint=\"s{s}_j1_{kind}\" multiplier=\"1\" offset=\"0\"/>")
+            } else {
+                String::new()
+            };
+            let lim = if *kind == "pitch" {
+                limits[0]
+            } else {
+                limits[1]
+            };
+            text += &format!(
+                "<joint name=\"s{s}_j{j}_{kind}\" type=\"revolute\"><parent link=\"{from}\"/>\
+                 <child link=\"{child}\"/><origin xyz=\"0 0 {}\"/><axis xyz=\"{}\"/>\
+                 <limit lower=\"{}\" upper=\"{lim}\"/>{mimic}</joint><link name=\"{child}\"/>",
+                if k == 0 { z } else { 0.0 },
+                axes[k],
+                -lim
+            );
+        }
+        (text, link)
+    }
+
+    /// Segments of (n, L, [pitch limit, yaw limit]) on a base at `base`.
+    fn urdf(segments: &[(usize, f64, [f64; 2])], base: &str) -> String {
+        let mut text = format!(
+            "<robot name=\"t\"><link name=\"base_link\"/><joint name=\"base_joint\" type=\"fixed\">\
+             <parent link=\"base_link\"/><child link=\"base\"/><origin {base}/></joint><link name=\"base\"/>"
+        );
+        let (mut parent, mut z) = ("base".to_string(), 0.0);
+        for (i, &(n, l, lim)) in segments.iter().enumerate() {
+            for j in 1..=n {
+                let (t, link) = joint_pair(i + 1, j, &parent, z, lim);
+                text += &t;
+                parent = link;
+                z = l;
+            }
+        }
+        text += &format!(
+            "<joint name=\"end_effector_joint\" type=\"fixed\"><parent link=\"{parent}\"/>\
+             <child link=\"end_effector\"/><origin xyz=\"0 0 {z}\"/></joint>\
+             <link name=\"end_effector\"/></robot>"
+        );
+        text
+    }
+
+    #[test]
+    fn a_hyperarm_chain_reads_back_as_its_arm() {
+        let segs = [(3, 0.07, [0.2, 0.25]), (2, 0.05, [0.3, 0.1])];
+        let arm = arm_from_urdf(
+            &urdf(&segs, "xyz=\"0.1 -0.2 0.3\" rpy=\"0 0 0.5\""),
+            "t.urdf",
+        )
+        .unwrap_or_else(|e| panic!("{}", e.message));
+        assert_eq!(arm.segment_count(), 2);
+        for (s, &(n, l, lim)) in arm.segments().iter().zip(&segs) {
+            assert_eq!((s.subsegments, s.link_length), (n, l));
+            assert_eq!(s.limits.upper, lim);
+            assert_eq!(s.limits.lower, [-lim[0], -lim[1]]);
+        }
+        let b = arm.base();
+        assert_eq!(b.translation, Vector3::new(0.1, -0.2, 0.3));
+        assert!((b.rotation - rot_z(0.5)).amax() < 1e-15);
+    }
+
+    #[test]
+    fn what_is_not_a_hyperarm_chain_is_refused_by_rule() {
+        let good = urdf(&[(2, 0.1, [0.2, 0.2])], "xyz=\"0 0 0\"");
+        let cases = [
+            (
+                good.replace(
+                    "<origin xyz=\"0 0 0.1\"/><axis xyz=\"1 0 0\"/>",
+                    "<origin xyz=\"0 0 0.2\"/><axis xyz=\"1 0 0\"/>",
+                ),
+                "all links of a segment are equally long",
+            ),
+            (
+                good.replace(
+                    "<child link=\"s1_link2\"/><origin xyz=\"0 0 0\"",
+                    "<child link=\"s1_link2\"/><origin xyz=\"0.01 0 0\"",
+                ),
+                "one universal joint",
+            ),
+            (
+                good.replace(
+                    "<link name=\"end_effector\"/>",
+                    "<link name=\"end_effector\"/><link name=\"loose\"/>",
+                ),
+                "root links",
+            ),
+            (
+                good.replace(
+                    " type=\"fixed\"><parent link=\"s1_link2\"",
+                    " type=\"fixed\"><parent link=\"s1_link1\"",
+                ),
+                "child joints",
+            ),
+        ];
+        for (text, says) in cases {
+            assert_ne!(text, good, "{says}: the edit changed nothing");
+            let e = arm_from_urdf(&text, "t.urdf").expect_err(says);
+            assert_eq!(e.status, HyperarmStatus::Urdf);
+            assert!(
+                e.message.starts_with("t.urdf: ") && e.message.contains(says),
+                "{says}: {}",
+                e.message
+            );
+        }
+    }
+}
