@@ -343,7 +343,7 @@ pub unsafe extern "C" fn hyperarm_motion_plan_waypoints(
                 positions_len,
                 "positions",
                 3 * count,
-                "x y z per waypoint",
+                "x y z per waypoint: a multiple of 3",
             )
         }?;
         let points: Vec<Vector3<f64>> = p.chunks_exact(3).map(Vector3::from_column_slice).collect();
@@ -559,6 +559,78 @@ mod tests {
                 message()
             );
             hyperarm_motion_free(m);
+            crate::arm::hyperarm_arm_free(arm);
+        }
+    }
+
+    #[test]
+    fn a_motion_along_waypoints_plans_and_bad_waypoints_are_named() {
+        let nodes = hyperarm::paper_arc();
+        let pts: Vec<f64> = [0, 5, 10]
+            .iter()
+            .flat_map(|&i| nodes[i].position.iter().copied())
+            .collect();
+        let dir = [1.0, 0.0, 0.0];
+        // SAFETY: every pointer is valid for its call, every length right.
+        unsafe {
+            let mut arm = null_mut();
+            let limit = 15f64.to_radians();
+            assert_eq!(
+                hyperarm_arm_new(5, 6, 0.1, limit, &mut arm),
+                HyperarmStatus::Ok
+            );
+            let mut m = null_mut();
+            let s = hyperarm_motion_plan_waypoints(
+                arm,
+                null(),
+                null(),
+                0,
+                pts.as_ptr(),
+                9,
+                dir.as_ptr(),
+                0,
+                null(),
+                &mut m,
+            );
+            assert_eq!(s, HyperarmStatus::Ok, "{}", message());
+            let mut r = HyperarmMotionReport::default();
+            assert_eq!(hyperarm_motion_report(m, &mut r), HyperarmStatus::Ok);
+            assert!(
+                r.within_tolerance && r.duration > r.approach_duration,
+                "{r:?}"
+            );
+            hyperarm_motion_free(m);
+            let s = hyperarm_motion_plan_waypoints(
+                arm,
+                null(),
+                null(),
+                0,
+                pts.as_ptr(),
+                8,
+                dir.as_ptr(),
+                0,
+                null(),
+                &mut m,
+            );
+            assert_eq!(s, HyperarmStatus::BufferLength, "{}", message());
+            let s = hyperarm_motion_plan_waypoints(
+                arm,
+                null(),
+                null(),
+                0,
+                pts.as_ptr(),
+                9,
+                dir.as_ptr(),
+                5,
+                null(),
+                &mut m,
+            );
+            assert_eq!(s, HyperarmStatus::InvalidParameter);
+            assert!(
+                message().starts_with("interpolation must be"),
+                "{}",
+                message()
+            );
             crate::arm::hyperarm_arm_free(arm);
         }
     }
