@@ -19,6 +19,8 @@
  * - a tracker (HyperarmTracker) is not: one thread at a time per tracker
  *   (use one tracker per thread, or a lock); different trackers run on
  *   different threads at once;
+ * - a stop flag (HyperarmStopFlag) may be raised from any thread while its
+ *   tracker runs an approach on another;
  * - the last error message is per thread;
  * - freeing a handle while another thread uses it is undefined.
  *
@@ -265,6 +267,13 @@ typedef struct HyperarmArm HyperarmArm;
  * that buffer: one thread at a time per motion.
  */
 typedef struct HyperarmMotion HyperarmMotion;
+
+/**
+ * A flag that stops a tracker's long calls (`hyperarm_tracker_approach`,
+ * `hyperarm_tracker_approach_restarts`) from another thread. Thread-safe:
+ * raise it from any thread while the tracker runs.
+ */
+typedef struct HyperarmStopFlag HyperarmStopFlag;
 
 /**
  * The resolved-rate loop with its buffers, for one arm (a copy of it) and
@@ -981,6 +990,36 @@ enum HyperarmStatus hyperarm_tracker_new(const struct HyperarmArm *arm,
  * `tracker` is NULL or a handle not freed yet, used by no other thread.
  */
 void hyperarm_tracker_free(struct HyperarmTracker *tracker);
+
+/**
+ * The stop flag of `tracker` as a new handle (free it with
+ * `hyperarm_stop_flag_free`; it stays valid after the tracker is freed). A
+ * call raising it makes the running approach return
+ * `HYPERARM_STATUS_INTERRUPTED` within a few hundred steps, and lowers
+ * it. `hyperarm_tracker_set_options` gives the tracker a new flag: take
+ * the handle again after it.
+ *
+ * # Safety
+ * `tracker` is a live handle; `out` points to a writable pointer.
+ */
+enum HyperarmStatus hyperarm_tracker_stop_flag(struct HyperarmTracker *tracker,
+                                               struct HyperarmStopFlag **out);
+
+/**
+ * Raises a stop flag (from any thread).
+ *
+ * # Safety
+ * `flag` is a live stop-flag handle.
+ */
+enum HyperarmStatus hyperarm_stop_flag_raise(const struct HyperarmStopFlag *flag);
+
+/**
+ * Frees a stop-flag handle; NULL is a no-op.
+ *
+ * # Safety
+ * `flag` is NULL or a handle not freed yet, used by no other thread.
+ */
+void hyperarm_stop_flag_free(struct HyperarmStopFlag *flag);
 
 /**
  * The options of a tracker (its start pose is `hyperarm_tracker_initial_state`).

@@ -35,4 +35,4 @@ pub use options::{
 };
 pub use paths::HyperarmNode;
 pub use status::HyperarmStatus;
-pub use tracker::{HyperarmApproach, HyperarmTracker};
+pub use tracker::{HyperarmApproach, HyperarmStopFlag, HyperarmTracker};

@@ -9,6 +9,8 @@ use crate::paths::HyperarmNode;
 use crate::status::{guard, CResult, HyperarmStatus};
 use hyperarm::tracking::{TrackOptions, Tracker};
 use hyperarm::Arm;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// The resolved-rate loop with its buffers, for one arm (a copy of it) and
 /// one set of options. Not thread-safe: one thread at a time may use a
@@ -120,6 +122,63 @@ pub unsafe extern "C" fn hyperarm_tracker_free(tracker: *mut HyperarmTracker) {
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: as the function's contract.
         unsafe { ffi::take(tracker) }
+    });
+}
+
+/// A flag that stops a tracker's long calls (`hyperarm_tracker_approach`,
+/// `hyperarm_tracker_approach_restarts`) from another thread. Thread-safe:
+/// raise it from any thread while the tracker runs.
+pub struct HyperarmStopFlag {
+    flag: Arc<AtomicBool>,
+}
+
+/// The stop flag of `tracker` as a new handle (free it with
+/// `hyperarm_stop_flag_free`; it stays valid after the tracker is freed). A
+/// call raising it makes the running approach return
+/// `HYPERARM_STATUS_INTERRUPTED` within a few hundred steps, and lowers
+/// it. `hyperarm_tracker_set_options` gives the tracker a new flag: take
+/// the handle again after it.
+///
+/// # Safety
+/// `tracker` is a live handle; `out` points to a writable pointer.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_tracker_stop_flag(
+    tracker: *mut HyperarmTracker,
+    out: *mut *mut HyperarmStopFlag,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let t = unsafe { tracker_of(tracker) }?;
+        let flag = t.stop_flag();
+        // SAFETY: as above.
+        unsafe { ffi::give(out, HyperarmStopFlag { flag }, "out") }
+    })
+}
+
+/// Raises a stop flag (from any thread).
+///
+/// # Safety
+/// `flag` is a live stop-flag handle.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_stop_flag_raise(flag: *const HyperarmStopFlag) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: as the function's contract, checked for NULL.
+        unsafe { value(flag, "flag") }?
+            .flag
+            .store(true, Ordering::SeqCst);
+        Ok(())
+    })
+}
+
+/// Frees a stop-flag handle; NULL is a no-op.
+///
+/// # Safety
+/// `flag` is NULL or a handle not freed yet, used by no other thread.
+#[no_mangle]
+pub unsafe extern "C" fn hyperarm_stop_flag_free(flag: *mut HyperarmStopFlag) {
+    let _ = std::panic::catch_unwind(|| {
+        // SAFETY: as the function's contract.
+        unsafe { ffi::take(flag) }
     });
 }
 
@@ -500,6 +559,16 @@ mod tests {
                 hyperarm_tracker_step(null_mut(), x.as_mut_ptr(), 10, &good, null_mut()),
                 HyperarmStatus::NullPointer
             );
+            // a raised stop flag interrupts the approach, then is lowered
+            let mut flag = null_mut();
+            assert_eq!(hyperarm_tracker_stop_flag(t, &mut flag), HyperarmStatus::Ok);
+            assert_eq!(hyperarm_stop_flag_raise(flag), HyperarmStatus::Ok);
+            let mut x = [0.0; 10];
+            let s = hyperarm_tracker_approach(t, x.as_mut_ptr(), 10, &good, null_mut(), null_mut());
+            assert_eq!(s, HyperarmStatus::Interrupted, "{}", message());
+            let s = hyperarm_tracker_approach(t, x.as_mut_ptr(), 10, &good, null_mut(), null_mut());
+            assert_eq!(s, HyperarmStatus::Ok, "{}", message());
+            hyperarm_stop_flag_free(flag);
             hyperarm_tracker_free(t);
             crate::arm::hyperarm_arm_free(arm);
         }
