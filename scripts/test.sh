@@ -59,6 +59,7 @@ echo "== Rust (logs: $LOG_DIR)"
 step cargo-fmt cargo fmt --all --check
 step cargo-clippy cargo clippy --workspace --all-targets --locked -- -D warnings
 step cargo-test cargo test -p hyperarm --locked
+step cargo-test-c-abi cargo test -p hyperarm-c --locked
 summary '^test result:'
 run_examples() {
     for ex in crates/hyperarm-examples/examples/*.rs; do

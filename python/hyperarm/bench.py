@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -40,8 +39,9 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
-from . import __version__, _core
+from . import _core, bench_c
 from .arm import Arm
+from .bench_machine import _pinocchio, machine, machine_cores
 from .interop.export import joint_names, to_urdf
 from .paths import paper_arc
 from .tracking import Tracker, track
@@ -100,57 +100,6 @@ def time_in_rounds(timers: list[Callable[[], float]], repeats: int) -> list[floa
         for timer, r in zip(timers, runs):
             r.append(timer())
     return [float(statistics.median(r)) for r in runs]
-
-
-# ---------------------------------------------------------------- machine
-
-
-def machine() -> dict[str, Any]:
-    """The CPU model, the core counts and the versions of what was measured."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    try:
-        usable = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        usable = os.cpu_count() or 1
-    try:
-        load = os.getloadavg()[0]
-    except (AttributeError, OSError):
-        load = None
-    info: dict[str, Any] = {
-        "cpu": cpu,
-        "cores": os.cpu_count() or 1,
-        "usable_cores": usable,
-        "load_average_1min": load,
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "hyperarm": __version__,
-        "pinocchio": None,
-    }
-    pin = _pinocchio()
-    if pin is not None:
-        info["pinocchio"] = str(pin.__version__)
-    return info
-
-
-def _pinocchio():
-    try:
-        import pinocchio  # noqa: PLC0415
-
-        return pinocchio
-    except ImportError:
-        return None
-
-
-# ---------------------------------------------------------------- resolved-rate steps
 
 
 def _deviation(a_e: np.ndarray, a_t: np.ndarray) -> np.ndarray:
@@ -378,7 +327,11 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
     _python_rows(table, arm)
     if pinocchio and _pinocchio() is not None:
         _pinocchio_rows(table, arm)
+    c_rows = bench_c.add_rows(table.row, table.calls(50_000), quick)
     by = table.time(repeats)
+    if callable(c_rows):
+        c_rows(table.rows)
+        by = {r["key"]: r["ns"] for r in table.rows}
     batches = _batches(20_000 if quick else 200_000, repeats) if batch else {}
     ratios = compute_ratios(by, batches)
     return {
@@ -392,6 +345,11 @@ def run(quick: bool = False, pinocchio: bool = True, batch: bool = True) -> dict
             "repeats": repeats,
             "quick": quick,
             "q": Q.tolist(),
+            "c_rows": "library built in the "
+            + ("test" if quick else "release")
+            + " profile, each step timed alone"
+            if callable(c_rows)
+            else f"not measured: {c_rows}",
         },
         "rows": table.rows,
         "batch": batches,
@@ -611,13 +569,6 @@ def _batches(k: int, repeats: int) -> dict[str, Any]:
     }
 
 
-def machine_cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        return os.cpu_count() or 1
-
-
 def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[str, Any]]:
     """The ratios between numbers of the same run (``a / b``: how many times b is faster)."""
     pairs = [
@@ -651,6 +602,12 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
             "Pinocchio+numpy DLS step / hyperarm.Tracker.step (Python)",
         ),
         ("py_tracker_step", "step", "hyperarm.Tracker.step (Python) / tracking step (Rust)"),
+        ("c_step_mean", "step", "tracking step from C (mean) / in Rust"),
+        (
+            "py_tracker_step",
+            "c_step_mean",
+            "hyperarm.Tracker.step (Python) / tracking step from C (mean)",
+        ),
         ("py_scenario", "scenario", "paper scenario from Python / in Rust"),
         ("pin_full_gravity", "axis_gravity", "Pinocchio gravity nq=60 (Python) / Rust"),
         ("pin_mimic_gravity", "gravity", "Pinocchio gravity nq=10 (Python) / Rust"),
@@ -760,6 +717,7 @@ def format_report(result: dict[str, Any]) -> str:
         f"pinocchio {m['pinocchio'] or 'not installed'}; {m['platform']}",
         f"medians of {s['repeats']} runs of N calls each{' (--quick)' if s['quick'] else ''}, "
         "in interleaved rounds; ratios from this run",
+        f"C rows: {s.get('c_rows', 'not measured')}",
         "",
         "| what | where | median | 4x4 products |",
         "|---|---|---:|---|",
