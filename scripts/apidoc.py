@@ -250,7 +250,7 @@ def _anchor(qual: str) -> str:
 
 def generate() -> tuple[str, list[str]]:
     """The text of docs/api.md, and the public names that have no docstring."""
-    from hyperarm import config, paths
+    from hyperarm import config, paths, study
     from hyperarm.interop import export, urdf_import
 
     w = _Writer()
@@ -260,6 +260,7 @@ def generate() -> tuple[str, list[str]]:
         ("Paths: `hyperarm.paths`", "paths", paths),
         ("Export: `hyperarm.interop.export`", "export", export),
         ("URDF import: `hyperarm.interop.urdf_import`", "urdf-import", urdf_import),
+        ("Design studies: `hyperarm.study`", "studies", study),
     ):
         _module_section(w, title, anchor, module)
     w.heading(2, "Task files: `hyperarm.config`", "task-files")

@@ -11,7 +11,7 @@ cable-driven segmented hyper-redundant manipulators by kinematic equivalence.
 (True, (101, 5, 2))
 """
 
-from . import paths
+from . import paths, study
 from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DH_DTYPE, Arm
 from .errors import *  # noqa: F403
@@ -27,6 +27,7 @@ __all__ = [
     "Tracker",
     "__version__",
     "paths",
+    "study",
     "track",
     *_errors_all,
 ]

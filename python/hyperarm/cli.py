@@ -39,7 +39,7 @@ EXIT_PLANNING = 3
 EXIT_IO = 4
 
 #: Sub-command modules, in the order ``--help`` lists them.
-COMMANDS = ["track", "dh_table", "fk", "urdf", "mjcf", "view", "animate", "bench"]
+COMMANDS = ["track", "dh_table", "fk", "urdf", "mjcf", "view", "animate", "bench", "study"]
 
 
 class UsageError(HyperarmError, ValueError):

@@ -24,7 +24,7 @@ else:  # pragma: no cover
 from ._io import read_text
 from .errors import ConfigError, HyperarmError, InputFileNotFoundError
 
-__all__ = ["TaskFile", "load_task", "parse_task", "SCHEMA"]
+__all__ = ["TaskFile", "load_task", "parse_task", "task_from_tables", "SCHEMA"]
 
 _NUM = (int, float)
 _VEC = "vector3"
@@ -214,6 +214,14 @@ def parse_task(
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{source}: malformed TOML: {e}") from e
+    return task_from_tables(raw, source, base_dir)
+
+
+def task_from_tables(
+    raw: dict[str, Any], source: str = "<string>", base_dir: Optional[pathlib.Path] = None
+) -> TaskFile:
+    """Checks the tables of a task file already read (``{"arm": {...}, "path":
+    {...}, ...}``, as :func:`parse_task` reads them from TOML)."""
     task = TaskFile(source=source, base_dir=base_dir or pathlib.Path.cwd())
     for top, value in raw.items():
         if top in EXTRA_TABLES:

@@ -24,6 +24,7 @@ __all__ = [
     "UnreachableError",
     "NotConvergedError",
     "TimeLimitError",
+    "ClusterError",
     "InternalError",
 ]
 
@@ -79,6 +80,11 @@ class NotConvergedError(PlanningError):
 class TimeLimitError(PlanningError, TimeoutError):
     """A tracking run exceeded its wall-clock budget (the ``time_limit``
     option, s); the message gives the limit, the time spent and the nodes done."""
+
+
+class ClusterError(HyperarmError, ConnectionError):
+    """A compute cluster (a study's Ray backend) cannot be reached or used; the
+    message names the address given and why."""
 
 
 class InternalError(HyperarmError):
