@@ -42,7 +42,15 @@ def parquet_bytes(columns: list[str], rows: list[dict[str, Any]]) -> Optional[by
         import pyarrow.parquet as pq
     except ImportError:
         return None
-    data = {c: [r.get(c) for r in rows] for c in columns}
+    data = {}
+    for c in columns:
+        vals = [r.get(c) for r in rows]
+        kinds = {type(v) for v in vals if v is not None}
+        if str in kinds and len(kinds) > 1:  # e.g. overall and per-segment link lengths
+            vals = [None if v is None else _cell(v) for v in vals]
+        elif kinds == {int, float}:
+            vals = [None if v is None else float(v) for v in vals]
+        data[c] = vals
     buf = io.BytesIO()
     pq.write_table(pa.table(data), buf)
     return buf.getvalue()
