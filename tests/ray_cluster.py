@@ -67,10 +67,10 @@ class Cluster:
     """``with Cluster() as c:`` a head and a worker node with one CPU each;
     ``c.address`` is ``127.0.0.1:PORT``."""
 
-    def __init__(self, cpus_per_node: int = 1) -> None:
+    def __init__(self, cpus_per_node: int = 1, token: str = "") -> None:
         self.cpus = cpus_per_node
         self.tmp = tempfile.mkdtemp(prefix="hyst", dir="/tmp")  # short: socket paths
-        self.token = os.urandom(16).hex()
+        self.token = token or os.urandom(16).hex()
         self.port = free_ports(1)[0]
         self.address = f"127.0.0.1:{self.port}"
         self.procs: list[subprocess.Popen] = []
@@ -111,8 +111,8 @@ class Cluster:
                     out += f"--- {name}\n{f.read()[-3000:]}\n"
         return out
 
-    def start(self) -> Cluster:
-        """Starts the head, waits for its port, then starts the worker node."""
+    def start(self, nodes: int = 2) -> Cluster:
+        """Starts the head, waits for its port, then starts ``nodes - 1`` worker nodes."""
         head = self._node(True)
         deadline = time.monotonic() + START_TIMEOUT
         while True:
@@ -123,7 +123,8 @@ class Cluster:
                 if head.poll() is not None or time.monotonic() > deadline:
                     raise RuntimeError("the Ray head did not start\n" + self._log()) from None
                 time.sleep(0.2)
-        self._node(False)
+        for _ in range(nodes - 1):
+            self._node(False)
         return self
 
     def wait_for_nodes(self, ray, n: int = 2) -> None:

@@ -62,7 +62,7 @@ def test_a_killed_ray_worker_loses_no_design(cluster, study, local, monkeypatch)
     def kill_a_busy_worker(self, *a):
         real(self, *a)
         if not killed:
-            busy = cluster.task_workers("evaluate_many")
+            busy = cluster.task_workers("evaluate_chunk")
             if busy:
                 os.kill(busy[0], signal.SIGKILL)
                 killed.append(busy[0])

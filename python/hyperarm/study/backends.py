@@ -49,9 +49,22 @@ def chunk_size(designs: int, slots: int, fixed: Optional[int] = None) -> int:
 _SPEC: Any = None
 
 
+def _one_thread() -> None:
+    """Keeps the core's batch functions (the sampled workspace) on one thread
+    in a worker process: the backend already runs one design per core."""
+    os.environ.setdefault("RAYON_NUM_THREADS", "1")
+
+
 def _init_worker(spec: Any) -> None:
     global _SPEC
+    _one_thread()
     _SPEC = spec
+
+
+def evaluate_chunk(spec: Any, designs: list) -> list:
+    """One Ray task: the rows of ``designs``."""
+    _one_thread()
+    return evaluate_many(spec, designs)
 
 
 def _run_local(designs: list) -> list:
@@ -174,7 +187,7 @@ class RayBackend:
     def start(self, spec: Any) -> None:
         ray = self._ray
         self._spec_ref = ray.put(spec)
-        self._remote = ray.remote(num_cpus=1, max_retries=RAY_TASK_RETRIES)(evaluate_many)
+        self._remote = ray.remote(num_cpus=1, max_retries=RAY_TASK_RETRIES)(evaluate_chunk)
 
     def submit(self, designs: list) -> Any:
         return self._remote.remote(self._spec_ref, designs)
