@@ -4,30 +4,33 @@ from __future__ import annotations
 
 import textwrap
 
-#: 2 x 2 x 3 = 12 designs: a short path, two targets, a region.
+#: 2 x 2 x 3 = 12 designs of 0.6 m: a short path near the top that the
+#: three-segment arms reach and the two-segment ones do not, two targets
+#: (one with a direction, one without) and a region.
 SMALL = textwrap.dedent(
     """
     [design]
     segments = [2, 3]
     subsegments = [2, 3]
+    arm_length = 0.6
     joint_limit_deg = {min = 10.0, max = 20.0, count = 3}
 
     [path]
     kind = "line"
-    start = [0.08, -0.05, 0.5]
-    end = [0.08, 0.05, 0.5]
+    start = [0.03, -0.02, 0.585]
+    end = [0.03, 0.02, 0.585]
     nodes = 5
     direction = [0.0, 0.0, 1.0]
 
     [solver]
-    node_time = 0.02
+    node_time = 0.1
 
     [[target]]
-    position = [0.05, 0.0, 0.55]
+    position = [0.02, 0.0, 0.59]
     direction = [0.0, 0.0, 1.0]
 
     [[target]]
-    position = [0.1, 0.1, 0.4]
+    position = [0.1, 0.1, 0.5]
 
     [region]
     min = [-0.4, -0.4, 0.0]
@@ -49,12 +52,13 @@ def grid(count: int) -> str:
         [design]
         segments = [2, 3]
         subsegments = [2, 3]
+        arm_length = 0.6
         joint_limit_deg = {{min = 8.0, max = 24.0, count = {limits}}}
 
         [path]
         kind = "line"
-        start = [0.08, -0.05, 0.5]
-        end = [0.08, 0.05, 0.5]
+        start = [0.03, -0.02, 0.585]
+        end = [0.03, 0.02, 0.585]
         nodes = 5
         direction = [0.0, 0.0, 1.0]
 

@@ -30,7 +30,7 @@ def _spec(text=SMALL):
 def test_design_space_grid_and_columns():
     s = _spec()
     assert len(s) == 12
-    assert s.parameters == ["segments", "subsegments", "joint_limit_deg"]
+    assert s.parameters == ["segments", "subsegments", "arm_length", "joint_limit_deg"]
     designs = s.designs()
     assert [d.index for d in designs] == list(range(12))
     assert {d.params["joint_limit_deg"] for d in designs} == {10.0, 15.0, 20.0}
@@ -65,7 +65,7 @@ def test_link_lengths_per_segment_and_routing_radius():
         "segments = [2, 3]\n",
         "segments = 2\nlink_length = [[0.1, 0.12], [0.08, 0.1]]\nrouting_radius = [0.01, 0.02]\n",
         1,
-    )
+    ).replace("arm_length = 0.6\n", "")
     s = _spec(text)
     d = s.designs()[-1]
     arm = ha.Arm(**d.arm_kwargs(s.arm))
@@ -118,7 +118,7 @@ def test_a_task_it_cannot_evaluate_is_refused():
     with pytest.raises(ha.ConfigError, match="study.pareto.* is not measured by this task"):
         _spec(SMALL.replace("[study]", "[study]\npareto = ['min_clearance', 'max_error']"))
     with pytest.raises(ha.ConfigError, match="solver"):
-        _spec(SMALL.replace("node_time = 0.02", "node_time = 0.02\nmethod = 'magic'"))
+        _spec(SMALL.replace("node_time = 0.1", "node_time = 0.1\nmethod = 'magic'"))
 
 
 def test_api_and_file_give_the_same_study():
@@ -150,6 +150,15 @@ def test_local_table_is_the_same_for_any_workers_and_chunks():
         assert r["time"] > 0
 
 
+def test_metrics_tell_the_designs_apart():
+    r = _spec().run(workers=1)
+    by = {(x["segments"], x["subsegments"], x["joint_limit_deg"]): x for x in r.rows}
+    assert by[(3, 3, 20.0)]["path_reached"] == 1.0 and by[(3, 3, 20.0)]["max_error"] < 1e-5
+    assert all(by[(2, n, lim)]["path_reached"] < 1 for n in (2, 3) for lim in (10.0, 15.0, 20.0))
+    assert by[(3, 3, 20.0)]["targets_reached"] > by[(2, 2, 10.0)]["targets_reached"]
+    assert r.best("max_error", 1)[0]["segments"] == 3
+
+
 def test_metrics_agree_with_a_direct_run():
     s = _spec()
     row = s.run(workers=1).rows[5]
@@ -164,7 +173,7 @@ def test_metrics_agree_with_a_direct_run():
 
 
 def test_a_failing_design_is_a_row_with_its_reason():
-    s = _spec(SMALL.replace("node_time = 0.02", "node_time = 0.02\ntime_limit = 1e-9"))
+    s = _spec(SMALL.replace("node_time = 0.1", "node_time = 0.1\ntime_limit = 1e-9"))
     r = s.run(workers=1)
     assert len(r) == 12 and r.failed == 12
     for row in r.rows:
@@ -182,7 +191,7 @@ def test_sampled_region_metrics_are_bounded_and_respond_to_the_region():
     assert all(r["region_coverage"] == 0 and r["workspace_volume"] == 0 for r in far_rows)
     assert all(r["workspace_volume"] > 0 for r in rows)
     assert all(r["workspace_volume"] <= 0.8 * 0.8 * 0.9 + 1e-12 for r in rows)
-    # a longer arm (3 segments) covers more of the box than a shorter one
+    # more joints with wider limits cover more of the box
     by = {(r["segments"], r["subsegments"], r["joint_limit_deg"]): r for r in rows}
     assert by[(3, 3, 20.0)]["region_coverage"] > by[(2, 2, 10.0)]["region_coverage"]
 
@@ -234,7 +243,9 @@ def test_outputs_table_best_pareto_pictures(tmp_path):
         str(x["design"]) for x in r.pareto(a, b)
     ]
     pics = sorted(p.name for p in (out / "pictures").iterdir())
-    assert pics == sorted([f"metrics_vs_{p}.png" for p in s.parameters] + [f"pareto_{a}_{b}.png"])
+    varied = [p for p in s.parameters if len(s.axes[p]) > 1]  # not arm_length: one value
+    assert varied == ["segments", "subsegments", "joint_limit_deg"]
+    assert pics == sorted([f"metrics_vs_{p}.png" for p in varied] + [f"pareto_{a}_{b}.png"])
     for p in pics:
         with Image.open(out / "pictures" / p) as im:
             assert im.size[0] > 300 and im.getextrema() != ((255, 255),) * len(im.getbands())

@@ -36,6 +36,8 @@ REGION_RESOLUTION = 0.05
 #: Configurations sampled per design to estimate its workspace.
 WORKSPACE_SAMPLES = 20000
 BEST_COUNT = 10
+#: The metric ``study.best`` defaults to: the first of these the task measures.
+DEFAULT_BEST = ("max_error", "targets_reached", "workspace_volume")
 
 
 def check_metric(src: str, key: str, name: Any) -> str:
@@ -339,6 +341,6 @@ def _metrics_measured(spec) -> None:
     for key, m in named:
         if m not in have:
             raise _err(src, key, f"= {m!r} is not measured by this task; it measures {have}")
-    s.setdefault("best", have[0])
+    s.setdefault("best", next(m for m in (*DEFAULT_BEST, have[0]) if m in have))
     if "pareto" not in s and len(have) > 2:
         s["pareto"] = [have[1] if have[0] == "path_reached" else have[0], have[-2]]

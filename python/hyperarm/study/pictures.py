@@ -20,6 +20,14 @@ def _label(name: str, units: dict) -> str:
     return f"{name} ({unit})" if unit and unit != "share" else name
 
 
+def _log_if_wide(ax, which: str, v: np.ndarray) -> None:
+    """A log scale for values over more than three decades (errors that range
+    from a reached 1e-7 m to a missed 1e-2 m)."""
+    v = v[np.isfinite(v)]
+    if len(v) and np.all(v > 0) and v.max() / v.min() > 1e3:
+        (ax.set_yscale if which == "y" else ax.set_xscale)("log")
+
+
 def _numeric(result: StudyResult, name: str):
     v = result.column(name)
     return v if v.dtype.kind == "f" else None
@@ -47,6 +55,7 @@ def metric_figures(result: StudyResult, folder: pathlib.Path) -> list[str]:
                 ax = fig.add_subplot(rows, cols, k + 1)
                 y = result.column(m)
                 ax.plot(x[ok], y[ok], "o", ms=3, alpha=0.5, color="C0")
+                _log_if_wide(ax, "y", y[ok])
                 ax.set_xlabel(_label(param, units))
                 ax.set_ylabel(_label(m, units))
                 ax.grid(alpha=0.3)
@@ -74,6 +83,8 @@ def pareto_figure(result: StudyResult, a: str, b: str, folder: pathlib.Path) -> 
         ax = fig.add_subplot(1, 1, 1)
         ax.plot(xa[ok], xb[ok], "o", ms=3, color="0.6", label="designs")
         ax.plot(fa, fb, "o-", ms=5, color="C3", label=f"Pareto front ({len(front)})")
+        _log_if_wide(ax, "x", xa[ok])
+        _log_if_wide(ax, "y", xb[ok])
         for r, pa, pb in list(zip(front, fa, fb))[:20]:
             ax.annotate(
                 str(r["design"]), (pa, pb), fontsize=7, xytext=(3, 3), textcoords="offset points"
