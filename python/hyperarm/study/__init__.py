@@ -1,5 +1,6 @@
-"""Design studies: sweep arm designs over a task, on all cores or on a Ray
-cluster (docs/studies.md).
+"""Design studies: arm designs swept over a task, locally or on Ray.
+
+See docs/studies.md.
 
 >>> import hyperarm as ha
 >>> s = ha.study(

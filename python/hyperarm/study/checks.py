@@ -1,5 +1,7 @@
-"""The checks of a study file's tables: each error names the file, the key
-and the value the user typed, and the rule (docs/studies.md#the-study-file)."""
+"""The checks of a study file's tables (docs/studies.md#the-study-file).
+
+Each error names the file, the key, the value the user typed and the rule.
+"""
 
 from __future__ import annotations
 

@@ -1,6 +1,8 @@
-"""The columns of a study's results table: the design parameters, the metrics
-(with their units and whether smaller or larger is better) and the
-bookkeeping columns (docs/studies.md#the-results-table)."""
+"""The columns of a study's results table (docs/studies.md#the-results-table).
+
+The design parameters, the metrics (with their units and whether smaller or
+larger is better) and the bookkeeping columns.
+"""
 
 from __future__ import annotations
 

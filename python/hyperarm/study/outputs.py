@@ -1,5 +1,6 @@
-"""The files of a study (docs/studies.md#outputs), all written through
-:mod:`hyperarm._io`:
+"""The files of a study (docs/studies.md#outputs).
+
+All are written through :mod:`hyperarm._io`:
 
 - ``results.csv`` (and ``results.parquet`` when pyarrow is installed): the
   table, one row per design in design order;

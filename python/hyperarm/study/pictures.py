@@ -1,5 +1,8 @@
-"""A study's pictures: each metric against each design parameter, and the
-Pareto front of two metrics (docs/studies.md#pictures)."""
+"""A study's pictures: metrics against parameters, and a Pareto front.
+
+Each metric against each design parameter that varies, and the Pareto front
+of two metrics (docs/studies.md#outputs).
+"""
 
 from __future__ import annotations
 

@@ -1,6 +1,8 @@
-"""The reach metrics of a study from hyperarm's inverse kinematics
-(``ik_many``) and workspace map (``workspace``), when this installation has
-them (docs/studies.md#the-metrics)."""
+"""A study's reach metrics from inverse kinematics and the workspace map.
+
+Used when this installation has ``ik_many`` and ``workspace``
+(docs/studies.md#the-metrics).
+"""
 
 from __future__ import annotations
 

@@ -1,5 +1,8 @@
-"""The progress of a study: a bar on a terminal (done, running, failed, rate,
-time left), one line per minute otherwise (logs, batch jobs)."""
+"""The progress of a study: a bar on a terminal, a line a minute otherwise.
+
+The bar shows done, running, failed, the rate and the time left; the lines
+(logs, batch jobs) show the same.
+"""
 
 from __future__ import annotations
 

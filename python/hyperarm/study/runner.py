@@ -1,5 +1,7 @@
-"""Running a study: designs cut into tasks, sent to a backend, each finished
-task kept on disk, the table and its files written at the end
+"""Running a study: tasks to a backend, finished tasks to disk, then files.
+
+The designs are cut into tasks and sent to a backend, each finished task is
+kept on disk, and the table and its files are written at the end
 (docs/studies.md).
 
 Every design's row is recorded once: a task whose worker is lost is run

@@ -1,5 +1,6 @@
-"""Finished designs kept on disk, so that an interrupted study resumes
-(docs/studies.md#resuming).
+"""Finished designs kept on disk, so an interrupted study resumes.
+
+See docs/studies.md#resuming.
 
 The output folder holds ``study.json`` (the study's settings and
 fingerprint) and ``designs/part-FIRST-LAST.json``, one file per finished

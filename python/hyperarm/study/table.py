@@ -1,5 +1,7 @@
-"""A study's results: the table, the best designs, the Pareto front, and
-their files (docs/studies.md#the-results-table)."""
+"""A study's results: the table, the best designs and the Pareto front.
+
+See docs/studies.md#the-results-table.
+"""
 
 from __future__ import annotations
 
