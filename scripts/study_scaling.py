@@ -7,11 +7,16 @@ Markdown table; the default study is examples/studies/line.toml."""
 from __future__ import annotations
 
 import os
-import pathlib
-import statistics
-import sys
-import tempfile
-import time
+
+# one thread per design everywhere, as in the backends' workers, so that one
+# process and one worker compare with two
+os.environ["RAYON_NUM_THREADS"] = "1"
+
+import pathlib  # noqa: E402
+import statistics  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
@@ -65,7 +70,9 @@ def main() -> None:
     path = sys.argv[1] if len(sys.argv) > 1 else ROOT / "examples" / "studies" / "line.toml"
     spec = ha.study.load(path)
     out = {"designs": len(spec), "local 1": rate(spec, workers=1), "local 2": rate(spec, workers=2)}
+    out["median design time (s)"] = statistics.median(r["time"] for r in ROWS)
     out["part file write (s)"] = part_write_time()
+    out["load average"] = os.getloadavg()[0]
     print("| what | value |\n|---|---|")
     for k, v in out.items():
         print(f"| {k} | {v:.4g} |", flush=True)

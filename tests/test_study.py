@@ -425,3 +425,11 @@ def test_study_doc_example_file_is_documented():
     for key in ("segments", "subsegments", "link_length", "arm_length", "joint_limit_deg"):
         assert f"`{key}`" in doc
     assert textwrap.dedent("hyperarm study --config") in doc
+
+
+def test_fingerprint_ignores_what_changes_no_row():
+    base = _spec().fingerprint()
+    same = _spec(SMALL.replace("[study]", "[study]\nchunk = 3\nbest = 'dexterity'\nbest_count = 2"))
+    assert same.fingerprint() == base
+    assert _spec(SMALL.replace("[study]", "[study]\nseed = 3")).fingerprint() != base
+    assert _spec(SMALL.replace("nodes = 5", "nodes = 6")).fingerprint() != base

@@ -64,6 +64,10 @@ TABLES = (
 )
 
 
+#: [study] keys that change no row of the table (so not the fingerprint).
+_NO_ROWS = ("chunk", "best", "best_count", "pareto")
+
+
 @dataclass(frozen=True)
 class Design:
     """One design of a study: its index, its seed and its parameter values."""
@@ -162,7 +166,10 @@ class StudySpec:
     def fingerprint(self) -> str:
         """A hash of everything that decides the table: two specs with the same
         fingerprint give the same rows."""
-        h = hashlib.sha256(json.dumps(_plain(self.tables), sort_keys=True).encode())
+        tables = dict(self.tables)
+        if "study" in tables:  # how the work is cut and ranked does not change a row
+            tables["study"] = {k: v for k, v in tables["study"].items() if k not in _NO_ROWS}
+        h = hashlib.sha256(json.dumps(_plain(tables), sort_keys=True).encode())
         if self.path is not None:
             h.update(np.ascontiguousarray(self.path.positions).tobytes())
             h.update(np.ascontiguousarray(self.path.directions).tobytes())
