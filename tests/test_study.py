@@ -433,3 +433,31 @@ def test_fingerprint_ignores_what_changes_no_row():
     assert same.fingerprint() == base
     assert _spec(SMALL.replace("[study]", "[study]\nseed = 3")).fingerprint() != base
     assert _spec(SMALL.replace("nodes = 5", "nodes = 6")).fingerprint() != base
+
+
+@pytest.mark.parametrize("how", ["script without a main guard", "code piped in"])
+def test_worker_processes_do_not_run_the_callers_main_module(how, tmp_path):
+    import subprocess
+    import sys
+
+    code = textwrap.dedent(
+        f"""
+        import sys
+        sys.path.insert(0, {str(ROOT / "tests")!r})
+        from study_common import grid
+        import hyperarm as ha
+        r = ha.study.parse_study(grid(8)).run(workers=2)
+        print("rows", len(r), "failed", r.failed)
+        """
+    )
+    if how.startswith("script"):
+        script = tmp_path / "study_script.py"
+        script.write_text(code)
+        argv, stdin = [sys.executable, str(script)], None
+    else:
+        argv, stdin = [sys.executable, "-"], code
+    r = subprocess.run(
+        argv, input=stdin, capture_output=True, text=True, cwd=tmp_path, timeout=300, check=False
+    )
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines() == ["rows 8 failed 0"], r.stdout + r.stderr

@@ -75,3 +75,26 @@ def test_a_killed_ray_worker_loses_no_design(cluster, study, local, monkeypatch)
     assert killed, "no worker was busy when the first tasks came back"
     assert [x["design"] for x in r.rows] == list(range(len(study)))
     assert r.stable_rows() == local.stable_rows()
+
+
+def test_a_study_stopped_locally_resumes_on_ray(cluster, study, local, tmp_path, monkeypatch):
+    study.settings["chunk"] = 8
+    real = report.StudyProgress.update
+    calls = {"n": 0}
+
+    def stop_after_three_tasks(self, *a):
+        real(self, *a)
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(report.StudyProgress, "update", stop_after_three_tasks)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            study.run(tmp_path / "o", workers=1, plots=False)
+        monkeypatch.setattr(report.StudyProgress, "update", real)
+        r = study.run(tmp_path / "o", backend="ray", address=cluster.address, plots=False)
+    finally:
+        study.settings.pop("chunk")
+    assert r.info["resumed"] == 24
+    assert r.stable_rows() == local.stable_rows()

@@ -15,9 +15,11 @@ the designs are grouped into tasks.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import socket
+import sys
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Optional
 
@@ -71,6 +73,30 @@ def _run_local(designs: list) -> list:
     return evaluate_many(_SPEC, designs)
 
 
+@contextlib.contextmanager
+def _main_hidden():
+    """Starts worker processes that do not import the caller's main module.
+
+    A spawned process imports the parent's ``__main__`` (its file, or its
+    module for ``python -m``) before it runs anything: code typed at a prompt
+    or piped in has no file to import, and a script without an
+    ``if __name__ == "__main__"`` guard would run its study again in every
+    worker. The workers need hyperarm only (the study is plain data), so the
+    main module's ``__file__`` and ``__spec__`` are out of sight while they start.
+    """
+    main = sys.modules.get("__main__")
+    saved = {k: main.__dict__[k] for k in ("__file__", "__spec__") if main and k in main.__dict__}
+    try:
+        if main is not None:
+            main.__dict__.pop("__file__", None)
+            if "__spec__" in saved:
+                main.__spec__ = None
+        yield
+    finally:
+        if main is not None:
+            main.__dict__.update(saved)
+
+
 class LocalBackend:
     """Designs on this machine: ``workers`` processes (default: one per core)."""
 
@@ -102,7 +128,8 @@ class LocalBackend:
             token = object()
             self._inline.append((token, designs))
             return token
-        return self._pool.submit(_run_local, designs)
+        with _main_hidden():  # the first submit starts the worker processes
+            return self._pool.submit(_run_local, designs)
 
     def poll(self, pending: set) -> list[tuple[Any, Any]]:
         """At least one finished task of ``pending``: (token, rows or exception)."""
