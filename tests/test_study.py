@@ -461,3 +461,20 @@ def test_worker_processes_do_not_run_the_callers_main_module(how, tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines() == ["rows 8 failed 0"], r.stdout + r.stderr
+
+
+def test_an_interrupted_command_says_how_to_resume(tmp_path, capsys, monkeypatch):
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(SMALL.replace("[study]", "[study]\nchunk = 2"))
+
+    def interrupt(self, *a):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(report.StudyProgress, "update", interrupt)
+    argv = ["study", "--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "1"]
+    assert main(argv) == 130
+    err = capsys.readouterr().err
+    assert "run the same command again to resume" in err and "interrupted" in err
+    monkeypatch.undo()
+    assert main([*argv, "--no-plots"]) == 0
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["run"]["resumed"] == 2

@@ -10,6 +10,8 @@ with the same DIR to resume an interrupted study.
 from __future__ import annotations
 
 import argparse
+import pathlib
+import sys
 
 
 def _workers(text: str) -> int:
@@ -64,16 +66,25 @@ def run(args: argparse.Namespace) -> int:
     if args.workers is not None and args.backend != "local":
         raise InvalidParameterError("workers applies to --backend local only")
     spec = load(args.config)
-    result = spec.run(
-        args.out,
-        backend=args.backend,
-        address=args.address,
-        workers=args.workers,
-        force=args.force,
-        restart=args.restart,
-        progress=True,
-        plots=not args.no_plots,
-    )
+    try:
+        result = spec.run(
+            args.out,
+            backend=args.backend,
+            address=args.address,
+            workers=args.workers,
+            force=args.force,
+            restart=args.restart,
+            progress=True,
+            plots=not args.no_plots,
+        )
+    except KeyboardInterrupt:
+        if (pathlib.Path(args.out) / "designs").is_dir():
+            print(
+                f"hyperarm study: the finished designs are kept in {args.out}; "
+                "run the same command again to resume",
+                file=sys.stderr,
+            )
+        raise
     s = spec.settings
     best = result.best(s["best"], 1)
     print(
