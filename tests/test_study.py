@@ -16,7 +16,7 @@ import pytest
 import hyperarm as ha
 from hyperarm import study as hs
 from hyperarm.cli import main
-from hyperarm.study import report, runner
+from hyperarm.study import reach_api, report, runner
 from hyperarm.study.table import pareto_front
 from study_common import SMALL, grid
 
@@ -181,7 +181,7 @@ def test_a_failing_design_is_a_row_with_its_reason():
         assert row["max_error"] is None and row["segments"] in (2, 3)
 
 
-def test_sampled_region_metrics_are_bounded_and_respond_to_the_region():
+def test_region_metrics_are_bounded_and_respond_to_the_region():
     s = _spec()
     rows = s.run(workers=1).rows
     far = SMALL.replace("min = [-0.4, -0.4, 0.0]", "min = [5.0, 5.0, 5.0]").replace(
@@ -194,6 +194,24 @@ def test_sampled_region_metrics_are_bounded_and_respond_to_the_region():
     # more joints with wider limits cover more of the box
     by = {(r["segments"], r["subsegments"], r["joint_limit_deg"]): r for r in rows}
     assert by[(3, 3, 20.0)]["region_coverage"] > by[(2, 2, 10.0)]["region_coverage"]
+
+
+def test_reach_metrics_are_those_of_ik_and_the_workspace_map():
+    s = _spec()
+    rows = s.run(workers=1).rows
+    cells, volume = reach_api.region_cells(s.region)
+    for d, row in zip(s.designs()[::5], rows[::5]):
+        arm = ha.Arm(**d.arm_kwargs(s.arm))
+        (p0, d0), (p1, _) = s.targets
+        ok = [ha.ik(arm, p0, d0).ok, ha.ik(arm, p1).ok]
+        assert row["targets_reached"] == np.mean(ok)
+        w = ha.workspace(
+            arm, s.region["resolution"], samples=s.settings["workspace_samples"], seed=d.seed
+        )
+        inside = np.asarray(w.contains(cells), dtype=bool)
+        assert row["region_coverage"] == np.mean(inside)
+        assert row["workspace_volume"] == np.count_nonzero(inside) * volume
+        assert row["dexterity"] == np.mean(w.dexterity(cells[inside]))
 
 
 def test_pareto_front_matches_brute_force(rng):

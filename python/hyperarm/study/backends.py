@@ -52,8 +52,9 @@ _SPEC: Any = None
 
 
 def _one_thread() -> None:
-    """Keeps the core's batch functions (the sampled workspace) on one thread
-    in a worker process: the backend already runs one design per core."""
+    """Keeps the core's batch functions (inverse kinematics, the workspace
+    map) on one thread in a worker process: the backend already runs one
+    design per core."""
     os.environ.setdefault("RAYON_NUM_THREADS", "1")
 
 

@@ -31,12 +31,13 @@ STUDY_KEYS = {
     "best": "a metric name",
     "best_count": "an integer >= 1 (default 10)",
     "pareto": "two metric names",
-    "workspace_samples": "an integer >= 100 (default 20000)",
+    "workspace_samples": "an integer >= 1 (default 65536)",
 }
 #: Spacing of the region's grid when [region] gives no resolution (m).
 REGION_RESOLUTION = 0.05
-#: Configurations sampled per design to estimate its workspace.
-WORKSPACE_SAMPLES = 20000
+#: Configurations sampled for each design's workspace map: one batch of the
+#: map's builder (it rounds up to whole batches of 65 536).
+WORKSPACE_SAMPLES = 65536
 BEST_COUNT = 10
 #: The metric ``study.best`` defaults to: the first of these the task measures.
 DEFAULT_BEST = ("max_error", "targets_reached", "workspace_volume")
@@ -173,7 +174,7 @@ def study_settings(src: str, table: Any) -> dict[str, Any]:
         "best_count": BEST_COUNT,
         "workspace_samples": WORKSPACE_SAMPLES,
     }
-    minimum = {"seed": 0, "samples": 1, "chunk": 1, "best_count": 1, "workspace_samples": 100}
+    minimum = {"seed": 0, "samples": 1, "chunk": 1, "best_count": 1, "workspace_samples": 1}
     for key, low in minimum.items():
         if key in table:
             v = table[key]

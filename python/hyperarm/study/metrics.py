@@ -4,8 +4,8 @@
 tracked with :func:`~hyperarm.track` (full-chain errors, obstacle clearance,
 the joint and cable speeds of the tracked motion: finite differences of the
 node angles over the node time, as ``TrackResult.cables`` computes them);
-the targets and the region go to a :class:`ReachMethod` (:func:`reach_method`
-picks it). Any error of one design becomes its row's ``reason``; the study
+the targets go to the inverse kinematics and the region to the workspace
+map (:func:`reach_method`). Any error of one design becomes its row's ``reason``; the study
 goes on.
 """
 
@@ -19,16 +19,10 @@ import numpy as np
 
 from ..arm import Arm
 from ..errors import HyperarmError
-from ..tracking import DEFAULTS, Tracker, track
+from ..tracking import track
+from .reach_api import IkReach
 
-__all__ = ["evaluate", "evaluate_many", "failed_row", "ReachMethod", "reach_method", "param_text"]
-
-#: End directions tried for a target given without one, when the reach
-#: method can only reach a position with a direction: the six axes and the
-#: direction from the base to the target.
-_AXES = np.vstack([np.eye(3), -np.eye(3)])
-#: Direction bins of the sampled dexterity (points of a Fibonacci sphere).
-DIRECTION_BINS = 64
+__all__ = ["evaluate", "evaluate_many", "failed_row", "reach_method", "param_text"]
 
 
 def param_text(value: Any) -> Any:
@@ -38,87 +32,12 @@ def param_text(value: Any) -> Any:
     return value
 
 
-class ReachMethod:
-    """How the targets' and the region's metrics are measured.
-
-    ``targets(arm, targets, options)`` -> a bool (k,) array: target reached
-    on the full chain within the tolerances; ``region(arm, region, samples,
-    seed)`` -> ``{"region_coverage", "workspace_volume", "dexterity"}``.
-    This class measures both from what the tracker has: each target by the
-    tracker's approach from the straight arm (a local method: it can miss a
-    reachable target), the region from ``samples`` configurations drawn
-    uniformly in the joint box (an estimate that grows towards the true
-    workspace with the number of samples).
-    """
-
-    name = "approach+sampling"
-
-    def targets(self, arm: Arm, targets: list, options: dict[str, Any]) -> np.ndarray:
-        merged = {**DEFAULTS, **options}
-        tracker = Tracker(arm, **options)
-        x0 = tracker.initial_state()
-        base = np.asarray(arm.base)[:3, 3]
-        out = np.zeros(len(targets), dtype=bool)
-        for i, (p, d) in enumerate(targets):
-            if d is None:
-                radial = p - base
-                dirs = [*_AXES, radial / max(float(np.linalg.norm(radial)), 1e-300)]
-            else:
-                dirs = [d]
-            for a in dirs:
-                x, _, _ = tracker.approach(x0, p, a)
-                pe, de = tracker.measure(x, p, a)
-                if pe <= merged["tol_pos"] and de <= merged["tol_dir"]:
-                    if arm.within_limits(tracker.theta(x)):
-                        out[i] = True
-                        break
-        return out
-
-    def region(self, arm: Arm, region: dict, samples: int, seed: int) -> dict[str, float]:
-        lim = np.asarray(arm.joint_limits)
-        rng = np.random.default_rng(seed)
-        theta = rng.uniform(lim[:, :, 0], lim[:, :, 1], size=(samples, *lim.shape[:2]))
-        frames = np.asarray(arm.fk_joints(theta))
-        return sampled_region(frames[:, :3, 3], frames[:, :3, 2], region)
-
-
-def _fibonacci(n: int) -> np.ndarray:
-    i = np.arange(n) + 0.5
-    z = 1 - 2 * i / n
-    r = np.sqrt(1 - z * z)
-    phi = np.pi * (1 + 5**0.5) * i
-    return np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
-
-
-def sampled_region(points: np.ndarray, directions: np.ndarray, region: dict) -> dict[str, float]:
-    """The region's metrics from sampled end positions (k, 3) and end
-    directions (k, 3): the share of the region's cells holding a sample, the
-    volume of those cells (m^3), and the mean over them of the share of
-    :data:`DIRECTION_BINS` direction bins their samples point into."""
-    lo, hi, res = region["min"], region["max"], region["resolution"]
-    shape = np.maximum(np.ceil((hi - lo) / res), 1).astype(np.int64)
-    size = (hi - lo) / shape
-    idx = np.floor((points - lo) / size).astype(np.int64)
-    inside = np.all((idx >= 0) & (idx < shape), axis=1)
-    cell = np.ravel_multi_index(idx[inside].T, shape) if inside.any() else np.zeros(0, np.int64)
-    bins = np.argmax(directions[inside] @ _fibonacci(DIRECTION_BINS).T, axis=1)
-    cells = np.unique(cell)
-    pairs = np.unique(cell * DIRECTION_BINS + bins)
-    total = int(np.prod(shape))
-    dex = len(pairs) / (len(cells) * DIRECTION_BINS) if len(cells) else 0.0
-    return {
-        "region_coverage": len(cells) / total,
-        "workspace_volume": float(len(cells) * np.prod(size)),
-        "dexterity": float(dex),
-    }
-
-
-def reach_method() -> ReachMethod:
-    """The reach method of this installation: the inverse kinematics and the
-    workspace map when hyperarm has them, else the tracker-based estimate."""
-    from . import reach_api
-
-    return reach_api.method() or ReachMethod()
+def reach_method() -> IkReach:
+    """How the targets' and the region's metrics are measured: ``targets(arm,
+    targets, options)`` -> a bool (k,) array (reached on the full chain within
+    the tolerances), ``region(arm, region, samples, seed)`` ->
+    ``{"region_coverage", "workspace_volume", "dexterity"}``."""
+    return IkReach()
 
 
 def _path_metrics(arm: Arm, spec) -> dict[str, Any]:
@@ -136,7 +55,7 @@ def _path_metrics(arm: Arm, spec) -> dict[str, Any]:
     return out
 
 
-def evaluate(spec, design, reach: Optional[ReachMethod] = None) -> dict[str, Any]:
+def evaluate(spec, design, reach: Optional[IkReach] = None) -> dict[str, Any]:
     """The table row of one design: its parameters, its metrics, ``status``
     ``"ok"`` or ``"failed"`` and the ``reason`` of a failure."""
     start = time.perf_counter()

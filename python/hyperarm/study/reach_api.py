@@ -1,17 +1,18 @@
 """A study's reach metrics from inverse kinematics and the workspace map.
 
-Used when this installation has ``ik_many`` and ``workspace``
-(docs/studies.md#the-metrics).
+See docs/studies.md#the-metrics.
 """
 
 from __future__ import annotations
 
-import importlib
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
-__all__ = ["method", "IkReach", "region_cells"]
+from ..reach import ik_many
+from ..workspace import workspace
+
+__all__ = ["IkReach", "region_cells"]
 
 
 def region_cells(region: dict) -> tuple[np.ndarray, float]:
@@ -25,28 +26,29 @@ def region_cells(region: dict) -> tuple[np.ndarray, float]:
 
 
 class IkReach:
-    """Targets by global inverse kinematics, the region by the workspace map."""
+    """Targets by global inverse kinematics (:func:`hyperarm.ik_many`, within
+    the study's tracking tolerances), the region by the workspace map
+    (:func:`hyperarm.workspace` at the region's resolution, with the design's
+    seed)."""
 
     name = "ik+workspace"
 
-    def __init__(self, ha: Any) -> None:
-        self._ha = ha
-
     def targets(self, arm, targets: list, options: dict[str, Any]) -> np.ndarray:
+        tols = {k: options[k] for k in ("tol_pos", "tol_dir") if k in options}
         out = np.zeros(len(targets), dtype=bool)
         pointing = [i for i, (_, d) in enumerate(targets) if d is not None]
         free = [i for i, (_, d) in enumerate(targets) if d is None]
         if pointing:
             p = np.array([targets[i][0] for i in pointing])
             d = np.array([targets[i][1] for i in pointing])
-            out[pointing] = np.asarray(self._ha.ik_many(arm, p, d).ok, dtype=bool)
+            out[pointing] = np.asarray(ik_many(arm, p, d, **tols).ok, dtype=bool)
         if free:
             p = np.array([targets[i][0] for i in free])
-            out[free] = np.asarray(self._ha.ik_many(arm, p, None).ok, dtype=bool)
+            out[free] = np.asarray(ik_many(arm, p, None, **tols).ok, dtype=bool)
         return out
 
     def region(self, arm, region: dict, samples: int, seed: int) -> dict[str, float]:
-        ws = self._ha.workspace(arm, resolution=region["resolution"])
+        ws = workspace(arm, resolution=region["resolution"], samples=samples, seed=seed)
         cells, volume = region_cells(region)
         inside = np.asarray(ws.contains(cells), dtype=bool)
         dex = np.asarray(ws.dexterity(cells[inside]), dtype=float) if inside.any() else []
@@ -55,20 +57,3 @@ class IkReach:
             "workspace_volume": float(np.count_nonzero(inside) * volume),
             "dexterity": float(np.mean(dex)) if len(dex) else 0.0,
         }
-
-
-#: The module that holds ``ik_many`` and ``workspace`` in builds that have them.
-REACH_MODULE = "hyperarm.reach"
-
-
-def method() -> Optional[IkReach]:
-    """:class:`IkReach` when hyperarm has ``ik_many`` and ``workspace``, else None."""
-    try:
-        mod = importlib.import_module(REACH_MODULE)
-    except ModuleNotFoundError as e:
-        if e.name != REACH_MODULE:
-            raise
-        return None
-    if hasattr(mod, "ik_many") and hasattr(mod, "workspace"):
-        return IkReach(mod)
-    return None

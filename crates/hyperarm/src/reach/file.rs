@@ -121,7 +121,7 @@ struct Reader<'a> {
 
 impl<'a> Reader<'a> {
     fn bad(&self, field: &str, value: impl std::fmt::Display, rule: impl Into<String>) -> Error {
-        Error::invalid(format!("{}: {field}", self.what), value, rule)
+        Error::invalid(format!("{}: {field}", self.what), value.to_string(), rule)
     }
 
     fn take(&mut self, field: &str, n: usize) -> Result<&'a [u8]> {
