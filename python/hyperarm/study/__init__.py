@@ -6,7 +6,7 @@ See docs/studies.md.
 >>> s = ha.study(
 ...     design={"segments": [2, 3], "joint_limit_deg": [10.0, 20.0]},
 ...     region={"min": [-0.3, -0.3, 0.0], "max": [0.3, 0.3, 0.6], "resolution": 0.1},
-...     workspace_samples=2000,
+...     workspace_samples=65536,
 ... )
 >>> len(s), s.parameters
 (4, ['segments', 'joint_limit_deg'])
