@@ -11,7 +11,7 @@ cable-driven segmented hyper-redundant manipulators by kinematic equivalence.
 (True, (101, 5, 2))
 """
 
-from . import paths
+from . import paths, study
 from ._core import MAX_SEGMENTS, MAX_SUBSEGMENTS, __version__
 from .arm import DEFAULT_MIN_TENSION, DH_DTYPE, Arm
 from .errors import *  # noqa: F403
@@ -36,6 +36,7 @@ __all__ = [
     "ik",
     "ik_many",
     "paths",
+    "study",
     "track",
     "workspace",
     *_errors_all,

@@ -67,6 +67,7 @@ __all__ = [
     "write_output_by",
     "check_run",
     "write_run",
+    "open_folder",
     "add_files",
     "not_a_file",
     "read_text",
@@ -538,6 +539,23 @@ def check_run(folder: PathLike, *, force: bool = False, force_name: str = "force
             f"output folder {f.shown} {why} {what}; use {force_name} to write beside them"
         )
     return f
+
+
+def open_folder(
+    folder: PathLike, *, force: bool = False, force_name: str = "force=True"
+) -> pathlib.Path:
+    """A folder a long job fills over time and may resume (a design study):
+    refused like :func:`check_run`, created if missing, and marked as
+    hyperarm's whole (every file in it is the job's); returns it."""
+    f = check_run(folder, force=force, force_name=force_name)
+    try:
+        os.makedirs(f.real, exist_ok=True)
+        marker = os.path.join(f.real, MARKER)
+        if not os.path.exists(marker):
+            write_text_atomic(marker, MARKER_TEXT)
+    except OSError as e:
+        raise OutputError(f"cannot create output folder {f.shown}: {_reason(e)}") from e
+    return pathlib.Path(os.fspath(folder))
 
 
 def write_run(

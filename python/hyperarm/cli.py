@@ -56,6 +56,7 @@ COMMANDS = [
     "view",
     "animate",
     "bench",
+    "study",
 ]
 
 
