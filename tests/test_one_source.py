@@ -64,3 +64,14 @@ def test_the_core_checks_task_file_values_and_names_the_key(
     assert err.startswith(f"hyperarm: error: {f}: "), err
     assert fragment in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_resample_defaults_are_the_cores():
+    paper_result = ha.track()
+    profiles, defaults = _core.RESAMPLE_PROFILES, _core.RESAMPLE_DEFAULTS
+    assert defaults["profile"] in profiles
+    given = paper_result.resample(100.0, defaults["profile"], defaults["accel_fraction"])
+    for a, b in zip(paper_result.resample(100.0), given):
+        assert (a == b).all()
+    with pytest.raises(ha.HyperarmError, match=r"profile must be one of .*quintic.*cubic"):
+        paper_result.resample(100.0, "cubic")

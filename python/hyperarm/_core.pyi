@@ -138,6 +138,8 @@ class Arm:
 TRACK_OPTIONS: list[str]
 TRACK_OPTION_KINDS: dict[str, str]
 TRACK_CHOICES: dict[str, list[str]]
+RESAMPLE_PROFILES: list[str]
+RESAMPLE_DEFAULTS: dict[str, Any]
 TRACK_DEFAULTS: dict[str, Any]
 PAPER_ARC: dict[str, Any]
 PAPER_DIRECTION: tuple[float, float, float]

@@ -176,10 +176,12 @@ def cables_table(result) -> tuple[list[str], np.ndarray]:
     return cols, np.hstack(blocks)
 
 
-def resample(result, rate: float, profile: str = "quintic", accel_fraction: float = 0.25):
+def resample(
+    result, rate: float, profile: Optional[str] = None, accel_fraction: Optional[float] = None
+):
     """The active angles sampled at ``rate`` Hz with a time-scaling profile
-    between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``):
-    (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
+    between nodes (one of ``hyperarm._core.RESAMPLE_PROFILES``; the defaults
+    are ``hyperarm._core.RESAMPLE_DEFAULTS``): (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
     k, n = len(result.theta), result.arm.segments
     t, v, r = _core.resample(
         result.theta.reshape(k, 2 * n), result.node_time, rate, profile, accel_fraction

@@ -156,9 +156,13 @@ class TrackResult:
         change from rest, velocity, motor angle and motor speed."""
         return results.cables_table(self)
 
-    def resample(self, rate: float, profile: str = "quintic", accel_fraction: float = 0.25):
+    def resample(
+        self, rate: float, profile: Optional[str] = None, accel_fraction: Optional[float] = None
+    ):
         """The active angles sampled at ``rate`` Hz with a time-scaling profile
-        between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``):
+        between nodes (``"linear"``, ``"trapezoidal"``, ``"quintic"``; the
+        defaults of ``profile`` and ``accel_fraction`` are
+        ``hyperarm._core.RESAMPLE_DEFAULTS``):
         (t (s,), theta (s, N, 2), theta_dot (s, N, 2))."""
         return results.resample(self, rate, profile, accel_fraction)
 

@@ -4,7 +4,7 @@
 
 use crate::args;
 use crate::arm::PyArm;
-use crate::errors::{guard, invalid, raise, Class, IntoPyResult};
+use crate::errors::{guard, raise, Class, IntoPyResult};
 use crate::interrupt::interruptible;
 use crate::numpy_io::{output, read};
 use crate::options::{options_from_py, Given};
@@ -220,7 +220,8 @@ fn failures_list<'py>(py: Python<'py>, r: &TrackResult) -> PyResult<Bound<'py, P
 }
 
 /// Samples per-node rows (k, m) at `rate` Hz with a time-scaling profile
-/// ("linear", "trapezoidal", "quintic"): (t (s,), values (s, m), rates (s, m)).
+/// (`RESAMPLE_PROFILES`, default and accel fraction in `RESAMPLE_DEFAULTS`):
+/// (t (s,), values (s, m), rates (s, m)).
 #[pyfunction]
 #[pyo3(signature = (rows, node_time, rate, profile=None, accel_fraction=None))]
 fn resample<'py>(
@@ -236,12 +237,13 @@ fn resample<'py>(
         let rate = args::number(py, "rate", rate)?;
         let profile = match profile.filter(|p| !p.is_none()) {
             Some(p) => args::text(py, "profile", p)?,
-            None => "linear".into(),
+            None => timing::DEFAULT_PROFILE.into(),
         };
         let accel_fraction = match accel_fraction.filter(|a| !a.is_none()) {
             Some(a) => args::number(py, "accel_fraction", a)?,
-            None => 0.25,
+            None => timing::DEFAULT_ACCEL_FRACTION,
         };
+        let p = Profile::from_name(&profile, accel_fraction).py_err(py)?;
         let input = read(py, rows, "rows")?;
         if input.shape.len() != 2 {
             return Err(raise(
@@ -252,19 +254,6 @@ fn resample<'py>(
         }
         let m = input.shape[1];
         let nodes: Vec<Vec<f64>> = input.data.chunks(m.max(1)).map(|c| c.to_vec()).collect();
-        let p = match profile.as_str() {
-            "linear" => Profile::Linear,
-            "quintic" => Profile::Quintic,
-            "trapezoidal" => Profile::Trapezoidal { accel_fraction },
-            _ => {
-                return Err(invalid(
-                    py,
-                    format!(
-                        "profile must be one of [\"linear\", \"trapezoidal\", \"quintic\"], got {profile:?}"
-                    ),
-                ))
-            }
-        };
         let s = timing::resample(&nodes, node_time, rate, p).py_err(py)?;
         let count = s.t.len();
         Ok((
@@ -279,5 +268,10 @@ fn resample<'py>(
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track, m)?)?;
     m.add_function(wrap_pyfunction!(resample, m)?)?;
+    m.add("RESAMPLE_PROFILES", timing::PROFILE_NAMES.to_vec())?;
+    let defaults = PyDict::new(m.py());
+    defaults.set_item("profile", timing::DEFAULT_PROFILE)?;
+    defaults.set_item("accel_fraction", timing::DEFAULT_ACCEL_FRACTION)?;
+    m.add("RESAMPLE_DEFAULTS", defaults)?;
     Ok(())
 }

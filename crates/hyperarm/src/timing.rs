@@ -13,6 +13,16 @@ use crate::error::{check_finite, Error, Result};
 /// Largest number of samples [`resample`] produces.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
+/// The names of the [`Profile`]s, as [`Profile::from_name`] reads them.
+pub const PROFILE_NAMES: [&str; 3] = ["linear", "trapezoidal", "quintic"];
+
+/// The profile a resampling uses when none is named: the arm stops at every
+/// node, which keeps each joint inside the box of its node values.
+pub const DEFAULT_PROFILE: &str = "quintic";
+
+/// The trapezoidal profile's acceleration fraction when none is given.
+pub const DEFAULT_ACCEL_FRACTION: f64 = 0.25;
+
 /// The shape `s(tau)`, `tau` in [0, 1], of the motion between two nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Profile {
@@ -33,6 +43,25 @@ pub enum Profile {
 }
 
 impl Profile {
+    /// The profile called `name` (one of [`PROFILE_NAMES`]); `accel_fraction`
+    /// is used by the trapezoidal one only.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `profile` when `name` is not one of
+    /// [`PROFILE_NAMES`].
+    pub fn from_name(name: &str, accel_fraction: f64) -> Result<Profile> {
+        match name {
+            "linear" => Ok(Profile::Linear),
+            "trapezoidal" => Ok(Profile::Trapezoidal { accel_fraction }),
+            "quintic" => Ok(Profile::Quintic),
+            _ => Err(Error::invalid(
+                "profile",
+                format!("{name:?}"),
+                format!("one of {PROFILE_NAMES:?}"),
+            )),
+        }
+    }
+
     /// `(s(tau), ds/dtau)` for `tau` in [0, 1] (clamped).
     pub fn eval(&self, tau: f64) -> (f64, f64) {
         let t = tau.clamp(0.0, 1.0);
