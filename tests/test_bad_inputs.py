@@ -633,7 +633,7 @@ CLI_CASES = [
         EXIT_USAGE,
         "--damping must be finite and >= 0, got -1",
     ),
-    ("rate-0", ["track", "--rate", "0"], EXIT_USAGE, "--rate must be > 0 Hz"),
+    ("rate-0", ["track", "--rate", "0"], EXIT_USAGE, "--rate must be finite and > 0 Hz"),
     (
         "node-time",
         ["track", "--node-time", "0.0001", "--dt", "0.001"],

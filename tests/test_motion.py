@@ -207,7 +207,7 @@ def test_track_command_writes_the_motion(tmp_path):
     [
         (["--max-joint-speed", "-1"], "--max-joint-speed must be finite and > 0 rad/s, got -1"),
         (["--max-motor-accel", "0"], "--max-motor-accel must be finite and > 0 rad/s^2, got 0"),
-        (["--timing", "optimal"], "max_joint_accel"),
+        (["--timing", "optimal"], "--max-joint-accel must be set"),
     ],
 )
 def test_track_command_names_a_bad_limit_on_one_line(tmp_path, capsys, flags, needle):

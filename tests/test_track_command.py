@@ -327,3 +327,97 @@ def test_time_limit_default_and_task_file(tmp_path, capsys):
     assert main(["track", *argv, "--out", str(tmp_path / "c")]) == 0
     s = json.loads((tmp_path / "c" / "summary.json").read_text())
     assert s["options"]["time_limit"] == 45.0
+
+
+def _untracked(monkeypatch) -> list:
+    """Makes a tracking run fail the test: the calls it would make are kept."""
+    from hyperarm.commands import track as command
+
+    calls: list = []
+
+    def no_tracking(*args, **kwargs):
+        calls.append(args)
+        raise AssertionError("the motion options must be checked before any tracking")
+
+    monkeypatch.setattr(command, "_track", no_tracking)
+    return calls
+
+
+@pytest.mark.parametrize(
+    ("flags", "needle"),
+    [
+        (["--max-joint-speed", "-1"], "--max-joint-speed must be finite and > 0 rad/s, got -1"),
+        (["--max-joint-accel", "0"], "--max-joint-accel must be finite and > 0 rad/s^2, got 0"),
+        (["--max-cable-speed", "nan"], "--max-cable-speed must be finite and > 0 m/s, got NaN"),
+        (["--max-motor-speed", "-2"], "--max-motor-speed must be finite and > 0 rad/s, got -2"),
+        (["--max-motor-accel", "inf"], "--max-motor-accel must be finite and > 0 rad/s^2, got inf"),
+        (["--max-joint-speed", "1,2,3"], "--max-joint-speed: expected 1 value or 10 (one per"),
+        (["--max-joint-speed", "0.5," * 9 + "0"], "--max-joint-speed[9] must be finite and > 0"),
+        (["--max-cable-speed", "0.1,0.1"], "--max-cable-speed: expected 1 value or 15 (one per"),
+        (["--timing", "optimal"], "--max-joint-accel must be set"),
+        (["--timing", "optimal", "--max-joint-speed", "0.1"], "--max-joint-accel must be set"),
+        # 101 nodes of 1 s at 1 MHz: more samples than the motion may have
+        (["--rate", "1000000", "--node-time", "1"], "--rate must be such that at most"),
+        (["--rate", "0"], "--rate must be finite and > 0 Hz, got 0"),
+        (["--rate", "-5", "--profile", "linear"], "--rate must be finite and > 0 Hz, got -5"),
+        (["--rate", "1e9", "--profile", "quintic"], "--rate must be such that at most"),
+        (["--profile", "linear", "--max-joint-speed", "1"], "it needs --profile smooth"),
+    ],
+)
+def test_a_bad_motion_option_stops_the_run_before_tracking(
+    tmp_path, capsys, monkeypatch, flags, needle
+):
+    calls = _untracked(monkeypatch)
+    out = tmp_path / "out"
+    argv = ["track", *(["--rate", "1000"] if "--rate" not in flags else []), *flags]
+    code = main([*argv, "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and needle in err[0], err
+    assert calls == [] and not out.exists()
+
+
+def test_a_motion_limit_without_a_rate_is_refused(tmp_path, capsys, monkeypatch):
+    calls = _untracked(monkeypatch)
+    out = tmp_path / "out"
+    code = main(["track", "--max-joint-speed", "0.5", "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert "--max-joint-speed = 0.5" in err[0] and "--rate" in err[0], err
+    assert calls == [] and not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        ("rate = 100.0\nmax_joint_speed = -1.0\n", "output.max_joint_speed must be finite and > 0"),
+        ("rate = 100.0\nmax_motor_accel = [1.0, 2.0]\n", "output.max_motor_accel: expected 1"),
+        ("rate = 0.0\n", "output.rate must be finite and > 0 Hz, got 0"),
+        ("rate = 100.0\ntiming = 'fastest'\n", "output.timing must be one of"),
+        ("rate = 100.0\ntiming = 'optimal'\n", "output.max_joint_accel must be set"),
+        ("max_cable_speed = 0.1\n", "output.max_cable_speed = 0.1 sets the smooth motion"),
+    ],
+)
+def test_a_bad_motion_key_of_a_task_file_stops_the_run_before_tracking(
+    tmp_path, capsys, monkeypatch, text, needle
+):
+    calls = _untracked(monkeypatch)
+    f = tmp_path / "task.toml"
+    f.write_text("[output]\n" + text)
+    out = tmp_path / "out"
+    code = main(["track", "--config", str(f), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert str(f) in err[0] and needle in err[0], err[0]
+    assert calls == [] and not out.exists()
+
+
+def test_good_motion_options_pass_the_check_and_track(tmp_path, monkeypatch):
+    from hyperarm.commands import track as command
+
+    calls = []
+    real = command._track
+    monkeypatch.setattr(command, "_track", lambda *a: calls.append(1) or real(*a))
+    out = tmp_path / "out"
+    flags = ["--rate", "100", "--max-joint-speed", ",".join(["0.5"] * 10), "--no-plots"]
+    assert main(["track", *flags, "--out", str(out), "--quiet"]) == 0
+    assert calls == [1] and (out / "samples.csv").exists()

@@ -218,6 +218,13 @@ def resample(
     profile: Optional[str] = None,
     accel_fraction: Optional[float] = None,
 ) -> tuple[_F64, _F64, _F64]: ...
+def resample_count(
+    nodes: int,
+    node_time: float,
+    rate: float,
+    profile: Optional[str] = None,
+    accel_fraction: Optional[float] = None,
+) -> int: ...
 
 MOTION_DEFAULTS: dict[str, Any]
 DEFAULT_APPROACH_SPEED: float
@@ -231,6 +238,7 @@ def plan_motion(
     obstacles: Optional[Sequence[dict[str, Any]]] = None,
     avoidance: Optional[dict[str, Any]] = None,
 ) -> dict[str, Any]: ...
+def check_motion_options(arm: Arm, options: dict[str, Any], nodes: int) -> None: ...
 def _panic(message: str) -> None: ...
 
 IK_DEFAULTS: dict[str, Any]

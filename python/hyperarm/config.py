@@ -363,12 +363,8 @@ def _check_values(task: TaskFile) -> None:
     profiles = ["smooth", "linear", "trapezoidal", "quintic"]
     if "profile" in o and o["profile"] not in profiles:
         raise task.error("output.profile", f"must be one of {profiles}, got {o['profile']!r}")
-    if "timing" in o and o["timing"] not in ("node_time", "optimal"):
-        raise task.error(
-            "output.timing", f"must be one of ['node_time', 'optimal'], got {o['timing']!r}"
-        )
-    if "rate" in o and not o["rate"] > 0:
-        raise task.error("output.rate", f"must be > 0 Hz, got {o['rate']}")
+    # output.rate, output.timing and the limits are the core's to check, by
+    # `hyperarm track` before it tracks (commands/track.py: _check_motion)
     a = task.arm
     if "joint_limit_deg" in a and "joint_limits" in a:
         raise task.error("arm.joint_limits", "and arm.joint_limit_deg are both given; keep one")

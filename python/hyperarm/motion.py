@@ -208,16 +208,36 @@ class Motion:
         return write_run(folder, jobs, force=force)
 
 
-def plan(result, rate: Optional[float] = None, **options: Any) -> Motion:
-    """The motion through the nodes of ``result`` (a TrackResult) from its
-    start pose; ``options`` as :data:`MOTION_DEFAULTS` and
-    :data:`LIMIT_OPTIONS` (``limits={...}`` is merged in)."""
+def _core_options(rate: Optional[float], node_time: Optional[float], options: dict) -> dict:
+    """The options of :func:`plan` as the core reads them: ``limits={...}``
+    merged in, ``rate``, and ``node_time`` for the fixed timing."""
+    options = dict(options)
     limits = options.pop("limits", None) or {}
     opts = {**options, **limits}
     if rate is not None:
         opts["rate"] = rate
-    if "node_time" not in opts and opts.get("timing", "node_time") == "node_time":
-        opts["node_time"] = result.node_time
+    fixed = opts.get("timing", "node_time") == "node_time"
+    if node_time is not None and "node_time" not in opts and fixed:
+        opts["node_time"] = node_time
+    return opts
+
+
+def check(
+    arm, nodes: int, rate: Optional[float] = None, node_time: Optional[float] = None, **options
+) -> None:
+    """Checks the options of :func:`plan` for ``arm`` and a path of ``nodes``
+    nodes tracked with ``node_time`` (s) per node, before the tracking run:
+    the core's checks of every option, and with the fixed timing a rate
+    that would need too many samples for the path. Raises the error
+    :func:`plan` would raise, naming the option, the value and the bound."""
+    _core.check_motion_options(arm, _core_options(rate, node_time, options), int(nodes))
+
+
+def plan(result, rate: Optional[float] = None, **options: Any) -> Motion:
+    """The motion through the nodes of ``result`` (a TrackResult) from its
+    start pose; ``options`` as :data:`MOTION_DEFAULTS` and
+    :data:`LIMIT_OPTIONS` (``limits={...}`` is merged in)."""
+    opts = _core_options(rate, result.node_time, options)
     start = result.options.get("start")
     r = _core.plan_motion(
         result.arm,

@@ -222,6 +222,25 @@ fn path_from_py(
     p.py_err(py)
 }
 
+/// Checks the motion `options` for `arm` and a path of `nodes` nodes
+/// before any tracking ([`MotionOptions::validate_for_nodes`]): the errors
+/// of `plan_motion`'s options, under the Python names.
+#[pyfunction]
+fn check_motion_options(
+    py: Python<'_>,
+    arm: &Bound<'_, PyArm>,
+    options: &Bound<'_, PyDict>,
+    nodes: usize,
+) -> PyResult<()> {
+    guard(py, || {
+        let a = arm.get();
+        let (opts, _) = options_from_py(py, a, options)?;
+        opts.validate_for_nodes(&a.arm, nodes)
+            .map_err(python_error)
+            .py_err(py)
+    })
+}
+
 /// Plans the motion through the node angles `theta` (k, N, 2) of a run
 /// along `path` from `start` (N, 2; None: the straight arm), with the
 /// motion `options`, and samples it at the rate: a dict of arrays, the
@@ -415,6 +434,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 /// Registers the functions and `MOTION_DEFAULTS` in the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_motion, m)?)?;
+    m.add_function(wrap_pyfunction!(check_motion_options, m)?)?;
     m.add("MOTION_DEFAULTS", defaults(m.py())?)?;
     m.add(
         "DEFAULT_APPROACH_SPEED",

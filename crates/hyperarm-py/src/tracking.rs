@@ -219,6 +219,56 @@ fn failures_list<'py>(py: Python<'py>, r: &TrackResult) -> PyResult<Bound<'py, P
     Ok(failures)
 }
 
+/// The time-scaling profile of `profile` ("linear", the default,
+/// "trapezoidal" with `accel_fraction`, default 0.25, or "quintic").
+fn profile_from_py(
+    py: Python<'_>,
+    profile: Option<&Bound<'_, PyAny>>,
+    accel_fraction: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Profile> {
+    let profile = match profile.filter(|p| !p.is_none()) {
+        Some(p) => args::text(py, "profile", p)?,
+        None => "linear".into(),
+    };
+    let accel_fraction = match accel_fraction.filter(|a| !a.is_none()) {
+        Some(a) => args::number(py, "accel_fraction", a)?,
+        None => 0.25,
+    };
+    Ok(match profile.as_str() {
+        "linear" => Profile::Linear,
+        "quintic" => Profile::Quintic,
+        "trapezoidal" => Profile::Trapezoidal { accel_fraction },
+        _ => {
+            return Err(invalid(
+                py,
+                format!(
+                    "profile must be one of [\"linear\", \"trapezoidal\", \"quintic\"], got {profile:?}"
+                ),
+            ))
+        }
+    })
+}
+
+/// The number of samples `resample` gives for `nodes` nodes `node_time`
+/// apart at `rate` Hz with the profile: its checks, before the rows exist.
+#[pyfunction]
+#[pyo3(signature = (nodes, node_time, rate, profile=None, accel_fraction=None))]
+fn resample_count(
+    py: Python<'_>,
+    nodes: usize,
+    node_time: &Bound<'_, PyAny>,
+    rate: &Bound<'_, PyAny>,
+    profile: Option<&Bound<'_, PyAny>>,
+    accel_fraction: Option<&Bound<'_, PyAny>>,
+) -> PyResult<usize> {
+    guard(py, || {
+        let node_time = args::number(py, "node_time", node_time)?;
+        let rate = args::number(py, "rate", rate)?;
+        let p = profile_from_py(py, profile, accel_fraction)?;
+        timing::sample_count(nodes, node_time, rate, &p).py_err(py)
+    })
+}
+
 /// Samples per-node rows (k, m) at `rate` Hz with a time-scaling profile
 /// ("linear", "trapezoidal", "quintic"): (t (s,), values (s, m), rates (s, m)).
 #[pyfunction]
@@ -234,14 +284,7 @@ fn resample<'py>(
     guard(py, || {
         let node_time = args::number(py, "node_time", node_time)?;
         let rate = args::number(py, "rate", rate)?;
-        let profile = match profile.filter(|p| !p.is_none()) {
-            Some(p) => args::text(py, "profile", p)?,
-            None => "linear".into(),
-        };
-        let accel_fraction = match accel_fraction.filter(|a| !a.is_none()) {
-            Some(a) => args::number(py, "accel_fraction", a)?,
-            None => 0.25,
-        };
+        let p = profile_from_py(py, profile, accel_fraction)?;
         let input = read(py, rows, "rows")?;
         if input.shape.len() != 2 {
             return Err(raise(
@@ -252,19 +295,6 @@ fn resample<'py>(
         }
         let m = input.shape[1];
         let nodes: Vec<Vec<f64>> = input.data.chunks(m.max(1)).map(|c| c.to_vec()).collect();
-        let p = match profile.as_str() {
-            "linear" => Profile::Linear,
-            "quintic" => Profile::Quintic,
-            "trapezoidal" => Profile::Trapezoidal { accel_fraction },
-            _ => {
-                return Err(invalid(
-                    py,
-                    format!(
-                        "profile must be one of [\"linear\", \"trapezoidal\", \"quintic\"], got {profile:?}"
-                    ),
-                ))
-            }
-        };
         let s = timing::resample(&nodes, node_time, rate, p).py_err(py)?;
         let count = s.t.len();
         Ok((
@@ -279,5 +309,6 @@ fn resample<'py>(
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track, m)?)?;
     m.add_function(wrap_pyfunction!(resample, m)?)?;
+    m.add_function(wrap_pyfunction!(resample_count, m)?)?;
     Ok(())
 }

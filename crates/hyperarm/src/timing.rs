@@ -84,6 +84,34 @@ pub struct Samples {
     pub rates: Vec<Vec<f64>>,
 }
 
+/// The number of samples [`resample`] gives for `nodes` nodes (>= 1),
+/// `node_time` (s) apart, at `rate` Hz with `profile`: its checks of the
+/// timing without the rows, so that they can be made before the rows
+/// exist (before a tracking run).
+///
+/// Errors: `node_time` or `rate` not finite and > 0, a trapezoidal
+/// fraction outside (0, 0.5], more than [`MAX_SAMPLES`] samples (naming
+/// `rate`).
+pub fn sample_count(nodes: usize, node_time: f64, rate: f64, profile: &Profile) -> Result<usize> {
+    if !node_time.is_finite() || node_time <= 0.0 {
+        return Err(Error::invalid("node_time", node_time, "finite and > 0 s"));
+    }
+    if !rate.is_finite() || rate <= 0.0 {
+        return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
+    }
+    profile.validate()?;
+    let duration = (nodes.max(1) - 1) as f64 * node_time;
+    let last = (duration * rate * (1.0 + 1e-12) + 1e-9).floor();
+    if last.is_nan() || last >= MAX_SAMPLES as f64 {
+        return Err(Error::invalid(
+            "rate",
+            rate,
+            format!("such that at most {MAX_SAMPLES} samples cover {duration} s"),
+        ));
+    }
+    Ok(last as usize + 1)
+}
+
 /// Samples the per-node rows `nodes` (one row of joint values per node, all
 /// of the same length, node i at `i * node_time` s) at `rate` Hz with the
 /// profile between nodes. The samples are at `k / rate` for every k with
@@ -115,23 +143,7 @@ pub fn resample(
         }
         check_finite(&format!("nodes[{i}]"), row)?;
     }
-    if !node_time.is_finite() || node_time <= 0.0 {
-        return Err(Error::invalid("node_time", node_time, "finite and > 0 s"));
-    }
-    if !rate.is_finite() || rate <= 0.0 {
-        return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
-    }
-    profile.validate()?;
-    let duration = (nodes.len() - 1) as f64 * node_time;
-    let last = (duration * rate * (1.0 + 1e-12) + 1e-9).floor();
-    if last.is_nan() || last >= MAX_SAMPLES as f64 {
-        return Err(Error::invalid(
-            "rate",
-            rate,
-            format!("such that at most {MAX_SAMPLES} samples cover {duration} s"),
-        ));
-    }
-    let count = last as usize + 1;
+    let count = sample_count(nodes.len(), node_time, rate, &profile)?;
     let mut out = Samples {
         t: Vec::with_capacity(count),
         values: Vec::with_capacity(count),

@@ -9,7 +9,6 @@ which overrides the defaults.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import re
 import sys
@@ -28,6 +27,14 @@ from ..errors import (
     UnreachableError,
 )
 from ._arm_args import add_arm_options, apply_arm_options
+from ._motion import (
+    MOTION_FLAGS,
+    PROFILES,
+    _add_motion,
+    _add_samples,
+    _check_motion,
+    _motion_files,
+)
 
 #: Wall-clock budget of ``hyperarm track`` (s) unless ``--time-limit`` or the
 #: task file's ``solver.time_limit`` says otherwise.
@@ -49,18 +56,6 @@ def _floats(text: str, n: int, what: str) -> list[float]:
 
 def _xyz(text: str) -> list[float]:
     return _floats(text, 3, "x,y,z")
-
-
-#: The profiles of --rate; the first is the default.
-PROFILES = ("smooth", "linear", "trapezoidal", "quintic")
-#: The limit flags of the smooth profile (``--max-<flag>``) and their units.
-MOTION_FLAGS = {
-    "joint-speed": "rad/s",
-    "joint-accel": "rad/s^2",
-    "cable-speed": "m/s",
-    "motor-speed": "rad/s",
-    "motor-accel": "rad/s^2",
-}
 
 
 def _limit_value(text: str):
@@ -334,8 +329,7 @@ def _apply_solver_options(args, s: dict, flags: dict) -> None:
 
 def _apply_output_options(args, out: dict, flags: dict) -> None:
     """The output options over the task file's [output] table; ``flags`` records
-    the flag of each key set (``out["_flags"]`` the keys, for the motion's
-    messages)."""
+    the flag of each key set."""
     pairs = [("out", "dir"), ("rate", "rate"), ("profile", "profile"), ("timing", "timing")]
     pairs += [(f"max_{f.replace('-', '_')}",) * 2 for f in MOTION_FLAGS]
     for cli, key in pairs:
@@ -343,7 +337,6 @@ def _apply_output_options(args, out: dict, flags: dict) -> None:
         if v is not None:
             out[key] = v
             flags[f"output.{key}"] = f"--{cli.replace('_', '-')}"
-            out.setdefault("_flags", set()).add(key)
     if args.no_plots:
         out["plots"] = False
     if args.all_axes:
@@ -385,6 +378,7 @@ def run(args: argparse.Namespace) -> int:
     arm = config.build_arm(task)
     path = config.build_path(task)
     options, redundancy = _checked_options(task, arm)
+    _check_motion(task, arm, len(path), options)
     _refuse_paper_arc(task, arm)
     _check_reach(arm, path)
     out = task.output
@@ -409,7 +403,7 @@ def run(args: argparse.Namespace) -> int:
     if out.get("rate"):
         profile = out.get("profile", PROFILES[0])
         if profile == "smooth":
-            _add_motion(result, float(out["rate"]), out)
+            _add_motion(result, task, float(out["rate"]))
         else:
             _add_samples(result, float(out["rate"]), profile)
     names = _write(result, folder, out, force=args.force)
@@ -573,61 +567,6 @@ def _add_tensions(task, result) -> None:
             if s is not None
         ],
     }
-
-
-def _add_samples(result, rate: float, profile: str) -> None:
-    """Adds samples.csv (theta and theta_dot at ``rate`` Hz) to the result's tables."""
-    t, th, td = result.resample(rate, profile)
-    n = result.arm.segments
-    cols = ["t"] + [f"theta_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
-    cols += [f"theta_dot_{i + 1}_{k + 1}" for i in range(n) for k in range(2)]
-    data = np.column_stack([t, th.reshape(len(t), -1), td.reshape(len(t), -1)])
-    result.extra.setdefault("tables", {})["samples.csv"] = (cols, data)
-    result.extra["samples"] = {"rate_hz": rate, "profile": profile, "count": len(t)}
-
-
-def _add_motion(result, rate: float, out: dict) -> None:
-    """Plans the motion at ``rate`` Hz with the limits of ``out`` and adds
-    samples.csv, trajectory.json and motion.png to the outputs; errors name
-    the flag (or the task-file key) the user typed."""
-    keys = [f"max_{f.replace('-', '_')}" for f in MOTION_FLAGS] + ["timing"]
-    options = {k: out[k] for k in keys if k in out}
-    try:
-        m = result.motion(rate, **options)
-    except HyperarmError as e:
-        text = str(e)
-        for k in sorted(options, key=len, reverse=True):
-            typed = f"--{k.replace('_', '-')}" if k in out.get("_flags", ()) else f"output.{k}"
-            text = text.replace(k, typed, 1) if text.startswith(k) else text
-        if text.startswith("rate"):
-            text = ("--rate" if "rate" in out.get("_flags", ()) else "output.rate") + text[4:]
-        raise type(e)(text) from e
-    result.extra.setdefault("tables", {})["samples.csv"] = m.samples_table()
-    result.extra["_motion"] = m
-    result.extra["motion"] = m.summary()
-    result.extra["samples"] = {"rate_hz": rate, "profile": "smooth", "count": len(m.t)}
-
-
-def _motion_files(result, plots: bool, all_axes: bool) -> list:
-    """trajectory.json and motion.png of a planned motion: (name, writer) pairs."""
-    m = result.extra.get("_motion")
-    if m is None:
-        return []
-    from .._io import write_text_atomic
-
-    files = [
-        (
-            "trajectory.json",
-            lambda p: write_text_atomic(
-                p, json.dumps(m.joint_trajectory(all_axes), separators=(",", ":")) + "\n"
-            ),
-        )
-    ]
-    if plots:
-        from ..viz.motion_plot import plot_motion
-
-        files.append(("motion.png", lambda p: plot_motion(m, p)))
-    return files
 
 
 def _extra_files(result, out: dict) -> list:

@@ -666,3 +666,24 @@ fn largest_node_change(knots: &Knots, dof: usize) -> f64 {
         .flat_map(|w| w[0].iter().zip(w[1]).map(|(a, b)| (a - b).abs()))
         .fold(0.0, f64::max)
 }
+
+impl MotionOptions {
+    /// Checks the options as [`MotionOptions::validate`] does, and what a
+    /// path of `nodes` nodes already rules out before it is tracked: with
+    /// [`Timing::NodeTime`] the path phase lasts as its time law says
+    /// (plus `approach_time` when given), so a `rate` that would need more
+    /// than [`super::MAX_MOTION_SAMPLES`] samples over it is refused here rather
+    /// than after the tracking run.
+    ///
+    /// # Errors
+    /// The errors of [`MotionOptions::validate`]; [`Error::InvalidParameter`]
+    /// naming `rate`, its value and the sample bound.
+    pub fn validate_for_nodes(&self, arm: &Arm, nodes: usize) -> Result<()> {
+        self.validate(arm)?;
+        if let Timing::NodeTime(t) = self.timing {
+            let path = fixed::node_time_law(nodes.max(2), t, self.stops).duration();
+            sample_count(path + self.approach_time.unwrap_or(0.0), self.rate)?;
+        }
+        Ok(())
+    }
+}

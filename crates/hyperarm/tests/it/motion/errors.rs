@@ -95,3 +95,37 @@ fn a_sample_time_outside_the_motion_is_named() {
     let e = m.samples(-5.0).unwrap_err().to_string();
     assert!(e.contains("rate") && e.contains("-5"), "{e}");
 }
+
+#[test]
+fn a_rate_too_high_for_the_path_is_named_before_tracking() {
+    let arm = Arm::paper();
+    // 101 nodes of 1 s at 1 MHz: more than MAX_MOTION_SAMPLES samples
+    let o = MotionOptions {
+        rate: 1e6,
+        timing: Timing::NodeTime(1.0),
+        ..Default::default()
+    };
+    assert!(o.validate(&arm).is_ok());
+    let e = o.validate_for_nodes(&arm, 101).unwrap_err().to_string();
+    assert!(
+        e.starts_with("rate must be") && e.contains("50000000 samples"),
+        "{e}"
+    );
+    assert!(o.validate_for_nodes(&arm, 10).is_ok());
+    // 0.1 s per node at 1 MHz fits
+    let fine = MotionOptions {
+        rate: 1e6,
+        timing: Timing::NodeTime(0.1),
+        ..Default::default()
+    };
+    assert!(fine.validate_for_nodes(&arm, 101).is_ok());
+    let bad = MotionOptions {
+        limits: MotionLimits {
+            velocity: Some(Bound::All(-1.0)),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let e = bad.validate_for_nodes(&arm, 101).unwrap_err().to_string();
+    assert!(e.starts_with("limits.velocity must be"), "{e}");
+}
