@@ -7,6 +7,7 @@ import csv
 import io
 import json
 import os
+import re
 import signal
 import textwrap
 
@@ -167,9 +168,33 @@ def test_metrics_agree_with_a_direct_run():
     r = ha.track(arm, s.path, **s.track)
     assert row["max_error"] == r.max_pos_err
     assert row["path_reached"] == float(np.mean(r.reached))
-    speeds = np.abs(np.gradient(r.theta, r.node_time, axis=0))
-    assert row["max_joint_speed"] == float(speeds.max())
-    assert row["max_cable_speed"] == float(np.abs(r.cables()["velocities"]).max())
+    # the speeds are those of the planned motion's path phase, as a
+    # controller sampling it at the study's rate sees them
+    assert s.settings["motion_rate"] == 100.0
+    m = r.motion(rate=100.0)
+    on_path = m.phase == 1
+    assert row["max_joint_speed"] == float(np.abs(m.theta_dot[on_path]).max())
+    assert row["max_cable_speed"] == float(np.abs(m.cable_speeds[on_path]).max())
+    # not the finite differences of the node angles
+    fd = float(np.abs(np.gradient(r.theta, r.node_time, axis=0)).max())
+    assert row["max_joint_speed"] != fd
+
+
+@pytest.mark.parametrize(
+    ("value", "needle"),
+    [
+        ("0.0", "study.motion_rate must be finite and > 0 Hz, got 0"),
+        ("1e9", "study.motion_rate must be <= 1e6 Hz, got 1000000000"),
+        ("'fast'", "study.motion_rate must be a number (Hz), got 'fast'"),
+    ],
+)
+def test_a_bad_motion_rate_is_refused_before_any_design_runs(value, needle):
+    with pytest.raises(ha.ConfigError, match=re.escape(needle)):
+        _spec(
+            SMALL.replace(
+                "workspace_samples = 500", f"workspace_samples = 500\nmotion_rate = {value}"
+            )
+        )
 
 
 def test_a_failing_design_is_a_row_with_its_reason():

@@ -32,6 +32,7 @@ STUDY_KEYS = {
     "best_count": "an integer >= 1 (default 10)",
     "pareto": "two metric names",
     "workspace_samples": "an integer >= 1 (default 65536)",
+    "motion_rate": "a number > 0 (Hz, default 100): the rate the path's motion is sampled at",
 }
 #: Spacing of the region's grid when [region] gives no resolution (m).
 REGION_RESOLUTION = 0.05
@@ -39,6 +40,11 @@ REGION_RESOLUTION = 0.05
 #: map's builder (it rounds up to whole batches of 65 536).
 WORKSPACE_SAMPLES = 65536
 BEST_COUNT = 10
+#: The control rate (Hz) each design's motion is planned and sampled at for
+#: its joint and cable speeds: fine enough for their maxima (the samples of
+#: 1 kHz give the same to 3 digits on examples/studies/line.toml) at a tenth
+#: of the cost.
+MOTION_RATE = 100.0
 #: The metric ``study.best`` defaults to: the first of these the task measures.
 DEFAULT_BEST = ("max_error", "targets_reached", "workspace_volume")
 
@@ -173,6 +179,7 @@ def study_settings(src: str, table: Any) -> dict[str, Any]:
         "sampling": "grid",
         "best_count": BEST_COUNT,
         "workspace_samples": WORKSPACE_SAMPLES,
+        "motion_rate": MOTION_RATE,
     }
     minimum = {"seed": 0, "samples": 1, "chunk": 1, "best_count": 1, "workspace_samples": 1}
     for key, low in minimum.items():
@@ -181,6 +188,11 @@ def study_settings(src: str, table: Any) -> dict[str, Any]:
             if not (_is_int(v) and v >= low):
                 raise _err(src, f"study.{key}", f"must be an integer >= {low}, got {v!r}")
             out[key] = v
+    if "motion_rate" in table:
+        v = table["motion_rate"]
+        if not _is_num(v):
+            raise _err(src, "study.motion_rate", f"must be a number (Hz), got {v!r}")
+        out["motion_rate"] = float(v)  # its bounds: the core's, in consistent()
     if "sampling" in table:
         if table["sampling"] not in ("grid", "random"):
             raise _err(
@@ -333,7 +345,22 @@ def consistent(spec) -> None:
             Tracker(first, **spec.track, **spec.redundancy)
         except HyperarmError as e:
             raise _err(src, "solver", f"cannot be used: {e}") from e
+        _check_motion(spec, first)
     _metrics_measured(spec)
+
+
+def _check_motion(spec, arm) -> None:
+    """The motion each design's speeds come from, checked by the core for
+    the path and ``study.motion_rate`` before any design runs."""
+    from ..motion import check
+
+    try:
+        check(arm, len(spec.path), spec.settings["motion_rate"], spec.track.get("node_time"))
+    except HyperarmError as e:
+        msg = str(e).splitlines()[0]
+        if msg.startswith("rate"):
+            raise _err(spec.source, "study.motion_rate", msg[len("rate") :].lstrip()) from e
+        raise _err(spec.source, "path", f"has no motion to measure: {msg}") from e
 
 
 def _metrics_measured(spec) -> None:

@@ -1,12 +1,13 @@
 """What a study measures on one design (docs/studies.md#the-metrics).
 
 :func:`evaluate` builds the design's arm and runs its task: the path is
-tracked with :func:`~hyperarm.track` (full-chain errors, obstacle clearance,
-the joint and cable speeds of the tracked motion: finite differences of the
-node angles over the node time, as ``TrackResult.cables`` computes them);
-the targets go to the inverse kinematics and the region to the workspace
-map (:func:`reach_method`). Any error of one design becomes its row's ``reason``; the study
-goes on.
+tracked with :func:`~hyperarm.track` (full-chain errors, obstacle clearance)
+and its motion planned as a controller runs it (``TrackResult.motion`` at
+``study.motion_rate``, the run's node time per node, the core's defaults
+otherwise): the largest joint and cable speeds of its path phase; the
+targets go to the inverse kinematics and the region to the workspace map
+(:func:`reach_method`). Any error of one design becomes its row's
+``reason``; the study goes on.
 """
 
 from __future__ import annotations
@@ -49,10 +50,22 @@ def _path_metrics(arm: Arm, spec) -> dict[str, Any]:
     }
     if spec.redundancy.get("obstacles"):
         out["min_clearance"] = float(np.min(r.min_clearance))
-    rates = np.gradient(r.theta, r.node_time, axis=0) if len(r.theta) > 1 else 0 * r.theta
-    out["max_joint_speed"] = float(np.max(np.abs(rates)))
-    out["max_cable_speed"] = float(np.max(np.abs(r.cables()["velocities"])))
+    out.update(motion_speeds(r, spec.settings["motion_rate"]))
     return out
+
+
+def motion_speeds(result, rate: float) -> dict[str, float]:
+    """The largest active-angle speed (rad/s; every joint of a segment moves
+    at its active joint's, eq. 1) and drive-cable speed (m/s) over the path
+    phase of ``result.motion(rate)``: the motion a controller runs, sampled
+    at ``rate`` Hz (docs/studies.md#the-metrics). The approach from the
+    start pose is left out: it is timed alike for every design."""
+    m = result.motion(rate=rate)
+    path = m.phase == 1
+    return {
+        "max_joint_speed": float(np.max(np.abs(m.theta_dot[path]))),
+        "max_cable_speed": float(np.max(np.abs(m.cable_speeds[path]))),
+    }
 
 
 def evaluate(spec, design, reach: Optional[IkReach] = None) -> dict[str, Any]:
