@@ -256,6 +256,35 @@ typedef uint32_t HyperarmInterpolation;
 #endif // __cplusplus
 
 /**
+ * Values of `HyperarmObstacle.kind`.
+ */
+enum HyperarmObstacleKind
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * A ball: centre `a`, `radius`.
+   */
+  HYPERARM_OBSTACLE_KIND_SPHERE = 0,
+  /**
+   * The points within `radius` of the segment `a`-`b`.
+   */
+  HYPERARM_OBSTACLE_KIND_CAPSULE = 1,
+  /**
+   * The axis-aligned box `a <= x <= b` (`a`: lower corner, `b`: upper).
+   */
+  HYPERARM_OBSTACLE_KIND_BOX = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum HyperarmObstacleKind HyperarmObstacleKind;
+#else
+typedef uint32_t HyperarmObstacleKind;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An arm: N segments of n_i subsegments (universal joints and links) and
  * its base pose. Immutable once built: every function taking a
  * `const HyperarmArm *` may be called from several threads at once.
@@ -336,32 +365,111 @@ typedef struct HyperarmErrors {
 } HyperarmErrors;
 
 /**
- * Speed and acceleration limits, one value for all active angles (or
- * cables, or motors); 0 means not limited, any other value must be finite
- * and > 0.
+ * One limit kind: `value` for all alike, or `len` values at `values`, one
+ * each (`value` then 0). `value` 0 and `len` 0: not limited; any limit
+ * given must be finite and > 0.
+ */
+typedef struct HyperarmLimit {
+  /**
+   * The limit of all alike, in the kind's unit (0: none, or `values`).
+   */
+  double value;
+  /**
+   * NULL, or `len` limits: one per active angle (2N, in the order
+   * `theta_1_1, theta_1_2, ..., theta_N_2`) or one per drive cable (N k,
+   * segment by segment, cable by cable). Read while planning only.
+   */
+  const double *values;
+  /**
+   * The number of `values` (0: `value` applies).
+   */
+  size_t len;
+} HyperarmLimit;
+
+/**
+ * Speed and acceleration limits of a motion, each a `HyperarmLimit` (one
+ * value, or one per active angle or per cable). The core checks them:
+ * `limits.velocity[3] must be finite and > 0 rad/s, got 0`,
+ * `limits.cable_speed: expected 1 value or 15 (one per cable, N k), got 4`.
  */
 typedef struct HyperarmMotionLimits {
   /**
-   * Largest active-angle speed (rad/s).
+   * Largest active-angle speed (rad/s): one value or 2N.
    */
-  double velocity;
+  struct HyperarmLimit velocity;
   /**
-   * Largest active-angle acceleration (rad/s^2).
+   * Largest active-angle acceleration (rad/s^2): one value or 2N.
    */
-  double acceleration;
+  struct HyperarmLimit acceleration;
   /**
-   * Largest drive-cable speed (m/s).
+   * Largest drive-cable speed (m/s): one value or N k.
    */
-  double cable_speed;
+  struct HyperarmLimit cable_speed;
   /**
-   * Largest motor speed, cable speed / drum radius (rad/s).
+   * Largest motor speed, cable speed / drum radius (rad/s): one value or
+   * N k.
    */
-  double motor_speed;
+  struct HyperarmLimit motor_speed;
   /**
-   * Largest motor acceleration (rad/s^2).
+   * Largest motor acceleration (rad/s^2): one value or N k.
    */
-  double motor_acceleration;
+  struct HyperarmLimit motor_acceleration;
 } HyperarmMotionLimits;
+
+/**
+ * An obstacle in world coordinates (m): a `HyperarmObstacleKind` and the
+ * fields it uses (the others are ignored).
+ */
+typedef struct HyperarmObstacle {
+  /**
+   * A `HyperarmObstacleKind` value.
+   */
+  uint32_t kind;
+  /**
+   * Sphere: the centre; capsule: the first end of the axis; box: the
+   * lower corner (m).
+   */
+  double a[3];
+  /**
+   * Capsule: the second end of the axis; box: the upper corner, above
+   * `a` in every coordinate (m).
+   */
+  double b[3];
+  /**
+   * Sphere and capsule: the radius (m, > 0).
+   */
+  double radius;
+} HyperarmObstacle;
+
+/**
+ * How the links keep clear of the obstacles (the core's defaults by
+ * `hyperarm_avoidance_default`: the links' axes, no clearance, a 1 mm
+ * margin, constraints within 5 cm, a damper gain of 20 1/s).
+ */
+typedef struct HyperarmAvoidance {
+  /**
+   * Radius of the links' capsules (m, >= 0).
+   */
+  double link_radius;
+  /**
+   * Smallest distance allowed between a link's capsule and an obstacle
+   * (m, >= 0).
+   */
+  double clearance;
+  /**
+   * What the constraints add to `clearance` (m, >= 0).
+   */
+  double margin;
+  /**
+   * Pairs closer than `clearance + margin + activation` are constrained
+   * (m, > 0).
+   */
+  double activation;
+  /**
+   * Gain of the velocity damper (1/s, > 0).
+   */
+  double gain;
+} HyperarmAvoidance;
 
 /**
  * The settings of a motion plan. Fill them with
@@ -386,7 +494,8 @@ typedef struct HyperarmMotionOptions {
    */
   bool stops;
   /**
-   * The limits (default none).
+   * The speed and acceleration limits, one value or one per active
+   * angle or cable each (default none).
    */
   struct HyperarmMotionLimits limits;
   /**
@@ -405,6 +514,20 @@ typedef struct HyperarmMotionOptions {
    * Largest deviation of the end direction from the path's (rad).
    */
   double tol_dir;
+  /**
+   * NULL, or `obstacles_len` obstacles the links keep clear of, in the
+   * tracking run and at every sample of the motion (default none). Read
+   * while planning only.
+   */
+  const struct HyperarmObstacle *obstacles;
+  /**
+   * The number of `obstacles`.
+   */
+  size_t obstacles_len;
+  /**
+   * How the links keep clear of the obstacles (default the core's).
+   */
+  struct HyperarmAvoidance avoidance;
 } HyperarmMotionOptions;
 
 /**
@@ -912,6 +1035,14 @@ enum HyperarmStatus hyperarm_motion_sample(struct HyperarmMotion *motion,
                                            size_t len);
 
 /**
+ * Fills `*out` with the default avoidance settings (the core's).
+ *
+ * # Safety
+ * `out` points to writable settings.
+ */
+enum HyperarmStatus hyperarm_avoidance_default(struct HyperarmAvoidance *out);
+
+/**
  * The paper's path (eqs. 25-27): the arc of eq. 27 (centre (0.35, -0.05,
  * 1.45) m, radius 0.3 m, 0 to 100 deg) in 101 nodes with `a_t` = world +x
  * at every node, the targets of the paper scenario. Stores the number of nodes (101) in
@@ -984,6 +1115,35 @@ enum HyperarmStatus hyperarm_tracker_new(const struct HyperarmArm *arm,
                                          struct HyperarmTracker **out);
 
 /**
+ * `hyperarm_tracker_new` with obstacles: the steps and the approach keep
+ * every link clear of the `obstacles_len` obstacles at `obstacles`
+ * (spheres, capsules, boxes; read during the call only) with `avoidance`
+ * (NULL: `hyperarm_avoidance_default`), as a Python or Rust tracker with
+ * the same obstacles does, bit for bit. Needs the active-angle
+ * coordinates (the default). `hyperarm_tracker_step` still does not
+ * allocate.
+ *
+ * # Errors
+ * As `hyperarm_tracker_new`; `HYPERARM_STATUS_INVALID_PARAMETER` naming
+ * the obstacle and its field (`obstacles[1].radius must be finite and > 0
+ * m, got -1`, `obstacles[0].kind`) or the avoidance setting
+ * (`avoidance.gain`), and `coordinates` when they are the equivalent ones.
+ *
+ * # Safety
+ * As `hyperarm_tracker_new`; `obstacles` is NULL (with `obstacles_len`
+ * 0) or points to `obstacles_len` obstacles; `avoidance` is NULL or
+ * valid.
+ */
+enum HyperarmStatus hyperarm_tracker_new_avoiding(const struct HyperarmArm *arm,
+                                                  const struct HyperarmTrackOptions *options,
+                                                  const double *start,
+                                                  size_t start_len,
+                                                  const struct HyperarmObstacle *obstacles,
+                                                  size_t obstacles_len,
+                                                  const struct HyperarmAvoidance *avoidance,
+                                                  struct HyperarmTracker **out);
+
+/**
  * Frees a tracker; NULL is a no-op.
  *
  * # Safety
@@ -1032,8 +1192,8 @@ enum HyperarmStatus hyperarm_tracker_options(struct HyperarmTracker *tracker,
 
 /**
  * Replaces the options (and the start pose, as `hyperarm_tracker_new`)
- * of a tracker: dt, gains, tolerances, solver, ... On an error the tracker
- * keeps its options. Allocates the new buffers (not for a control loop's
+ * of a tracker: dt, gains, tolerances, solver, ...; its obstacles stay.
+ * On an error the tracker keeps its options. Allocates the new buffers (not for a control loop's
  * hot path).
  *
  * # Errors

@@ -157,3 +157,49 @@ fn sampling_a_motion_does_not_allocate() {
     // SAFETY: the handle just made.
     unsafe { hyperarm_motion_free(m) };
 }
+
+#[test]
+fn steps_of_a_tracker_with_obstacles_do_not_allocate() {
+    use crate::obstacles::{HyperarmObstacle, HyperarmObstacleKind};
+    let s = Setup::new();
+    // a ball beside the arc and a box the links pass near
+    let obstacles = [
+        HyperarmObstacle {
+            kind: HyperarmObstacleKind::Sphere as u32,
+            a: [0.0, 0.9, 1.0],
+            radius: 0.05,
+            ..HyperarmObstacle::default()
+        },
+        HyperarmObstacle {
+            kind: HyperarmObstacleKind::Box as u32,
+            a: [0.3, -0.2, 0.2],
+            b: [0.5, 0.2, 0.4],
+            ..HyperarmObstacle::default()
+        },
+    ];
+    let mut t = null_mut();
+    let mut x = s.x;
+    let mut e = HyperarmErrors::default();
+    // SAFETY: valid handles, two obstacles, buffers of 2N values.
+    unsafe {
+        ok(hyperarm_tracker_new_avoiding(
+            s.arm,
+            null(),
+            null(),
+            0,
+            obstacles.as_ptr(),
+            2,
+            null(),
+            &mut t,
+        ));
+        let n = allocations(|| {
+            for k in 0..1000 {
+                let node = &s.nodes[1 + k / 100];
+                ok(hyperarm_tracker_step(t, x.as_mut_ptr(), 10, node, &mut e));
+            }
+        });
+        assert_eq!(n, 0, "1000 steps with obstacles allocated {n} times");
+        hyperarm_tracker_free(t);
+    }
+    assert!(e.position < 1e-5, "the loop tracks: {e:?}");
+}

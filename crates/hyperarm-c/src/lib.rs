@@ -1,7 +1,9 @@
 //! The C ABI of hyperarm: the arm (from parameters or a hyperarm URDF), the
 //! forward kinematics of both models, the mapping between them, the
-//! resolved-rate tracker (`step` allocation-free, `approach`), the
-//! paper's path and planned motions sampled at any time (allocation-free), for control loops written in C or C++. The header
+//! resolved-rate tracker (`step` allocation-free, `approach`; obstacles
+//! optional), the paper's path and planned motions (limits per joint or
+//! cable, obstacles) sampled at any time (allocation-free), for control
+//! loops written in C or C++. The header
 //! `include/hyperarm.h` is generated from this crate by cbindgen;
 //! `docs/c-api.md` tells how to build, link and call it.
 //!
@@ -14,7 +16,9 @@
 
 pub mod arm;
 mod ffi;
+pub mod limits;
 pub mod motion;
+pub mod obstacles;
 pub mod options;
 pub mod paths;
 pub mod status;
@@ -25,10 +29,12 @@ pub mod urdf;
 mod alloc_tests;
 
 pub use arm::{HyperarmArm, HyperarmErrors, HyperarmSegment};
+pub use limits::{HyperarmLimit, HyperarmMotionLimits};
 pub use motion::{
-    HyperarmInterpolation, HyperarmMotion, HyperarmMotionLimits, HyperarmMotionOptions,
-    HyperarmMotionPoint, HyperarmMotionReport, HyperarmTiming,
+    HyperarmInterpolation, HyperarmMotion, HyperarmMotionOptions, HyperarmMotionPoint,
+    HyperarmMotionReport, HyperarmTiming,
 };
+pub use obstacles::{HyperarmAvoidance, HyperarmObstacle, HyperarmObstacleKind};
 pub use options::{
     HyperarmApproachOptions, HyperarmCoordinates, HyperarmGains, HyperarmLimits, HyperarmSolver,
     HyperarmSolverKind, HyperarmTask, HyperarmTrackOptions,

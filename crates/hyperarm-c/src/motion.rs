@@ -4,15 +4,16 @@
 
 use crate::arm::{arm_of, HyperarmArm};
 use crate::ffi::{self, input, output, place, value};
+use crate::limits::HyperarmMotionLimits;
+use crate::obstacles::{redundancy, HyperarmAvoidance, HyperarmObstacle};
 use crate::options::HyperarmTrackOptions;
 use crate::status::{guard, CResult, Failure, HyperarmStatus};
 use hyperarm::motion::{
-    Bound, Interpolation, Motion, MotionLimits, MotionOptions, MotionSample, Planner, TaskPath,
-    Timing,
+    Interpolation, Motion, MotionOptions, MotionSample, Planner, TaskPath, Timing,
 };
 use hyperarm::nalgebra::Vector3;
 use hyperarm::paths::DirectionRule;
-use hyperarm::{Arm, Redundancy, TrackOptions};
+use hyperarm::{Avoidance, Redundancy};
 
 /// Values of `HyperarmMotionOptions.timing`.
 #[repr(u32)]
@@ -36,24 +37,6 @@ pub enum HyperarmInterpolation {
     Spline = 1,
 }
 
-/// Speed and acceleration limits, one value for all active angles (or
-/// cables, or motors); 0 means not limited, any other value must be finite
-/// and > 0.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct HyperarmMotionLimits {
-    /// Largest active-angle speed (rad/s).
-    pub velocity: f64,
-    /// Largest active-angle acceleration (rad/s^2).
-    pub acceleration: f64,
-    /// Largest drive-cable speed (m/s).
-    pub cable_speed: f64,
-    /// Largest motor speed, cable speed / drum radius (rad/s).
-    pub motor_speed: f64,
-    /// Largest motor acceleration (rad/s^2).
-    pub motor_acceleration: f64,
-}
-
 /// The settings of a motion plan. Fill them with
 /// `hyperarm_motion_options_default` (the paper scenario at 1 kHz: 0.1 s
 /// per node through the nodes, no limits, tolerances 0.01 mm and 0.001 deg).
@@ -68,7 +51,8 @@ pub struct HyperarmMotionOptions {
     pub node_time: f64,
     /// Stop at every node (default false).
     pub stops: bool,
-    /// The limits (default none).
+    /// The speed and acceleration limits, one value or one per active
+    /// angle or cable each (default none).
     pub limits: HyperarmMotionLimits,
     /// With the fixed timing, fail instead of reporting a limit exceeded.
     pub fail_on_limit: bool,
@@ -78,6 +62,14 @@ pub struct HyperarmMotionOptions {
     pub tol_pos: f64,
     /// Largest deviation of the end direction from the path's (rad).
     pub tol_dir: f64,
+    /// NULL, or `obstacles_len` obstacles the links keep clear of, in the
+    /// tracking run and at every sample of the motion (default none). Read
+    /// while planning only.
+    pub obstacles: *const HyperarmObstacle,
+    /// The number of `obstacles`.
+    pub obstacles_len: usize,
+    /// How the links keep clear of the obstacles (default the core's).
+    pub avoidance: HyperarmAvoidance,
 }
 
 /// What a plan measured.
@@ -137,11 +129,6 @@ pub struct HyperarmMotion {
 
 impl From<&MotionOptions> for HyperarmMotionOptions {
     fn from(o: &MotionOptions) -> Self {
-        let one = |b: &Option<Bound>| match b {
-            Some(Bound::All(v)) => *v,
-            _ => 0.0,
-        };
-        let l = &o.limits;
         let (timing, node_time) = match o.timing {
             Timing::NodeTime(t) => (HyperarmTiming::NodeTime as u32, t),
             // the node time the fixed timing would use
@@ -155,25 +142,25 @@ impl From<&MotionOptions> for HyperarmMotionOptions {
             timing,
             node_time,
             stops: o.stops,
-            limits: HyperarmMotionLimits {
-                velocity: one(&l.velocity),
-                acceleration: one(&l.acceleration),
-                cable_speed: one(&l.cable_speed),
-                motor_speed: one(&l.motor_speed),
-                motor_acceleration: one(&l.motor_acceleration),
-            },
+            limits: HyperarmMotionLimits::from_core(&o.limits),
             fail_on_limit: o.fail_on_limit,
             approach_time: o.approach_time.unwrap_or(0.0),
             tol_pos: o.tol_pos,
             tol_dir: o.tol_dir,
+            obstacles: std::ptr::null(),
+            obstacles_len: 0,
+            avoidance: (&Avoidance::default()).into(),
         }
     }
 }
 
 impl HyperarmMotionOptions {
-    fn to_core(self) -> CResult<MotionOptions> {
-        let bound = |v: f64| (v != 0.0).then_some(Bound::All(v));
-        let l = &self.limits;
+    /// The core's motion options and the obstacles (as a redundancy).
+    ///
+    /// # Safety
+    /// The pointers of the limits and the obstacles are NULL or point to
+    /// their lengths' values.
+    unsafe fn to_core(self) -> CResult<(MotionOptions, Redundancy)> {
         let timing = match self.timing {
             0 => Timing::NodeTime(self.node_time),
             1 => Timing::TimeOptimal,
@@ -185,23 +172,22 @@ impl HyperarmMotionOptions {
                 ))
             }
         };
-        Ok(MotionOptions {
+        // SAFETY: as the function's contract.
+        let limits = unsafe { self.limits.to_core() }?;
+        // SAFETY: as above.
+        let red = unsafe { redundancy(self.obstacles, self.obstacles_len, &self.avoidance) }?;
+        let motion = MotionOptions {
             rate: self.rate,
             timing,
             stops: self.stops,
-            limits: MotionLimits {
-                velocity: bound(l.velocity),
-                acceleration: bound(l.acceleration),
-                cable_speed: bound(l.cable_speed),
-                motor_speed: bound(l.motor_speed),
-                motor_acceleration: bound(l.motor_acceleration),
-            },
+            limits,
             fail_on_limit: self.fail_on_limit,
             approach_time: (self.approach_time != 0.0).then_some(self.approach_time),
             tol_pos: self.tol_pos,
             tol_dir: self.tol_dir,
             ..MotionOptions::default()
-        })
+        };
+        Ok((motion, red))
     }
 }
 
@@ -221,51 +207,34 @@ pub unsafe extern "C" fn hyperarm_motion_options_default(
     })
 }
 
-/// The inputs of a plan common to every path.
-struct PlanArgs<'a> {
-    arm: &'a Arm,
-    track: TrackOptions,
-    motion: MotionOptions,
-}
-
-/// # Safety
-/// As the plan entry points.
-unsafe fn plan_args<'a>(
-    arm: *const HyperarmArm,
-    track: *const HyperarmTrackOptions,
-    start: *const f64,
-    start_len: usize,
-    options: *const HyperarmMotionOptions,
-) -> CResult<PlanArgs<'a>> {
-    // SAFETY: as the function's contract, each pointer checked.
-    let a = unsafe { arm_of(arm) }?;
-    // SAFETY: as above.
-    let track = unsafe { crate::tracker::core_options(a, track, start, start_len) }?;
-    let motion = if options.is_null() {
-        MotionOptions::default()
-    } else {
-        // SAFETY: as above.
-        unsafe { value(options, "options") }?.to_core()?
-    };
-    Ok(PlanArgs {
-        arm: a,
-        track,
-        motion,
-    })
-}
-
-/// Tracks the path's nodes, plans the motion and stores the handle.
+/// What every plan entry point does with its arguments: reads the arm, the
+/// tracking options, the start pose and the motion options (with the
+/// obstacles), tracks `path`'s nodes, plans the motion and stores the
+/// handle in `*out`.
 ///
 /// # Safety
-/// `out` is a writable pointer (checked for NULL).
-unsafe fn plan_into(
-    args: PlanArgs<'_>,
+/// As the plan entry points.
+unsafe fn plan(
+    arm: *const HyperarmArm,
+    track: *const HyperarmTrackOptions,
+    start: (*const f64, usize),
+    options: *const HyperarmMotionOptions,
     path: &TaskPath,
     out: *mut *mut HyperarmMotion,
 ) -> CResult<()> {
-    // SAFETY: as the function's contract.
+    // SAFETY: as the function's contract, each pointer checked.
+    let a = unsafe { arm_of(arm) }?;
+    // SAFETY: as above.
+    let track = unsafe { crate::tracker::core_options(a, track, start.0, start.1) }?;
+    let (motion, red) = if options.is_null() {
+        (MotionOptions::default(), Redundancy::default())
+    } else {
+        // SAFETY: as above.
+        unsafe { value(options, "options")?.to_core() }?
+    };
+    // SAFETY: as above.
     let slot = unsafe { place(out, "out") }?;
-    let mut planner = Planner::new(args.arm, args.track, Redundancy::default(), args.motion)?;
+    let mut planner = Planner::new(a, track, red, motion)?;
     let (_, motion) = planner.track_and_plan(path)?;
     let sample = motion.new_sample();
     *slot = Box::into_raw(Box::new(HyperarmMotion { motion, sample }));
@@ -300,9 +269,16 @@ pub unsafe extern "C" fn hyperarm_motion_plan_paper(
 ) -> HyperarmStatus {
     guard(|| {
         // SAFETY: the caller's contract, each pointer checked.
-        let args = unsafe { plan_args(arm, track, start, start_len, options) }?;
-        // SAFETY: as above.
-        unsafe { plan_into(args, &TaskPath::paper(), out) }
+        unsafe {
+            plan(
+                arm,
+                track,
+                (start, start_len),
+                options,
+                &TaskPath::paper(),
+                out,
+            )
+        }
     })
 }
 
@@ -333,10 +309,8 @@ pub unsafe extern "C" fn hyperarm_motion_plan_waypoints(
     out: *mut *mut HyperarmMotion,
 ) -> HyperarmStatus {
     guard(|| {
-        // SAFETY: the caller's contract, each pointer checked.
-        let args = unsafe { plan_args(arm, track, start, start_len, options) }?;
         let count = positions_len / 3;
-        // SAFETY: as above.
+        // SAFETY: the caller's contract, each pointer checked.
         let p = unsafe {
             input(
                 positions,
@@ -368,7 +342,7 @@ pub unsafe extern "C" fn hyperarm_motion_plan_waypoints(
         let path = TaskPath::waypoints(&points, &rule, interpolation)
             .map_err(|e| e.renamed("waypoints.positions", "positions"))?;
         // SAFETY: as above.
-        unsafe { plan_into(args, &path, out) }
+        unsafe { plan(arm, track, (start, start_len), options, &path, out) }
     })
 }
 
@@ -478,6 +452,10 @@ pub unsafe extern "C" fn hyperarm_motion_sample(
 mod tests {
     use super::*;
     use crate::arm::hyperarm_arm_new;
+    use crate::limits::HyperarmLimit;
+    use crate::obstacles::HyperarmObstacleKind;
+    use hyperarm::motion::{Bound, MotionLimits};
+    use hyperarm::{Arm, Obstacle, TrackOptions};
     use std::ptr::{null, null_mut};
 
     fn message() -> String {
@@ -638,18 +616,132 @@ mod tests {
     #[test]
     fn bad_limits_and_choices_name_the_option() {
         let mut o = HyperarmMotionOptions::from(&MotionOptions::default());
-        assert_eq!(o.to_core().ok(), Some(MotionOptions::default()));
+        // SAFETY: no pointer is set in the defaults.
+        let (core, red) = unsafe { o.to_core() }.unwrap_or_else(|e| panic!("{}", e.message));
+        assert_eq!(
+            (core, red),
+            (MotionOptions::default(), Redundancy::default())
+        );
         o.timing = 7;
-        let e = o.to_core().expect_err("timing 7");
+        // SAFETY: as above.
+        let e = unsafe { o.to_core() }.expect_err("timing 7");
         assert!(
             e.message.starts_with("timing must be a HyperarmTiming"),
             "{}",
             e.message
         );
         o.timing = HyperarmTiming::NodeTime as u32;
-        o.limits.velocity = -1.0;
-        let opts = o.to_core().unwrap_or_else(|e| panic!("{}", e.message));
+        o.limits.velocity.value = -1.0;
+        // SAFETY: as above.
+        let (opts, _) = unsafe { o.to_core() }.unwrap_or_else(|e| panic!("{}", e.message));
         let e = opts.validate(&Arm::paper()).expect_err("negative velocity");
-        assert!(e.to_string().contains("velocity"), "{e}");
+        assert!(e.to_string().starts_with("limits.velocity must be"), "{e}");
+        // an array and a value at once, an array without its pointer
+        let each = [0.5; 10];
+        o.limits.velocity.values = each.as_ptr();
+        o.limits.velocity.len = 10;
+        // SAFETY: `values` points to `len` doubles.
+        let e = unsafe { o.to_core() }.expect_err("value and values");
+        assert!(
+            e.message
+                .starts_with("limits.velocity.value must be 0 when"),
+            "{}",
+            e.message
+        );
+        o.limits.velocity.value = 0.0;
+        o.limits.velocity.values = null();
+        // SAFETY: a NULL pointer is checked.
+        let e = unsafe { o.to_core() }.expect_err("NULL values");
+        assert_eq!(e.status, HyperarmStatus::NullPointer);
+        assert!(
+            e.message.starts_with("limits.velocity.values"),
+            "{}",
+            e.message
+        );
+        // a bad obstacle kind names its index
+        let obstacle = HyperarmObstacle {
+            kind: 9,
+            ..HyperarmObstacle::default()
+        };
+        o.limits.velocity = HyperarmLimit::NONE;
+        o.obstacles = &obstacle;
+        o.obstacles_len = 1;
+        // SAFETY: `obstacles` points to one obstacle.
+        let e = unsafe { o.to_core() }.expect_err("kind 9");
+        assert!(
+            e.message.starts_with("obstacles[0].kind must be"),
+            "{}",
+            e.message
+        );
+    }
+
+    #[test]
+    fn per_joint_limits_and_an_obstacle_from_c_plan_the_cores_motion() {
+        let speeds: Vec<f64> = (0..10).map(|i| 0.4 + 0.01 * i as f64).collect();
+        let cables = [0.05; 15];
+        let ball = HyperarmObstacle {
+            kind: HyperarmObstacleKind::Sphere as u32,
+            a: [0.0, 0.9, 1.0],
+            radius: 0.05,
+            ..HyperarmObstacle::default()
+        };
+        let mut o = HyperarmMotionOptions::from(&MotionOptions::default());
+        o.limits.velocity = HyperarmLimit {
+            value: 0.0,
+            values: speeds.as_ptr(),
+            len: 10,
+        };
+        o.limits.cable_speed = HyperarmLimit {
+            value: 0.0,
+            values: cables.as_ptr(),
+            len: 15,
+        };
+        o.obstacles = &ball;
+        o.obstacles_len = 1;
+        let core_options = MotionOptions {
+            limits: MotionLimits {
+                velocity: Some(Bound::Each(speeds.clone())),
+                cable_speed: Some(Bound::Each(cables.to_vec())),
+                ..MotionLimits::default()
+            },
+            ..MotionOptions::default()
+        };
+        let red = Redundancy {
+            obstacles: vec![Obstacle::sphere([0.0, 0.9, 1.0], 0.05)],
+            ..Redundancy::default()
+        };
+        // SAFETY: every pointer is valid for its call, every length right.
+        unsafe {
+            let mut arm = null_mut();
+            let limit = 15f64.to_radians();
+            assert_eq!(
+                hyperarm_arm_new(5, 6, 0.1, limit, &mut arm),
+                HyperarmStatus::Ok
+            );
+            let mut m = null_mut();
+            let s = hyperarm_motion_plan_paper(arm, null(), null(), 0, &o, &mut m);
+            assert_eq!(s, HyperarmStatus::Ok, "{}", message());
+            let mut r = HyperarmMotionReport::default();
+            assert_eq!(hyperarm_motion_report(m, &mut r), HyperarmStatus::Ok);
+            let (_, core) = hyperarm::motion::plan_motion(
+                &Arm::paper(),
+                &TaskPath::paper(),
+                &TrackOptions::default(),
+                &red,
+                &core_options,
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
+            let want = core.report();
+            assert_eq!(r.duration.to_bits(), want.duration.to_bits());
+            assert_eq!(r.max_limit_ratio.to_bits(), want.limits.max_ratio.to_bits());
+            assert!(want.min_clearance.is_some());
+            // a list of the wrong length is the core's error, naming the field
+            o.limits.velocity.len = 9;
+            let s = hyperarm_motion_plan_paper(arm, null(), null(), 0, &o, &mut m);
+            assert_ne!(s, HyperarmStatus::Ok);
+            assert!(message().starts_with("limits.velocity"), "{}", message());
+            hyperarm_motion_free(m);
+            crate::arm::hyperarm_arm_free(arm);
+        }
     }
 }

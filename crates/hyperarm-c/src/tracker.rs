@@ -4,6 +4,7 @@
 
 use crate::arm::{arm_of, pairs, HyperarmArm, HyperarmErrors};
 use crate::ffi::{self, input, output, value, write_optional};
+use crate::obstacles::{redundancy, HyperarmAvoidance, HyperarmObstacle};
 use crate::options::HyperarmTrackOptions;
 use crate::paths::HyperarmNode;
 use crate::status::{guard, CResult, HyperarmStatus};
@@ -113,6 +114,49 @@ pub unsafe extern "C" fn hyperarm_tracker_new(
     })
 }
 
+/// `hyperarm_tracker_new` with obstacles: the steps and the approach keep
+/// every link clear of the `obstacles_len` obstacles at `obstacles`
+/// (spheres, capsules, boxes; read during the call only) with `avoidance`
+/// (NULL: `hyperarm_avoidance_default`), as a Python or Rust tracker with
+/// the same obstacles does, bit for bit. Needs the active-angle
+/// coordinates (the default). `hyperarm_tracker_step` still does not
+/// allocate.
+///
+/// # Errors
+/// As `hyperarm_tracker_new`; `HYPERARM_STATUS_INVALID_PARAMETER` naming
+/// the obstacle and its field (`obstacles[1].radius must be finite and > 0
+/// m, got -1`, `obstacles[0].kind`) or the avoidance setting
+/// (`avoidance.gain`), and `coordinates` when they are the equivalent ones.
+///
+/// # Safety
+/// As `hyperarm_tracker_new`; `obstacles` is NULL (with `obstacles_len`
+/// 0) or points to `obstacles_len` obstacles; `avoidance` is NULL or
+/// valid.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn hyperarm_tracker_new_avoiding(
+    arm: *const HyperarmArm,
+    options: *const HyperarmTrackOptions,
+    start: *const f64,
+    start_len: usize,
+    obstacles: *const HyperarmObstacle,
+    obstacles_len: usize,
+    avoidance: *const HyperarmAvoidance,
+    out: *mut *mut HyperarmTracker,
+) -> HyperarmStatus {
+    guard(|| {
+        // SAFETY: the caller's contract, each pointer checked.
+        let a = unsafe { arm_of(arm) }?;
+        // SAFETY: as above.
+        let opts = unsafe { core_options(a, options, start, start_len) }?;
+        // SAFETY: as above.
+        let red = unsafe { redundancy(obstacles, obstacles_len, avoidance) }?;
+        let tracker = Tracker::with_redundancy(a, opts, red)?;
+        // SAFETY: as above.
+        unsafe { ffi::give(out, HyperarmTracker { tracker }, "out") }
+    })
+}
+
 /// Frees a tracker; NULL is a no-op.
 ///
 /// # Safety
@@ -210,8 +254,8 @@ pub unsafe extern "C" fn hyperarm_tracker_options(
 }
 
 /// Replaces the options (and the start pose, as `hyperarm_tracker_new`)
-/// of a tracker: dt, gains, tolerances, solver, ... On an error the tracker
-/// keeps its options. Allocates the new buffers (not for a control loop's
+/// of a tracker: dt, gains, tolerances, solver, ...; its obstacles stay.
+/// On an error the tracker keeps its options. Allocates the new buffers (not for a control loop's
 /// hot path).
 ///
 /// # Errors
@@ -233,7 +277,10 @@ pub unsafe extern "C" fn hyperarm_tracker_set_options(
         let arm = t.arm().clone();
         // SAFETY: as above.
         let opts = unsafe { core_options(&arm, options, start, start_len) }?;
-        *t = Tracker::new(&arm, opts)?;
+        *t = match t.redundancy() {
+            Some(red) => Tracker::with_redundancy(&arm, opts, red.clone())?,
+            None => Tracker::new(&arm, opts)?,
+        };
         Ok(())
     })
 }
