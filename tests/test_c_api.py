@@ -156,6 +156,53 @@ def test_the_c_loop_is_the_python_tracker_loop(c_output):
     assert bits(c["theta"]) == bits(tr.theta(x))
 
 
+#: The ball of examples/c/limits_obstacle.c.
+BALL = {"shape": "sphere", "center": [0.0, 0.9, 1.0], "radius": 0.05}
+
+
+@pytest.fixture(scope="module")
+def limits_obstacle(libs, tmp_path_factory) -> dict[str, list[float]]:
+    return parse(_run([str(_compile_c("limits_obstacle", libs, tmp_path_factory))]))
+
+
+def test_a_tracker_with_an_obstacle_from_c_is_the_python_one(limits_obstacle):
+    c = limits_obstacle
+    tr = ha.Tracker(ha.Arm.paper(), obstacles=[BALL])
+    path = ha.paths.paper_arc()
+    x, steps, ok = tr.approach(tr.initial_state(), path.positions[0], path.directions[0])
+    for p, a in zip(path.positions, path.directions):
+        for _ in range(100):
+            x = tr.step(x, p, a)
+    assert ok and c["approach_steps"] == [steps]
+    assert bits(c["tracker_theta"]) == bits(tr.theta(x))
+    # the ball is not idle: without it the loop ends elsewhere
+    free = ha.track()
+    assert bits(c["tracker_theta"]) != bits(free.theta[-1])
+
+
+def test_limits_per_joint_and_cable_and_an_obstacle_from_c_are_the_python_motion(
+    limits_obstacle,
+):
+    c = limits_obstacle
+    joint_speed = [0.02 + 0.002 * i for i in range(10)]
+    r = ha.track(obstacles=[BALL])
+    m = r.motion(rate=1000.0, max_joint_speed=joint_speed, max_cable_speed=[0.004] * 15)
+    assert bits(c["duration"]) == bits(m.duration)
+    assert bits(c["approach_duration"]) == bits(m.report["approach_duration"])
+    assert c["samples"] == [len(m.t)]
+    assert bits(c["max_pos_deviation"]) == bits(m.report["max_pos_deviation"])
+    assert bits(c["max_limit_ratio"]) == bits(m.report["max_limit_ratio"])
+    assert c["limit_excesses"] == [len(m.report["limit_excesses"])]
+    for k in (1234, 5678):
+        assert bits(c[f"theta_{k}"]) == bits(m.theta[k])
+        assert bits(c[f"theta_dot_{k}"]) == bits(m.theta_dot[k])
+        assert bits(c[f"theta_ddot_{k}"]) == bits(m.theta_ddot[k])
+    # each joint is held to its own limit: the slowest limits bind
+    ratio = np.abs(m.theta_dot.reshape(len(m.t), 10)) / np.array(joint_speed)
+    assert bits(c["max_joint_speed_ratio"]) == bits(ratio.max())
+    assert m.report["min_clearance"] is not None and m.report["clearance_violations"] == 0
+
+
 # ---- through ctypes: the URDF reader and the errors ------------------------
 
 
