@@ -2,7 +2,9 @@
 second on this machine with 1 and 2 local processes and with 1 and 2 Ray
 workers (a real local cluster, as the tests start it), and the overhead of
 one Ray task. ``python scripts/study_scaling.py [STUDY.toml]`` prints a
-Markdown table; the default study is examples/studies/line.toml."""
+Markdown table; the default study is examples/studies/line.toml. Every
+rate is the median of ``REPEATS`` whole runs, beside the 1-minute load
+average of the machine when it was taken (the machine may be shared)."""
 
 from __future__ import annotations
 
@@ -29,15 +31,20 @@ from hyperarm.study.store import Store  # noqa: E402
 from ray_cluster import Cluster  # noqa: E402
 
 ROWS: list = []
+#: Whole runs of the study per rate; the median is reported.
+REPEATS = 3
 
 
 def rate(spec, **kw) -> float:
-    """Designs per second of one run of the whole study."""
-    start = time.perf_counter()
-    r = spec.run(**kw)
-    assert r.failed == 0, [x["reason"] for x in r.rows if x["reason"]]
+    """Designs per second: the median of REPEATS runs of the whole study."""
+    rates = []
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        r = spec.run(**kw)
+        assert r.failed == 0, [x["reason"] for x in r.rows if x["reason"]]
+        rates.append(len(spec) / (time.perf_counter() - start))
     ROWS[:] = r.rows
-    return len(spec) / (time.perf_counter() - start)
+    return statistics.median(rates)
 
 
 def task_overhead(spec, n: int = 200) -> tuple[float, float]:
@@ -69,8 +76,10 @@ def part_write_time(n: int = 50) -> float:
 def main() -> None:
     path = sys.argv[1] if len(sys.argv) > 1 else ROOT / "examples" / "studies" / "line.toml"
     spec = ha.study.load(path)
-    out = {"designs": len(spec), "local 1": rate(spec, workers=1), "local 2": rate(spec, workers=2)}
-    out["median design time (s)"] = statistics.median(r["time"] for r in ROWS)
+    out = {"designs": len(spec), "local 1": rate(spec, workers=1)}
+    out["median design time, 1 process (s)"] = statistics.median(r["time"] for r in ROWS)
+    out["local 2"] = rate(spec, workers=2)
+    out["median design time, 2 processes (s)"] = statistics.median(r["time"] for r in ROWS)
     out["part file write (s)"] = part_write_time()
     out["load average"] = os.getloadavg()[0]
     print("| what | value |\n|---|---|")
@@ -87,6 +96,8 @@ def main() -> None:
             lat, per = task_overhead(spec)
             ray.shutdown()
             r = {f"ray {nodes}": rate(spec, backend="ray", address=c.address)}
+            r[f"ray {nodes} median design time (s)"] = statistics.median(x["time"] for x in ROWS)
+            r[f"ray {nodes} load average"] = os.getloadavg()[0]
             r[f"ray {nodes} task latency (s)"] = lat
             r[f"ray {nodes} time per task in flight (s)"] = per
             for k, v in r.items():

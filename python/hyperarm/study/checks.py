@@ -41,9 +41,8 @@ REGION_RESOLUTION = 0.05
 WORKSPACE_SAMPLES = 65536
 BEST_COUNT = 10
 #: The control rate (Hz) each design's motion is planned and sampled at for
-#: its joint and cable speeds: fine enough for their maxima (the samples of
-#: 1 kHz give the same to 3 digits on examples/studies/line.toml) at a tenth
-#: of the cost.
+#: its joint and cable speeds: their maxima within a few per cent of those
+#: at 1 kHz at a fifth of the cost or less (docs/studies.md#the-metrics).
 MOTION_RATE = 100.0
 #: The metric ``study.best`` defaults to: the first of these the task measures.
 DEFAULT_BEST = ("max_error", "targets_reached", "workspace_volume")
