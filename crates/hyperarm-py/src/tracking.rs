@@ -219,6 +219,44 @@ fn failures_list<'py>(py: Python<'py>, r: &TrackResult) -> PyResult<Bound<'py, P
     Ok(failures)
 }
 
+/// The time-scaling profile named by `profile` and `accel_fraction`, or
+/// the core's defaults (`RESAMPLE_DEFAULTS`) for those not given.
+fn profile_from_py(
+    py: Python<'_>,
+    profile: Option<&Bound<'_, PyAny>>,
+    accel_fraction: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Profile> {
+    let profile = match profile.filter(|p| !p.is_none()) {
+        Some(p) => args::text(py, "profile", p)?,
+        None => timing::DEFAULT_PROFILE.into(),
+    };
+    let accel_fraction = match accel_fraction.filter(|a| !a.is_none()) {
+        Some(a) => args::number(py, "accel_fraction", a)?,
+        None => timing::DEFAULT_ACCEL_FRACTION,
+    };
+    Profile::from_name(&profile, accel_fraction).py_err(py)
+}
+
+/// The number of samples `resample` gives for `nodes` nodes `node_time`
+/// apart at `rate` Hz with the profile: its checks, before the rows exist.
+#[pyfunction]
+#[pyo3(signature = (nodes, node_time, rate, profile=None, accel_fraction=None))]
+fn resample_count(
+    py: Python<'_>,
+    nodes: usize,
+    node_time: &Bound<'_, PyAny>,
+    rate: &Bound<'_, PyAny>,
+    profile: Option<&Bound<'_, PyAny>>,
+    accel_fraction: Option<&Bound<'_, PyAny>>,
+) -> PyResult<usize> {
+    guard(py, || {
+        let node_time = args::number(py, "node_time", node_time)?;
+        let rate = args::number(py, "rate", rate)?;
+        let p = profile_from_py(py, profile, accel_fraction)?;
+        timing::sample_count(nodes, node_time, rate, &p).py_err(py)
+    })
+}
+
 /// Samples per-node rows (k, m) at `rate` Hz with a time-scaling profile
 /// (`RESAMPLE_PROFILES`, default and accel fraction in `RESAMPLE_DEFAULTS`):
 /// (t (s,), values (s, m), rates (s, m)).
@@ -235,15 +273,7 @@ fn resample<'py>(
     guard(py, || {
         let node_time = args::number(py, "node_time", node_time)?;
         let rate = args::number(py, "rate", rate)?;
-        let profile = match profile.filter(|p| !p.is_none()) {
-            Some(p) => args::text(py, "profile", p)?,
-            None => timing::DEFAULT_PROFILE.into(),
-        };
-        let accel_fraction = match accel_fraction.filter(|a| !a.is_none()) {
-            Some(a) => args::number(py, "accel_fraction", a)?,
-            None => timing::DEFAULT_ACCEL_FRACTION,
-        };
-        let p = Profile::from_name(&profile, accel_fraction).py_err(py)?;
+        let p = profile_from_py(py, profile, accel_fraction)?;
         let input = read(py, rows, "rows")?;
         if input.shape.len() != 2 {
             return Err(raise(
@@ -268,6 +298,7 @@ fn resample<'py>(
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track, m)?)?;
     m.add_function(wrap_pyfunction!(resample, m)?)?;
+    m.add_function(wrap_pyfunction!(resample_count, m)?)?;
     m.add("RESAMPLE_PROFILES", timing::PROFILE_NAMES.to_vec())?;
     let defaults = PyDict::new(m.py());
     defaults.set_item("profile", timing::DEFAULT_PROFILE)?;
