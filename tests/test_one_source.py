@@ -40,6 +40,18 @@ def test_the_cli_choices_are_the_cores():
         ("limits", "limits"),
     ):
         assert list(by_dest[dest].choices) == list(_core.TRACK_CHOICES[option])
+    # the motion of --rate: the smooth motion, then the core's resample profiles
+    assert list(by_dest["profile"].choices) == ["smooth", *_core.RESAMPLE_PROFILES]
+    assert list(by_dest["timing"].choices) == list(_core.MOTION_CHOICES["timing"])
+
+
+def test_motion_choices_are_the_ones_the_core_takes():
+    r = ha.track()
+    for timing in _core.MOTION_CHOICES["timing"]:
+        options = {"max_joint_accel": 1.0} if timing == "optimal" else {}
+        assert r.motion(rate=100.0, timing=timing, **options).t[-1] > 0
+    with pytest.raises(ha.HyperarmError, match=r"timing must be one of .*optimal.*fastest"):
+        r.motion(rate=100.0, timing="fastest")
 
 
 @pytest.mark.parametrize(

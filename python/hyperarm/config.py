@@ -360,7 +360,7 @@ def _check_values(task: TaskFile) -> None:
         if key in table and table[key] not in choices:
             raise task.error(toml_key(option), f"must be one of {choices}, got {table[key]!r}")
     o = task.output
-    profiles = ["smooth", "linear", "trapezoidal", "quintic"]
+    profiles = ["smooth", *_core.RESAMPLE_PROFILES]
     if "profile" in o and o["profile"] not in profiles:
         raise task.error("output.profile", f"must be one of {profiles}, got {o['profile']!r}")
     # output.rate, output.timing and the limits are the core's to check, by

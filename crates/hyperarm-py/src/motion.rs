@@ -12,7 +12,7 @@ use crate::paths::points;
 use crate::redundancy::redundancy_from_py;
 use hyperarm::motion::{
     Bound as Limit, Interpolation, LimitExcess, Motion, MotionLimits, MotionOptions, MotionSamples,
-    Planner, TaskPath, Timing,
+    Planner, TaskPath, Timing, TimingKind,
 };
 use hyperarm::paths::{Arc, DirectionRule};
 use hyperarm::tracking::{Choice, TrackOptions};
@@ -128,18 +128,10 @@ fn options_from_py(
         let cnt = |name: &str| args::integer_in(py, name, &v, (0, i64::MAX)).map(|x| x as usize);
         match key.as_str() {
             "rate" => o.rate = num("rate")?,
-            "timing" => match args::text(py, "timing", &v)?.as_str() {
-                "optimal" => optimal = true,
-                "node_time" => optimal = false,
-                other => {
-                    return Err(invalid(
-                        py,
-                        format!(
-                            "timing must be one of [\"node_time\", \"optimal\"], got {other:?}"
-                        ),
-                    ))
-                }
-            },
+            "timing" => {
+                let name = args::text(py, "timing", &v)?;
+                optimal = TimingKind::parse(&name).py_err(py)? == TimingKind::Optimal;
+            }
             "node_time" => node_time = Some(num("node_time")?),
             "stops" => o.stops = args::flag(py, "stops", &v)?,
             "approach_time" if v.is_none() => o.approach_time = None,
@@ -436,6 +428,10 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_motion, m)?)?;
     m.add_function(wrap_pyfunction!(check_motion_options, m)?)?;
     m.add("MOTION_DEFAULTS", defaults(m.py())?)?;
+    let choices = PyDict::new(m.py());
+    choices.set_item("timing", TimingKind::names())?;
+    choices.set_item("interpolation", Interpolation::names())?;
+    m.add("MOTION_CHOICES", choices)?;
     m.add(
         "DEFAULT_APPROACH_SPEED",
         hyperarm::motion::DEFAULT_APPROACH_SPEED,

@@ -12,7 +12,7 @@ from .. import _core
 from ..errors import ConfigError, HyperarmError
 
 #: The profiles of --rate; the first is the default.
-PROFILES = ("smooth", "linear", "trapezoidal", "quintic")
+PROFILES = ("smooth", *_core.RESAMPLE_PROFILES)
 #: The limit flags of the smooth profile (``--max-<flag>``) and their units.
 MOTION_FLAGS = {
     "joint-speed": "rad/s",

@@ -210,7 +210,7 @@ def _add_output_options(p) -> None:
     )
     o.add_argument(
         "--timing",
-        choices=["node_time", "optimal"],
+        choices=_core.MOTION_CHOICES["timing"],
         help="smooth profile: --node-time per node (default) or as fast as the limits allow",
     )
     o.add_argument(

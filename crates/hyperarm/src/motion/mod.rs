@@ -62,7 +62,8 @@ pub use fixed::{DEFAULT_APPROACH_SPEED, QUINTIC_PEAK, QUINTIC_PEAK_ACCEL};
 pub use limits::{Bound, LimitKind, MotionLimits};
 pub use optimal::{MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN, SLOWDOWN_MARGIN};
 pub use options::{
-    MotionOptions, Timing, MAX_MOTION_SAMPLES, MAX_RATE, MAX_REFINEMENTS, MAX_SUBDIVISIONS,
+    MotionOptions, Timing, TimingKind, MAX_MOTION_SAMPLES, MAX_RATE, MAX_REFINEMENTS,
+    MAX_SUBDIVISIONS,
 };
 pub use path::{great_circle, Interpolation, TaskPath, MAX_NODE_TURN};
 pub use plan::Planner;

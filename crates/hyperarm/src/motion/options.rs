@@ -29,6 +29,23 @@ pub enum Timing {
     NodeTime(f64),
 }
 
+/// The kinds of [`Timing`] by the names the `timing` option takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimingKind {
+    /// [`Timing::NodeTime`].
+    NodeTime,
+    /// [`Timing::TimeOptimal`].
+    Optimal,
+}
+
+impl crate::tracking::Choice for TimingKind {
+    const OPTION: &'static str = "timing";
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("node_time", TimingKind::NodeTime),
+        ("optimal", TimingKind::Optimal),
+    ];
+}
+
 impl Default for Timing {
     /// The paper's 0.1 s per node.
     fn default() -> Self {
