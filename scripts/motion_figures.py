@@ -38,7 +38,7 @@ def circle_distance(arm, theta) -> float:
     return float(np.hypot(h, radial - np.linalg.norm(r)).max())
 
 
-def toppra_plan(nodes: np.ndarray, v: float, a: float):
+def toppra_plan(nodes: np.ndarray, v: float, a: float, per: int = 4):
     ss = np.arange(len(nodes), dtype=float) * 0.01
     path = toppra.SplineInterpolator(ss, nodes)
     dof = nodes.shape[1]
@@ -46,7 +46,7 @@ def toppra_plan(nodes: np.ndarray, v: float, a: float):
         toppra.constraint.JointVelocityConstraint(np.tile([-v, v], (dof, 1))),
         toppra.constraint.JointAccelerationConstraint(np.tile([-a, a], (dof, 1))),
     ]
-    grid = np.linspace(0, ss[-1], 4 * (len(ss) - 1) + 1)
+    grid = np.linspace(0, ss[-1], per * (len(ss) - 1) + 1)
     traj = toppra.algorithm.TOPPRA(
         cons, path, gridpoints=grid, solver_wrapper="seidel"
     ).compute_trajectory(0, 0)
@@ -80,19 +80,28 @@ def main() -> None:
         return r.motion(rate=1000.0, timing="optimal", max_joint_speed=v, max_joint_accel=a)
 
     opt = optimal()
-    ours = median_time(optimal, 5)
+    ours = median_time(optimal, 9)
     nodes = np.asarray(r.theta).reshape(len(r.theta), -1)
-    theirs = median_time(lambda: toppra_plan(nodes, v, a), 5)
-    traj = toppra_plan(nodes, v, a)
-    t = np.arange(0.0, traj.duration, 1e-3)
     path_phase = opt.report["duration"] - opt.report["approach_duration"]
+    path = opt.phase == 1
     print(
         f"time-optimal (v = {v}, a = {a}): hyperarm median {ours * 1e3:.2f} ms "
         f"(core {opt.plan_time * 1e3:.2f} ms), path phase {path_phase:.4f} s, "
         f"approach {opt.report['approach_duration']:.4f} s, "
-        f"max |a| {np.abs(opt.theta_ddot).max():.5f}; toppra {theirs * 1e3:.2f} ms, "
-        f"{traj.duration:.4f} s, max |a| at 1 kHz {np.abs(traj(t, 2)).max():.5f}"
+        f"max |v| {np.abs(opt.theta_dot).max():.6f}, max |a| {np.abs(opt.theta_ddot).max():.6f} "
+        f"(path phase {np.abs(opt.theta_ddot[path]).max():.6f}), "
+        f"largest jerk {np.abs(np.diff(opt.theta_ddot, axis=0)).max() * 1e3:.3f} rad/s^3"
     )
+    for per in (4, 16):
+        theirs = median_time(lambda per=per: toppra_plan(nodes, v, a, per), 9)
+        traj = toppra_plan(nodes, v, a, per)
+        t = np.arange(0.0, traj.duration, 1e-3)
+        print(
+            f"toppra, {per} grid points per node interval: median {theirs * 1e3:.2f} ms, "
+            f"{traj.duration:.4f} s (hyperarm / toppra {path_phase / traj.duration:.4f}), "
+            f"max |v| at 1 kHz {np.abs(traj(t, 1)).max():.6f}, "
+            f"max |a| {np.abs(traj(t, 2)).max():.6f}"
+        )
 
 
 if __name__ == "__main__":

@@ -100,33 +100,49 @@ def test_fixed_time_names_the_limit_it_breaks(paper):
     assert slower.report["limits_ok"]
 
 
-def test_time_optimal_matches_toppra(paper):
-    v, a = 0.05, 0.05
-    m = paper.motion(timing="optimal", max_joint_speed=v, max_joint_accel=a)
-    assert m.report["limits_ok"] and m.report["ok"]
-    assert np.abs(m.theta_dot).max() <= v * (1 + 1e-9)
-    assert np.abs(m.theta_ddot).max() <= a * (1 + 1e-9)
-    ours = m.report["duration"] - m.report["approach_duration"]
-    # the same path: the not-a-knot cubic spline through the node angles
-    # (toppra's path parameter scaled to 0.01 per node: with one per node its
-    # solver finds the tiny path derivatives uncontrollable)
+#: hyperarm's time-optimal path phase is at most this factor above toppra's
+#: on the same path, limits and grid (docs/motion.md, "Measured").
+TOPPRA_FACTOR = 1.10
+
+
+def toppra_path_phase(paper, v: float, a: float, per: int = 4):
+    """toppra (TOPP-RA, seidel) on hyperarm's path: the not-a-knot cubic
+    spline through the node angles, ``per`` grid points per node interval
+    (toppra's path parameter scaled to 0.01 per node: with one per node its
+    solver finds the tiny path derivatives uncontrollable)."""
     nodes = np.asarray(paper.theta).reshape(len(paper.theta), -1)
     ss = np.arange(len(nodes), dtype=float) * 0.01
     path = toppra.SplineInterpolator(ss, nodes)
     dof = nodes.shape[1]
     pc_v = toppra.constraint.JointVelocityConstraint(np.tile([-v, v], (dof, 1)))
     pc_a = toppra.constraint.JointAccelerationConstraint(np.tile([-a, a], (dof, 1)))
-    grid = np.linspace(0, ss[-1], 4 * (len(ss) - 1) + 1)
+    grid = np.linspace(0, ss[-1], per * (len(ss) - 1) + 1)
     algo = toppra.algorithm.TOPPRA([pc_v, pc_a], path, gridpoints=grid, solver_wrapper="seidel")
     traj = algo.compute_trajectory(0, 0)
     assert traj is not None
+    return traj
+
+
+def test_time_optimal_is_within_a_factor_of_toppra(paper):
+    v, a = 0.05, 0.05
+    m = paper.motion(timing="optimal", max_joint_speed=v, max_joint_accel=a)
+    assert m.report["limits_ok"] and m.report["ok"]
+    # every sample of both phases keeps both limits
+    assert np.abs(m.theta_dot).max() <= v
+    assert np.abs(m.theta_ddot).max() <= a
+    ours = m.report["duration"] - m.report["approach_duration"]
+    traj = toppra_path_phase(paper, v, a)
     theirs = traj.duration
-    # toppra keeps the limits at its grid points only (its samples exceed
-    # them between), hyperarm at every sample of the rate and C2: never
-    # faster than toppra's optimum, slower by the margin docs/motion.md states
+    # toppra keeps the limits at its grid points only: its samples exceed
+    # the acceleration limit between them; hyperarm keeps them at every
+    # sample and is C2, so it is never faster than toppra's optimum
     t = np.arange(0.0, theirs, 1e-3)
     assert np.abs(traj(t, 2)).max() > a
-    assert theirs * 0.98 <= ours <= theirs * 5.0
+    assert theirs * 0.98 <= ours <= theirs * TOPPRA_FACTOR, (ours, theirs)
+    # through the nodes without stopping, the acceleration continuous
+    path = m.phase == 1
+    speed = np.abs(m.theta_dot[path]).reshape(path.sum(), -1).max(axis=1)
+    assert speed[1:-1].min() > 0.0
 
 
 def test_bad_input_names_the_option_value_and_bound(paper):

@@ -13,7 +13,8 @@
 //!   `refine`: knots inserted where it leaves the path's tolerance;
 //! - [`limits`]: the limits and how they read along `theta(s)`;
 //! - [`topp`]: the time-optimal parameterisation (TOPP-RA) on a grid in `s`;
-//!   `optimal`: the phase's grid, rows, C2 time law and repair;
+//!   `optimal`: the phase's grid, rows and repair; `blend`: the C2 time
+//!   law through its profile;
 //!   `fixed`: a fixed time per node, with or without stops;
 //! - [`timelaw`]: the C2 time law `s(t)`;
 //! - `plan`: the planner ([`Planner`]); `verify`: the check of every sample;
@@ -42,6 +43,7 @@
 //! ```
 
 pub mod axes;
+mod blend;
 mod fixed;
 pub mod limits;
 mod optimal;
@@ -58,9 +60,10 @@ pub mod trajectory;
 mod verify;
 
 pub use axes::AxisTrajectory;
+pub use blend::{BLEND_FRACTION, REST_STRETCH};
 pub use fixed::{DEFAULT_APPROACH_SPEED, QUINTIC_PEAK, QUINTIC_PEAK_ACCEL};
 pub use limits::{Bound, LimitKind, MotionLimits};
-pub use optimal::{MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN, SLOWDOWN_MARGIN};
+pub use optimal::{LIMIT_MARGIN, MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN, SLOWDOWN_MARGIN};
 pub use options::{
     MotionOptions, Timing, MAX_MOTION_SAMPLES, MAX_RATE, MAX_REFINEMENTS, MAX_SUBDIVISIONS,
 };

@@ -1,29 +1,36 @@
 //! Time-optimal timing of a phase: its grid in `s`, the constraint rows of
-//! the limits along `theta(s)` at the grid points, the profile of
-//! [`super::topp`], the C2 time law through it, and the repair that keeps
-//! every sample within the limits.
+//! the limits along `theta(s)`, the profile of [`super::topp`], the C2 time
+//! law through it ([`super::blend`]), and the repair that keeps every
+//! sample within the limits.
 //!
-//! The time law's knots are the grid points with the profile's speeds
-//! `sqrt(x_k)` and, as acceleration, the mean of the two neighbouring
-//! controls (0 at rest), so the law is C2 where the profile's acceleration
-//! jumps. Between the grid points, and where the smoothing rounds a jump,
-//! a sample can exceed a limit the grid points keep: the repair lowers the
-//! limits at the two grid points of every time-law interval whose samples
-//! exceed one, by the excess, and solves again (at most
-//! [`MAX_REPAIRS`] times); what still exceeds then is removed by slowing
-//! the whole phase uniformly (speeds divide by the factor, accelerations by
-//! its square).
+//! The control `u_k` of grid interval `[s_k, s_{k+1}]` (length `h`) is
+//! constrained at both its ends and at its midpoint, each in the state the
+//! profile has there: `x_k`, `x_k + h u_k` and `x_k + 2 h u_k`. An
+//! acceleration limit `|d1 u + d2 x| <= A` at the midpoint is then the row
+//! `|(d1 + h d2) u + d2 x_k| <= A` of interval k, at its end `|(d1 + 2 h
+//! d2) u + d2 x_k| <= A`; a speed limit `x <= (V / |d1|)^2` at the midpoint
+//! the row `|h u + x_k| <= (V / |d1|)^2` (toppra's `Collocation` keeps the
+//! first of the three only, and its profile breaks the limits between the
+//! grid points). Along a joint path the acceleration is quadratic in `s`
+//! on a grid interval, so three points hold it closely.
+//!
+//! The blended law can still exceed a limit at a sample, near a switch or
+//! a rest: the repair lowers the limits at the grid points governing every
+//! law interval whose samples exceed one, by the excess, and solves again
+//! (at most [`MAX_REPAIRS`] times); what still exceeds then is removed by
+//! slowing the phase uniformly (speeds divide by the factor, accelerations
+//! by its square), a factor of a few parts in ten thousand.
 
+use super::blend::{self, Blended};
 use super::limits::Quantity;
 use super::spline::CubicSpline;
-use super::timelaw::TimeLaw;
 use super::topp::{ToppProblem, ToppProfile};
 use super::verify::PhaseCheck;
 use crate::cables::CableModel;
 use crate::error::Result;
 
 /// Most re-solves of the repair.
-pub const MAX_REPAIRS: usize = 8;
+pub const MAX_REPAIRS: usize = 16;
 /// Most uniform slow-downs after the repair.
 pub const MAX_SLOWDOWNS: usize = 4;
 /// A uniform slow-down divides the time by the largest ratio and this much
@@ -33,8 +40,11 @@ pub const SLOWDOWN_MARGIN: f64 = 1e-4;
 /// The repair lowers a limit by the excess and this much more.
 pub const REPAIR_MARGIN: f64 = 1e-3;
 
-/// The grid: every knot interval divided into `per` equal parts.
+/// The grid: every knot interval divided into `per` equal parts (two at
+/// least for a single interval: the law needs a moving grid point between
+/// the two at rest).
 pub(crate) fn grid(knots: &[f64], per: usize) -> Vec<f64> {
+    let per = if knots.len() == 2 { per.max(2) } else { per };
     let mut g = Vec::with_capacity((knots.len() - 1) * per + 1);
     for w in knots.windows(2) {
         for j in 0..per {
@@ -45,9 +55,11 @@ pub(crate) fn grid(knots: &[f64], per: usize) -> Vec<f64> {
     g
 }
 
-/// The path derivatives of every constrained quantity at the grid points:
-/// `d1` and `d2` (`grid x quantities` row-major), in the quantity's own
-/// coordinate (rad or m) per unit of `s`.
+/// The path derivatives of every constrained quantity at the grid points
+/// and the midpoints of the grid intervals: `d1` and `d2` (`(2 K + 1) x
+/// quantities` row-major, grid point k at row `2 k`, the midpoint of
+/// interval k at `2 k + 1`), in the quantity's own coordinate (rad or m)
+/// per unit of `s`.
 pub(crate) struct Rows {
     pub(crate) grid: Vec<f64>,
     pub(crate) d1: Vec<f64>,
@@ -69,9 +81,15 @@ pub(crate) fn rows(
     let (mut theta, mut t1, mut t2) = (vec![[0.0; 2]; n], vec![[0.0; 2]; n], vec![[0.0; 2]; n]);
     let (mut l, mut l1, mut l2) = (vec![0.0; nc], vec![0.0; nc], vec![0.0; nc]);
     let any_cable = quantities.iter().any(|q| q.cable);
-    let mut d1 = vec![0.0; grid.len() * nq];
-    let mut d2 = vec![0.0; grid.len() * nq];
-    for (k, &s) in grid.iter().enumerate() {
+    let points = 2 * grid.len() - 1;
+    let mut d1 = vec![0.0; points * nq];
+    let mut d2 = vec![0.0; points * nq];
+    for k in 0..points {
+        let s = if k % 2 == 0 {
+            grid[k / 2]
+        } else {
+            0.5 * (grid[k / 2] + grid[k / 2 + 1])
+        };
         spline.eval_into(
             s,
             theta.as_flattened_mut(),
@@ -96,8 +114,13 @@ pub(crate) fn rows(
     Rows { grid, d1, d2 }
 }
 
+/// The profile is solved for the limits lowered by this fraction: at the
+/// limit, a sample's rounding would otherwise exceed it by a few parts in
+/// 1e13.
+pub const LIMIT_MARGIN: f64 = 1e-9;
+
 /// Per grid point: the factors on the speed bound (on `x`) and on the
-/// acceleration limits, 1 before any repair.
+/// acceleration limits, 1 - [`LIMIT_MARGIN`] before any repair.
 #[derive(Debug, Clone)]
 pub(crate) struct Scales {
     pub(crate) speed: Vec<f64>,
@@ -105,24 +128,24 @@ pub(crate) struct Scales {
 }
 
 impl Scales {
-    pub(crate) fn ones(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
+        let f = 1.0 - LIMIT_MARGIN;
         Scales {
-            speed: vec![1.0; n],
-            accel: vec![1.0; n],
+            speed: vec![f * f; n],
+            accel: vec![f; n],
         }
     }
 
-    /// Lowers the limits at both ends of every time-law interval (= grid
-    /// interval) whose samples exceed one; whether anything changed.
-    pub(crate) fn repair(&mut self, check: &PhaseCheck) -> bool {
+    /// Lowers the limits at the grid points governing every interval of
+    /// the law (`governed_by`) whose samples exceed one; whether anything
+    /// changed.
+    pub(crate) fn repair(&mut self, check: &PhaseCheck, governed_by: &[[usize; 2]]) -> bool {
         let mut changed = false;
-        for (k, r) in check.law_ratios.iter().enumerate() {
+        for (r, g) in check.law_ratios.iter().zip(governed_by) {
             for (f, scale) in [(r[0] * r[0], &mut self.speed), (r[1], &mut self.accel)] {
                 if f > 1.0 {
-                    for j in [k, k + 1] {
-                        if let Some(v) = scale.get_mut(j) {
-                            *v /= f * (1.0 + REPAIR_MARGIN);
-                        }
+                    for v in &mut scale[g[0]..=g[1]] {
+                        *v /= f * (1.0 + REPAIR_MARGIN);
                     }
                     changed = true;
                 }
@@ -133,7 +156,9 @@ impl Scales {
 }
 
 /// The problem of `rows` with the limits of `quantities` lowered by
-/// `scales`, at rest at the grid points where `stop` is true.
+/// `scales`, at rest at the grid points where `stop` is true: per grid
+/// interval the acceleration rows at its start, midpoint and end, then the
+/// speed rows at its midpoint (module doc).
 pub(crate) fn problem(
     rows: &Rows,
     quantities: &[Quantity],
@@ -144,25 +169,45 @@ pub(crate) fn problem(
     let accel: Vec<usize> = (0..nq)
         .filter(|&j| quantities[j].accel.is_finite())
         .collect();
+    let speed: Vec<usize> = (0..nq)
+        .filter(|&j| quantities[j].speed.is_finite())
+        .collect();
     let g = rows.grid.len();
-    let m = accel.len();
-    let (mut a, mut b, mut limit) = (vec![0.0; g * m], vec![0.0; g * m], vec![0.0; g * m]);
-    let mut x_max = vec![f64::INFINITY; g];
-    for k in 0..g {
+    let m = 3 * accel.len() + speed.len();
+    let (mut a, mut b, mut limit) = (vec![0.0; g * m], vec![0.0; g * m], vec![1.0; g * m]);
+    let x_max: Vec<f64> = (0..g)
+        .map(|k| {
+            let sdot = speed_bound(rows, quantities, &speed, 2 * k);
+            let stopped = stop.get(k).copied().unwrap_or(false);
+            if stopped {
+                0.0
+            } else {
+                sdot * scales.speed[k]
+            }
+        })
+        .collect();
+    for k in 0..g - 1 {
+        let h = rows.grid[k + 1] - rows.grid[k];
+        let at = |point: usize, j: usize| (rows.d1[point * nq + j], rows.d2[point * nq + j]);
+        let row = k * m;
         for (r, &j) in accel.iter().enumerate() {
-            a[k * m + r] = rows.d1[k * nq + j];
-            b[k * m + r] = rows.d2[k * nq + j];
-            limit[k * m + r] = quantities[j].accel * scales.accel[k];
-        }
-        for (j, q) in quantities.iter().enumerate() {
-            let d = rows.d1[k * nq + j].abs();
-            if q.speed.is_finite() && d > 0.0 {
-                x_max[k] = x_max[k].min((q.speed / d).powi(2));
+            let lim = quantities[j].accel;
+            let (s_lim, e_lim) = (scales.accel[k], scales.accel[k + 1]);
+            let cells = [
+                (at(2 * k, j), 0.0, s_lim),
+                (at(2 * k + 1, j), h, s_lim.min(e_lim)),
+                (at(2 * k + 2, j), 2.0 * h, e_lim),
+            ];
+            for (c, ((d1, d2), dx, scale)) in cells.into_iter().enumerate() {
+                let i = row + 3 * r + c;
+                (a[i], b[i], limit[i]) = (d1 + dx * d2, d2, lim * scale);
             }
         }
-        x_max[k] *= scales.speed[k];
-        if stop.get(k).copied().unwrap_or(false) {
-            x_max[k] = 0.0;
+        let mid = speed_bound(rows, quantities, &speed, 2 * k + 1)
+            * scales.speed[k].min(scales.speed[k + 1]);
+        if mid.is_finite() {
+            let i = row + 3 * accel.len();
+            (a[i], b[i], limit[i]) = (h, 1.0, mid);
         }
     }
     ToppProblem {
@@ -175,38 +220,32 @@ pub(crate) fn problem(
     }
 }
 
-/// The C2 time law through the profile: knots at the grid points, speeds
-/// `sqrt(x_k)`, accelerations the mean of the neighbouring controls (0 at
-/// rest and at the ends).
-pub(crate) fn law(grid: &[f64], p: &ToppProfile) -> TimeLaw {
-    let n = grid.len();
-    let mut knots = Vec::with_capacity(n);
-    let mut t = 0.0;
-    for k in 0..n {
-        let v = p.x[k].max(0.0).sqrt();
-        if k > 0 {
-            let vp = p.x[k - 1].max(0.0).sqrt();
-            t += 2.0 * (grid[k] - grid[k - 1]) / (v + vp);
-        }
-        let a = if v == 0.0 || k == 0 || k == n - 1 {
-            0.0
-        } else {
-            0.5 * (p.u[k - 1] + p.u[k])
-        };
-        knots.push([t, grid[k], v, a]);
-    }
-    TimeLaw::new(&knots)
+/// The largest `x = sdot^2` the speed limits of `speed` allow at row
+/// `point` of `rows` (infinite without one).
+fn speed_bound(rows: &Rows, quantities: &[Quantity], speed: &[usize], point: usize) -> f64 {
+    let nq = quantities.len();
+    speed
+        .iter()
+        .map(|&j| {
+            let d = rows.d1[point * nq + j].abs();
+            if d > 0.0 {
+                (quantities[j].speed / d).powi(2)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
-/// The profile, its problem and its law for the current scales.
+/// The profile, its problem and its blended law for the current scales.
 pub(crate) fn solve(
     rows: &Rows,
     quantities: &[Quantity],
     scales: &Scales,
     stop: &[bool],
-) -> Result<(ToppProblem, ToppProfile, TimeLaw)> {
+) -> Result<(ToppProblem, ToppProfile, Blended)> {
     let pr = problem(rows, quantities, scales, stop);
     let profile = pr.solve()?;
-    let l = law(&rows.grid, &profile);
+    let l = blend::law(&rows.grid, &profile);
     Ok((pr, profile, l))
 }

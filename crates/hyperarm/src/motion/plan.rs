@@ -292,11 +292,12 @@ impl Planner {
             .max(if self.options.stops { 2 } else { 1 })
     }
 
-    fn tolerances(&self) -> Tolerances {
+    fn tolerances(&self, path: bool) -> Tolerances {
         Tolerances {
             pos: self.options.tol_pos,
             dir: self.options.tol_dir,
             limit: self.options.limit_tolerance,
+            path,
         }
     }
 
@@ -372,7 +373,7 @@ impl Planner {
         };
         let check = match check {
             Some(c) => c,
-            None => self.check(sampler, Phase::Approach, &plan, buffer)?,
+            None => self.check(sampler, Phase::Approach, &plan, buffer, true)?,
         };
         Ok((plan, check))
     }
@@ -396,7 +397,7 @@ impl Planner {
                     is_node: knots.is_node.clone(),
                     topp: None,
                 };
-                let check = self.check(sampler, Phase::Path, &plan, buffer)?;
+                let check = self.check(sampler, Phase::Path, &plan, buffer, true)?;
                 Ok((plan, check))
             }
             Timing::TimeOptimal => {
@@ -438,7 +439,7 @@ impl Planner {
             Vec::new()
         };
         let rows = optimal::rows(&self.cables, &spline, grid, &self.quantities);
-        let mut scales = Scales::ones(rows.grid.len());
+        let mut scales = Scales::new(rows.grid.len());
         let mut plan = PhasePlan {
             spline,
             law: fixed::rest_to_rest(0.0, 0.0),
@@ -446,24 +447,24 @@ impl Planner {
             is_node,
             topp: None,
         };
-        // the repair lowers the limits where a sample exceeds one; it is
-        // kept while it shortens the phase that the uniform slow-down then
-        // makes feasible, the best plan is kept
+        // the repair lowers the limits where a sample exceeds one, checking
+        // the rate limits alone; the best plan (the shortest once the
+        // uniform slow-down makes it feasible) is kept and checked whole
         let needed = |p: &PhasePlan, c: &PhaseCheck| {
             p.duration() * c.speed_ratio.max(c.accel_ratio.sqrt()).max(1.0)
         };
         let mut best: Option<(PhasePlan, PhaseCheck, f64)> = None;
         for _ in 0..=MAX_REPAIRS {
-            let (problem, profile, law) = optimal::solve(&rows, &self.quantities, &scales, &stop)?;
-            plan.law = law;
+            let (problem, profile, blended) =
+                optimal::solve(&rows, &self.quantities, &scales, &stop)?;
+            plan.law = blended.law;
             plan.topp = Some((problem, profile));
-            let check = self.check(sampler, phase, &plan, buffer)?;
+            let check = self.check(sampler, phase, &plan, buffer, false)?;
             let d = needed(&plan, &check);
-            if best.as_ref().is_some_and(|b| d >= b.2) {
-                break;
+            let again = scales.repair(&check, &blended.governed_by);
+            if best.as_ref().is_none_or(|b| d < b.2) {
+                best = Some((plan.clone(), check, d));
             }
-            let again = scales.repair(&check);
-            best = Some((plan.clone(), check, d));
             if !again {
                 break;
             }
@@ -477,8 +478,9 @@ impl Planner {
                 break;
             }
             plan.law = plan.law.slowed(f * (1.0 + SLOWDOWN_MARGIN));
-            check = self.check(sampler, phase, &plan, buffer)?;
+            check = self.check(sampler, phase, &plan, buffer, false)?;
         }
+        let check = self.check(sampler, phase, &plan, buffer, true)?;
         Ok((plan, check))
     }
 
@@ -489,6 +491,7 @@ impl Planner {
         phase: Phase,
         plan: &PhasePlan,
         buffer: &mut MotionSample,
+        path: bool,
     ) -> Result<PhaseCheck> {
         let rate = self.options.rate;
         let (t0, t1) = (plan.start, plan.start + plan.duration());
@@ -507,7 +510,7 @@ impl Planner {
             (phase, plan),
             &times,
             &self.quantities,
-            self.tolerances(),
+            self.tolerances(path),
             buffer,
         ))
     }
@@ -534,9 +537,11 @@ impl Planner {
         let node_times = match self.options.timing {
             Timing::NodeTime(_) => law_t.iter().map(|t| path.start + t).collect(),
             Timing::TimeOptimal => {
-                let per = self.path_grid_per_interval();
-                let nodes = path.is_node.iter().enumerate().filter(|(_, n)| **n);
-                nodes.map(|(i, _)| path.start + law_t[i * per]).collect()
+                let knots = path.spline.knots().iter().zip(&path.is_node);
+                let nodes = knots.filter(|(_, n)| **n);
+                nodes
+                    .map(|(s, _)| path.start + path.law.time_of_knot(*s))
+                    .collect()
             }
         };
         let deviation = Deviation {

@@ -70,6 +70,13 @@ impl TimeLaw {
         &self.t
     }
 
+    /// The time of the first knot at or after the path parameter `s` (the
+    /// last knot's time beyond them).
+    pub fn time_of_knot(&self, s: f64) -> f64 {
+        let i = self.coef.partition_point(|(c, _)| c[0] < s);
+        self.t[i.min(self.t.len() - 1)]
+    }
+
     /// `(s, sdot, sddot)` at time `t` (s), clamped into the law's span.
     pub fn eval(&self, t: f64) -> PathState {
         let n = self.t.len();

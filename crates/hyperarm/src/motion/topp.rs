@@ -170,13 +170,15 @@ impl ToppProblem {
             }
             x = next.max(0.0);
         }
-        // rounding: the last iterate by a hair
-        let mut y = x;
-        for _ in 0..60 {
+        // rounding: the last iterate by a hair (relative 1e-15, growing
+        // eightfold), never by more than the rounding needs
+        let mut hair = 1e-15;
+        while hair < 1.0 {
+            let y = x * (1.0 - hair);
             if self.margin(k, y, c).0 >= 0.0 {
                 return y;
             }
-            y *= 0.5;
+            hair *= 8.0;
         }
         0.0
     }

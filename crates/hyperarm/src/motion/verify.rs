@@ -17,6 +17,9 @@ pub(crate) struct Tolerances {
     pub(crate) pos: f64,
     pub(crate) dir: f64,
     pub(crate) limit: f64,
+    /// Whether the path is checked (deviation, eq. 28, clearance), else
+    /// the speed and acceleration limits alone.
+    pub(crate) path: bool,
 }
 
 /// What the samples of one phase showed.
@@ -45,7 +48,7 @@ pub(crate) struct PhaseCheck {
 
 /// Checks phase `phase` planned as `plan` at the motion's sample `times`
 /// (s, within the phase), the limits of `quantities`, with `sample` as the
-/// buffer.
+/// buffer; the path too (deviation, eq. 28, clearance) when `tol.path`.
 pub(crate) fn check_phase(
     sampler: &Sampler<'_>,
     (phase, plan): (Phase, &PhasePlan),
@@ -54,11 +57,10 @@ pub(crate) fn check_phase(
     tol: Tolerances,
     sample: &mut MotionSample,
 ) -> PhaseCheck {
-    let arm = sampler.cables.arm();
     let parts = Parts {
-        pose: true,
+        pose: tol.path,
         cables: quantities.iter().any(|q| q.cable),
-        clearance: sampler.obstacles.is_some(),
+        clearance: tol.path && sampler.obstacles.is_some(),
     };
     let intervals = plan.law.knot_times().len().saturating_sub(1);
     let mut c = PhaseCheck {
@@ -74,34 +76,11 @@ pub(crate) fn check_phase(
             phase,
             s: sample.s[0],
         };
-        let knot = plan.spline.interval(sample.s[0]);
-        let mut bad = false;
-        if phase == Phase::Path {
-            if sample.pos_deviation > c.pos.0 {
-                c.pos = (sample.pos_deviation, at);
+        if tol.path && path_check(&mut c, sampler, sample, (tol, at)) {
+            let knot = plan.spline.interval(sample.s[0]);
+            if c.bad_intervals.last() != Some(&knot) {
+                c.bad_intervals.push(knot);
             }
-            if sample.dir_deviation > c.dir.0 {
-                c.dir = (sample.dir_deviation, at);
-            }
-            bad |= sample.pos_deviation > tol.pos || sample.dir_deviation > tol.dir;
-        }
-        if let Some((excess, j)) = limit_excess(arm, &sample.theta) {
-            if excess > c.limit_excess.0 {
-                c.limit_excess = (excess, Some((at, j)));
-            }
-            bad |= excess > tol.limit;
-        }
-        if let (Some(cl), Some(o)) = (sample.clearance, sampler.obstacles) {
-            if c.clearance.is_none_or(|(b, _)| cl.distance < b.distance) {
-                c.clearance = Some((cl, at));
-            }
-            if cl.distance < o.avoidance.clearance {
-                c.clearance_violations += 1;
-                bad = true;
-            }
-        }
-        if bad && c.bad_intervals.last() != Some(&knot) {
-            c.bad_intervals.push(knot);
         }
         let law = law_interval(plan, t);
         rate_ratios(&mut c, &mut worst, (quantities, sample), at, law);
@@ -115,6 +94,43 @@ pub(crate) fn check_phase(
     c.excesses
         .sort_by(|a, b| b.ratio.total_cmp(&a.ratio).then(a.index.cmp(&b.index)));
     c
+}
+
+/// The path part of a sample's check (deviation, eq. 28, clearance) into
+/// `c`: whether the sample is beyond a tolerance, a joint limit or the
+/// clearance.
+fn path_check(
+    c: &mut PhaseCheck,
+    sampler: &Sampler<'_>,
+    sample: &MotionSample,
+    (tol, at): (Tolerances, At),
+) -> bool {
+    let mut bad = false;
+    if at.phase == Phase::Path {
+        if sample.pos_deviation > c.pos.0 {
+            c.pos = (sample.pos_deviation, at);
+        }
+        if sample.dir_deviation > c.dir.0 {
+            c.dir = (sample.dir_deviation, at);
+        }
+        bad |= sample.pos_deviation > tol.pos || sample.dir_deviation > tol.dir;
+    }
+    if let Some((excess, j)) = limit_excess(sampler.cables.arm(), &sample.theta) {
+        if excess > c.limit_excess.0 {
+            c.limit_excess = (excess, Some((at, j)));
+        }
+        bad |= excess > tol.limit;
+    }
+    if let (Some(cl), Some(o)) = (sample.clearance, sampler.obstacles) {
+        if c.clearance.is_none_or(|(b, _)| cl.distance < b.distance) {
+            c.clearance = Some((cl, at));
+        }
+        if cl.distance < o.avoidance.clearance {
+            c.clearance_violations += 1;
+            bad = true;
+        }
+    }
+    bad
 }
 
 /// The interval of the phase's time law holding `t` (the motion's time).
