@@ -42,6 +42,7 @@ import numpy as np
 from . import _core, bench_c
 from .arm import Arm
 from .bench_machine import _pinocchio, machine, machine_cores
+from .bench_motion import motion_rows
 from .interop.export import joint_names, to_urdf
 from .paths import paper_arc
 from .tracking import Tracker, track
@@ -67,6 +68,7 @@ TARGETS: list[tuple[str, str]] = [
         "one resolved-rate step from Python >= 20x faster than Pinocchio + numpy",
     ),
     ("batch_fk", "batch FK >= 10 M configurations/s on all cores"),
+    ("motion_python", "the paper scenario's motion planned at 1 kHz < 10 ms from Python"),
 ]
 
 
@@ -532,6 +534,7 @@ def _python_rows(table: _Table, arm: Arm) -> None:
             None,
         ),
     ]
+    python_rows += motion_rows(paper)
     for key, label, fn, count, products in python_rows:
         table.row(key, label, "Python", python_timer(fn, table.calls(count)), products)
 
@@ -617,6 +620,11 @@ def compute_ratios(by: dict[str, float], batches: dict[str, Any]) -> list[dict[s
             "Pinocchio gravity nq=60 / arm.axis_gravity_torques",
         ),
         ("py_motion", "py_scenario", "motion plan at 1 kHz / tracking of the paper scenario"),
+        (
+            "py_motion_optimal",
+            "toppra_path",
+            "time-optimal motion, both phases and samples / toppra, path phase only",
+        ),
     ]
     out = [
         {"label": label, "num": a, "den": b, "ratio": by[a] / by[b]}
@@ -680,6 +688,8 @@ def evaluate_targets(
         + ")",
         None if r is None else r >= 20,
     )
+    v = by.get("py_motion")
+    meas["motion_python"] = (None if v is None else v / 1e6, "ms", None if v is None else v < 1e7)
     v = batches["all_cores"]["fk"] if batches else None
     meas["batch_fk"] = (None if v is None else v / 1e6, "M/s", None if v is None else v >= 1e7)
     return [

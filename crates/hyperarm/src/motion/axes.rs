@@ -38,8 +38,13 @@ impl MotionSamples {
             t: self.t.clone(),
             ..Default::default()
         };
-        let pairs =
-            |row: &[f64]| -> Vec<[f64; 2]> { row.chunks_exact(2).map(|c| [c[0], c[1]]).collect() };
+        if self.segments != arm.segment_count() || self.theta.len() != self.len() * dof {
+            return Err(crate::error::Error::shape(
+                "samples",
+                format!("samples of an arm of {} segments", arm.segment_count()),
+                format!("{} segments", self.segments),
+            ));
+        }
         for (src, dst) in [
             (&self.theta, &mut out.positions),
             (&self.theta_dot, &mut out.velocities),
@@ -47,7 +52,17 @@ impl MotionSamples {
         ] {
             dst.reserve(self.len() * out.axes);
             for row in src.chunks_exact(dof) {
-                dst.extend(arm.expand(&pairs(row))?);
+                for (seg, t) in arm.segments().iter().zip(row.chunks_exact(2)) {
+                    for j in 0..seg.subsegments {
+                        // eq. 1: odd joints [theta_1, theta_2], even swapped
+                        let pair = if j % 2 == 0 {
+                            [t[0], t[1]]
+                        } else {
+                            [t[1], t[0]]
+                        };
+                        dst.extend_from_slice(&pair);
+                    }
+                }
             }
         }
         Ok(out)

@@ -71,7 +71,7 @@ pub use path::{great_circle, Interpolation, TaskPath, MAX_NODE_TURN};
 pub use plan::Planner;
 pub use refine::{MAX_CORRECTION_STEPS, MIN_KNOT_INTERVAL};
 pub use report::{At, Deviation, LimitExcess, LimitReport, MotionReport, Phase};
-pub use sample::{MotionSample, MotionSamples};
+pub use sample::{MotionSample, MotionSamples, SAMPLE_CHUNK};
 pub use spline::CubicSpline;
 pub use timelaw::TimeLaw;
 pub use topp::{ToppProblem, ToppProfile};

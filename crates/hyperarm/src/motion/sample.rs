@@ -19,6 +19,11 @@ use crate::frame::angle_between;
 use crate::redundancy::links::LinkGeometry;
 use crate::redundancy::obstacles::Clearance;
 use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Samples per task of [`Motion::samples`] (a task costs far more than its
+/// scheduling).
+pub const SAMPLE_CHUNK: usize = 512;
 
 /// The motion at one time. Make one with [`Motion::new_sample`]; then
 /// [`Motion::sample`] fills it without allocating.
@@ -152,15 +157,29 @@ impl Motion {
     ///
     /// # Errors
     /// As [`Motion::sample_times`].
+    ///
+    /// The samples are evaluated in chunks of [`SAMPLE_CHUNK`] on every
+    /// core (each sample on its own, so the result is the serial one bit
+    /// for bit).
     pub fn samples(&self, rate: f64) -> Result<MotionSamples> {
         let times = self.sample_times(rate)?;
-        let mut out = MotionSamples::with_capacity(self, times.len());
-        let mut one = self.new_sample();
         let d = self.duration();
-        for &t in &times {
-            self.sample_parts(t.min(d), &mut one, Parts::ALL);
-            one.t = t;
-            out.push(&one);
+        let chunks: Vec<MotionSamples> = times
+            .par_chunks(SAMPLE_CHUNK)
+            .map(|chunk| {
+                let mut out = MotionSamples::with_capacity(self, chunk.len());
+                let mut one = self.new_sample();
+                for &t in chunk {
+                    self.sample_parts(t.min(d), &mut one, Parts::ALL);
+                    one.t = t;
+                    out.push(&one);
+                }
+                out
+            })
+            .collect();
+        let mut out = MotionSamples::with_capacity(self, times.len());
+        for c in &chunks {
+            out.append(c);
         }
         Ok(out)
     }
@@ -376,6 +395,27 @@ impl MotionSamples {
         if let Some(c) = x.clearance {
             self.clearance.push(c.distance);
         }
+    }
+
+    /// Appends the samples of `other` (of the same motion).
+    fn append(&mut self, other: &MotionSamples) {
+        self.t.extend_from_slice(&other.t);
+        self.phase.extend_from_slice(&other.phase);
+        self.s.extend_from_slice(&other.s);
+        self.theta.extend_from_slice(&other.theta);
+        self.theta_dot.extend_from_slice(&other.theta_dot);
+        self.theta_ddot.extend_from_slice(&other.theta_ddot);
+        self.position.extend_from_slice(&other.position);
+        self.direction.extend_from_slice(&other.direction);
+        self.pos_deviation.extend_from_slice(&other.pos_deviation);
+        self.dir_deviation.extend_from_slice(&other.dir_deviation);
+        self.cable_lengths.extend_from_slice(&other.cable_lengths);
+        self.cable_speeds.extend_from_slice(&other.cable_speeds);
+        self.motor_angles.extend_from_slice(&other.motor_angles);
+        self.motor_speeds.extend_from_slice(&other.motor_speeds);
+        self.motor_accelerations
+            .extend_from_slice(&other.motor_accelerations);
+        self.clearance.extend_from_slice(&other.clearance);
     }
 
     /// The number of samples.
