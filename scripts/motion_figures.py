@@ -55,6 +55,42 @@ def toppra_plan(nodes: np.ndarray, v: float, a: float, per: int = 4):
     return traj
 
 
+def print_ruckig(r, opt, v: float, a: float) -> None:
+    """The approach against ruckig (no jerk limit, phase-synchronised)."""
+    import ruckig
+
+    start = opt.theta[0].reshape(-1)
+    target = np.asarray(r.theta[0]).reshape(-1)
+    dof = len(start)
+
+    def plan():
+        inp = ruckig.InputParameter(dof)
+        inp.current_position = start.tolist()
+        inp.target_position = target.tolist()
+        inp.max_velocity = [v] * dof
+        inp.max_acceleration = [a] * dof
+        inp.max_jerk = [float("inf")] * dof
+        inp.synchronization = ruckig.Synchronization.Phase
+        traj = ruckig.Trajectory(dof)
+        ruckig.Ruckig(dof).calculate(inp, traj)
+        return traj
+
+    took = median_time(plan, 9)
+    traj = plan()
+    states = [traj.at_time(t) for t in np.arange(0.0, traj.duration, 1e-3)]
+    vel, acc = (np.array([s[i] for s in states]) for i in (1, 2))
+    ap = opt.phase == 0
+    jerk = np.abs(np.diff(opt.theta_ddot[ap], axis=0)).max() * 1e3
+    print(
+        f"approach: hyperarm {opt.report['approach_duration']:.4f} s, max |v| "
+        f"{np.abs(opt.theta_dot[ap]).max():.6f}, max |a| {np.abs(opt.theta_ddot[ap]).max():.6f}, "
+        f"largest jerk {jerk:.3f} rad/s^3; ruckig {traj.duration:.4f} s "
+        f"(hyperarm / ruckig {opt.report['approach_duration'] / traj.duration:.4f}), "
+        f"max |v| {np.abs(vel).max():.6f}, max |a| {np.abs(acc).max():.6f}, "
+        f"plan {took * 1e6:.0f} us"
+    )
+
+
 def main() -> None:
     r = ha.track()
     m = r.motion(rate=1000.0)
@@ -92,6 +128,7 @@ def main() -> None:
         f"(path phase {np.abs(opt.theta_ddot[path]).max():.6f}), "
         f"largest jerk {np.abs(np.diff(opt.theta_ddot, axis=0)).max() * 1e3:.3f} rad/s^3"
     )
+    print_ruckig(r, opt, v, a)
     for per in (4, 16):
         theirs = median_time(lambda per=per: toppra_plan(nodes, v, a, per), 9)
         traj = toppra_plan(nodes, v, a, per)

@@ -9,6 +9,7 @@ import json
 
 import numpy as np
 import pytest
+import ruckig
 import toppra
 import toppra.algorithm
 import toppra.constraint
@@ -143,6 +144,59 @@ def test_time_optimal_is_within_a_factor_of_toppra(paper):
     path = m.phase == 1
     speed = np.abs(m.theta_dot[path]).reshape(path.sum(), -1).max(axis=1)
     assert speed[1:-1].min() > 0.0
+
+
+#: hyperarm's time-optimal approach is at most this factor above ruckig's
+#: (docs/motion.md, "Measured").
+RUCKIG_FACTOR = 1.02
+
+
+def ruckig_approach(start: np.ndarray, target: np.ndarray, v: float, a: float):
+    """ruckig (community version) from rest at ``start`` to rest at
+    ``target`` under per-joint limits ``v``, ``a`` and no jerk limit
+    (hyperarm's law bounds none), phase-synchronised: straight in the
+    joint space, as hyperarm's approach. Its duration and its positions,
+    speeds and accelerations at 1 kHz."""
+    dof = len(start)
+    inp = ruckig.InputParameter(dof)
+    inp.current_position = start.tolist()
+    inp.target_position = target.tolist()
+    for name in ("current_velocity", "current_acceleration"):
+        setattr(inp, name, [0.0] * dof)
+    for name in ("target_velocity", "target_acceleration"):
+        setattr(inp, name, [0.0] * dof)
+    inp.max_velocity = [v] * dof
+    inp.max_acceleration = [a] * dof
+    inp.max_jerk = [float("inf")] * dof
+    inp.synchronization = ruckig.Synchronization.Phase
+    traj = ruckig.Trajectory(dof)
+    assert ruckig.Ruckig(dof).calculate(inp, traj) == ruckig.Result.Working
+    states = [traj.at_time(t) for t in np.arange(0.0, traj.duration, 1e-3)]
+    pos, vel, acc = (np.array([s[i] for s in states]) for i in range(3))
+    return traj.duration, pos, vel, acc
+
+
+def test_approach_is_within_a_factor_of_ruckig(paper):
+    v, a = 0.05, 0.05
+    m = paper.motion(timing="optimal", max_joint_speed=v, max_joint_accel=a)
+    approach = m.phase == 0
+    start = m.theta[0].reshape(-1)
+    target = np.asarray(paper.theta[0]).reshape(-1)
+    theirs, pos, vel, acc = ruckig_approach(start, target, v, a)
+    ours = m.report["approach_duration"]
+    # both keep both limits at every 1 kHz sample (ruckig up to rounding)
+    assert np.abs(m.theta_dot[approach]).max() <= v
+    assert np.abs(m.theta_ddot[approach]).max() <= a
+    assert np.abs(vel).max() <= v * (1 + 1e-12) and np.abs(acc).max() <= a * (1 + 1e-12)
+    # ruckig's is the exact rest-to-rest optimum of the limiting joint (a
+    # trapezoid; its acceleration jumps), hyperarm's is C2: never shorter
+    change = np.abs(target - start).max()
+    assert theirs == pytest.approx(change / v + v / a, rel=1e-9)
+    assert theirs * (1 - 1e-6) <= ours <= theirs * RUCKIG_FACTOR, (ours, theirs)
+    # the same straight line in the active angles
+    direction = (target - start) / np.linalg.norm(target - start)
+    off = pos - start - np.outer((pos - start) @ direction, direction)
+    assert np.abs(off).max() < 1e-9
 
 
 def test_bad_input_names_the_option_value_and_bound(paper):
