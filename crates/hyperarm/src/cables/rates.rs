@@ -21,8 +21,25 @@ type M3 = [[f64; 3]; 3];
 /// Active angles, their speeds and their accelerations (N pairs each).
 pub type AngleMotion<'a> = (&'a [[f64; 2]], &'a [[f64; 2]], &'a [[f64; 2]]);
 
-fn mul(a: &M3, b: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+/// `Y X` for `Y` of the pattern of `Ry` and its derivatives (`[[p, 0, q],
+/// [0, e, 0], [r, 0, t]]`) and `X` of that of `Rx` (`[[f, 0, 0], [0, g,
+/// h], [0, k, m]]`): every entry one product, 7 in all, the zeros left out
+/// (the same values as the full product).
+fn yx(y: &M3, x: &M3) -> M3 {
+    [
+        [y[0][0] * x[0][0], y[0][2] * x[2][1], y[0][2] * x[2][2]],
+        [0.0, y[1][1] * x[1][1], y[1][1] * x[1][2]],
+        [y[2][0] * x[0][0], y[2][2] * x[2][1], y[2][2] * x[2][2]],
+    ]
+}
+
+/// `X Y` for the patterns of [`yx`].
+fn xy(x: &M3, y: &M3) -> M3 {
+    [
+        [x[0][0] * y[0][0], 0.0, x[0][0] * y[0][2]],
+        [x[1][2] * y[2][0], x[1][1] * y[1][1], x[1][2] * y[2][2]],
+        [x[2][2] * y[2][0], x[2][1] * y[1][1], x[2][2] * y[2][2]],
+    ]
 }
 
 fn lin(terms: &[(f64, &M3)]) -> M3 {
@@ -56,7 +73,7 @@ fn joint_motion(t: [f64; 2], td: [f64; 2], tdd: [f64; 2]) -> (Moving, Moving) {
     let ddy = [[-c1, 0.0, -s1], [0.0, 0.0, 0.0], [s1, 0.0, -c1]];
     let ddx = [[0.0, 0.0, 0.0], [0.0, -c2, s2], [0.0, -s2, -c2]];
     let kind = |first: [&M3; 3], second: [&M3; 3], swap: bool| {
-        let p = |a: &M3, b: &M3| if swap { mul(b, a) } else { mul(a, b) };
+        let p = |a: &M3, b: &M3| if swap { xy(b, a) } else { yx(a, b) };
         let (r, ay, ax) = (
             p(first[0], second[0]),
             p(first[1], second[0]),
