@@ -354,7 +354,7 @@ def _untracked(monkeypatch) -> list:
         (["--max-joint-speed", "1,2,3"], "--max-joint-speed: expected 1 value or 10 (one per"),
         (["--max-joint-speed", "0.5," * 9 + "0"], "--max-joint-speed[9] must be finite and > 0"),
         (["--max-cable-speed", "0.1,0.1"], "--max-cable-speed: expected 1 value or 15 (one per"),
-        (["--timing", "optimal"], "--max-joint-accel must be set"),
+        (["--timing", "optimal"], "--max-joint-accel must be set (or --max-motor-accel)"),
         (["--timing", "optimal", "--max-joint-speed", "0.1"], "--max-joint-accel must be set"),
         # 101 nodes of 1 s at 1 MHz: more samples than the motion may have
         (["--rate", "1000000", "--node-time", "1"], "--rate must be such that at most"),
@@ -393,7 +393,10 @@ def test_a_motion_limit_without_a_rate_is_refused(tmp_path, capsys, monkeypatch)
         ("rate = 100.0\nmax_motor_accel = [1.0, 2.0]\n", "output.max_motor_accel: expected 1"),
         ("rate = 0.0\n", "output.rate must be finite and > 0 Hz, got 0"),
         ("rate = 100.0\ntiming = 'fastest'\n", "output.timing must be one of"),
-        ("rate = 100.0\ntiming = 'optimal'\n", "output.max_joint_accel must be set"),
+        (
+            "rate = 100.0\ntiming = 'optimal'\n",
+            "output.max_joint_accel must be set (or output.max_motor_accel)",
+        ),
         ("max_cable_speed = 0.1\n", "output.max_cable_speed = 0.1 sets the smooth motion"),
     ],
 )

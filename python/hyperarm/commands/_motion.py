@@ -5,6 +5,7 @@ written as samples.csv, trajectory.json and motion.png (docs/motion.md)."""
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 
@@ -80,10 +81,15 @@ def _motion_error(task, e: HyperarmError, given: dict) -> HyperarmError:
     if renamed is not None:
         return renamed
     msg = str(e).splitlines()[0] if str(e) else ""
+    cli = task.source == "command line"
     for k in MOTION_KEYS:  # an option the user did not set (a missing limit)
         if msg.startswith(k):
-            typed = f"--{k.replace('_', '-')}" if task.source == "command line" else None
-            return ConfigError((typed or task.where(f"output.{k}")) + msg[len(k) :])
+            rest = msg[len(k) :]
+            for other in MOTION_KEYS:  # the alternatives it names, as typed too
+                typed = f"--{other.replace('_', '-')}" if cli else f"output.{other}"
+                rest = re.sub(rf"\b{other}\b", typed, rest)
+            first = f"--{k.replace('_', '-')}" if cli else task.where(f"output.{k}")
+            return ConfigError(first + rest)
     return e
 
 
