@@ -34,6 +34,7 @@
 mod diagnosis;
 mod directions;
 mod file;
+mod flood;
 mod local;
 pub mod options;
 pub mod result;
@@ -48,7 +49,7 @@ pub use directions::MAX_DIRECTION_BINS;
 pub use file::{MAX_FILE_VOXELS, WORKSPACE_FILE_VERSION};
 pub use options::{IkOptions, MAX_IK_ITERATIONS, MAX_IK_RESTARTS, MAX_SEED_POSES};
 pub use result::{IkFailure, IkResult};
-pub use sampling::WorkspaceOptions;
+pub use sampling::{dexterity_cell, WorkspaceOptions, FLOOD_SEEDS, SAMPLES_PER_CELL};
 pub use solver::IkSolver;
 pub use target::{IkTarget, Orientation};
 pub use workspace::{Workspace, WorkspaceSlice};

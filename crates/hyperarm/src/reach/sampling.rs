@@ -1,54 +1,74 @@
-//! How a workspace map is built: end frames of configurations drawn
-//! uniformly from the joint box of eq. 28, on all cores.
+//! How a workspace map is built: a flood fill over the voxel grid finds
+//! the reachable voxels (`flood`), and end frames of configurations drawn
+//! uniformly from the joint box of eq. 28, on all cores, give the
+//! dexterity of the cells they land in.
 //!
-//! The arm is cut in two: the proximal segments (the first `ceil(N/2)`,
-//! on the real base) and the distal ones (on an identity base). Since the
-//! real chain is the product of its segments' transforms, the end frame of
-//! a configuration is `F_prox * F_dist`, both by the full chain of their
-//! sub-arm ([`Arm::fk_joints_unchecked`]). A batch draws `PROXIMAL`
-//! proximal and `DISTAL` distal configurations and combines every pair:
-//! `PROXIMAL * DISTAL` uniform samples of the whole arm for `PROXIMAL +
-//! DISTAL` chain walks, each combination one rotation of the distal end
-//! point and axis. Each sample marks its voxel and the bin of its end axis
-//! in the voxel's bit mask (relaxed atomic OR: the union does not depend on
-//! the order, so the map does not depend on the number of threads). Every
-//! batch has its own generator, seeded from the options' seed and the
-//! batch index.
+//! The dexterity is counted per cell of `k x k x k` voxels
+//! ([`dexterity_cell`]: the cell is chosen so that the samples are at least
+//! [`SAMPLES_PER_CELL`] per cell of the reach ball), a bit mask of the
+//! direction bins per cell; the flood adds the end axis of every voxel it
+//! fills to its cell's mask. A reached voxel's dexterity is its cell's.
+//!
+//! The samples are cheap because the arm is cut in two: the proximal
+//! segments (the first `ceil(N/2)`, on the real base) and the distal ones
+//! (on an identity base). Since the real chain is the product of its
+//! segments' transforms, the end frame of a configuration is `F_prox *
+//! F_dist`, both by the full chain of their sub-arm
+//! ([`Arm::fk_joints_unchecked`]). A batch draws `PROXIMAL` proximal and
+//! `DISTAL` distal configurations and combines every pair: `PROXIMAL *
+//! DISTAL` uniform samples of the whole arm for `PROXIMAL + DISTAL` chain
+//! walks, each combination one rotation of the distal end point and axis.
+//! Each sample marks the bin of its end axis in its cell's mask (relaxed
+//! atomic OR: the union does not depend on the order, so the map does not
+//! depend on the number of threads). Every batch has its own generator,
+//! seeded from the options' seed and the batch index.
 
 use super::directions::{DirectionBins, MAX_DIRECTION_BINS};
+use super::flood::{Flood, EMPTY};
 use super::workspace::{arm_key, Workspace};
 use crate::arm::model::Arm;
 use crate::error::{short, Error, Result};
 use crate::frame::Frame;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, AtomicU8, Ordering};
 
 /// Proximal configurations per batch.
 const PROXIMAL: usize = 64;
 /// Distal configurations per batch.
 const DISTAL: usize = 1024;
-/// Bytes per voxel while building (the bit mask) and after (the count).
-const BYTES_PER_VOXEL: f64 = 5.0;
+/// Bytes per voxel while building (the flood's state) and after (the
+/// count of bins).
+const BYTES_PER_VOXEL: f64 = 2.0;
+/// Bytes per dexterity cell (the bit mask of its bins).
+const BYTES_PER_CELL: f64 = 4.0;
+/// Configurations the flood starts from, uniform in the joint box (and the
+/// centre of the box, the straight arm).
+pub const FLOOD_SEEDS: usize = 4096;
+/// The samples per dexterity cell of the reach ball that
+/// [`dexterity_cell`] aims at.
+pub const SAMPLES_PER_CELL: f64 = 64.0;
 
 /// The options of [`Workspace::build`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorkspaceOptions {
-    /// Configurations sampled, rounded up to whole batches of 65 536
-    /// (default 2^26; docs/reach.md has how the map fills with them).
+    /// Configurations sampled for the dexterity, rounded up to whole batches
+    /// of 65 536 (default 2^24; docs/reach.md has how the dexterity
+    /// converges with them). The reached voxels are the flood's.
     pub samples: u64,
     /// Direction bins of the dexterity, in 1..=32 (default 32).
     pub direction_bins: usize,
     /// Seed of the generators (default a fixed one: the same map every run).
     pub seed: u64,
-    /// The most memory the build may take (bytes, default 2 GiB): 5 bytes
-    /// per voxel of the cube of side `2 reach` about the base.
+    /// The most memory the build may take (bytes, default 2 GiB): 2 bytes
+    /// per voxel of the cube of side `2 reach` about the base and 4 per
+    /// dexterity cell.
     pub max_memory: u64,
 }
 
 impl Default for WorkspaceOptions {
     fn default() -> Self {
         WorkspaceOptions {
-            samples: 1 << 26,
+            samples: 1 << 24,
             direction_bins: MAX_DIRECTION_BINS,
             seed: 0x005e_ed0f_3ac4,
             max_memory: 2 << 30,
@@ -76,18 +96,19 @@ impl SplitMix {
 }
 
 /// The grid of a build: the cube of side `2 reach + h` centred on the base
-/// (the base at a voxel centre).
+/// (the base at a voxel centre); or the grid of its dexterity cells (side
+/// `k h`, the same low corner).
 #[derive(Debug, Clone, Copy)]
-struct Grid {
-    h: f64,
-    origin: [f64; 3],
-    n: usize,
+pub(crate) struct Grid {
+    pub(crate) h: f64,
+    pub(crate) origin: [f64; 3],
+    pub(crate) n: usize,
 }
 
 impl Grid {
     /// The flat index of the voxel of `p`, when inside.
     #[inline(always)]
-    fn index(&self, p: [f64; 3]) -> Option<usize> {
+    pub(crate) fn index(&self, p: [f64; 3]) -> Option<usize> {
         let inv = 1.0 / self.h;
         let mut idx = 0;
         for k in (0..3).rev() {
@@ -99,6 +120,49 @@ impl Grid {
         }
         Some(idx)
     }
+
+    /// The indices along x, y, z of voxel `i`.
+    #[inline(always)]
+    fn coords(&self, i: usize) -> [usize; 3] {
+        [i % self.n, (i / self.n) % self.n, i / (self.n * self.n)]
+    }
+
+    /// The centre of voxel `i` (m).
+    pub(crate) fn centre(&self, i: usize) -> [f64; 3] {
+        let v = self.coords(i);
+        std::array::from_fn(|k| self.origin[k] + (v[k] as f64 + 0.5) * self.h)
+    }
+
+    /// The index, in this grid of cells of `k` voxels a side, of the cell of
+    /// voxel `v` of `fine`.
+    #[inline(always)]
+    pub(crate) fn cell_of(&self, fine: &Grid, v: usize, k: usize) -> usize {
+        let x = fine.coords(v);
+        (x[2] / k * self.n + x[1] / k) * self.n + x[0] / k
+    }
+}
+
+/// The side of a dexterity cell in voxels for an arm of `reach` (m) mapped
+/// at `resolution` (m) with `samples` samples: the smallest `k >= 1` with
+/// at least [`SAMPLES_PER_CELL`] samples per cell of side `k h` in the ball
+/// of radius `reach`.
+pub fn dexterity_cell(reach: f64, resolution: f64, samples: u64) -> usize {
+    let ball = 4.0 / 3.0 * std::f64::consts::PI * reach.powi(3);
+    let side = (ball * SAMPLES_PER_CELL / samples.max(1) as f64).cbrt();
+    let k = (side / resolution - 1e-9).ceil();
+    if k.is_finite() {
+        k.clamp(1.0, 1e6) as usize
+    } else {
+        1
+    }
+}
+
+/// The bytes a build at `resolution` takes: the voxel states and counts
+/// and the cell masks.
+fn build_bytes(reach: f64, resolution: f64, samples: u64) -> f64 {
+    let n = ((2.0 * reach + resolution) / resolution).ceil();
+    let m = (n / dexterity_cell(reach, resolution, samples) as f64).ceil();
+    n.powi(3) * BYTES_PER_VOXEL + m.powi(3) * BYTES_PER_CELL
 }
 
 /// Checks the inputs of a build and returns its grid.
@@ -121,12 +185,17 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
         return Err(Error::invalid("samples", 0, ">= 1"));
     }
     let reach = arm.reach();
-    let n = ((2.0 * reach + resolution) / resolution).ceil();
-    let bytes = n.powi(3) * BYTES_PER_VOXEL;
-    if bytes.is_nan() || bytes > options.max_memory as f64 {
-        // the finest resolution within the budget
-        let m = (options.max_memory as f64 / BYTES_PER_VOXEL).cbrt().floor();
-        let finest = 2.0 * reach / (m - 1.0).max(1.0);
+    let samples = rounded_samples(options.samples);
+    let bytes = build_bytes(reach, resolution, samples);
+    let budget = options.max_memory as f64;
+    if bytes.is_nan() || bytes > budget {
+        // the finest resolution within the budget: from the voxels alone,
+        // then coarser by 1 % until the cells fit too
+        let m = (budget / BYTES_PER_VOXEL).cbrt().floor();
+        let mut finest = 2.0 * reach / (m - 1.0).max(1.0);
+        while build_bytes(reach, finest, samples) > budget {
+            finest *= 1.01;
+        }
         return Err(Error::invalid(
             "resolution",
             short(resolution),
@@ -137,12 +206,19 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
             ),
         ));
     }
+    let n = ((2.0 * reach + resolution) / resolution).ceil();
     let origin = std::array::from_fn(|k| arm.base().translation[k] - reach - 0.5 * resolution);
     Ok(Grid {
         h: resolution,
         origin,
         n: n as usize,
     })
+}
+
+/// `samples` rounded up to whole batches.
+fn rounded_samples(samples: u64) -> u64 {
+    let per = (PROXIMAL * DISTAL) as u64;
+    samples.div_ceil(per).saturating_mul(per)
 }
 
 /// The two sub-arms of a build: proximal (`None` for one segment) and
@@ -224,10 +300,12 @@ fn batch_rng(seed: u64, b: u64) -> SplitMix {
 }
 
 impl Workspace {
-    /// The workspace map of `arm` at `resolution` (m, the side of a voxel)
-    /// from `options.samples` configurations uniform in the joint box of
-    /// eq. 28 (the method at the `sampling` module), on all cores. The same
-    /// inputs give the same map, whatever the number of threads.
+    /// The workspace map of `arm` at `resolution` (m, the side of a voxel):
+    /// the voxels a flood fill from [`FLOOD_SEEDS`] configurations reaches
+    /// (the method at the `flood` module), their dexterity from
+    /// `options.samples` configurations uniform in the joint box of eq. 28
+    /// (the method at the `sampling` module), on all cores. The same inputs
+    /// give the same map, whatever the number of threads.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] before any work: `resolution` not finite
@@ -239,7 +317,7 @@ impl Workspace {
     }
 
     /// [`Workspace::build`] that another thread can stop (an interrupt) by
-    /// raising `stop`, read before every batch.
+    /// raising `stop`, read before every batch and every layer of the flood.
     ///
     /// # Errors
     /// Those of [`Workspace::build`]; [`Error::Interrupted`] with the
@@ -253,19 +331,25 @@ impl Workspace {
         let grid = grid(arm, resolution, options)?;
         let parts = split(arm)?;
         let bins = DirectionBins::new(options.direction_bins);
-        let masks: Vec<AtomicU32> = (0..grid.n.pow(3))
+        let samples = rounded_samples(options.samples);
+        let k = dexterity_cell(arm.reach(), resolution, samples);
+        let cells = Grid {
+            h: k as f64 * resolution,
+            origin: grid.origin,
+            n: grid.n.div_ceil(k),
+        };
+        let masks: Vec<AtomicU32> = (0..cells.n.pow(3))
             .into_par_iter()
             .map(|_| AtomicU32::new(0))
             .collect();
-        let per = (PROXIMAL * DISTAL) as u64;
-        let batches = options.samples.div_ceil(per);
+        let batches = samples / (PROXIMAL * DISTAL) as u64;
         let done = AtomicU64::new(0);
         (0..batches).into_par_iter().for_each(|b| {
             if stop.load(Ordering::Relaxed) {
                 return;
             }
             let mut rng = batch_rng(options.seed, b);
-            batch(&parts, arm.base(), &grid, &bins, &mut rng, &masks);
+            batch(&parts, arm.base(), &cells, &bins, &mut rng, &masks);
             done.fetch_add(1, Ordering::Relaxed);
         });
         let done = done.into_inner();
@@ -275,23 +359,53 @@ impl Workspace {
                 nodes: usize::try_from(batches).unwrap_or(usize::MAX),
             });
         }
-        Ok(crop(arm, &grid, &masks, bins.len(), batches * per))
+        let state: Vec<AtomicU8> = (0..grid.n.pow(3))
+            .into_par_iter()
+            .map(|_| AtomicU8::new(EMPTY))
+            .collect();
+        let flood = Flood {
+            arm,
+            grid: &grid,
+            cells: &cells,
+            k,
+            bins: &bins,
+            masks: &masks,
+            state: &state,
+        };
+        flood.run(&flood_seeds(arm, options.seed), stop)?;
+        Ok(crop(arm, &flood, samples))
     }
 }
 
-/// The map of the reached voxels' box: one byte per voxel, the bins
-/// reached.
-fn crop(arm: &Arm, grid: &Grid, masks: &[AtomicU32], bins: usize, samples: u64) -> Workspace {
+/// The seeds of the flood: the centre of the joint box, then
+/// [`FLOOD_SEEDS`] configurations uniform in it (`N` pairs each).
+fn flood_seeds(arm: &Arm, seed: u64) -> Vec<[f64; 2]> {
+    let n = arm.segment_count();
+    let mut out = vec![[0.0; 2]; n * (FLOOD_SEEDS + 1)];
+    for (t, s) in out[..n].iter_mut().zip(arm.segments()) {
+        *t = std::array::from_fn(|k| 0.5 * (s.limits.lower[k] + s.limits.upper[k]));
+    }
+    let mut rng = batch_rng(seed ^ 0x00f1_00d5_eed5, u64::MAX);
+    for th in out[n..].chunks_exact_mut(n) {
+        draw(arm, &mut rng, th);
+    }
+    out
+}
+
+/// The map of the reached voxels' box: one byte per voxel, the bins its
+/// cell reached.
+fn crop(arm: &Arm, flood: &Flood<'_>, samples: u64) -> Workspace {
+    let (grid, state) = (flood.grid, flood.state);
     let n = grid.n;
+    let reached = |i: usize| state[i].load(Ordering::Relaxed) != EMPTY;
     // the low and high reached index along each axis, slab by slab in z
-    let (lo, hi) = masks
-        .par_chunks(n * n)
-        .enumerate()
-        .map(|(z, slab)| {
+    let (lo, hi) = (0..n)
+        .into_par_iter()
+        .map(|z| {
             let (mut lo, mut hi) = ([usize::MAX; 3], [0usize; 3]);
-            for (i, m) in slab.iter().enumerate() {
-                if m.load(Ordering::Relaxed) != 0 {
-                    let v = [i % n, i / n, z];
+            for i in z * n * n..(z + 1) * n * n {
+                if reached(i) {
+                    let v = [i % n, (i / n) % n, z];
                     for k in 0..3 {
                         lo[k] = lo[k].min(v[k]);
                         hi[k] = hi[k].max(v[k]);
@@ -322,8 +436,11 @@ fn crop(arm: &Arm, grid: &Grid, masks: &[AtomicU32], bins: usize, samples: u64) 
             .for_each(|(z, slab)| {
                 for (j, row) in slab.chunks_exact_mut(dims[0]).enumerate() {
                     let at = ((lo[2] + z) * n + lo[1] + j) * n + lo[0];
-                    for (c, m) in row.iter_mut().zip(&masks[at..at + dims[0]]) {
-                        *c = m.load(Ordering::Relaxed).count_ones() as u8;
+                    for (x, c) in row.iter_mut().enumerate() {
+                        if reached(at + x) {
+                            let m = flood.cells.cell_of(grid, at + x, flood.k);
+                            *c = flood.masks[m].load(Ordering::Relaxed).count_ones() as u8;
+                        }
                     }
                 }
             });
@@ -333,7 +450,7 @@ fn crop(arm: &Arm, grid: &Grid, masks: &[AtomicU32], bins: usize, samples: u64) 
         resolution: grid.h,
         origin: std::array::from_fn(|k| grid.origin[k] + lo[k] as f64 * grid.h),
         dims,
-        bins,
+        bins: flood.bins.len(),
         samples,
         arm: arm_key(arm),
         cells,

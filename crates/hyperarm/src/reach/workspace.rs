@@ -184,14 +184,25 @@ impl Workspace {
     /// The centres of the reached voxels (m, world frame) and their
     /// dexterities, x fastest, then y, then z.
     pub fn reached_centres(&self) -> (Vec<[f64; 3]>, Vec<f64>) {
-        let mut centres = Vec::with_capacity(self.reached);
-        let mut dexterity = Vec::with_capacity(self.reached);
+        self.reached_centres_at_most(usize::MAX)
+    }
+
+    /// [`Workspace::reached_centres`] of at most `max` voxels: every
+    /// `ceil(reached / max)`-th reached voxel in that order (all when `max`
+    /// is at least the reached voxels; none when 0).
+    pub fn reached_centres_at_most(&self, max: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+        if max == 0 {
+            return (Vec::new(), Vec::new());
+        }
+        let every = self.reached.div_ceil(max).max(1);
+        let k = self.reached.div_ceil(every);
+        let mut centres = Vec::with_capacity(k);
+        let mut dexterity = Vec::with_capacity(k);
         let [nx, ny, _] = self.dims;
-        for (i, &c) in self.cells.iter().enumerate() {
-            if c > 0 {
-                centres.push(self.centre([i % nx, (i / nx) % ny, i / (nx * ny)]));
-                dexterity.push(c as f64 / self.bins as f64);
-            }
+        let held = self.cells.iter().enumerate().filter(|(_, &c)| c > 0);
+        for (i, &c) in held.step_by(every) {
+            centres.push(self.centre([i % nx, (i / nx) % ny, i / (nx * ny)]));
+            dexterity.push(c as f64 / self.bins as f64);
         }
         (centres, dexterity)
     }

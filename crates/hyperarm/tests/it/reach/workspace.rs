@@ -1,10 +1,10 @@
-//! The workspace map: every voxel it holds is reachable, it fills with the
-//! samples, its dexterity and slices agree with the map, and its file
-//! round-trips and refuses damage.
+//! The workspace map: every voxel it holds is reachable, the flood finds
+//! the voxels the solver reaches, its dexterity and slices agree with the
+//! map, and its file round-trips and refuses damage.
 
 use crate::common::{random_theta, uniform_arm, Rng};
 use hyperarm::nalgebra::Vector3;
-use hyperarm::reach::{IkOptions, IkTarget, Workspace, WorkspaceOptions};
+use hyperarm::reach::{ik_many, IkOptions, IkTarget, Workspace, WorkspaceOptions};
 use hyperarm::Arm;
 
 fn build(arm: &Arm, h: f64, samples: u64) -> Workspace {
@@ -18,21 +18,18 @@ fn build(arm: &Arm, h: f64, samples: u64) -> Workspace {
 #[test]
 fn the_map_holds_the_ends_of_random_configurations() {
     let arm = uniform_arm(3, 4, 0.1);
-    let coarse = build(&arm, 0.02, 1 << 18);
-    let w = build(&arm, 0.02, 1 << 22);
+    let w = build(&arm, 0.02, 1 << 18);
     let mut rng = Rng(0x3a_0001);
-    let (mut held, mut held_coarse, n) = (0, 0, 2000);
+    let (mut held, n) = (0, 2000);
     for _ in 0..n {
         let th = random_theta(&mut rng, 3, 15f64.to_radians());
         let p = arm.fk_joints(&th).unwrap().translation;
         held += usize::from(w.contains(&p));
-        held_coarse += usize::from(coarse.contains(&p));
         assert!(w.dexterity(&p) <= 1.0);
         assert_eq!(w.contains(&p), w.dexterity(&p) > 0.0);
     }
-    // the voxels no sample hit are few, and fewer with more samples
-    assert!(held as f64 >= 0.97 * n as f64, "{held} of {n}");
-    assert!(held > held_coarse, "{held} vs {held_coarse}");
+    // the flood misses (almost) no voxel a configuration reaches
+    assert!(held as f64 >= 0.995 * n as f64, "{held} of {n}");
     // the base's own column below it is not reached; far away neither
     assert!(!w.contains(&Vector3::new(0.0, 0.0, -0.6)));
     assert!(!w.contains(&Vector3::new(5.0, 0.0, 0.0)));
@@ -71,13 +68,73 @@ fn every_voxel_held_is_reachable() {
 }
 
 #[test]
-fn the_volume_grows_with_the_samples_and_the_map_is_reproducible() {
+fn the_flood_finds_the_voxels_the_solver_reaches_and_no_others() {
+    // the truth checked independently: a position-only solve at the centres
+    // of random voxels of the map's box grown by two voxels
+    let arm = uniform_arm(2, 3, 0.1);
+    let h = 0.01;
+    let w = build(&arm, h, 1 << 18);
+    let (lo, hi) = w.bounds().unwrap();
+    let mut rng = Rng(0x3a_f100d);
+    let centres: Vec<Vector3<f64>> = (0..3000)
+        .map(|_| {
+            Vector3::from_fn(|k, _| {
+                let u = ((rng.uniform(lo[k] - 2.0 * h, hi[k] + 2.0 * h) - lo[k]) / h).floor();
+                lo[k] + (u + 0.5) * h
+            })
+        })
+        .collect();
+    let targets: Vec<IkTarget> = centres
+        .iter()
+        .map(|c| IkTarget::position_only(*c).unwrap())
+        .collect();
+    let o = IkOptions {
+        diagnose: false,
+        ..IkOptions::default()
+    };
+    let solved = ik_many(&arm, &targets, &o).unwrap();
+    let (mut reachable, mut missed, mut held) = (0, 0, 0);
+    let thorough = IkOptions {
+        max_restarts: 2000,
+        ..IkOptions::default()
+    };
+    for (c, r) in centres.iter().zip(&solved) {
+        let inside = w.contains(c);
+        held += usize::from(inside);
+        if r.ok {
+            reachable += 1;
+            missed += usize::from(!inside);
+        } else if inside {
+            // a held voxel whose centre the solver cannot reach: its centre
+            // is within one voxel of a reachable point (the boundary cuts
+            // the voxel), by a thorough solve
+            let again = arm
+                .ik(&IkTarget::position_only(*c).unwrap(), &thorough)
+                .unwrap();
+            assert!(again.ok || again.pos_err <= h, "{c:?}: {:?}", again.reason);
+        }
+    }
+    eprintln!("{missed} of {reachable} reachable centres not held; {held} held");
+    assert!(reachable > 300 && held > 300, "{reachable} {held}");
+    assert!(
+        missed as f64 <= 0.01 * reachable as f64,
+        "{missed} of {reachable} reachable centres missed"
+    );
+}
+
+#[test]
+fn the_voxels_do_not_depend_on_the_samples_nor_on_the_threads() {
     let arm = uniform_arm(3, 4, 0.1);
     let a = build(&arm, 0.03, 1 << 16);
     let b = build(&arm, 0.03, 1 << 20);
-    assert!(b.volume() >= a.volume());
-    assert!(b.reached_voxels() > a.reached_voxels());
+    assert_eq!(a.reached_voxels(), b.reached_voxels());
     assert_eq!(build(&arm, 0.03, 1 << 16), a);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| build(&arm, 0.03, 1 << 16));
+    assert_eq!(one, a);
     let (lo, hi) = b.bounds().unwrap();
     for k in 0..3 {
         assert!(lo[k] >= -arm.reach() - 0.03 && hi[k] <= arm.reach() + 0.03);
