@@ -200,7 +200,7 @@ def test_cli_track_names_the_unreachable_nodes(tmp_path, capsys):
         [
             "track",
             "--path", "line", "--start", "0,0,2.5", "--end", "0,0,3.5", "--nodes", "5",
-            "--out", str(tmp_path / "o"),
+            "--out", str(tmp_path / "o"), "--allow-unreachable",
         ]
     )  # fmt: skip
     assert code == 3

@@ -176,6 +176,7 @@ def test_planning_failure_exits_3(tmp_path, capsys):
             "0.5,0,3.5",
             "--nodes",
             "3",
+            "--allow-unreachable",
         ]
     )
     assert code == 3
@@ -183,6 +184,45 @@ def test_planning_failure_exits_3(tmp_path, capsys):
     assert "hyperarm: error: 3 of 3 nodes failed; first: node 0" in err
     assert (tmp_path / "o" / "summary.json").exists()
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["ok"] is False
+
+
+_BEYOND = ["--path", "line", "--start", "0,0,2.5", "--end", "0,0,3.5", "--nodes", "5"]
+
+
+def test_unreachable_nodes_are_refused_before_tracking(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["track", *_BEYOND, "--out", str(out), "--quiet"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err  # one line, the first unreachable node, why and how far
+    line = err[0]
+    assert line.startswith("hyperarm: error: node 3 (0, 0, 3.25) m cannot be reached: ")
+    assert "beyond reach: the target is 3.2500 m from the base" in line
+    assert "3.0000 m long; move it at least 0.2500 m closer" in line
+    assert "1 more of 5 nodes unreachable (nodes 4)" in line
+    assert "--allow-unreachable" in line
+    assert not out.exists()  # nothing written
+
+
+def test_unreachable_nodes_tracked_when_allowed(tmp_path, capsys):
+    out = tmp_path / "o"
+    code = main(["track", *_BEYOND, "--out", str(out), "--quiet", "--allow-unreachable"])
+    assert code == 3  # the run went ahead and its unreachable nodes failed
+    err = capsys.readouterr().err
+    assert "2 of 5 nodes cannot be reached" in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ok"] is False
+    # the same from the task file
+    task = tmp_path / "task.toml"
+    task.write_text(
+        '[path]\nkind = "line"\nstart = [0, 0, 2.5]\nend = [0, 0, 3.5]\nnodes = 5\n'
+        "allow_unreachable = true\n"
+    )
+    out2 = tmp_path / "o2"
+    assert main(["track", "--config", str(task), "--out", str(out2), "--quiet"]) == 3
+    assert (out2 / "summary.json").exists()
+    task.write_text(task.read_text().replace("true", '"yes"'))
+    assert main(["track", "--config", str(task), "--out", str(tmp_path / "o3")]) == 2
+    assert "allow_unreachable" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

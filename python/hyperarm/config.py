@@ -102,6 +102,7 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "file": str,
         "nodes": int,
         "direction": '"tangent" or vector3',
+        "allow_unreachable": bool,
     },
     "solver": _SOLVER,
     "solver.approach": _APPROACH,
@@ -339,7 +340,7 @@ def _check_values(task: TaskFile) -> None:
         if key not in p:
             raise task.error(f"path.{key}", f"is required for path.kind = {kind!r}")
     for key in p:
-        if key not in allowed:
+        if key not in allowed and key != "allow_unreachable":  # any kind's nodes are checked
             raise task.error(f"path.{key}", f"does not apply to path.kind = {kind!r}")
     for a, b in (("eta_start", "eta_start_deg"), ("eta_end", "eta_end_deg")):
         if a in p and b in p:

@@ -124,6 +124,13 @@ def _add_path_options(p) -> None:
         help="target direction a_t: the path tangent or a fixed vector (default: +x for the "
         "paper's arc, the tangent for the other paths)",
     )
+    g.add_argument(
+        "--allow-unreachable",
+        action="store_true",
+        default=None,
+        help="track a path with nodes the arm cannot reach (checked by inverse kinematics "
+        "before the run; refused without this flag or allow_unreachable = true in [path])",
+    )
 
 
 def _add_solver_options(p) -> None:
@@ -293,8 +300,16 @@ def _apply_path_options(args, pth: dict, flags: dict) -> None:
     if args.direction is not None:
         pth["direction"] = "tangent" if args.direction == "tangent" else _xyz(args.direction)
         flags["path.direction"] = "--direction"
-    if pth and "kind" not in pth:
+    if args.allow_unreachable:
+        pth["allow_unreachable"] = True
+        flags["path.allow_unreachable"] = "--allow-unreachable"
+    if _path_given(pth) and "kind" not in pth:
         pth["kind"] = "paper-arc"
+
+
+def _path_given(pth: dict) -> bool:
+    """Whether the [path] table describes a path (not only how to check it)."""
+    return any(k != "allow_unreachable" for k in pth)
 
 
 def _apply_solver_options(args, s: dict, flags: dict) -> None:
@@ -386,7 +401,7 @@ def run(args: argparse.Namespace) -> int:
     path = config.build_path(task)
     options, redundancy = _checked_options(task, arm)
     _refuse_paper_arc(task, arm)
-    _check_reach(arm, path)
+    _check_reach(arm, path, bool(task.path.get("allow_unreachable", False)))
     out = task.output
     folder = out.get("dir", "hyperarm-out")
     from .._io import check_run
@@ -443,8 +458,7 @@ def _is_paper_arm(arm) -> bool:
 def _refuse_paper_arc(task, arm) -> None:
     """No path given and an arm that is not the paper's: the default path, the
     paper's arc, was made for the paper's arm; refuse it with a hint."""
-    given = bool(task.path)
-    if given or _is_paper_arm(arm):
+    if _path_given(task.path) or _is_paper_arm(arm):
         return
     raise UnreachableError(
         f"no path given: the default path is the paper's arc, made for the paper's "
@@ -455,12 +469,12 @@ def _refuse_paper_arc(task, arm) -> None:
     )
 
 
-def _check_reach(arm, path) -> None:
+def _check_reach(arm, path, allow: bool) -> None:
     """Solves every node by global inverse kinematics (docs/reach.md) before
-    the run and names, on stderr, the nodes the arm cannot reach (beyond its
-    reach, outside its joint-limited workspace, or not with the node's
-    direction) with the reason; the run then goes ahead (its outputs record
-    the failures)."""
+    the run. A node the arm cannot reach (beyond its reach, outside its
+    joint-limited workspace, or not with the node's direction) refuses the
+    run, naming the first one and why, unless ``allow``: then the nodes are
+    named on stderr and the run goes ahead (its outputs record the failures)."""
     from ..reach import ik_many
 
     r = ik_many(arm, path.positions, path.directions)
@@ -468,6 +482,21 @@ def _check_reach(arm, path) -> None:
     bad = [i for i, why in enumerate(r.reason) if why is not None and why["kind"] in final]
     if not bad:
         return
+    if not allow:
+        i = bad[0]
+        x, y, z = path.positions[i]
+        more = bad[1:]
+        rest = (
+            f"; {len(more)} more of {len(path)} nodes unreachable "
+            f"(nodes {', '.join(map(str, more[:8]))}{', ...' if len(more) > 8 else ''})"
+            if more
+            else ""
+        )
+        raise UnreachableError(
+            f"node {i} ({x:.4g}, {y:.4g}, {z:.4g}) m cannot be reached: "
+            f"{r.reason[i]['message']}{rest}; nothing tracked "
+            f"(--allow-unreachable, or allow_unreachable = true in [path], tracks it anyway)"
+        )
     print(
         f"hyperarm: warning: {len(bad)} of {len(path)} nodes cannot be reached "
         f"(checked by inverse kinematics before tracking):",
