@@ -588,3 +588,51 @@ def test_write_html_takes_the_arguments_of_html_document_and_a_path(tmp_path):
     assert out.read_text(encoding="utf-8") == viewer.html_document(
         arm, thetas, targets, "T", None, t=[0.0, 0.1]
     )
+
+
+def _viridis_pixels(rgb):
+    """Pixels of the viridis dots: near a viridis colour, alone (60 % over
+    white) or stacked (the colour itself)."""
+    import matplotlib
+
+    cmap = matplotlib.colormaps["viridis"]
+    ref = np.array([cmap(v)[:3] for v in np.linspace(0, 1, 21)]) * 255
+    ref = np.concatenate([ref, 0.6 * ref + 0.4 * 255, 0.84 * ref + 0.16 * 255])
+    d = np.abs(rgb[:, :, None, :] - ref[None, None, :, :]).max(axis=-1)
+    return int((d.min(axis=-1) < 12).sum())
+
+
+def test_workspace_viewer_draws_the_voxel_cloud_in_headless_chromium(tmp_path):
+    exe = _chromium()
+    from hyperarm.cli import main
+
+    out = tmp_path / "ws"
+    argv = ["workspace", "--segments", "2", "--subsegments", "3", "--resolution", "0.01"]
+    assert main([*argv, "--samples", "65536", "--out", str(out)]) == 0
+    ws = ha.Workspace.load(out / "workspace.hws")
+    page = out / "workspace.html"
+    n = len(ws.voxels(max_points=viewer.CLOUD_MAX_POINTS)[1])
+    assert ws.reached_voxels > viewer.CLOUD_MAX_POINTS  # subsampled
+    assert viewer.CLOUD_MAX_POINTS / 2 < n <= viewer.CLOUD_MAX_POINTS
+    dom, console = _run_chromium(exe, tmp_path, page.as_uri(), "--dump-dom")
+    assert console == [], console
+    st = _dom_state(dom)
+    assert not st["errors_attr"] and st["errors_text"] == "", st
+    body = re.search(r"<body[^>]*>", dom).group(0)
+    assert re.search(r'data-cloud="(\d+)"', body).group(1) == str(n)
+    # the screenshot shows the dots, coloured by dexterity; the same page
+    # without its cloud does not
+    shots = {}
+    for name, text in [
+        ("cloud", page.read_text()),
+        ("none", re.sub(r'"cloud":\[[^\]]*\],"cloud_values":\[[^\]]*\]',
+                        '"cloud":[],"cloud_values":[]', page.read_text())),
+    ]:  # fmt: skip
+        p = tmp_path / f"{name}.html"
+        p.write_text(text)
+        shot = tmp_path / f"{name}.png"
+        _, console = _run_chromium(exe, tmp_path, p.as_uri(), f"--screenshot={shot}")
+        assert console == [], console
+        with Image.open(shot) as im:
+            shots[name] = _viridis_pixels(np.asarray(im.convert("RGB")).astype(float))
+    assert shots["cloud"] > 2000 and shots["none"] < shots["cloud"] / 20, shots

@@ -86,9 +86,11 @@ class Workspace:
         """The dexterity in [0, 1] at each point (3,) or (k, 3) (0: not reached)."""
         return self._map.dexterity(points)
 
-    def voxels(self) -> tuple[np.ndarray, np.ndarray]:
-        """The reached voxels' centres (m, 3) (m) and dexterities (m,)."""
-        return self._map.voxels()
+    def voxels(self, max_points: Optional[int] = None) -> tuple[np.ndarray, np.ndarray]:
+        """The reached voxels' centres (m, 3) (m) and dexterities (m,); with
+        ``max_points``, at most that many: every ``ceil(voxels / max_points)``-th
+        one in the map's order (x fastest, then y, then z)."""
+        return self._map.voxels(max_points)
 
     def slice(self, azimuth: float = 0.0) -> Slice:
         """The plane through the base axis at ``azimuth`` (rad)."""

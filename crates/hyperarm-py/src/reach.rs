@@ -475,10 +475,20 @@ impl PyWorkspace {
         })
     }
 
-    /// The reached voxels: their centres (m, 3) and dexterities (m,).
-    fn voxels<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    /// The reached voxels: their centres (m, 3) and dexterities (m,); at
+    /// most `max_points` of them, evenly spaced in the map's order.
+    #[pyo3(signature = (max_points=None))]
+    fn voxels<'py>(
+        &self,
+        py: Python<'py>,
+        max_points: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         guard(py, || {
-            let (c, d) = self.map.reached_centres();
+            let max = match max_points.filter(|v| !v.is_none()) {
+                Some(v) => args::count(py, "max_points", v, usize::MAX)?,
+                None => usize::MAX,
+            };
+            let (c, d) = self.map.reached_centres_at_most(max);
             Ok((
                 output(py, c.as_flattened(), &[d.len(), 3])?,
                 output(py, &d, &[d.len()])?,

@@ -22,8 +22,9 @@ def register(sub) -> None:
         "its end reaches within the joint limits, with their dexterity (the share of "
         "directions reachable there), from batch forward kinematics on all cores. Writes the "
         "map (workspace.hws), pictures of slices through the base axis (slices.png) and a 3D "
-        "view (workspace.html: the outlines of the slices, with the task's path and the arm "
-        "at its nodes when --task is given).",
+        "view (workspace.html: the reached voxels as a cloud of their centres coloured by "
+        "dexterity (evenly subsampled, see docs/visualisation.md), the slice outlines and the "
+        "task's path with the arm at its nodes when --task is given).",
     )
     add_arm_options(p)
     p.add_argument("--resolution", type=float, default=None, metavar="M", help="voxel side (m)")
@@ -79,7 +80,7 @@ def _slices_picture(ws, path: pathlib.Path) -> None:
 def run(args: argparse.Namespace) -> int:
     from .. import _io
     from ..reach import ik_many
-    from ..viz.viewer import write_html
+    from ..viz.viewer import CLOUD_MAX_POINTS, write_html
     from ..workspace import workspace
 
     path = None
@@ -130,6 +131,8 @@ def run(args: argparse.Namespace) -> int:
                 p,
                 title=f"hyperarm workspace ({ws.volume:.4g} m^3)",
                 lines=lines,
+                cloud=ws.voxels(max_points=CLOUD_MAX_POINTS),
+                cloud_label="dexterity",
             ),
         ),
     ]

@@ -38,11 +38,16 @@ from .._io import write_text_atomic
 from ..errors import ShapeError
 from .geometry import arm_points, checked_points3, checked_thetas, obstacle_lines, segment_starts
 
-__all__ = ["write_html", "html_document"]
+__all__ = ["write_html", "html_document", "CLOUD_MAX_POINTS"]
 
 PathLike = Union[str, os.PathLike]
 
 _DECIMALS = 6  # positions rounded to 1 micrometre in the file
+_CLOUD_DECIMALS = 4  # cloud points rounded to 0.1 mm, their values to 0.001
+
+#: The most points of a cloud the page holds (``cloud=``): about 30 bytes
+#: each, so the page stays under about 300 kB of cloud.
+CLOUD_MAX_POINTS = 10_000
 
 
 @functools.cache
@@ -69,6 +74,29 @@ def _optional(name: str, a, nodes: int):
     return [float(x) if np.isfinite(x) else None for x in v]
 
 
+def _cloud(cloud, label: str) -> dict:
+    """The page's fields of a point cloud (``cloud``, ``cloud_values``,
+    ``cloud_label``), checked."""
+    if cloud is None:
+        return {"cloud": [], "cloud_values": [], "cloud_label": str(label)}
+    points, values = cloud
+    pts = np.asarray(points, dtype=np.float64)
+    val = np.asarray(values, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1:] != (3,) or val.shape != (pts.shape[0],):
+        raise ShapeError(
+            f"cloud: expected points (k, 3) and values (k,), got {pts.shape} and {val.shape}"
+        )
+    if len(pts) > CLOUD_MAX_POINTS:
+        raise ShapeError(f"cloud: at most {CLOUD_MAX_POINTS} points, got {len(pts)}")
+    if not (np.isfinite(pts).all() and np.isfinite(val).all()):
+        raise ShapeError("cloud: points and values must be finite")
+    return {
+        "cloud": np.round(pts, _CLOUD_DECIMALS).ravel().tolist(),
+        "cloud_values": np.round(np.clip(val, 0.0, 1.0), 3).tolist(),
+        "cloud_label": str(label),
+    }
+
+
 def html_document(
     arm,
     thetas,
@@ -81,6 +109,8 @@ def html_document(
     t=None,
     node_ids=None,
     lines=None,
+    cloud=None,
+    cloud_label: str = "value",
 ) -> str:
     """The text of the viewer page: one self-contained HTML document showing the
     arm in 3D over the nodes.
@@ -89,8 +119,12 @@ def html_document(
     (nodes, 3) in m; ``obstacles``: dicts as in :mod:`hyperarm.viz.geometry`;
     ``pos_err`` (m) and ``dir_err`` (rad), ``t`` (s) and ``node_ids``, each
     (nodes,), are shown in the readout when given; ``lines``: more polylines
-    ((k, 3) arrays, m) drawn as the obstacles are (a workspace's outlines). The document holds every
-    joint position per node, rounded to 1 micrometre.
+    ((k, 3) arrays, m) drawn as the obstacles are (a workspace's outlines);
+    ``cloud``: ``(points (k, 3) m, values (k,) in [0, 1])``, drawn as dots
+    coloured by value (viridis, ``cloud_label`` names it in the legend),
+    at most :data:`CLOUD_MAX_POINTS` (more is a ``ShapeError``: subsample
+    first). The document holds every joint position per node, rounded to 1
+    micrometre.
     """
     th = checked_thetas(arm, thetas)
     nodes = th.shape[0]
@@ -114,6 +148,7 @@ def html_document(
         "pos_err": _optional("pos_err", pos_err, nodes),
         "dir_err": _optional("dir_err", dir_err, nodes),
         "obstacles": [_flat(ln) for ln in [*obstacle_lines(obstacles), *(lines or [])]],
+        **_cloud(cloud, cloud_label),
     }
     payload = json.dumps(data, separators=(",", ":"), allow_nan=False)
     payload = payload.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")

@@ -23,12 +23,58 @@
 //! again from its neighbours of later layers.
 
 use super::directions::DirectionBins;
-use super::sampling::Grid;
 use crate::arm::model::Arm;
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU8, Ordering};
+
+/// The grid of a build: the cube of side `2 reach + h` centred on the base
+/// (the base at a voxel centre); or the grid of its dexterity cells (side
+/// `k h`, the same low corner).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Grid {
+    pub(crate) h: f64,
+    pub(crate) origin: [f64; 3],
+    pub(crate) n: usize,
+}
+
+impl Grid {
+    /// The flat index of the voxel of `p`, when inside.
+    #[inline(always)]
+    pub(crate) fn index(&self, p: [f64; 3]) -> Option<usize> {
+        let inv = 1.0 / self.h;
+        let mut idx = 0;
+        for k in (0..3).rev() {
+            let u = (p[k] - self.origin[k]) * inv;
+            if !(u >= 0.0 && u < self.n as f64) {
+                return None;
+            }
+            idx = idx * self.n + u as usize;
+        }
+        Some(idx)
+    }
+
+    /// The indices along x, y, z of voxel `i`.
+    #[inline(always)]
+    fn coords(&self, i: usize) -> [usize; 3] {
+        [i % self.n, (i / self.n) % self.n, i / (self.n * self.n)]
+    }
+
+    /// The centre of voxel `i` (m).
+    pub(crate) fn centre(&self, i: usize) -> [f64; 3] {
+        let v = self.coords(i);
+        std::array::from_fn(|k| self.origin[k] + (v[k] as f64 + 0.5) * self.h)
+    }
+
+    /// The index, in this grid of cells of `k` voxels a side, of the cell of
+    /// voxel `v` of `fine`.
+    #[inline(always)]
+    pub(crate) fn cell_of(&self, fine: &Grid, v: usize, k: usize) -> usize {
+        let x = fine.coords(v);
+        (x[2] / k * self.n + x[1] / k) * self.n + x[0] / k
+    }
+}
 
 /// Not reached (yet).
 pub(crate) const EMPTY: u8 = 0;

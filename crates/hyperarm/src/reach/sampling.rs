@@ -24,7 +24,7 @@
 //! seeded from the options' seed and the batch index.
 
 use super::directions::{DirectionBins, MAX_DIRECTION_BINS};
-use super::flood::{Flood, EMPTY};
+use super::flood::{Flood, Grid, EMPTY};
 use super::workspace::{arm_key, Workspace};
 use crate::arm::model::Arm;
 use crate::error::{short, Error, Result};
@@ -92,53 +92,6 @@ impl SplitMix {
     /// Uniform in [0, 1).
     fn unit(&mut self) -> f64 {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// The grid of a build: the cube of side `2 reach + h` centred on the base
-/// (the base at a voxel centre); or the grid of its dexterity cells (side
-/// `k h`, the same low corner).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Grid {
-    pub(crate) h: f64,
-    pub(crate) origin: [f64; 3],
-    pub(crate) n: usize,
-}
-
-impl Grid {
-    /// The flat index of the voxel of `p`, when inside.
-    #[inline(always)]
-    pub(crate) fn index(&self, p: [f64; 3]) -> Option<usize> {
-        let inv = 1.0 / self.h;
-        let mut idx = 0;
-        for k in (0..3).rev() {
-            let u = (p[k] - self.origin[k]) * inv;
-            if !(u >= 0.0 && u < self.n as f64) {
-                return None;
-            }
-            idx = idx * self.n + u as usize;
-        }
-        Some(idx)
-    }
-
-    /// The indices along x, y, z of voxel `i`.
-    #[inline(always)]
-    fn coords(&self, i: usize) -> [usize; 3] {
-        [i % self.n, (i / self.n) % self.n, i / (self.n * self.n)]
-    }
-
-    /// The centre of voxel `i` (m).
-    pub(crate) fn centre(&self, i: usize) -> [f64; 3] {
-        let v = self.coords(i);
-        std::array::from_fn(|k| self.origin[k] + (v[k] as f64 + 0.5) * self.h)
-    }
-
-    /// The index, in this grid of cells of `k` voxels a side, of the cell of
-    /// voxel `v` of `fine`.
-    #[inline(always)]
-    pub(crate) fn cell_of(&self, fine: &Grid, v: usize, k: usize) -> usize {
-        let x = fine.coords(v);
-        (x[2] / k * self.n + x[1] / k) * self.n + x[0] / k
     }
 }
 

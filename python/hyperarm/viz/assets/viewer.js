@@ -30,6 +30,7 @@
   }
   grow(D.points); grow(D.targets); grow(D.base);
   D.obstacles.forEach(grow);
+  grow(D.cloud);
   function extent() {
     return Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-3);
   }
@@ -129,12 +130,45 @@
     }).join(', ') + '] m';
   }
 
+  // viridis at 0, 0.25, 0.5, 0.75, 1
+  var VIRIDIS = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+  function viridis(v) {
+    var x = Math.min(Math.max(v, 0), 1) * 4, i = Math.min(Math.floor(x), 3), f = x - i;
+    var c = VIRIDIS[i], d = VIRIDIS[i + 1];
+    return 'rgb(' + [0, 1, 2].map(function (k) {
+      return Math.round(c[k] + f * (d[k] - c[k]));
+    }).join(',') + ')';
+  }
+  var cloudColors = D.cloud_values.map(viridis);
+  // the cloud: one dot per point, far ones first; returns the dots drawn
+  function drawCloud() {
+    var n = D.cloud_values.length, q = [], i;
+    for (i = 0; i < n; i++) { q.push(pt(D.cloud, i).concat([i])); }
+    q.sort(function (a, b) { return b[2] - a[2]; });
+    ctx.globalAlpha = 0.6;
+    for (i = 0; i < n; i++) {
+      ctx.fillStyle = cloudColors[q[i][3]];
+      ctx.fillRect(q[i][0] - 1.5, q[i][1] - 1.5, 3, 3);
+    }
+    ctx.globalAlpha = 1;
+    return n;
+  }
+  function cloudLegend(y) {
+    if (!D.cloud_values.length) { return; }
+    for (var k = 0; k <= 20; k++) {
+      ctx.fillStyle = viridis(k / 20); ctx.fillRect(12 + 6 * k, y, 6, 8);
+    }
+    text([12 + 6 * 21 + 6, y + 8], 'dots: ' + D.cloud_values.length + ' points, colour: ' +
+      D.cloud_label + ' 0..1', '#666');
+  }
+
   var frames = 0, node = 0;
   function draw() {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, W, H);
     ctx.lineCap = 'round'; ctx.lineJoin = 'round';
     drawGrid();
+    document.body.dataset.cloud = String(drawCloud());
     D.obstacles.forEach(function (ln) {
       polyline(ln, 0, ln.length / 3, 'rgba(214,39,40,0.55)', 1);
     });
@@ -181,6 +215,7 @@
       ctx.fillStyle = SEG[s % SEG.length]; ctx.fillRect(12 + 22 * s, y + 10, 16, 6);
     }
     text([14 + 22 * D.segments, y + 18], 'segments 1..' + D.segments, '#666');
+    cloudLegend(y + 30);
     frames++;
     document.body.dataset.rendered = String(frames);
     document.body.dataset.node = String(node);
