@@ -145,6 +145,13 @@ def test_workspace_contains_reachable_points_and_round_trips(tmp_path):
     assert 0 < w.volume < 4 / 3 * np.pi * arm.reach**3
     centres, dex = w.voxels()
     assert centres.shape == (w.reached_voxels, 3) and w.contains(centres).all()
+    few, few_dex = w.voxels(max_points=500)  # every ceil(voxels / 500)-th, in order
+    every = -(-w.reached_voxels // 500)
+    assert len(few) <= 500 and np.array_equal(few, centres[::every])
+    assert np.array_equal(few_dex, dex[::every])
+    assert len(w.voxels(max_points=0)[0]) == 0
+    with pytest.raises(InvalidParameterError, match="max_points"):
+        w.voxels(max_points=-1)
     s = w.slice(0.3)
     assert s.dexterity.ndim == 2 and (s.dexterity > 0).any()
     path = tmp_path / "map.hws"

@@ -1,12 +1,14 @@
 """The arm's workspace as a voxel map (docs/reach.md#workspace).
 
-:func:`workspace` samples configurations uniformly in the joint box of
-eq. 28 (batch forward kinematics on all cores, the GIL released, Ctrl-C
-stops it) and marks the voxel of each end point, with the bin of its end
-axis among ``direction_bins`` directions spread over the sphere: a voxel's
-*dexterity* is the share of the bins reached there. Every voxel the map
-holds is reachable; the ones no sample hit are missed, fewer the more
-samples (the volume converges from below).
+:func:`workspace` finds the reachable voxels by a flood fill over the
+voxel grid (each new voxel reached by a damped least-squares step of a
+neighbour's joint angles within the joint limits of eq. 28, confirmed on
+the full chain), on all cores, the GIL released, Ctrl-C stops it. Every
+voxel the map holds is reachable. A voxel's *dexterity* is the share of
+``direction_bins`` directions spread over the sphere that the end axis
+reaches in its dexterity cell (a cube of voxels sized to the samples),
+from ``samples`` configurations drawn uniformly in the joint box: it
+converges from below with the samples, and the cell shrinks with them.
 
 >>> import hyperarm as ha
 >>> w = ha.workspace(ha.Arm(segments=2, subsegments=3), resolution=0.05, samples=1 << 16)
@@ -152,8 +154,9 @@ def workspace(
 ) -> Workspace:
     """The workspace map of ``arm`` at ``resolution`` (m, the voxel side).
 
-    ``samples``: configurations to draw (rounded up to whole batches of
-    65 536; the core's default when None); ``direction_bins`` in 1..=32;
+    ``samples``: configurations to draw for the dexterity (rounded up to
+    whole batches of 65 536; the core's default when None; the voxels
+    reached do not depend on it); ``direction_bins`` in 1..=32;
     ``seed`` of the generators (the same map every run for the same inputs);
     ``max_memory`` (bytes) the build may take. A ``resolution`` that would
     need more is refused before any work with the finest one that fits.
