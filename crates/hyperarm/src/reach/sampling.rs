@@ -41,6 +41,10 @@ const DISTAL: usize = 1024;
 const BYTES_PER_VOXEL: f64 = 2.0;
 /// Bytes per dexterity cell (the bit mask of its bins).
 const BYTES_PER_CELL: f64 = 4.0;
+/// The flood's layers at their largest, in entries per voxel of a face of
+/// the grid (`n^2`): measured on the paper arm at 1 to 3 cm, the two layers
+/// alive and the slack of their growth.
+const LAYER_ENTRIES_PER_FACE_VOXEL: f64 = 20.0;
 /// Configurations the flood starts from, uniform in the joint box (and the
 /// centre of the box, the straight arm).
 pub const FLOOD_SEEDS: usize = 4096;
@@ -60,8 +64,9 @@ pub struct WorkspaceOptions {
     /// Seed of the generators (default a fixed one: the same map every run).
     pub seed: u64,
     /// The most memory the build may take (bytes, default 2 GiB): 2 bytes
-    /// per voxel of the cube of side `2 reach` about the base and 4 per
-    /// dexterity cell.
+    /// per voxel of the cube of side `2 reach` about the base, 4 per
+    /// dexterity cell, and the flood's layers (`20 n^2` entries of `8 + 16
+    /// N` bytes for `n` voxels a side).
     pub max_memory: u64,
 }
 
@@ -110,12 +115,16 @@ pub fn dexterity_cell(reach: f64, resolution: f64, samples: u64) -> usize {
     }
 }
 
-/// The bytes a build at `resolution` takes: the voxel states and counts
-/// and the cell masks.
-fn build_bytes(reach: f64, resolution: f64, samples: u64) -> f64 {
+/// The bytes a build of an arm of `segments` at `resolution` takes: the
+/// voxel states and counts, the cell masks, and the flood's layers (a voxel
+/// index and `N` angle pairs per entry).
+fn build_bytes(reach: f64, segments: usize, resolution: f64, samples: u64) -> f64 {
     let n = ((2.0 * reach + resolution) / resolution).ceil();
     let m = (n / dexterity_cell(reach, resolution, samples) as f64).ceil();
-    n.powi(3) * BYTES_PER_VOXEL + m.powi(3) * BYTES_PER_CELL
+    let entry = (8 + 16 * segments) as f64;
+    n.powi(3) * BYTES_PER_VOXEL
+        + m.powi(3) * BYTES_PER_CELL
+        + n.powi(2) * LAYER_ENTRIES_PER_FACE_VOXEL * entry
 }
 
 /// Checks the inputs of a build and returns its grid.
@@ -139,14 +148,15 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
     }
     let reach = arm.reach();
     let samples = rounded_samples(options.samples);
-    let bytes = build_bytes(reach, resolution, samples);
+    let segments = arm.segment_count();
+    let bytes = build_bytes(reach, segments, resolution, samples);
     let budget = options.max_memory as f64;
     if bytes.is_nan() || bytes > budget {
         // the finest resolution within the budget: from the voxels alone,
         // then coarser by 1 % until the cells fit too
         let m = (budget / BYTES_PER_VOXEL).cbrt().floor();
         let mut finest = 2.0 * reach / (m - 1.0).max(1.0);
-        while build_bytes(reach, finest, samples) > budget {
+        while build_bytes(reach, segments, finest, samples) > budget {
             finest *= 1.01;
         }
         return Err(Error::invalid(
