@@ -20,7 +20,8 @@ def register(sub) -> None:
         help="the workspace map of the arm: volume, slices, 3D view",
         description="Builds the workspace map of the arm (docs/reach.md#workspace): the voxels "
         "its end reaches within the joint limits, with their dexterity (the share of "
-        "directions reachable there), from batch forward kinematics on all cores. Writes the "
+        "directions reachable there), by a flood fill over the voxels and batch forward "
+        "kinematics on all cores. Writes the "
         "map (workspace.hws), pictures of slices through the base axis (slices.png) and a 3D "
         "view (workspace.html: the reached voxels as a cloud of their centres coloured by "
         "dexterity (evenly subsampled, see docs/visualisation.md), the slice outlines and the "
@@ -28,7 +29,13 @@ def register(sub) -> None:
     )
     add_arm_options(p)
     p.add_argument("--resolution", type=float, default=None, metavar="M", help="voxel side (m)")
-    p.add_argument("--samples", type=int, default=None, metavar="K", help="configurations drawn")
+    p.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        metavar="K",
+        help="configurations drawn for the dexterity",
+    )
     p.add_argument("--task", default=None, metavar="FILE", help="task file: its arm and path")
     p.add_argument("--out", default="workspace-out", metavar="DIR", help="output folder")
     p.add_argument("--force", action="store_true", help="write into a folder hyperarm did not make")

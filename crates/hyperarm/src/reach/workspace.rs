@@ -1,13 +1,14 @@
 //! The arm's workspace as a voxel map: which voxels the end point reaches
 //! within the joint limits of eq. 28, and in each the share of the
-//! direction bins its end axis reaches there (the dexterity).
+//! direction bins its end axis reaches in the voxel's dexterity cell (the
+//! dexterity).
 //!
-//! Built by sampling ([`Workspace::build`], `sampling`), so the map holds
-//! the voxels some sample reached: every voxel it holds is reachable (the
-//! sample's end point lies in it), and it misses the ones no sample hit,
-//! fewer the more samples (`docs/reach.md` has how the volume converges).
-//! Stored as one byte per voxel (the number of bins reached, 0 for none)
-//! over the box of the reached voxels, world axes.
+//! Built by a flood fill over the grid and by sampling ([`Workspace::build`],
+//! `flood`, `sampling`): every voxel it holds is reached by a configuration
+//! within the limits (its end point lies in it), and the flood misses few
+//! (`docs/reach.md` has the check against the solver and how the dexterity
+//! converges with the samples). Stored as one byte per voxel (the number of
+//! bins reached, 0 for none) over the box of the reached voxels, world axes.
 
 use crate::arm::model::Arm;
 use crate::frame::Frame;
@@ -129,9 +130,9 @@ impl Workspace {
                 .all(|(a, b)| a.to_bits() == b.to_bits())
     }
 
-    /// The volume of the reached voxels (m^3): a lower bound of the
-    /// workspace's volume up to the voxels the boundary cuts, converging
-    /// from below with the samples.
+    /// The volume of the reached voxels (m^3): the workspace's volume and
+    /// the part of the voxels the boundary cuts that lies outside it, which
+    /// shrinks with the resolution.
     pub fn volume(&self) -> f64 {
         self.reached as f64 * self.resolution.powi(3)
     }
@@ -172,8 +173,9 @@ impl Workspace {
         self.voxel(p).is_some_and(|v| self.cells[self.index(v)] > 0)
     }
 
-    /// The share of the direction bins the end axis reached in the voxel of
-    /// `p`, in [0, 1] (0 where not reached).
+    /// The share of the direction bins the end axis reached in the
+    /// dexterity cell of the voxel of `p`, in [0, 1] (0 where the voxel is
+    /// not reached).
     pub fn dexterity(&self, p: &Vector3<f64>) -> f64 {
         match self.voxel(p) {
             Some(v) => self.cells[self.index(v)] as f64 / self.bins as f64,
