@@ -20,14 +20,22 @@ def register(sub) -> None:
         help="the workspace map of the arm: volume, slices, 3D view",
         description="Builds the workspace map of the arm (docs/reach.md#workspace): the voxels "
         "its end reaches within the joint limits, with their dexterity (the share of "
-        "directions reachable there), from batch forward kinematics on all cores. Writes the "
+        "directions reachable there), by a flood fill over the voxels and batch forward "
+        "kinematics on all cores. Writes the "
         "map (workspace.hws), pictures of slices through the base axis (slices.png) and a 3D "
-        "view (workspace.html: the outlines of the slices, with the task's path and the arm "
-        "at its nodes when --task is given).",
+        "view (workspace.html: the reached voxels as a cloud of their centres coloured by "
+        "dexterity (evenly subsampled, see docs/visualisation.md), the slice outlines and the "
+        "task's path with the arm at its nodes when --task is given).",
     )
     add_arm_options(p)
     p.add_argument("--resolution", type=float, default=None, metavar="M", help="voxel side (m)")
-    p.add_argument("--samples", type=int, default=None, metavar="K", help="configurations drawn")
+    p.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        metavar="K",
+        help="configurations drawn for the dexterity",
+    )
     p.add_argument("--task", default=None, metavar="FILE", help="task file: its arm and path")
     p.add_argument("--out", default="workspace-out", metavar="DIR", help="output folder")
     p.add_argument("--force", action="store_true", help="write into a folder hyperarm did not make")
@@ -79,7 +87,7 @@ def _slices_picture(ws, path: pathlib.Path) -> None:
 def run(args: argparse.Namespace) -> int:
     from .. import _io
     from ..reach import ik_many
-    from ..viz.viewer import write_html
+    from ..viz.viewer import CLOUD_MAX_POINTS, write_html
     from ..workspace import workspace
 
     path = None
@@ -130,6 +138,8 @@ def run(args: argparse.Namespace) -> int:
                 p,
                 title=f"hyperarm workspace ({ws.volume:.4g} m^3)",
                 lines=lines,
+                cloud=ws.voxels(max_points=CLOUD_MAX_POINTS),
+                cloud_label="dexterity",
             ),
         ),
     ]
