@@ -150,6 +150,35 @@ def test_inverse_dynamics_is_pinocchios_rnea(tmp_path, payload):
         assert _rel(active.ravel(), jac.T @ theirs) < 1e-9
 
 
+def test_batched_inverse_dynamics_are_pinocchios_rnea_and_the_single_calls(tmp_path):
+    arm = _arm()
+    full = _pin_model(arm, tmp_path, False, PAYLOAD)
+    mimic = _pin_model(arm, tmp_path, True, PAYLOAD)
+    rng = np.random.default_rng(11)
+    thetas = np.array(_thetas(arm, 64, 7))
+    td = rng.uniform(-1, 1, thetas.shape)
+    tdd = rng.uniform(-3, 3, thetas.shape)
+    active = arm.inverse_dynamics(thetas, td, tdd, PAYLOAD)
+    axes = arm.axis_inverse_dynamics(thetas, td, tdd, PAYLOAD)
+    assert active.shape == (64, arm.segments, 2)
+    assert axes.shape == (64, arm.axis_count)
+    for i in (0, 5, 31, 63):
+        assert np.array_equal(active[i], arm.inverse_dynamics(thetas[i], td[i], tdd[i], PAYLOAD))
+        assert np.array_equal(axes[i], arm.axis_inverse_dynamics(thetas[i], td[i], tdd[i], PAYLOAD))
+        q = _to_pin(full, arm, False, arm.expand(thetas[i]))
+        v, a = (_to_pin(full, arm, False, arm.expand(x[i]), "v") for x in (td, tdd))
+        theirs = _from_pin(full, arm, False, pin.rnea(full, full.createData(), q, v, a))
+        assert _rel(axes[i], theirs) < 1e-9
+        qm = _to_pin(mimic, arm, True, thetas[i])
+        vm, am = (_to_pin(mimic, arm, True, x[i], "v") for x in (td, tdd))
+        tau_m = _from_pin(mimic, arm, True, pin.rnea(mimic, mimic.createData(), qm, vm, am))
+        assert _rel(active[i].ravel(), tau_m) < 1e-9
+    with pytest.raises(ha.errors.HyperarmError, match="theta_dot"):
+        arm.inverse_dynamics(thetas, td[:10], tdd, PAYLOAD)
+    with pytest.raises(ha.errors.HyperarmError, match="theta_ddot"):
+        arm.axis_inverse_dynamics(thetas, td, np.full_like(tdd, np.nan), PAYLOAD)
+
+
 def test_urdf_carries_the_mass_model_back(tmp_path):
     arm = _arm()
     path = tmp_path / "arm.urdf"

@@ -67,6 +67,12 @@ TARGETS: list[tuple[str, str]] = [
         "one resolved-rate step from Python >= 20x faster than Pinocchio + numpy",
     ),
     ("batch_fk", "batch FK >= 10 M configurations/s on all cores"),
+    ("tensions_rust", "the cable tensions of one pose < 5 us in Rust"),
+    (
+        "gravity_vs_pinocchio",
+        "gravity torques on the 60 axes at least as fast as Pinocchio's"
+        " computeGeneralizedGravity (both from Python)",
+    ),
 ]
 
 
@@ -682,6 +688,10 @@ def evaluate_targets(
     )
     v = batches["all_cores"]["fk"] if batches else None
     meas["batch_fk"] = (None if v is None else v / 1e6, "M/s", None if v is None else v >= 1e7)
+    v = by.get("tensions")
+    meas["tensions_rust"] = (None if v is None else v / 1e3, "us", None if v is None else v < 5e3)
+    r = ratio("pin_full_gravity", "py_axis_gravity")
+    meas["gravity_vs_pinocchio"] = (r, "x", None if r is None else r >= 1)
     return [
         {
             "key": key,

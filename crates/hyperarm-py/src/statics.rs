@@ -67,6 +67,30 @@ fn read_bound(
     }
 }
 
+/// The `payload=` and the bounds of `min_tension=` and `max_tension=` (N)
+/// of a tension call: the pretension [`hyperarm::DEFAULT_MIN_TENSION`] and
+/// no maximum when not given.
+fn read_tension_bounds(
+    py: Python<'_>,
+    payload: Option<&Bound<'_, PyAny>>,
+    min_tension: Option<&Bound<'_, PyAny>>,
+    max_tension: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Payload, (f64, f64))> {
+    let payload = read_payload(py, payload)?;
+    Ok((
+        payload,
+        (
+            read_bound(
+                py,
+                "min_tension",
+                min_tension,
+                hyperarm::DEFAULT_MIN_TENSION,
+            )?,
+            read_bound(py, "max_tension", max_tension, f64::INFINITY)?,
+        ),
+    ))
+}
+
 /// The shortfall of a path as a dict (or `None`).
 fn shortfall_dict<'py>(
     py: Python<'py>,
@@ -116,24 +140,41 @@ impl PyArm {
         )
     }
 
-    /// The three motion arrays of one configuration.
+    /// The three motion arrays of one configuration (N, 2) or of a batch
+    /// (k, N, 2), all of one shape: the batch shape and the data.
     fn read_motion(
         &self,
         py: Python<'_>,
-        theta: &Bound<'_, PyAny>,
-        theta_dot: &Bound<'_, PyAny>,
-        theta_ddot: &Bound<'_, PyAny>,
-    ) -> PyResult<[Vec<[f64; 2]>; 3]> {
-        Ok([
-            self.read_theta(py, theta)?,
-            self.read_pairs(py, theta_dot, "theta_dot", "active rates, rad/s")?,
-            self.read_pairs(
-                py,
-                theta_ddot,
-                "theta_ddot",
-                "active accelerations, rad/s^2",
-            )?,
-        ])
+        motion: [&Bound<'_, PyAny>; 3],
+    ) -> PyResult<(Vec<usize>, [Vec<f64>; 3])> {
+        let n = self.n();
+        let mut shape: Option<Vec<usize>> = None;
+        let mut data: [Vec<f64>; 3] = Default::default();
+        let fields = [
+            ("theta", "active angles, rad"),
+            ("theta_dot", "active rates, rad/s"),
+            ("theta_ddot", "active accelerations, rad/s^2"),
+        ];
+        for ((obj, (name, what)), d) in motion.iter().zip(fields).zip(&mut data) {
+            let input = read(py, obj, name)?;
+            let batch = batch_shape(py, &input, name, &[n, 2], what)?;
+            match &shape {
+                Some(b) if *b != batch => {
+                    return Err(invalid(
+                        py,
+                        format!(
+                            "{name}: must have the shape of theta, {:?}, got {:?}",
+                            [b.as_slice(), &[n, 2]].concat(),
+                            input.shape
+                        ),
+                    ))
+                }
+                Some(_) => {}
+                None => shape = Some(batch),
+            }
+            *d = input.data;
+        }
+        Ok((shape.unwrap_or_default(), data))
     }
 
     /// The tensions of K configurations `theta` (K, N, 2) as a core path.
@@ -164,13 +205,7 @@ impl PyArm {
         payload: &Payload,
         (lo, hi): (f64, f64),
     ) -> PyResult<TensionPath> {
-        let n = self.n();
-        let mut data = Vec::with_capacity(3);
-        for (obj, name) in motion.iter().zip(["theta", "theta_dot", "theta_ddot"]) {
-            let input = read(py, obj, name)?;
-            batch_shape(py, &input, name, &[n, 2], "rad, rad/s, rad/s^2")?;
-            data.push(input.data);
-        }
+        let (_, data) = self.read_motion(py, motion)?;
         let (t, td, tdd) = (as_pairs(&data[0]), as_pairs(&data[1]), as_pairs(&data[2]));
         let model: &CableModel = &self.cables;
         py.detach(|| model.cable_tensions_along_motion(t, td, tdd, payload, lo, hi))
@@ -272,7 +307,9 @@ impl PyArm {
     /// Inverse dynamics on the active angles (recursive Newton-Euler on the
     /// full chain with eq. 1): theta (N, 2) rad, theta_dot (N, 2) rad/s,
     /// theta_ddot (N, 2) rad/s^2 -> the drive torques (N, 2) N m,
-    /// `M q_ddot + C q_dot + g` as Pinocchio's `rnea`.
+    /// `M q_ddot + C q_dot + g` as Pinocchio's `rnea`; (k, N, 2) each (e.g.
+    /// a motion's `theta`, `theta_dot`, `theta_ddot`) -> (k, N, 2) on all
+    /// cores.
     #[pyo3(signature = (theta, theta_dot, theta_ddot, payload=None))]
     fn inverse_dynamics<'py>(
         &self,
@@ -284,14 +321,20 @@ impl PyArm {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let p = read_payload(py, payload)?;
-            let [t, td, tdd] = self.read_motion(py, theta, theta_dot, theta_ddot)?;
-            let tau = self.arm.inverse_dynamics(&t, &td, &tdd, &p).py_err(py)?;
-            output(py, tau.as_flattened(), &[self.n(), 2])
+            let (mut shape, [t, td, tdd]) = self.read_motion(py, [theta, theta_dot, theta_ddot])?;
+            let (t, td, tdd) = (as_pairs(&t), as_pairs(&td), as_pairs(&tdd));
+            let mut out = vec![[0.0; 2]; t.len()];
+            let arm = &self.arm;
+            py.detach(|| arm.inverse_dynamics_many(t, td, tdd, &p, &mut out))
+                .py_err(py)?;
+            shape.extend([self.n(), 2]);
+            output(py, out.as_flattened(), &shape)
         })
     }
 
     /// Inverse dynamics on every axis (DH-table order): (2 sum n_i,) N m for
-    /// the axis rates and accelerations of eq. 1.
+    /// the axis rates and accelerations of eq. 1; (k, N, 2) each -> (k, 2
+    /// sum n_i) on all cores.
     #[pyo3(signature = (theta, theta_dot, theta_ddot, payload=None))]
     fn axis_inverse_dynamics<'py>(
         &self,
@@ -303,12 +346,15 @@ impl PyArm {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
             let p = read_payload(py, payload)?;
-            let [t, td, tdd] = self.read_motion(py, theta, theta_dot, theta_ddot)?;
-            let tau = self
-                .arm
-                .axis_inverse_dynamics(&t, &td, &tdd, &p)
+            let (mut shape, [t, td, tdd]) = self.read_motion(py, [theta, theta_dot, theta_ddot])?;
+            let (t, td, tdd) = (as_pairs(&t), as_pairs(&td), as_pairs(&tdd));
+            let axes = self.arm.axis_count();
+            let mut out = vec![0.0; t.len() / self.n() * axes];
+            let arm = &self.arm;
+            py.detach(|| arm.axis_inverse_dynamics_many(t, td, tdd, &p, &mut out))
                 .py_err(py)?;
-            output(py, &tau, &[self.arm.axis_count()])
+            shape.push(axes);
+            output(py, &out, &shape)
         })
     }
 
@@ -329,14 +375,7 @@ impl PyArm {
         max_tension: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(py, || {
-            let p = read_payload(py, payload)?;
-            let lo = read_bound(
-                py,
-                "min_tension",
-                min_tension,
-                hyperarm::DEFAULT_MIN_TENSION,
-            )?;
-            let hi = read_bound(py, "max_tension", max_tension, f64::INFINITY)?;
+            let (p, (lo, hi)) = read_tension_bounds(py, payload, min_tension, max_tension)?;
             let (batch, path) = self.tension_path(py, theta, &p, (lo, hi))?;
             if let Some((i, s)) = path.first_shortfall() {
                 let at = if batch.is_empty() {
@@ -377,14 +416,7 @@ impl PyArm {
         theta_ddot: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(py, || {
-            let p = read_payload(py, payload)?;
-            let lo = read_bound(
-                py,
-                "min_tension",
-                min_tension,
-                hyperarm::DEFAULT_MIN_TENSION,
-            )?;
-            let hi = read_bound(py, "max_tension", max_tension, f64::INFINITY)?;
+            let (p, (lo, hi)) = read_tension_bounds(py, payload, min_tension, max_tension)?;
             let (n, k) = (self.n(), self.cables.cables_per_segment());
             let given = |o: Option<&Bound<'py, PyAny>>| o.filter(|o| !o.is_none()).cloned();
             let path = match (given(theta_dot), given(theta_ddot)) {
@@ -434,13 +466,7 @@ impl PyArm {
         guard(py, || {
             let t = self.read_theta(py, theta)?;
             let tau = self.read_pairs(py, torques, "torques", "active torques, N m")?;
-            let lo = read_bound(
-                py,
-                "min_tension",
-                min_tension,
-                hyperarm::DEFAULT_MIN_TENSION,
-            )?;
-            let hi = read_bound(py, "max_tension", max_tension, f64::INFINITY)?;
+            let (_, (lo, hi)) = read_tension_bounds(py, None, min_tension, max_tension)?;
             let ts = self
                 .cables
                 .cable_tensions_for_torques(&t, &tau, lo, hi)

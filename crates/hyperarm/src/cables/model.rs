@@ -46,13 +46,10 @@ fn mv3(a: &M3, v: &[f64; 3]) -> [f64; 3] {
 
 /// The rotations of the two joint kinds of a segment at its active angles
 /// (`Ry(theta_1) Rx(theta_2)` for odd joints, `Rx(theta_2) Ry(theta_1)` for
-/// even ones, as in [`crate::arm::real`]), and their derivatives with respect to
-/// `theta_1`, `theta_2`.
+/// even ones, as in [`crate::arm::real`]).
 pub(crate) struct JointRotations {
     odd: M3,
     even: M3,
-    d_odd: [M3; 2],
-    d_even: [M3; 2],
 }
 
 impl JointRotations {
@@ -61,32 +58,65 @@ impl JointRotations {
         let (s2, c2) = t[1].sin_cos();
         let ry = [[c1, 0.0, s1], [0.0, 1.0, 0.0], [-s1, 0.0, c1]];
         let rx = [[1.0, 0.0, 0.0], [0.0, c2, -s2], [0.0, s2, c2]];
-        let dry = [[-s1, 0.0, c1], [0.0, 0.0, 0.0], [-c1, 0.0, -s1]];
-        let drx = [[0.0, 0.0, 0.0], [0.0, -s2, -c2], [0.0, c2, -s2]];
         JointRotations {
             odd: mul3(&ry, &rx),
             even: mul3(&rx, &ry),
-            d_odd: [mul3(&dry, &rx), mul3(&ry, &drx)],
-            d_even: [mul3(&rx, &dry), mul3(&drx, &ry)],
         }
     }
 }
 
-/// The cable piece `|R b - a|` across one joint and its gradient with respect
-/// to the joint's two active angles, `((R b - a) / |R b - a|) . (dR/dtheta b)`.
-/// At a zero-length piece (only possible for `h1 = h2` and a large bend) the
-/// gradient is taken as 0.
+/// Which of the two joint kinds a piece crosses.
+#[derive(Clone, Copy)]
+enum Kind {
+    /// `R = Ry(theta_1) Rx(theta_2)`.
+    Odd,
+    /// `R = Rx(theta_2) Ry(theta_1)`.
+    Even,
+}
+
+/// The cable piece `|v|`, `v = R b - a`, across one joint and its gradient
+/// with respect to the joint's two active angles, `(v / |v|) . (dR/dtheta
+/// b)`. The derivative of an elementary rotation is a cross product
+/// (`Ry' = [e_y]x Ry = Ry [e_y]x`), so for an odd joint `dR/dtheta_1 b =
+/// e_y x R b`, whose product with `v = R b - a` is `v . (e_y x a)`, and
+/// `dR/dtheta_2 b = R (e_x x b)`; for an even joint `v . (e_x x a)` and `R
+/// (e_y x b)`. At a zero-length piece (only possible for `h1 = h2` and a
+/// large bend) the gradient is taken as 0.
 #[inline]
-fn piece(r: &M3, dr: &[M3; 2], hole: [f64; 2], h1: f64, h2: f64) -> (f64, [f64; 2]) {
-    let b = [hole[0], hole[1], h2];
-    let rb = mv3(r, &b);
-    let v = [rb[0] - hole[0], rb[1] - hole[1], rb[2] + h1];
+fn piece(r: &M3, kind: Kind, hole: [f64; 2], h1: f64, h2: f64) -> (f64, [f64; 2]) {
+    let [x, y] = hole;
+    let rb = mv3(r, &[x, y, h2]);
+    let v = [rb[0] - x, rb[1] - y, rb[2] + h1];
     let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     if l == 0.0 {
         return (0.0, [0.0; 2]);
     }
-    let dot = |w: [f64; 3]| (v[0] * w[0] + v[1] * w[1] + v[2] * w[2]) / l;
-    (l, [dot(mv3(&dr[0], &b)), dot(mv3(&dr[1], &b))])
+    // v . R w for the column combination R w
+    let along = |w: [f64; 3]| v[0] * w[0] + v[1] * w[1] + v[2] * w[2];
+    let col = |j: usize| [r[0][j], r[1][j], r[2][j]];
+    let (g1, g2) = match kind {
+        Kind::Odd => {
+            // e_y x a = (-h1, 0, -x); e_x x b = (0, -h2, y)
+            let (c1, c2) = (col(1), col(2));
+            let w = [
+                y * c2[0] - h2 * c1[0],
+                y * c2[1] - h2 * c1[1],
+                y * c2[2] - h2 * c1[2],
+            ];
+            (-h1 * v[0] - x * v[2], along(w))
+        }
+        Kind::Even => {
+            // e_y x b = (h2, 0, -x); e_x x a = (0, h1, y)
+            let (c0, c2) = (col(0), col(2));
+            let w = [
+                h2 * c0[0] - x * c2[0],
+                h2 * c0[1] - x * c2[1],
+                h2 * c0[2] - x * c2[2],
+            ];
+            (along(w), h1 * v[1] + y * v[2])
+        }
+    };
+    (l, [g1 / l, g2 / l])
 }
 
 /// An arm with a validated cable routing: the cable model. Immutable.
@@ -316,9 +346,9 @@ impl CableModel {
     ) -> (f64, [f64; 2]) {
         let sr = &self.routing.segments[s];
         let (no, ne) = self.parity_counts(s);
-        let (po, go) = piece(&rot.odd, &rot.d_odd, self.holes[c], sr.h1, sr.h2);
+        let (po, go) = piece(&rot.odd, Kind::Odd, self.holes[c], sr.h1, sr.h2);
         let (pe, ge) = if ne > 0.0 {
-            piece(&rot.even, &rot.d_even, self.holes[c], sr.h1, sr.h2)
+            piece(&rot.even, Kind::Even, self.holes[c], sr.h1, sr.h2)
         } else {
             (0.0, [0.0; 2])
         };
@@ -332,7 +362,7 @@ impl CableModel {
     #[inline]
     pub(crate) fn own_piece(&self, i: usize, rot: &JointRotations, c: usize) -> (f64, [f64; 2]) {
         let sr = &self.routing.segments[i];
-        piece(&rot.odd, &rot.d_odd, self.holes[c], sr.h1, sr.h2)
+        piece(&rot.odd, Kind::Odd, self.holes[c], sr.h1, sr.h2)
     }
 
     /// Lengths (and the Jacobian) segment by segment: the rotations of

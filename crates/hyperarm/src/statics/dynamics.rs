@@ -8,8 +8,9 @@
 use super::chain::{check_out, check_pairs, to_active, walk, JointRecord, StaticsWorkspace};
 use super::mass::Payload;
 use crate::arm::model::Arm;
-use crate::error::Result;
+use crate::error::{check_finite, Error, Result};
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 /// The rates of the two axes of joint `j` (DH-table order) from the active
 /// pair `t` (eq. 1): odd joints `[t_1, t_2]`, even joints `[t_2, t_1]`.
@@ -60,16 +61,7 @@ impl Arm {
     ) -> Result<Vec<f64>> {
         let mut ws = StaticsWorkspace::new(self);
         let mut out = vec![0.0; self.axis_count()];
-        self.check_motion(theta, theta_dot, theta_ddot, payload, &ws)?;
-        rnea(
-            self,
-            theta,
-            theta_dot,
-            theta_ddot,
-            payload,
-            &mut ws.joints,
-            &mut out,
-        );
+        self.axis_inverse_dynamics_into(theta, theta_dot, theta_ddot, payload, &mut ws, &mut out)?;
         Ok(out)
     }
 
@@ -135,6 +127,91 @@ impl Arm {
             &mut ws.joints,
             out,
         );
+        Ok(())
+    }
+
+    /// [`Arm::inverse_dynamics`] of `k` configurations at once, on all
+    /// cores: `theta`, `theta_dot` and `theta_ddot` hold k sets of N active
+    /// pairs each (rad, rad/s, rad/s^2), one after the other; `out` gets k
+    /// sets of N pairs (N m). Each configuration gives the single call's
+    /// numbers bit for bit.
+    ///
+    /// # Errors
+    /// `theta` not a whole number of finite configurations, `theta_dot` or
+    /// `theta_ddot` of another length or not finite, `out` of another
+    /// length, an invalid payload.
+    pub fn inverse_dynamics_many(
+        &self,
+        theta: &[[f64; 2]],
+        theta_dot: &[[f64; 2]],
+        theta_ddot: &[[f64; 2]],
+        payload: &Payload,
+        out: &mut [[f64; 2]],
+    ) -> Result<()> {
+        let n = self.segment_count();
+        self.check_motion_batch([theta, theta_dot, theta_ddot], payload, out.len(), n)?;
+        theta
+            .par_chunks_exact(n)
+            .zip(theta_dot.par_chunks_exact(n))
+            .zip(theta_ddot.par_chunks_exact(n))
+            .zip(out.par_chunks_exact_mut(n))
+            .for_each_init(
+                || StaticsWorkspace::new(self),
+                |ws, (((t, td), tdd), o)| {
+                    self.inverse_dynamics_unchecked(t, td, tdd, payload, ws, o)
+                },
+            );
+        Ok(())
+    }
+
+    /// [`Arm::axis_inverse_dynamics`] of `k` configurations at once, on all
+    /// cores: `out` gets k sets of `2 sum(n_i)` values (N m).
+    ///
+    /// # Errors
+    /// As [`Arm::inverse_dynamics_many`].
+    pub fn axis_inverse_dynamics_many(
+        &self,
+        theta: &[[f64; 2]],
+        theta_dot: &[[f64; 2]],
+        theta_ddot: &[[f64; 2]],
+        payload: &Payload,
+        out: &mut [f64],
+    ) -> Result<()> {
+        let (n, axes) = (self.segment_count(), self.axis_count());
+        self.check_motion_batch([theta, theta_dot, theta_ddot], payload, out.len(), axes)?;
+        theta
+            .par_chunks_exact(n)
+            .zip(theta_dot.par_chunks_exact(n))
+            .zip(theta_ddot.par_chunks_exact(n))
+            .zip(out.par_chunks_exact_mut(axes))
+            .for_each_init(
+                || StaticsWorkspace::new(self),
+                |ws, (((t, td), tdd), o)| rnea(self, t, td, tdd, payload, &mut ws.joints, o),
+            );
+        Ok(())
+    }
+
+    /// The checks of the batch entry points: `theta` a whole number of
+    /// finite configurations, its rates and accelerations as many and
+    /// finite, `out` of `per` values per configuration, a valid payload.
+    fn check_motion_batch(
+        &self,
+        [theta, theta_dot, theta_ddot]: [&[[f64; 2]]; 3],
+        payload: &Payload,
+        out: usize,
+        per: usize,
+    ) -> Result<()> {
+        self.check_statics_batch(theta, payload, out, per)?;
+        for (field, v) in [("theta_dot", theta_dot), ("theta_ddot", theta_ddot)] {
+            if v.len() != theta.len() {
+                return Err(Error::shape(
+                    field,
+                    format!("({}, 2) values, as many as theta", theta.len()),
+                    format!("({}, 2)", v.len()),
+                ));
+            }
+            check_finite(field, v.as_flattened())?;
+        }
         Ok(())
     }
 

@@ -201,7 +201,7 @@ impl Arm {
         ws.check(self)
     }
 
-    fn check_statics_batch(
+    pub(crate) fn check_statics_batch(
         &self,
         theta: &[[f64; 2]],
         payload: &Payload,

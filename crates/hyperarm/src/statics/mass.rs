@@ -249,14 +249,13 @@ fn check_body(
             ));
         }
     }
-    let name = format!("{field}.inertia");
     let zero = inertia.iter().all(|&v| v == 0.0);
     if mass == 0.0 {
         if zero {
             return Ok(());
         }
         return Err(Error::invalid(
-            name,
+            format!("{field}.inertia"),
             matrix_text(inertia),
             "zero when the mass is zero (kg m^2)",
         ));
@@ -264,7 +263,7 @@ fn check_body(
     if zero && point_allowed {
         return Ok(());
     }
-    check_inertia(&name, inertia)
+    check_inertia_of(inertia).map_err(|e| e.named(&format!("{field}.inertia")))
 }
 
 /// Checks an inertia about a centre of mass (kg m^2): finite, symmetric (to
@@ -276,40 +275,67 @@ fn check_body(
 /// [`Error::InvalidParameter`] naming `field` (e.g. `payload.inertia`), with
 /// the matrix or its principal moments and the rule broken.
 pub fn check_inertia(field: &str, inertia: &Matrix3<f64>) -> Result<()> {
-    if let Some(v) = inertia.iter().find(|v| !v.is_finite()) {
-        return Err(Error::invalid(field, v, "finite (kg m^2)"));
+    check_inertia_of(inertia).map_err(|e| e.named(field))
+}
+
+/// Why an inertia is not a rigid body's, if it is not (the rules of
+/// [`check_inertia`]); nothing is allocated when it is.
+fn check_inertia_of(inertia: &Matrix3<f64>) -> std::result::Result<(), InertiaError> {
+    if let Some(&v) = inertia.iter().find(|v| !v.is_finite()) {
+        return Err(InertiaError::NotFinite(v));
     }
     let scale = inertia.abs().max();
     if (inertia - inertia.transpose()).abs().max() > 1e-9 * scale {
-        return Err(Error::invalid(
-            field,
-            matrix_text(inertia),
-            "symmetric (kg m^2)",
-        ));
+        return Err(InertiaError::NotSymmetric(*inertia));
     }
     let sym = (inertia + inertia.transpose()) * 0.5;
     let mut moments = sym.symmetric_eigenvalues();
     moments
         .as_mut_slice()
         .sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    let text = format!(
-        "principal moments [{}, {}, {}] kg m^2",
-        short(moments[0]),
-        short(moments[1]),
-        short(moments[2])
-    );
+    let moments = [moments[0], moments[1], moments[2]];
     if moments[0] <= 0.0 {
-        return Err(Error::invalid(field, text, "positive definite"));
+        return Err(InertiaError::NotPositive(moments));
     }
     let trace = moments[0] + moments[1] + moments[2];
     if moments[0] + moments[1] < moments[2] - 1e-9 * trace {
-        return Err(Error::invalid(
-            field,
-            text,
-            "a rigid body's inertia: each principal moment <= the sum of the other two (triangle inequality)",
-        ));
+        return Err(InertiaError::NotTriangle(moments));
     }
     Ok(())
+}
+
+/// The rule an inertia breaks, with what the message shows.
+enum InertiaError {
+    NotFinite(f64),
+    NotSymmetric(Matrix3<f64>),
+    NotPositive([f64; 3]),
+    NotTriangle([f64; 3]),
+}
+
+impl InertiaError {
+    /// The error naming `field`.
+    fn named(self, field: &str) -> Error {
+        let text = |m: [f64; 3]| {
+            format!(
+                "principal moments [{}, {}, {}] kg m^2",
+                short(m[0]),
+                short(m[1]),
+                short(m[2])
+            )
+        };
+        match self {
+            InertiaError::NotFinite(v) => Error::invalid(field, v, "finite (kg m^2)"),
+            InertiaError::NotSymmetric(m) => {
+                Error::invalid(field, matrix_text(&m), "symmetric (kg m^2)")
+            }
+            InertiaError::NotPositive(m) => Error::invalid(field, text(m), "positive definite"),
+            InertiaError::NotTriangle(m) => Error::invalid(
+                field,
+                text(m),
+                "a rigid body's inertia: each principal moment <= the sum of the other two (triangle inequality)",
+            ),
+        }
+    }
 }
 
 fn matrix_text(m: &Matrix3<f64>) -> String {

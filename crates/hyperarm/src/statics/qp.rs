@@ -10,8 +10,10 @@
 //! Feasibility is decided exactly, in closed form, from the support function
 //! of the zonotope `{A^T t : lo <= t <= hi}` (its edges are parallel to the
 //! generators `a_m`, so their normals are the only directions to check); the
-//! least-norm tensions are found by Newton's method on the two-variable dual
-//! (`t = clamp(A lambda, lo, hi)`), which ends once it has the active set.
+//! least-norm tensions of three cables (the default routing) are found in
+//! closed form on the line of balancing tensions ([`least_norm_3`]); for
+//! more cables by Newton's method on the two-variable dual (`t = clamp(A
+//! lambda, lo, hi)`), which ends once it has the active set ([`least_norm`]).
 
 /// Why one segment's problem has no solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -146,6 +148,81 @@ fn edge(a: &[[f64; 2]], d: [f64; 2], db: f64, lo: f64, hi: f64, tiny: f64) -> Op
         }
     }
     None
+}
+
+/// How the closed form of three cables ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Line {
+    /// `t` holds the least-norm tensions.
+    Solved,
+    /// No point of the line lies within the bounds, or the two columns of
+    /// `A` are (nearly) parallel: decide with [`check`] and [`least_norm`].
+    Undecided,
+}
+
+/// The least-norm tensions of three cables in closed form: the balancing
+/// tensions form the line `t = t_p + s n`, `t_p = A (A^T A)^-1 b` the
+/// least-norm solution without bounds and `n` the unit null vector of `A^T`
+/// (the cross product of its two columns), orthogonal to `t_p`. So `|t|^2 =
+/// |t_p|^2 + s^2`, and the bounds cut the line to an interval of `s`: the
+/// answer is its point nearest 0. No iteration, no allocation.
+pub(crate) fn least_norm_3(a: &[[f64; 2]], b: [f64; 2], lo: f64, hi: f64, t: &mut [f64]) -> Line {
+    let (c0, c1) = ([a[0][0], a[1][0], a[2][0]], [a[0][1], a[1][1], a[2][1]]);
+    let n = [
+        c0[1] * c1[2] - c0[2] * c1[1],
+        c0[2] * c1[0] - c0[0] * c1[2],
+        c0[0] * c1[1] - c0[1] * c1[0],
+    ];
+    let g = [
+        c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2],
+        c0[0] * c1[0] + c0[1] * c1[1] + c0[2] * c1[2],
+        c1[0] * c1[0] + c1[1] * c1[1] + c1[2] * c1[2],
+    ];
+    // |c0 x c1|^2 = det(A^T A): small means the columns are (nearly) parallel
+    let det = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if det.is_nan() || det <= 1e-20 * g[0] * g[2] {
+        return Line::Undecided;
+    }
+    let l = [
+        (g[2] * b[0] - g[1] * b[1]) / det,
+        (g[0] * b[1] - g[1] * b[0]) / det,
+    ];
+    let norm = det.sqrt();
+    let (mut s_lo, mut s_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let tp: [f64; 3] = std::array::from_fn(|m| a[m][0] * l[0] + a[m][1] * l[1]);
+    for (&p, &nm) in tp.iter().zip(&n) {
+        let nm = nm / norm;
+        if nm == 0.0 {
+            if p < lo || p > hi {
+                return Line::Undecided;
+            }
+            continue;
+        }
+        let (x, y) = ((lo - p) / nm, (hi - p) / nm);
+        let (x, y) = if nm > 0.0 { (x, y) } else { (y, x) };
+        s_lo = s_lo.max(x);
+        s_hi = s_hi.min(y);
+    }
+    if s_lo.is_nan() || s_hi.is_nan() || s_lo > s_hi {
+        return Line::Undecided;
+    }
+    let s = 0.0f64.clamp(s_lo, s_hi);
+    let mut top = lo;
+    for (tm, (p, nm)) in t.iter_mut().zip(tp.iter().zip(n)) {
+        *tm = (p + s * nm / norm).clamp(lo, hi);
+        top = top.max(*tm);
+    }
+    // a cable at a bound within round-off (of the distal loads, carried in
+    // b) sits on it, as the dual's stopping rule leaves it
+    let snap = 1e-12 * top;
+    for tm in t.iter_mut() {
+        if *tm - lo <= snap {
+            *tm = lo;
+        } else if hi - *tm <= snap {
+            *tm = hi;
+        }
+    }
+    Line::Solved
 }
 
 /// `Phi(x)`, the integral of `clamp(x, lo, hi)`: the dual's terms.

@@ -10,7 +10,7 @@
 
 use super::chain::StaticsWorkspace;
 use super::mass::Payload;
-use super::qp::{check, least_norm, Failure};
+use super::qp::{check, least_norm, least_norm_3, Failure, Line};
 use crate::arm::model::Arm;
 use crate::cables::CableModel;
 use crate::error::{check_finite, short, Error, Result};
@@ -266,7 +266,9 @@ impl CableModel {
     /// ```
     ///
     /// `A_ji` the block of segment j's cables and segment i's angles; among
-    /// the tensions in the limits that do it takes the least-norm ones.
+    /// the tensions in the limits that do it takes the least-norm ones: in
+    /// closed form for three cables, by Newton's method on the dual for more
+    /// (`docs/statics.md`).
     pub fn cable_tensions_for_torques_into(
         &self,
         theta: &[[f64; 2]],
@@ -312,6 +314,9 @@ impl CableModel {
                     limit: lo,
                 },
             };
+            if k == 3 && least_norm_3(&ws.generators, b, lo, hi, t) == Line::Solved {
+                continue;
+            }
             if let Err(f) = check(&ws.generators, b, lo, hi) {
                 t.fill(f64::NAN);
                 return Some(shortfall(f));
