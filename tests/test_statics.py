@@ -373,3 +373,47 @@ def test_tensions_along_a_motion_balance_the_inverse_dynamics():
         assert _rel(-jac.T @ path["tensions"][i].ravel(), tau.ravel()) < 1e-9
     with pytest.raises(ha.HyperarmError, match="give both"):
         arm.cable_tensions_along(theta, theta_dot=td)
+
+
+def _node_maxima(arm, result, payload):
+    along = arm.cable_tensions_along(result.theta, payload)
+    return np.asarray(along["tensions"]).reshape(len(result.theta), -1).max(axis=1)
+
+
+def test_tracking_keeps_the_tensions_within_the_maximum_or_reports_the_node():
+    arm, path, payload = ha.Arm.paper(), ha.paths.paper_arc(), 0.2
+    plain = ha.track(arm, path)
+    before = _node_maxima(arm, plain, payload)
+    max_tension = float(np.sort(before)[len(before) * 2 // 3])
+    objectives = {"tensions": 1.0, "max_tension": max_tension, "payload": payload}
+    kept = ha.track(arm, path, objectives=objectives)
+    after = _node_maxima(arm, kept, payload)
+    assert (before > max_tension).sum() > 30
+    assert (after > max_tension).sum() < (before > max_tension).sum()
+    assert kept.ok
+    # the end-effector errors stay within the paper's 0.01 mm and 0.001 deg
+    assert kept.pos_err.max() < 1e-5 and kept.dir_err.max() < np.radians(1e-3)
+    along = arm.cable_tensions_along(kept.theta, payload, None, max_tension)
+    for m, feasible, s in zip(after, along["feasible"], along["shortfalls"]):
+        assert feasible == (m <= max_tension)
+        if s is not None:
+            assert s["bound"] == "max_tension" and s["required"] > max_tension
+    # off, the run is the plain one
+    off = ha.track(arm, path, objectives={"tensions": 0.0, "max_tension": max_tension})
+    assert np.array_equal(off.theta, plain.theta)
+
+
+@pytest.mark.parametrize(
+    "objectives, match",
+    [
+        ({"tensions": 1.0}, "objectives.max_tension"),
+        ({"tensions": 1.0, "max_tension": np.inf}, "objectives.max_tension"),
+        ({"tensions": 1.0, "max_tension": 10.0, "min_tension": 20.0}, "objectives.max_tension"),
+        ({"tensions": -1.0, "max_tension": 10.0}, "objectives.tensions"),
+        ({"max_tension": 10.0}, "objectives.max_tension is given without objectives.tensions"),
+        ({"tensions": 1.0, "max_tension": 10.0, "payload": -1.0}, "payload"),
+    ],
+)
+def test_bad_tension_objectives_name_the_key(objectives, match):
+    with pytest.raises(ha.errors.HyperarmError, match=match):
+        ha.track(ha.Arm.paper(), ha.paths.paper_arc(), objectives=objectives)

@@ -69,6 +69,7 @@ fn redundancy(u: &mut Unstructured, arm: &hyperarm::Arm) -> Redundancy {
         },
         manipulability: value(u, 0.0, 1.0),
         motion: value(u, 0.0, 2.0),
+        tensions: None,
     };
     let count = u.int_in_range(0u8..=3).unwrap_or(0);
     let obstacles = (0..count)

@@ -487,4 +487,15 @@ def redundancy_options(task: TaskFile) -> dict[str, Any]:
     ):
         if table in task.extra:
             out[key] = task.extra[table]
+    if "tensions" in out.get("objectives", {}):
+        # the tensions kept in tracking are those of [statics] (docs/statics.md)
+        from .statics import payload_of  # noqa: PLC0415
+
+        statics = task.extra.get("statics") or {}
+        objectives = dict(out["objectives"])
+        for k in ("min_tension", "max_tension"):
+            if k in statics:
+                objectives[k] = statics[k]
+        objectives["payload"] = payload_of(statics)
+        out["objectives"] = objectives
     return out

@@ -250,7 +250,11 @@ def track(
 
     - ``objectives``: weights (>= 0) of secondary objectives optimised in the
       null space of the task, ``{"joint_limits": w, "posture": w,
-      "posture_theta": theta (N, 2), "manipulability": w, "motion": w}``
+      "posture_theta": theta (N, 2), "manipulability": w, "motion": w,
+      "tensions": w}``; ``"tensions"`` keeps the cable tensions below
+      ``"max_tension"`` (N, required with it), with ``"min_tension"`` (N)
+      and ``"payload"`` as in :meth:`Arm.cable_tensions`
+      (docs/statics.md#tension-limits-in-tracking)
     - ``obstacles``: a list of ``{"shape": "sphere", "center", "radius"}``,
       ``{"shape": "capsule", "a", "b", "radius"}``, ``{"shape": "box", "min",
       "max"}`` (m); the links are kept ``avoidance["clearance"]`` away

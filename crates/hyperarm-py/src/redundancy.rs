@@ -6,10 +6,13 @@ use crate::args;
 use crate::arm::PyArm;
 use crate::errors::{guard, invalid, IntoPyResult};
 use crate::numpy_io::{output, read_single};
+use crate::statics::read_payload;
 use hyperarm::nalgebra::Vector3;
 use hyperarm::redundancy::objectives::Objectives;
 use hyperarm::redundancy::obstacles::{Avoidance, Obstacle};
+use hyperarm::redundancy::tensions::TensionObjective;
 use hyperarm::redundancy::Redundancy;
+use hyperarm::TensionLimits;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -22,7 +25,13 @@ const SHAPES: [(&str, &[&str]); 3] = [
 ];
 
 /// The secondary objectives, as named in the `objectives` dict.
-const OBJECTIVES: [&str; 4] = ["joint_limits", "posture", "manipulability", "motion"];
+const OBJECTIVES: [&str; 5] = [
+    "joint_limits",
+    "posture",
+    "manipulability",
+    "motion",
+    "tensions",
+];
 
 /// Secondary objectives, obstacles and avoidance settings from their Python
 /// forms (see `hyperarm.track`).
@@ -41,12 +50,16 @@ pub(crate) fn redundancy_from_py(
 }
 
 /// Keys of the `objectives` dict of `track`.
-const OBJECTIVE_KEYS: [&str; 5] = [
+const OBJECTIVE_KEYS: [&str; 9] = [
     "joint_limits",
     "posture",
     "posture_theta",
     "manipulability",
     "motion",
+    "tensions",
+    "min_tension",
+    "max_tension",
+    "payload",
 ];
 
 /// Keys of the `avoidance` dict of `track`.
@@ -105,7 +118,50 @@ fn objectives_from_py(
     if let Some(wp) = posture {
         o.posture = Some((wp, theta.unwrap_or_else(|| vec![[0.0; 2]; arm.n()])));
     }
+    o.tensions = tension_objective(py, arm, d)?;
     Ok(o)
+}
+
+/// The tension objective of `objectives`: the weight `tensions`, the
+/// `max_tension` it keeps (N, required), the pretension `min_tension`
+/// (default `DEFAULT_MIN_TENSION`) and the `payload` (as in
+/// `Arm.cable_tensions`), with the arm's cable model.
+fn tension_objective(
+    py: Python<'_>,
+    arm: &PyArm,
+    d: &Bound<'_, PyDict>,
+) -> PyResult<Option<Box<TensionObjective>>> {
+    let weight = number(py, d, "objectives", "tensions")?;
+    let others = ["min_tension", "max_tension", "payload"];
+    let Some(weight) = weight else {
+        for k in others {
+            if d.get_item(k)?.is_some_and(|v| !v.is_none()) {
+                return Err(invalid(
+                    py,
+                    format!("objectives.{k} is given without objectives.tensions (its weight)"),
+                ));
+            }
+        }
+        return Ok(None);
+    };
+    let Some(max_tension) = number(py, d, "objectives", "max_tension")? else {
+        return Err(invalid(
+            py,
+            "objectives.max_tension (N) is required with objectives.tensions",
+        ));
+    };
+    let min_tension =
+        number(py, d, "objectives", "min_tension")?.unwrap_or(hyperarm::DEFAULT_MIN_TENSION);
+    let limits = TensionLimits::new(min_tension, max_tension)
+        .map_err(|e| e.map_field(|f| format!("objectives.{f}")))
+        .py_err(py)?;
+    let payload = read_payload(py, d.get_item("payload")?.as_ref())?;
+    Ok(Some(Box::new(TensionObjective {
+        weight,
+        model: arm.cables.clone(),
+        payload,
+        limits,
+    })))
 }
 
 fn obstacle_from_py(py: Python<'_>, i: usize, obj: &Bound<'_, PyAny>) -> PyResult<Obstacle> {

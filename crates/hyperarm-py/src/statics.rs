@@ -15,7 +15,7 @@ use pyo3::types::{PyDict, PyList};
 /// The payload of `payload=`: `None` (none), a mass in kg (a point at the
 /// end-frame origin), or a mapping with `mass` (kg), and optionally `com`
 /// (m, end frame) and `inertia` (kg m^2 about the centre, end axes).
-fn read_payload(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Payload> {
+pub(crate) fn read_payload(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Payload> {
     let Some(o) = obj.filter(|o| !o.is_none()) else {
         return Ok(Payload::none());
     };

@@ -246,6 +246,15 @@ fn a_step_with_objectives_and_obstacles_does_not_allocate() {
         posture: Some((1.0, vec![[0.0; 2]; 5])),
         manipulability: 0.1,
         motion: 1.0,
+        // a maximum low enough for the penalty to act at every step (its
+        // gradient solves the tensions 2N + 1 times), a weight small enough
+        // for the steep penalty not to throw the arm about
+        tensions: Some(Box::new(hyperarm::redundancy::tensions::TensionObjective {
+            weight: 1e-12,
+            model: hyperarm::CableModel::default_for(&arm).unwrap(),
+            payload: hyperarm::Payload::point(0.1, hyperarm::nalgebra::Vector3::zeros()),
+            limits: hyperarm::TensionLimits::new(5.0, 100.0).unwrap(),
+        })),
     };
     let check = redundancy.clone();
     let mut tr = Tracker::with_redundancy(&arm, TrackOptions::default(), redundancy).unwrap();

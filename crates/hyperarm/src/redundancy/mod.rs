@@ -1,12 +1,14 @@
 //! Beyond the paper: the redundancy of the arm put to use. Secondary
 //! objectives descended in the null space of the task ([`objectives`]) and
-//! obstacles the links keep their clearance from ([`obstacles`]); the
+//! obstacles the links keep their clearance from ([`obstacles`]), the cable
+//! tensions kept within a maximum ([`tensions`]); the
 //! tracking loop solves them by priority (`docs/redundancy.md`).
 
 pub mod distance;
 pub mod links;
 pub mod objectives;
 pub mod obstacles;
+pub mod tensions;
 
 use crate::arm::Arm;
 use crate::error::Result;

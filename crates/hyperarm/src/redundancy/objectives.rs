@@ -50,6 +50,7 @@ use crate::error::{Error, Result};
 use crate::frame::Cols;
 use crate::math::linalg::ldl_factor;
 use crate::math::simd::fused_fn;
+use crate::redundancy::tensions::TensionObjective;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Weights of the secondary objectives (each >= 0, finite; 0 is off).
@@ -67,6 +68,9 @@ pub struct Objectives {
     /// Minimise the joint motion between nodes (1/s: the null-space rate is
     /// `-weight (theta - theta_ref)`).
     pub motion: f64,
+    /// Keep the cable tensions below a maximum ([`TensionObjective`];
+    /// `None`: off).
+    pub tensions: Option<Box<TensionObjective>>,
 }
 
 impl Objectives {
@@ -76,6 +80,7 @@ impl Objectives {
             || self.manipulability > 0.0
             || self.motion > 0.0
             || self.posture.as_ref().is_some_and(|(w, _)| *w > 0.0)
+            || self.tensions.as_ref().is_some_and(|t| t.weight > 0.0)
     }
 
     /// Checks the weights and the preferred posture against `arm`; errors
@@ -107,6 +112,16 @@ impl Objectives {
         for (name, w) in weights {
             if !w.is_finite() || w < 0.0 {
                 return Err(Error::invalid(name, w, "finite and >= 0"));
+            }
+        }
+        if let Some(t) = &self.tensions {
+            t.validate()?;
+            if t.model.arm().segments() != arm.segments() {
+                return Err(Error::invalid(
+                    "objectives.tensions",
+                    "a cable model of another arm",
+                    "the cable model of the tracked arm",
+                ));
             }
         }
         Ok(())

@@ -12,6 +12,7 @@ use crate::arm::Arm;
 use crate::math::linalg::{orthonormalize, project_columns, project_out5, project_out6};
 use crate::redundancy::objectives::{self, Manipulability};
 use crate::redundancy::obstacles::Clearance;
+use crate::redundancy::tensions::TensionPenalty;
 use crate::redundancy::Redundancy;
 
 /// Largest Euclidean norm (rad) of the null-space motion of the secondary
@@ -57,6 +58,8 @@ pub(crate) struct Prioritised {
     pub(crate) spec: Redundancy,
     objectives_on: bool,
     manip: Manipulability,
+    /// The tension objective's buffers (with that objective only).
+    tension: Option<TensionPenalty>,
     /// Null-space rates of the objectives, scratch for gradients.
     objective_rate: Vec<f64>,
     grad: Vec<f64>,
@@ -86,6 +89,11 @@ impl Prioritised {
         Prioritised {
             objectives_on: spec.objectives.is_active(),
             manip: Manipulability::new(arm),
+            tension: spec
+                .objectives
+                .tensions
+                .as_ref()
+                .map(|t| TensionPenalty::new(&t.model)),
             objective_rate: vec![0.0; dof],
             grad: vec![0.0; dof],
             reference: vec![0.0; dof],
@@ -199,6 +207,14 @@ impl Prioritised {
         if o.motion > 0.0 {
             for ((z, t), r) in z.iter_mut().zip(flat).zip(&self.reference) {
                 *z -= o.motion * (t - r);
+            }
+        }
+        if let (Some(t), Some(pen)) = (&o.tensions, &mut self.tension) {
+            if t.weight > 0.0 {
+                pen.gradient(t, theta, &mut self.grad);
+                for (z, g) in z.iter_mut().zip(&self.grad) {
+                    *z -= t.weight * g;
+                }
             }
         }
         for z in z.iter_mut() {

@@ -54,6 +54,7 @@ fn redundancy_for(arm: &Arm) -> impl Strategy<Value = Redundancy> {
                             .map(|(w, p)| (w, p.into_iter().map(|(a, b)| [a, b]).collect())),
                         manipulability,
                         motion,
+                        tensions: None,
                     },
                     obstacles,
                     avoidance: Avoidance {

@@ -7,3 +7,4 @@ mod gravity;
 mod mass;
 mod reference;
 mod tensions;
+mod tracking;
