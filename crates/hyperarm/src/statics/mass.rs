@@ -282,11 +282,11 @@ pub fn check_inertia(field: &str, inertia: &Matrix3<f64>) -> Result<()> {
 /// [`check_inertia`]); nothing is allocated when it is.
 fn check_inertia_of(inertia: &Matrix3<f64>) -> std::result::Result<(), InertiaError> {
     if let Some(&v) = inertia.iter().find(|v| !v.is_finite()) {
-        return Err(InertiaError::NotFinite(v));
+        return Err(InertiaError::NonFinite(v));
     }
     let scale = inertia.abs().max();
     if (inertia - inertia.transpose()).abs().max() > 1e-9 * scale {
-        return Err(InertiaError::NotSymmetric(*inertia));
+        return Err(InertiaError::Asymmetric(*inertia));
     }
     let sym = (inertia + inertia.transpose()) * 0.5;
     let mut moments = sym.symmetric_eigenvalues();
@@ -295,21 +295,21 @@ fn check_inertia_of(inertia: &Matrix3<f64>) -> std::result::Result<(), InertiaEr
         .sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
     let moments = [moments[0], moments[1], moments[2]];
     if moments[0] <= 0.0 {
-        return Err(InertiaError::NotPositive(moments));
+        return Err(InertiaError::Indefinite(moments));
     }
     let trace = moments[0] + moments[1] + moments[2];
     if moments[0] + moments[1] < moments[2] - 1e-9 * trace {
-        return Err(InertiaError::NotTriangle(moments));
+        return Err(InertiaError::NonRigid(moments));
     }
     Ok(())
 }
 
 /// The rule an inertia breaks, with what the message shows.
 enum InertiaError {
-    NotFinite(f64),
-    NotSymmetric(Matrix3<f64>),
-    NotPositive([f64; 3]),
-    NotTriangle([f64; 3]),
+    NonFinite(f64),
+    Asymmetric(Matrix3<f64>),
+    Indefinite([f64; 3]),
+    NonRigid([f64; 3]),
 }
 
 impl InertiaError {
@@ -324,12 +324,12 @@ impl InertiaError {
             )
         };
         match self {
-            InertiaError::NotFinite(v) => Error::invalid(field, v, "finite (kg m^2)"),
-            InertiaError::NotSymmetric(m) => {
+            InertiaError::NonFinite(v) => Error::invalid(field, v, "finite (kg m^2)"),
+            InertiaError::Asymmetric(m) => {
                 Error::invalid(field, matrix_text(&m), "symmetric (kg m^2)")
             }
-            InertiaError::NotPositive(m) => Error::invalid(field, text(m), "positive definite"),
-            InertiaError::NotTriangle(m) => Error::invalid(
+            InertiaError::Indefinite(m) => Error::invalid(field, text(m), "positive definite"),
+            InertiaError::NonRigid(m) => Error::invalid(
                 field,
                 text(m),
                 "a rigid body's inertia: each principal moment <= the sum of the other two (triangle inequality)",
