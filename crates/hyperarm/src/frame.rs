@@ -211,7 +211,8 @@ impl Cols {
 
     #[inline(always)]
     pub(crate) fn matrix(&self) -> Matrix3<f64> {
-        Matrix3::from_columns(&self.0.map(Vector3::from))
+        let [a, b, c] = self.0;
+        Matrix3::new(a[0], b[0], c[0], a[1], b[1], c[1], a[2], b[2], c[2])
     }
 
     /// Column `k`.

@@ -7,7 +7,7 @@
 //! `tau = dV/dq` with `V = -sum_b m_b g . c_b`, so `tau = g(q)` at rest; the
 //! torque gravity itself exerts is `-tau`.
 
-use super::chain::{check_out, to_active, walk, JointRecord, StaticsWorkspace};
+use super::chain::{check_out, walk, JointRecord, StaticsWorkspace};
 use super::mass::Payload;
 use crate::arm::model::Arm;
 use crate::error::{check_finite, Error, Result};
@@ -91,9 +91,7 @@ impl Arm {
         ws: &mut StaticsWorkspace,
         out: &mut [[f64; 2]],
     ) {
-        let StaticsWorkspace { joints, axes } = ws;
-        axis_gravity(self, theta, payload, joints, axes);
-        to_active(self, axes, out);
+        active_gravity(self, theta, payload, &mut ws.joints, out);
     }
 
     /// [`Arm::gravity_torques`] of `k` configurations at once, on all cores:
@@ -184,7 +182,7 @@ impl Arm {
         let mut ws = StaticsWorkspace::new(self);
         self.check_statics(theta, payload, &ws)?;
         let (p, r) = walk(self, theta, &mut ws.joints);
-        let (m, s) = first_moment(self, &ws.joints, payload, p, r, |_, _, _| ());
+        let (m, s) = first_moment(self, &ws.joints, payload, p, r, |_, _, _, _, _| ());
         let c = if m > 0.0 { s / m } else { Vector3::zeros() };
         Ok((m, c + self.base().translation))
     }
@@ -224,8 +222,9 @@ impl Arm {
 
 /// The total mass and first moment `sum m_b c_b` (relative to the base
 /// origin) of the bodies beyond each joint, from the tip inwards; calls
-/// `visit(joint, mass, moment)` with the sums of the bodies beyond joint
-/// `joint` (its link included) and returns the sums of the whole arm.
+/// `visit(joint, segment, j, mass, moment)` with the sums of the bodies
+/// beyond joint `joint` (the `j`-th of its segment, its link included) and
+/// returns the sums of the whole arm.
 #[inline(always)]
 fn first_moment(
     arm: &Arm,
@@ -233,7 +232,7 @@ fn first_moment(
     payload: &Payload,
     end: Vector3<f64>,
     end_rotation: Matrix3<f64>,
-    mut visit: impl FnMut(usize, f64, &Vector3<f64>),
+    mut visit: impl FnMut(usize, usize, usize, f64, &Vector3<f64>),
 ) -> (f64, Vector3<f64>) {
     let mut m = payload.mass;
     let mut s = if m > 0.0 {
@@ -243,15 +242,15 @@ fn first_moment(
     };
     let mut k = joints.len();
     let links = &arm.mass_model().segments;
-    for (seg, link) in arm.segments().iter().zip(links).rev() {
-        for _ in 0..seg.subsegments {
+    for (i, (seg, link)) in arm.segments().iter().zip(links).enumerate().rev() {
+        for j in (0..seg.subsegments).rev() {
             k -= 1;
             let rec = &joints[k];
             if link.mass > 0.0 {
                 m += link.mass;
                 s += (rec.o + rec.r * link.com) * link.mass;
             }
-            visit(k, m, &s);
+            visit(k, i, j, m, &s);
         }
     }
     (m, s)
@@ -271,10 +270,41 @@ fn axis_gravity(
     let g = arm.mass_model().gravity;
     let (p, r) = walk(arm, theta, joints);
     let joints = &*joints;
-    first_moment(arm, joints, payload, p, r, |k, m, s| {
+    first_moment(arm, joints, payload, p, r, |k, _, _, m, s| {
         let rec = &joints[k];
         let w = (s - rec.o * m).cross(&g);
         out[2 * k] = -rec.u[0].dot(&w);
         out[2 * k + 1] = -rec.u[1].dot(&w);
+    });
+}
+
+/// The holding torques on the active angles into `out` (N pairs): the pass
+/// of [`axis_gravity`] with each axis torque added straight to the angle it
+/// belongs to (eq. 1, `tau_active = C^T tau_axes`: the first axis of joint
+/// `j` is `theta_1` for even `j` (0-based), `theta_2` for odd), from the tip
+/// inwards.
+fn active_gravity(
+    arm: &Arm,
+    theta: &[[f64; 2]],
+    payload: &Payload,
+    joints: &mut [JointRecord],
+    out: &mut [[f64; 2]],
+) {
+    let g = arm.mass_model().gravity;
+    let (p, r) = walk(arm, theta, joints);
+    let joints = &*joints;
+    out.fill([0.0; 2]);
+    first_moment(arm, joints, payload, p, r, |k, i, j, m, s| {
+        let rec = &joints[k];
+        let w = (s - rec.o * m).cross(&g);
+        let (t0, t1) = (-rec.u[0].dot(&w), -rec.u[1].dot(&w));
+        let a = &mut out[i];
+        if j.is_multiple_of(2) {
+            a[0] += t0;
+            a[1] += t1;
+        } else {
+            a[1] += t0;
+            a[0] += t1;
+        }
     });
 }
