@@ -417,3 +417,23 @@ def test_tracking_keeps_the_tensions_within_the_maximum_or_reports_the_node():
 def test_bad_tension_objectives_name_the_key(objectives, match):
     with pytest.raises(ha.errors.HyperarmError, match=match):
         ha.track(ha.Arm.paper(), ha.paths.paper_arc(), objectives=objectives)
+
+
+def test_a_task_file_keeps_the_tensions_of_its_statics_table(tmp_path):
+    from hyperarm.cli import main
+
+    task = tmp_path / "task.toml"
+    task.write_text(
+        "[objectives]\ntensions = 1.0\n\n"
+        "[statics]\npayload_mass = 0.2\npayload_com = [0, 0, 0.02]\nmax_tension = 79371.0\n"
+    )
+    out = tmp_path / "out"
+    assert main(["track", "--config", str(task), "--out", str(out), "--no-plots"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["tensions"]["nodes_held"] == 101
+    assert summary["tensions"]["max_tension"] <= 79371.0
+    # without the objective, the same limits are passed at a third of the nodes
+    task.write_text(task.read_text().replace("tensions = 1.0", "motion = 0.0"))
+    assert main(["track", "--config", str(task), "--out", str(out), "--no-plots", "--force"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["tensions"]["nodes_held"] < 101
