@@ -150,6 +150,35 @@ def test_inverse_dynamics_is_pinocchios_rnea(tmp_path, payload):
         assert _rel(active.ravel(), jac.T @ theirs) < 1e-9
 
 
+def test_batched_inverse_dynamics_are_pinocchios_rnea_and_the_single_calls(tmp_path):
+    arm = _arm()
+    full = _pin_model(arm, tmp_path, False, PAYLOAD)
+    mimic = _pin_model(arm, tmp_path, True, PAYLOAD)
+    rng = np.random.default_rng(11)
+    thetas = np.array(_thetas(arm, 64, 7))
+    td = rng.uniform(-1, 1, thetas.shape)
+    tdd = rng.uniform(-3, 3, thetas.shape)
+    active = arm.inverse_dynamics(thetas, td, tdd, PAYLOAD)
+    axes = arm.axis_inverse_dynamics(thetas, td, tdd, PAYLOAD)
+    assert active.shape == (64, arm.segments, 2)
+    assert axes.shape == (64, arm.axis_count)
+    for i in (0, 5, 31, 63):
+        assert np.array_equal(active[i], arm.inverse_dynamics(thetas[i], td[i], tdd[i], PAYLOAD))
+        assert np.array_equal(axes[i], arm.axis_inverse_dynamics(thetas[i], td[i], tdd[i], PAYLOAD))
+        q = _to_pin(full, arm, False, arm.expand(thetas[i]))
+        v, a = (_to_pin(full, arm, False, arm.expand(x[i]), "v") for x in (td, tdd))
+        theirs = _from_pin(full, arm, False, pin.rnea(full, full.createData(), q, v, a))
+        assert _rel(axes[i], theirs) < 1e-9
+        qm = _to_pin(mimic, arm, True, thetas[i])
+        vm, am = (_to_pin(mimic, arm, True, x[i], "v") for x in (td, tdd))
+        tau_m = _from_pin(mimic, arm, True, pin.rnea(mimic, mimic.createData(), qm, vm, am))
+        assert _rel(active[i].ravel(), tau_m) < 1e-9
+    with pytest.raises(ha.errors.HyperarmError, match="theta_dot"):
+        arm.inverse_dynamics(thetas, td[:10], tdd, PAYLOAD)
+    with pytest.raises(ha.errors.HyperarmError, match="theta_ddot"):
+        arm.axis_inverse_dynamics(thetas, td, np.full_like(tdd, np.nan), PAYLOAD)
+
+
 def test_urdf_carries_the_mass_model_back(tmp_path):
     arm = _arm()
     path = tmp_path / "arm.urdf"
@@ -344,3 +373,67 @@ def test_tensions_along_a_motion_balance_the_inverse_dynamics():
         assert _rel(-jac.T @ path["tensions"][i].ravel(), tau.ravel()) < 1e-9
     with pytest.raises(ha.HyperarmError, match="give both"):
         arm.cable_tensions_along(theta, theta_dot=td)
+
+
+def _node_maxima(arm, result, payload):
+    along = arm.cable_tensions_along(result.theta, payload)
+    return np.asarray(along["tensions"]).reshape(len(result.theta), -1).max(axis=1)
+
+
+def test_tracking_keeps_the_tensions_within_the_maximum_or_reports_the_node():
+    arm, path, payload = ha.Arm.paper(), ha.paths.paper_arc(), 0.2
+    plain = ha.track(arm, path)
+    before = _node_maxima(arm, plain, payload)
+    max_tension = float(np.sort(before)[len(before) * 2 // 3])
+    objectives = {"tensions": 1.0, "max_tension": max_tension, "payload": payload}
+    kept = ha.track(arm, path, objectives=objectives)
+    after = _node_maxima(arm, kept, payload)
+    assert (before > max_tension).sum() > 30
+    assert (after > max_tension).sum() < (before > max_tension).sum()
+    assert kept.ok
+    # the end-effector errors stay within the paper's 0.01 mm and 0.001 deg
+    assert kept.pos_err.max() < 1e-5 and kept.dir_err.max() < np.radians(1e-3)
+    along = arm.cable_tensions_along(kept.theta, payload, None, max_tension)
+    for m, feasible, s in zip(after, along["feasible"], along["shortfalls"]):
+        assert feasible == (m <= max_tension)
+        if s is not None:
+            assert s["bound"] == "max_tension" and s["required"] > max_tension
+    # off, the run is the plain one
+    off = ha.track(arm, path, objectives={"tensions": 0.0, "max_tension": max_tension})
+    assert np.array_equal(off.theta, plain.theta)
+
+
+@pytest.mark.parametrize(
+    "objectives, match",
+    [
+        ({"tensions": 1.0}, "objectives.max_tension"),
+        ({"tensions": 1.0, "max_tension": np.inf}, "objectives.max_tension"),
+        ({"tensions": 1.0, "max_tension": 10.0, "min_tension": 20.0}, "objectives.max_tension"),
+        ({"tensions": -1.0, "max_tension": 10.0}, "objectives.tensions"),
+        ({"max_tension": 10.0}, "objectives.max_tension is given without objectives.tensions"),
+        ({"tensions": 1.0, "max_tension": 10.0, "payload": -1.0}, "payload"),
+    ],
+)
+def test_bad_tension_objectives_name_the_key(objectives, match):
+    with pytest.raises(ha.errors.HyperarmError, match=match):
+        ha.track(ha.Arm.paper(), ha.paths.paper_arc(), objectives=objectives)
+
+
+def test_a_task_file_keeps_the_tensions_of_its_statics_table(tmp_path):
+    from hyperarm.cli import main
+
+    task = tmp_path / "task.toml"
+    task.write_text(
+        "[objectives]\ntensions = 1.0\n\n"
+        "[statics]\npayload_mass = 0.2\npayload_com = [0, 0, 0.02]\nmax_tension = 79371.0\n"
+    )
+    out = tmp_path / "out"
+    assert main(["track", "--config", str(task), "--out", str(out), "--no-plots"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["tensions"]["nodes_held"] == 101
+    assert summary["tensions"]["max_tension"] <= 79371.0
+    # without the objective, the same limits are passed at a third of the nodes
+    task.write_text(task.read_text().replace("tensions = 1.0", "motion = 0.0"))
+    assert main(["track", "--config", str(task), "--out", str(out), "--no-plots", "--force"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["tensions"]["nodes_held"] < 101
