@@ -663,6 +663,12 @@ CLI_CASES = [
         "unreachable",
         ["track", "--config", "{t}/far.toml", "--no-plots", "--quiet"],
         EXIT_PLANNING,
+        "node 1 (9, 9, 9) m cannot be reached: beyond reach",
+    ),
+    (
+        "unreachable-allowed",
+        ["track", "--config", "{t}/far.toml", "--no-plots", "--quiet", "--allow-unreachable"],
+        EXIT_PLANNING,
         "1 of 2 nodes failed",
     ),
 ]
