@@ -134,6 +134,28 @@ pub(crate) fn walk(
     (p, r.matrix())
 }
 
+/// The pair of joint `j`'s two axes (DH-table order) from the active pair
+/// `t` (eq. 1): odd joints (even 0-based `j`) `[t_1, t_2]`, even joints
+/// `[t_2, t_1]`. The coupling is a swap, its own transpose: the same call
+/// maps axis torques back onto the active angles.
+#[inline(always)]
+pub(crate) fn axis_pair(j: usize, t: [f64; 2]) -> [f64; 2] {
+    if j.is_multiple_of(2) {
+        t
+    } else {
+        [t[1], t[0]]
+    }
+}
+
+/// Adds the torques `t` of joint `j`'s two axes to the active pair `a`
+/// (`C^T`, eq. 1, virtual work).
+#[inline(always)]
+pub(crate) fn add_active(a: &mut [f64; 2], j: usize, t: [f64; 2]) {
+    let p = axis_pair(j, t);
+    a[0] += p[0];
+    a[1] += p[1];
+}
+
 /// Adds axis torques in DH-table order to the active pairs through eq. 1
 /// (virtual work, `tau_active = C^T tau_axes`): odd joints' axes are
 /// `[theta_1, theta_2]`, even joints' `[theta_2, theta_1]`.
@@ -142,15 +164,8 @@ pub(crate) fn to_active(arm: &Arm, axes: &[f64], active: &mut [[f64; 2]]) {
     for (seg, a) in arm.segments().iter().zip(active.iter_mut()) {
         *a = [0.0; 2];
         for j in 0..seg.subsegments {
-            let (t0, t1) = (axes[k], axes[k + 1]);
+            add_active(a, j, [axes[k], axes[k + 1]]);
             k += 2;
-            if j.is_multiple_of(2) {
-                a[0] += t0;
-                a[1] += t1;
-            } else {
-                a[1] += t0;
-                a[0] += t1;
-            }
         }
     }
 }

@@ -5,23 +5,14 @@
 //! must apply, `tau = M(q) q_ddot + C(q, q_dot) q_dot + g(q)`; at rest they
 //! are the holding torques of [`Arm::gravity_torques`].
 
-use super::chain::{check_out, check_pairs, to_active, walk, JointRecord, StaticsWorkspace};
+use super::chain::{
+    axis_pair, check_out, check_pairs, to_active, walk, JointRecord, StaticsWorkspace,
+};
 use super::mass::Payload;
 use crate::arm::model::Arm;
 use crate::error::{check_finite, Error, Result};
 use nalgebra::Vector3;
 use rayon::prelude::*;
-
-/// The rates of the two axes of joint `j` (DH-table order) from the active
-/// pair `t` (eq. 1): odd joints `[t_1, t_2]`, even joints `[t_2, t_1]`.
-#[inline(always)]
-fn axis_pair(j: usize, t: [f64; 2]) -> [f64; 2] {
-    if j.is_multiple_of(2) {
-        t
-    } else {
-        [t[1], t[0]]
-    }
-}
 
 impl Arm {
     /// The torques on the active angles that move the arm and `payload` with

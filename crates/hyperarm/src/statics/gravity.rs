@@ -7,7 +7,7 @@
 //! `tau = dV/dq` with `V = -sum_b m_b g . c_b`, so `tau = g(q)` at rest; the
 //! torque gravity itself exerts is `-tau`.
 
-use super::chain::{check_out, walk, JointRecord, StaticsWorkspace};
+use super::chain::{add_active, check_out, walk, JointRecord, StaticsWorkspace};
 use super::mass::Payload;
 use crate::arm::model::Arm;
 use crate::error::{check_finite, Error, Result};
@@ -297,14 +297,6 @@ fn active_gravity(
     first_moment(arm, joints, payload, p, r, |k, i, j, m, s| {
         let rec = &joints[k];
         let w = (s - rec.o * m).cross(&g);
-        let (t0, t1) = (-rec.u[0].dot(&w), -rec.u[1].dot(&w));
-        let a = &mut out[i];
-        if j.is_multiple_of(2) {
-            a[0] += t0;
-            a[1] += t1;
-        } else {
-            a[1] += t0;
-            a[0] += t1;
-        }
+        add_active(&mut out[i], j, [-rec.u[0].dot(&w), -rec.u[1].dot(&w)]);
     });
 }
