@@ -22,6 +22,7 @@ import pytest
 import hyperarm as ha
 from hyperarm import _check, config, redundancy, results
 from hyperarm.cli import EXIT_USAGE, main
+from hyperarm.study.spec import parse_study
 from hyperarm.viz.animate import frame_nodes
 
 ARM = ha.Arm(segments=2, subsegments=2)
@@ -234,6 +235,8 @@ def _deep_toml():
 def test_deeply_nested_files_are_config_errors(tmp_path):
     with pytest.raises(ha.ConfigError, match="nested too deeply"):
         config.parse_task(_deep_toml(), source="deep.toml")
+    with pytest.raises(ha.ConfigError, match="deep.toml: malformed TOML: nested too deeply"):
+        parse_study(_deep_toml(), source="deep.toml")
     (tmp_path / "trajectory.csv").write_text(
         "node,t,px_target,py_target,pz_target,theta_1_1,theta_1_2\n0,0,0,0,1,0,0\n"
     )

@@ -271,13 +271,18 @@ def parse_task(
     text: str, source: str = "<string>", base_dir: Optional[pathlib.Path] = None
 ) -> TaskFile:
     """Parses the text of a task file; see :func:`load_task`."""
+    return task_from_tables(read_toml(text, source), source, base_dir)
+
+
+def read_toml(text: str, source: str) -> dict[str, Any]:
+    """The tables of the TOML ``text``; a :class:`ConfigError` naming
+    ``source`` when it is malformed or nested too deeply."""
     try:
-        raw = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{source}: malformed TOML: {e}") from e
     except RecursionError:
         raise ConfigError(f"{source}: malformed TOML: nested too deeply") from None
-    return task_from_tables(raw, source, base_dir)
 
 
 def task_from_tables(

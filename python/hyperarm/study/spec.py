@@ -28,19 +28,19 @@ import itertools
 import json
 import math
 import pathlib
-import sys
 from dataclasses import dataclass, field
 from typing import Any, Optional
 
 import numpy as np
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
-
 from .._io import read_text
-from ..config import build_path, redundancy_options, solver_options, task_from_tables
+from ..config import (
+    build_path,
+    read_toml,
+    redundancy_options,
+    solver_options,
+    task_from_tables,
+)
 from ..errors import ConfigError
 from ..paths import Path
 from . import checks
@@ -226,11 +226,7 @@ def parse_study(
     text: str, source: str = "<string>", base_dir: Optional[pathlib.Path] = None
 ) -> StudySpec:
     """Parses the text of a study file; see :func:`load_study`."""
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{source}: malformed TOML: {e}") from e
-    return study_from_tables(raw, source, base_dir)
+    return study_from_tables(read_toml(text, source), source, base_dir)
 
 
 def study_from_tables(
