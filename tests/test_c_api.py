@@ -6,7 +6,6 @@ ctypes."""
 from __future__ import annotations
 
 import ctypes
-import json
 import pathlib
 import shutil
 import subprocess
@@ -16,6 +15,7 @@ import numpy as np
 import pytest
 
 import hyperarm as ha
+from hyperarm.bench_c import build_library
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 INCLUDE = ROOT / "crates" / "hyperarm-c" / "include"
@@ -23,31 +23,11 @@ INCLUDE = ROOT / "crates" / "hyperarm-c" / "include"
 CLI = [sys.executable, "-c", "import sys; from hyperarm.cli import main; sys.exit(main())"]
 
 
-def build_library() -> dict[str, pathlib.Path]:
-    """Builds the static and shared libraries with cargo (the test profile,
-    whose build of the core the Rust tests share) and returns their paths by
-    kind ("staticlib", "cdylib")."""
-    cmd = ["cargo", "build", "-q", "-p", "hyperarm-c", "--profile", "test", "--lib"]
-    out = subprocess.run(
-        [*cmd, "--message-format=json"], cwd=ROOT, capture_output=True, text=True, check=False
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
-    files = []
-    for line in out.stdout.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "hyperarm":
-            files += [pathlib.Path(f) for f in msg["filenames"]]
-    # the core's lib target has the same name but makes an .rlib only
-    return {
-        "staticlib": next(f for f in files if f.suffix == ".a"),
-        "cdylib": next(f for f in files if f.suffix in (".so", ".dylib")),
-    }
-
-
 @pytest.fixture(scope="module")
 def libs() -> dict[str, pathlib.Path]:
     assert shutil.which("cargo"), "cargo is needed to build the C library"
-    return build_library()
+    # the test profile, whose build of the core the Rust tests share
+    return build_library(ROOT, "test")
 
 
 def _run(cmd: list[str], **kw) -> str:
