@@ -22,18 +22,6 @@ MAX_REGION_CELLS = 1_000_000
 INTEGER_PARAMETERS = ("segments", "subsegments")
 #: [arm] keys a study may fix for every design (the others are design parameters).
 FIXED_ARM_KEYS = ("base", "cables")
-#: Keys of [study] and what they hold.
-STUDY_KEYS = {
-    "seed": "an integer >= 0 (default 0)",
-    "sampling": '"grid" (default) or "random"',
-    "samples": "an integer >= 1 (random sampling)",
-    "chunk": "an integer >= 1: designs per task (default: chosen from the study's size)",
-    "best": "a metric name",
-    "best_count": "an integer >= 1 (default 10)",
-    "pareto": "two metric names",
-    "workspace_samples": "an integer >= 1 (default 65536)",
-    "motion_rate": "a number > 0 (Hz, default 100): the rate the path's motion is sampled at",
-}
 #: Spacing of the region's grid when [region] gives no resolution (m).
 REGION_RESOLUTION = 0.05
 #: Configurations sampled for each design's workspace map: one batch of the
@@ -44,6 +32,19 @@ BEST_COUNT = 10
 #: its joint and cable speeds: their maxima within a few per cent of those
 #: at 1 kHz at a fifth of the cost or less (docs/studies.md#the-metrics).
 MOTION_RATE = 100.0
+#: Keys of [study] and what they hold.
+STUDY_KEYS = {
+    "seed": "an integer >= 0 (default 0)",
+    "sampling": '"grid" (default) or "random"',
+    "samples": "an integer >= 1 (random sampling)",
+    "chunk": "an integer >= 1: designs per task (default: chosen from the study's size)",
+    "best": "a metric name",
+    "best_count": f"an integer >= 1 (default {BEST_COUNT})",
+    "pareto": "two metric names",
+    "workspace_samples": f"an integer >= 1 (default {WORKSPACE_SAMPLES})",
+    "motion_rate": f"a number > 0 (Hz, default {MOTION_RATE:g}): "
+    "the rate the path's motion is sampled at",
+}
 #: The metric ``study.best`` defaults to: the first of these the task measures.
 DEFAULT_BEST = ("max_error", "targets_reached", "workspace_volume")
 
