@@ -119,6 +119,31 @@ fn piece(r: &M3, kind: Kind, hole: [f64; 2], h1: f64, h2: f64) -> (f64, [f64; 2]
     (l, [g1 / l, g2 / l])
 }
 
+/// The hole monomials `x^2, x y, y^2, x, y` of every cable, (N, k)
+/// row-major, one column each (so a loop over the cables runs in SIMD
+/// lanes).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct HoleMonomials {
+    pub(crate) xx: Vec<f64>,
+    pub(crate) xy: Vec<f64>,
+    pub(crate) yy: Vec<f64>,
+    pub(crate) x: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+}
+
+impl HoleMonomials {
+    pub(crate) fn new(holes: &[[f64; 2]]) -> Self {
+        let col = |f: fn(&[f64; 2]) -> f64| holes.iter().map(f).collect();
+        HoleMonomials {
+            xx: col(|h| h[0] * h[0]),
+            xy: col(|h| h[0] * h[1]),
+            yy: col(|h| h[1] * h[1]),
+            x: col(|h| h[0]),
+            y: col(|h| h[1]),
+        }
+    }
+}
+
 /// An arm with a validated cable routing: the cable model. Immutable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CableModel {
@@ -131,6 +156,9 @@ pub struct CableModel {
     pub(crate) constant: Vec<f64>,
     /// Rest lengths, (N, k) row-major.
     pub(crate) rest: Vec<f64>,
+    /// The hole monomials of the piece polynomials of [`super::rates`]
+    /// (the length, speed and acceleration of a moving arm).
+    pub(crate) monomials: HoleMonomials,
 }
 
 impl CableModel {
@@ -164,6 +192,7 @@ impl CableModel {
         let mut model = CableModel {
             arm: arm.clone(),
             routing,
+            monomials: HoleMonomials::new(&holes),
             holes,
             constant,
             rest: Vec::new(),
