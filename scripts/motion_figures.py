@@ -94,11 +94,19 @@ def print_ruckig(r, opt, v: float, a: float) -> None:
 def main() -> None:
     r = ha.track()
     m = r.motion(rate=1000.0)
-    fixed = median_time(lambda: r.motion(rate=1000.0))
+    plans = []
+
+    def planned():
+        plans.append(r.motion(rate=1000.0))
+        return plans[-1]
+
+    fixed = median_time(planned, 31)
+    core = statistics.median(p.plan_time for p in plans)
+    arrays = median_time(lambda: r.motion(rate=1000.0).samples, 31)
     print(
-        f"fixed 0.1 s per node at 1 kHz: median {fixed * 1e3:.2f} ms "
-        f"(core plan {m.plan_time * 1e3:.2f} ms), {len(m.t)} samples, "
-        f"{m.report['inserted_knots']} knots inserted"
+        f"fixed 0.1 s per node at 1 kHz: planned (every sample checked) in a median "
+        f"{fixed * 1e3:.2f} ms (core plan {core * 1e3:.2f} ms); with every array of its "
+        f"{len(m.t)} samples {arrays * 1e3:.2f} ms; {m.report['inserted_knots']} knots inserted"
     )
     for rate, profile in ((100.0, "linear"), (100.0, "quintic"), (1000.0, "quintic")):
         t, th, _ = r.resample(rate, profile)

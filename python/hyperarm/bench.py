@@ -532,13 +532,6 @@ def _python_rows(table: _Table, arm: Arm) -> None:
             None,
         ),
         ("py_scenario", "paper scenario: hyperarm.tracking.track()", track, 10, None),
-        (
-            "py_motion",
-            "paper scenario's motion at 1 kHz: result.motion(rate=1000)",
-            lambda: paper.motion(rate=1000.0),
-            10,
-            None,
-        ),
     ]
     python_rows += motion_rows(paper)
     for key, label, fn, count, products in python_rows:

@@ -41,9 +41,25 @@ def _toppra_path(paper) -> Optional[Callable[[], Any]]:
 
 
 def motion_rows(paper) -> list[tuple[str, str, Callable[[], Any], int, None]]:
-    """The time-optimal motion of the paper scenario, and toppra's path phase."""
+    """The paper scenario's motion at 1 kHz (planned; and with every array of
+    its samples), the time-optimal motion, and toppra's path phase."""
     v, a = MOTION_LIMITS
     rows: list[tuple[str, str, Callable[[], Any], int, None]] = [
+        (
+            "py_motion",
+            "paper scenario's motion planned at 1 kHz, every sample checked:"
+            " result.motion(rate=1000)",
+            lambda: paper.motion(rate=1000.0),
+            10,
+            None,
+        ),
+        (
+            "py_motion_arrays",
+            "the same, and every array of its samples: .samples",
+            lambda: paper.motion(rate=1000.0).samples,
+            10,
+            None,
+        ),
         (
             "py_motion_optimal",
             f"time-optimal motion at 1 kHz, v = a = {v}: result.motion(timing='optimal')",
@@ -52,7 +68,7 @@ def motion_rows(paper) -> list[tuple[str, str, Callable[[], Any], int, None]]:
             ),
             5,
             None,
-        )
+        ),
     ]
     toppra_plan = _toppra_path(paper)
     if toppra_plan is not None:

@@ -12,6 +12,7 @@ layout) and ``motion.png``.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -53,10 +54,26 @@ def _path_spec(path) -> dict[str, Any]:
     return spec
 
 
+class _Samples:
+    """An array of a motion's samples (see :class:`Motion`)."""
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+
+    def __get__(self, motion, owner=None):
+        if motion is None:
+            return self
+        return motion.samples[self.name]
+
+
 @dataclass
 class Motion:
     """A planned motion sampled at ``rate`` Hz (S samples, N segments, k
     cables per segment).
+
+    The plan, with its check of the full chain at every sample, is made
+    when the motion is; the arrays of the samples are evaluated by the
+    core, all together, the first time one is read (:attr:`samples`).
 
     ``t`` (S,) s from the start pose, ``phase`` (S,) 0 approach / 1 path,
     ``theta``, ``theta_dot``, ``theta_ddot`` (S, N, 2) in rad, rad/s,
@@ -72,31 +89,55 @@ class Motion:
     arm: Any
     options: dict[str, Any]
     rate: float
-    t: np.ndarray
-    phase: np.ndarray
-    s: np.ndarray
-    theta: np.ndarray
-    theta_dot: np.ndarray
-    theta_ddot: np.ndarray
-    position: np.ndarray
-    direction: np.ndarray
-    pos_deviation: np.ndarray
-    dir_deviation: np.ndarray
-    cable_lengths: np.ndarray
-    cable_speeds: np.ndarray
-    motor_angles: np.ndarray
-    motor_speeds: np.ndarray
-    motor_accelerations: np.ndarray
-    axes: dict[str, np.ndarray]
     report: dict[str, Any]
     plan_time: float
+    core: Any = field(repr=False)
     extra: dict[str, Any] = field(default_factory=dict)
+
+    t = _Samples()
+    phase = _Samples()
+    s = _Samples()
+    theta = _Samples()
+    theta_dot = _Samples()
+    theta_ddot = _Samples()
+    position = _Samples()
+    direction = _Samples()
+    pos_deviation = _Samples()
+    dir_deviation = _Samples()
+    cable_lengths = _Samples()
+    cable_speeds = _Samples()
+    motor_angles = _Samples()
+    motor_speeds = _Samples()
+    motor_accelerations = _Samples()
+
+    @functools.cached_property
+    def samples(self) -> dict[str, np.ndarray]:
+        """Every array of the samples by name (evaluated on first use)."""
+        return self.core.samples()
 
     @property
     def max_deviation(self) -> tuple[float, float]:
         """The largest (position m, direction rad) deviation from the task
         path over every sample."""
         return float(self.report["max_pos_deviation"]), float(self.report["max_dir_deviation"])
+
+    @functools.cached_property
+    def axes(self) -> dict[str, np.ndarray]:
+        """Every axis angle of the full chain (eq. 1), its speed and its
+        acceleration, (S, 2 sum(n_i)) each under ``positions``,
+        ``velocities`` and ``accelerations``: the active angles spread to
+        the axes they drive (made on first use)."""
+        n = self.theta.shape[1]
+        source = self.arm.expand(np.arange(2.0 * n).reshape(n, 2)).astype(np.intp)
+        s = len(self.t)
+        return {
+            key: np.ascontiguousarray(v.reshape(s, -1)[:, source])
+            for key, v in (
+                ("positions", self.theta),
+                ("velocities", self.theta_dot),
+                ("accelerations", self.theta_ddot),
+            )
+        }
 
     @property
     def duration(self) -> float:
@@ -106,7 +147,8 @@ class Motion:
     def __repr__(self) -> str:
         p, d = self.max_deviation
         return (
-            f"Motion(samples={len(self.t)}, rate={self.rate:g} Hz, duration={self.duration:.4f} s, "
+            f"Motion(samples={self.report['samples']}, rate={self.rate:g} Hz, "
+            f"duration={self.duration:.4f} s, "
             f"max_deviation={p:.3e} m / {d:.3e} rad, ok={self.report['ok']})"
         )
 
@@ -248,7 +290,12 @@ def plan(result, rate: Optional[float] = None, **options: Any) -> Motion:
         result.obstacles or None,
         result.avoidance or None,
     )
-    report = r.pop("report")
-    plan_time = r.pop("plan_time")
     used = {**MOTION_DEFAULTS, **opts}
-    return Motion(arm=result.arm, options=used, report=report, plan_time=plan_time, **r)
+    return Motion(
+        arm=result.arm,
+        options=used,
+        rate=r["rate"],
+        report=r["report"],
+        plan_time=r["plan_time"],
+        core=r["motion"],
+    )

@@ -7,12 +7,12 @@ use crate::args;
 use crate::arm::PyArm;
 use crate::errors::{guard, invalid, IntoPyResult};
 use crate::interrupt::interruptible;
-use crate::numpy_io::{output, read_single, vec3};
+use crate::numpy_io::{new_arrays, output, read_single, vec3};
 use crate::paths::points;
 use crate::redundancy::redundancy_from_py;
 use hyperarm::motion::{
-    Bound as Limit, Interpolation, LimitExcess, Motion, MotionLimits, MotionOptions, MotionSamples,
-    Planner, TaskPath, Timing, TimingKind,
+    Bound as Limit, Interpolation, LimitExcess, Motion, MotionLimits, MotionOptions, Phase,
+    Planner, SampleColumns, TaskPath, Timing, TimingKind,
 };
 use hyperarm::paths::{Arc, DirectionRule};
 use hyperarm::tracking::{Choice, TrackOptions};
@@ -280,63 +280,104 @@ fn plan_motion<'py>(
             (m, t0.elapsed().as_secs_f64())
         })?;
         let m = m.map_err(python_error).py_err(py)?;
-        let samples = py.detach(|| m.samples(rate)).py_err(py)?;
-        let out = samples_dict(py, &m, &samples)?;
+        let out = PyDict::new(py);
         out.set_item("report", report_dict(py, &m)?)?;
         out.set_item("plan_time", elapsed)?;
         out.set_item("rate", rate)?;
+        out.set_item("motion", PyMotion { motion: m, rate })?;
         Ok(out)
     })
 }
 
-/// The sampled motion as arrays (samples first).
-fn samples_dict<'py>(
-    py: Python<'py>,
-    m: &Motion,
-    s: &MotionSamples,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (len, n, nc) = (s.len(), s.segments, s.cables);
-    let k = m.cables().cables_per_segment();
-    let out = PyDict::new(py);
-    out.set_item("t", output(py, &s.t, &[len])?)?;
-    let phase: Vec<f64> = s.phase.iter().map(|p| f64::from(p.code())).collect();
-    out.set_item("phase", output(py, &phase, &[len])?)?;
-    out.set_item("s", output(py, &s.s, &[len])?)?;
-    for (key, v) in [
-        ("theta", &s.theta),
-        ("theta_dot", &s.theta_dot),
-        ("theta_ddot", &s.theta_ddot),
-    ] {
-        out.set_item(key, output(py, v, &[len, n, 2])?)?;
+/// A planned motion (see `hyperarm.motion.Motion`): its samples at the
+/// rate it was planned for, evaluated when asked.
+#[pyclass(name = "Motion", module = "hyperarm._core", frozen)]
+pub struct PyMotion {
+    motion: Motion,
+    rate: f64,
+}
+
+#[pymethods]
+impl PyMotion {
+    /// The motion at every sample of its rate as numpy arrays (samples
+    /// first): every array in one pass of the core on all cores, the GIL
+    /// released.
+    fn samples<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        guard(py, || samples_dict(py, &self.motion, self.rate))
     }
-    out.set_item(
+}
+
+/// The motion sampled at `rate` (Hz) as numpy arrays (samples first),
+/// written once by the core ([`Motion::samples_into`]).
+fn samples_dict<'py>(py: Python<'py>, m: &Motion, rate: f64) -> PyResult<Bound<'py, PyDict>> {
+    let len = m.sample_count(rate).py_err(py)?;
+    let (n, k) = (m.arm().segment_count(), m.cables().cables_per_segment());
+    let (rows, cables) = ([len, n, 2], [len, n, k]);
+    let names = [
+        "t",
+        "s",
+        "theta",
+        "theta_dot",
+        "theta_ddot",
         "position",
-        output(py, s.position.as_flattened(), &[len, 3])?,
-    )?;
-    out.set_item(
         "direction",
-        output(py, s.direction.as_flattened(), &[len, 3])?,
-    )?;
-    out.set_item("pos_deviation", output(py, &s.pos_deviation, &[len])?)?;
-    out.set_item("dir_deviation", output(py, &s.dir_deviation, &[len])?)?;
-    for (key, v) in [
-        ("cable_lengths", &s.cable_lengths),
-        ("cable_speeds", &s.cable_speeds),
-        ("motor_angles", &s.motor_angles),
-        ("motor_speeds", &s.motor_speeds),
-        ("motor_accelerations", &s.motor_accelerations),
-    ] {
-        out.set_item(key, output(py, v, &[len, nc / k.max(1), k])?)?;
+        "pos_deviation",
+        "dir_deviation",
+        "cable_lengths",
+        "cable_speeds",
+        "motor_angles",
+        "motor_speeds",
+        "motor_accelerations",
+    ];
+    let shapes: [&[usize]; 14] = [
+        &[len],
+        &[len],
+        &rows,
+        &rows,
+        &rows,
+        &[len, 3],
+        &[len, 3],
+        &[len],
+        &[len],
+        &cables,
+        &cables,
+        &cables,
+        &cables,
+        &cables,
+    ];
+    let mut phase = vec![Phase::Approach; len];
+    let mut clearance = vec![0.0; if m.has_obstacles() { len } else { 0 }];
+    let arrays = new_arrays(py, shapes, |c| {
+        let [t, s, theta, theta_dot, theta_ddot, position, direction, pos_deviation, dir_deviation, cable_lengths, cable_speeds, motor_angles, motor_speeds, motor_accelerations] =
+            c;
+        m.samples_into(
+            rate,
+            SampleColumns {
+                t,
+                phase: &mut phase,
+                s,
+                theta,
+                theta_dot,
+                theta_ddot,
+                position,
+                direction,
+                pos_deviation,
+                dir_deviation,
+                cable_lengths,
+                cable_speeds,
+                motor_angles,
+                motor_speeds,
+                motor_accelerations,
+                clearance: &mut clearance,
+            },
+        )
+    })?;
+    let out = PyDict::new(py);
+    for (name, a) in names.into_iter().zip(arrays) {
+        out.set_item(name, a)?;
     }
-    let ax = s.axis_trajectory(m).py_err(py)?;
-    let axes = PyDict::new(py);
-    axes.set_item("positions", output(py, &ax.positions, &[len, ax.axes])?)?;
-    axes.set_item("velocities", output(py, &ax.velocities, &[len, ax.axes])?)?;
-    axes.set_item(
-        "accelerations",
-        output(py, &ax.accelerations, &[len, ax.axes])?,
-    )?;
-    out.set_item("axes", axes)?;
+    let codes: Vec<f64> = phase.iter().map(|p| f64::from(p.code())).collect();
+    out.set_item("phase", output(py, &codes, &[len])?)?;
     Ok(out)
 }
 
@@ -426,6 +467,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 /// Registers the functions and `MOTION_DEFAULTS` in the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_motion, m)?)?;
+    m.add_class::<PyMotion>()?;
     m.add_function(wrap_pyfunction!(check_motion_options, m)?)?;
     m.add("MOTION_DEFAULTS", defaults(m.py())?)?;
     let choices = PyDict::new(m.py());

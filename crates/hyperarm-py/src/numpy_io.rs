@@ -390,6 +390,50 @@ pub(crate) fn new_array<'py>(
     }
 }
 
+/// New zero-filled C-contiguous float64 numpy arrays of `shapes`, then
+/// written together by `fill` with the GIL released, before Python can
+/// see them: for results made in one pass over several columns. numpy
+/// zero-fills large arrays by `calloc` (pages the kernel zeroes when they
+/// are first written), so each entry is written once.
+pub(crate) fn new_arrays<'py, const K: usize>(
+    py: Python<'py>,
+    shapes: [&[usize]; K],
+    fill: impl FnOnce([&mut [f64]; K]) -> hyperarm::Result<()> + Send,
+) -> PyResult<[Bound<'py, PyAny>; K]> {
+    for s in &shapes {
+        check_memory("the result", s.iter().product())?;
+    }
+    let arrays = shapes.map(|s| PyArrayDyn::<f64>::zeros(py, s, false));
+    let internal = |what: &str| {
+        raise(
+            py,
+            Class::Internal,
+            format!("internal error in hyperarm: {what}; please report this as a bug"),
+        )
+    };
+    {
+        let mut views = Vec::with_capacity(K);
+        for a in &arrays {
+            views.push(
+                a.try_readwrite()
+                    .map_err(|_| internal("a new array is borrowed"))?,
+            );
+        }
+        let mut slices = Vec::with_capacity(K);
+        for v in &mut views {
+            slices.push(
+                v.as_slice_mut()
+                    .map_err(|_| internal("a new array is not contiguous"))?,
+            );
+        }
+        let slices: [&mut [f64]; K] = slices
+            .try_into()
+            .map_err(|_| internal("the arrays are miscounted"))?;
+        crate::errors::IntoPyResult::py_err(py.detach(|| fill(slices)), py)?;
+    }
+    Ok(arrays.map(Bound::into_any))
+}
+
 /// A new numpy array of `shape` from C-order `data` (a copy).
 pub(crate) fn output<'py>(
     py: Python<'py>,

@@ -5,7 +5,7 @@
 //! (a ROS `JointTrajectory` of the URDF export) carries. Eq. 1 is linear, so
 //! the axis speeds and accelerations expand the same way.
 
-use super::sample::MotionSamples;
+use super::columns::MotionSamples;
 use super::trajectory::Motion;
 use crate::error::Result;
 

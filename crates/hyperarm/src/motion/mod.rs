@@ -44,6 +44,7 @@
 
 pub mod axes;
 mod blend;
+pub mod columns;
 mod fixed;
 pub mod limits;
 mod optimal;
@@ -61,6 +62,7 @@ mod verify;
 
 pub use axes::AxisTrajectory;
 pub use blend::{BLEND_FRACTION, REST_STRETCH};
+pub use columns::{MotionSamples, SampleColumns};
 pub use fixed::{DEFAULT_APPROACH_SPEED, QUINTIC_PEAK, QUINTIC_PEAK_ACCEL};
 pub use limits::{Bound, LimitKind, MotionLimits};
 pub use optimal::{LIMIT_MARGIN, MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN, SLOWDOWN_MARGIN};
@@ -72,7 +74,7 @@ pub use path::{great_circle, Interpolation, TaskPath, MAX_NODE_TURN};
 pub use plan::Planner;
 pub use refine::{MAX_CORRECTION_STEPS, MIN_KNOT_INTERVAL};
 pub use report::{At, Deviation, LimitExcess, LimitReport, MotionReport, Phase};
-pub use sample::{MotionSample, MotionSamples, SAMPLE_CHUNK};
+pub use sample::{MotionSample, SAMPLE_CHUNK};
 pub use spline::CubicSpline;
 pub use timelaw::TimeLaw;
 pub use topp::{ToppProblem, ToppProfile};

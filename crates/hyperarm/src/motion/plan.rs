@@ -23,9 +23,9 @@ use super::options::{MotionOptions, Timing};
 use super::path::TaskPath;
 use super::refine::{Knots, Refiner};
 use super::report::{Deviation, LimitReport, MotionReport, Phase};
-use super::sample::{sample_count, MotionSample, Sampler};
+use super::sample::{sample_count, Sampler};
 use super::spline::CubicSpline;
-use super::trajectory::{Motion, ObstacleCheck, PhasePlan};
+use super::trajectory::{CheckedPoses, Motion, ObstacleCheck, PhasePlan};
 use super::verify::{check_phase, PhaseCheck, Tolerances};
 use crate::arm::Arm;
 use crate::cables::{CableModel, CableRouting};
@@ -184,13 +184,11 @@ impl Planner {
             path,
             obstacles: obstacles.as_ref(),
         };
-        let mut buffer = sampler.new_sample();
         let per_node = largest_node_change(&knots, dof);
         self.stopped()?;
-        let (approach, a_check) = self.approach(&sampler, &theta[0], per_node, &mut buffer)?;
+        let (approach, a_check) = self.approach(&sampler, &theta[0], per_node)?;
         let (path_phase, p_check) = loop {
-            let (plan, check) =
-                self.path_phase(&sampler, &knots, approach.duration(), &mut buffer)?;
+            let (plan, check) = self.path_phase(&sampler, &knots, approach.duration())?;
             if check.bad_intervals.is_empty() || rounds >= max {
                 break (plan, check);
             }
@@ -213,6 +211,12 @@ impl Planner {
             (&path_phase, &p_check),
             (rounds, inserted),
         )?;
+        let mut poses = a_check.poses;
+        poses.extend(p_check.poses);
+        let rate = self.options.rate;
+        let duration = path_phase.start + path_phase.duration();
+        let checked =
+            (sample_count(duration, rate)? == poses.len()).then_some(CheckedPoses { rate, poses });
         Ok(Motion {
             cables: self.cables.clone(),
             path: path.clone(),
@@ -220,6 +224,7 @@ impl Planner {
             path_phase,
             obstacles,
             report,
+            checked,
         })
     }
 
@@ -308,7 +313,6 @@ impl Planner {
         sampler: &Sampler<'_>,
         node0: &[[f64; 2]],
         per_node: f64,
-        buffer: &mut MotionSample,
     ) -> Result<(PhasePlan, PhaseCheck)> {
         let arm = self.cables.arm();
         let dof = arm.dof();
@@ -366,14 +370,13 @@ impl Planner {
                     grid,
                     Phase::Approach,
                     0.0,
-                    buffer,
                 )?;
                 (p, Some(c))
             }
         };
         let check = match check {
             Some(c) => c,
-            None => self.check(sampler, Phase::Approach, &plan, buffer, true)?,
+            None => self.check(sampler, Phase::Approach, &plan, true)?,
         };
         Ok((plan, check))
     }
@@ -384,7 +387,6 @@ impl Planner {
         sampler: &Sampler<'_>,
         knots: &Knots,
         start: f64,
-        buffer: &mut MotionSample,
     ) -> Result<(PhasePlan, PhaseCheck)> {
         let spline = knots.spline(self.cables.arm().dof())?;
         match self.options.timing {
@@ -397,7 +399,7 @@ impl Planner {
                     is_node: knots.is_node.clone(),
                     topp: None,
                 };
-                let check = self.check(sampler, Phase::Path, &plan, buffer, true)?;
+                let check = self.check(sampler, Phase::Path, &plan, true)?;
                 Ok((plan, check))
             }
             Timing::TimeOptimal => {
@@ -408,7 +410,6 @@ impl Planner {
                     grid,
                     Phase::Path,
                     start,
-                    buffer,
                 )
             }
         }
@@ -423,7 +424,6 @@ impl Planner {
         grid: Vec<f64>,
         phase: Phase,
         start: f64,
-        buffer: &mut MotionSample,
     ) -> Result<(PhasePlan, PhaseCheck)> {
         let stop: Vec<bool> = if self.options.stops && phase == Phase::Path {
             grid.iter()
@@ -459,7 +459,7 @@ impl Planner {
                 optimal::solve(&rows, &self.quantities, &scales, &stop)?;
             plan.law = blended.law;
             plan.topp = Some((problem, profile));
-            let check = self.check(sampler, phase, &plan, buffer, false)?;
+            let check = self.check(sampler, phase, &plan, false)?;
             let d = needed(&plan, &check);
             let again = scales.repair(&check, &blended.governed_by);
             if best.as_ref().is_none_or(|b| d < b.2) {
@@ -478,9 +478,9 @@ impl Planner {
                 break;
             }
             plan.law = plan.law.slowed(f * (1.0 + SLOWDOWN_MARGIN));
-            check = self.check(sampler, phase, &plan, buffer, false)?;
+            check = self.check(sampler, phase, &plan, false)?;
         }
-        let check = self.check(sampler, phase, &plan, buffer, true)?;
+        let check = self.check(sampler, phase, &plan, true)?;
         Ok((plan, check))
     }
 
@@ -490,7 +490,6 @@ impl Planner {
         sampler: &Sampler<'_>,
         phase: Phase,
         plan: &PhasePlan,
-        buffer: &mut MotionSample,
         path: bool,
     ) -> Result<PhaseCheck> {
         let rate = self.options.rate;
@@ -511,7 +510,6 @@ impl Planner {
             &times,
             &self.quantities,
             self.tolerances(path),
-            buffer,
         ))
     }
 

@@ -9,6 +9,7 @@
 //! speed and acceleration ([`crate::CableModel::cable_motion_into`]) and its
 //! motor's angle, speed and acceleration (divided by the drum radius).
 
+use super::columns::{MotionSamples, SampleColumns, Widths};
 use super::path::TaskPath;
 use super::report::Phase;
 use super::trajectory::{Motion, ObstacleCheck, PhasePlan};
@@ -19,7 +20,6 @@ use crate::frame::angle_between;
 use crate::redundancy::links::LinkGeometry;
 use crate::redundancy::obstacles::Clearance;
 use nalgebra::Vector3;
-use rayon::prelude::*;
 
 /// Samples per task of [`Motion::samples`] (a task costs far more than its
 /// scheduling).
@@ -68,6 +68,31 @@ pub struct MotionSample {
     d1: Vec<f64>,
     d2: Vec<f64>,
     geometry: Option<LinkGeometry>,
+}
+
+impl MotionSample {
+    /// The end pose and the deviations: `px, py, pz, ax, ay, az,
+    /// pos_deviation, dir_deviation` (m, unit, m, rad).
+    pub(crate) fn pose(&self) -> [f64; 8] {
+        let (p, a) = (self.position, self.direction);
+        [
+            p.x,
+            p.y,
+            p.z,
+            a.x,
+            a.y,
+            a.z,
+            self.pos_deviation,
+            self.dir_deviation,
+        ]
+    }
+
+    /// Sets the end pose and the deviations from [`MotionSample::pose`].
+    fn set_pose(&mut self, v: &[f64; 8]) {
+        self.position = Vector3::new(v[0], v[1], v[2]);
+        self.direction = Vector3::new(v[3], v[4], v[5]);
+        (self.pos_deviation, self.dir_deviation) = (v[6], v[7]);
+    }
 }
 
 /// What a sample evaluates beyond the angles and their rates.
@@ -148,8 +173,22 @@ impl Motion {
     /// finite and positive, or one that gives more than
     /// [`super::options::MAX_MOTION_SAMPLES`] samples.
     pub fn sample_times(&self, rate: f64) -> Result<Vec<f64>> {
-        let n = sample_count(self.duration(), rate)?;
+        let n = self.sample_count(rate)?;
         Ok((0..n).map(|k| k as f64 / rate).collect())
+    }
+
+    /// The number of [`Motion::sample_times`] at `rate` (Hz).
+    ///
+    /// # Errors
+    /// As [`Motion::sample_times`].
+    pub fn sample_count(&self, rate: f64) -> Result<usize> {
+        sample_count(self.duration(), rate)
+    }
+
+    /// Whether the samples are checked against obstacles (they then have a
+    /// clearance).
+    pub fn has_obstacles(&self) -> bool {
+        self.obstacles.is_some()
     }
 
     /// The motion at every `k / rate` ([`Motion::sample_times`]); a last
@@ -157,31 +196,99 @@ impl Motion {
     ///
     /// # Errors
     /// As [`Motion::sample_times`].
-    ///
-    /// The samples are evaluated in chunks of [`SAMPLE_CHUNK`] on every
-    /// core (each sample on its own, so the result is the serial one bit
-    /// for bit).
     pub fn samples(&self, rate: f64) -> Result<MotionSamples> {
-        let times = self.sample_times(rate)?;
-        let d = self.duration();
-        let chunks: Vec<MotionSamples> = times
-            .par_chunks(SAMPLE_CHUNK)
-            .map(|chunk| {
-                let mut out = MotionSamples::with_capacity(self, chunk.len());
-                let mut one = self.new_sample();
-                for &t in chunk {
-                    self.sample_parts(t.min(d), &mut one, Parts::ALL);
-                    one.t = t;
-                    out.push(&one);
-                }
-                out
-            })
-            .collect();
-        let mut out = MotionSamples::with_capacity(self, times.len());
-        for c in &chunks {
-            out.append(c);
-        }
+        let len = self.sample_count(rate)?;
+        let (dof, nc) = (self.arm().dof(), self.cables.cable_count());
+        let v = |w: usize| vec![0.0; len * w];
+        let mut out = MotionSamples {
+            segments: self.arm().segment_count(),
+            cables: nc,
+            t: v(1),
+            phase: vec![Phase::Approach; len],
+            s: v(1),
+            theta: v(dof),
+            theta_dot: v(dof),
+            theta_ddot: v(dof),
+            position: vec![[0.0; 3]; len],
+            direction: vec![[0.0; 3]; len],
+            pos_deviation: v(1),
+            dir_deviation: v(1),
+            cable_lengths: v(nc),
+            cable_speeds: v(nc),
+            motor_angles: v(nc),
+            motor_speeds: v(nc),
+            motor_accelerations: v(nc),
+            clearance: v(usize::from(self.obstacles.is_some())),
+        };
+        self.samples_into(rate, out.columns())?;
         Ok(out)
+    }
+
+    /// [`Motion::samples`] written into `out`, whose columns must hold
+    /// [`Motion::sample_times`]`(rate).len()` rows each (the widths of
+    /// [`SampleColumns`]): the samples are evaluated in chunks of
+    /// [`SAMPLE_CHUNK`] on every core, each on its own (so the numbers are
+    /// the serial ones bit for bit), and written once.
+    ///
+    /// # Errors
+    /// As [`Motion::sample_times`]; [`Error::ShapeMismatch`] naming the
+    /// column of another length.
+    pub fn samples_into(&self, rate: f64, out: SampleColumns<'_>) -> Result<()> {
+        let len = self.sample_count(rate)?;
+        let widths = self.column_widths();
+        for (name, have, width) in out.lengths() {
+            let want = len * widths.of(width);
+            if have != want {
+                return Err(Error::shape(
+                    name,
+                    format!("{want} values ({len} samples)"),
+                    format!("{have} values"),
+                ));
+            }
+        }
+        self.fill(0, len, rate, out, widths);
+        Ok(())
+    }
+
+    /// The widths of a column kind.
+    fn column_widths(&self) -> Widths {
+        Widths {
+            dof: self.arm().dof(),
+            cables: self.cables.cable_count(),
+            clearance: usize::from(self.obstacles.is_some()),
+        }
+    }
+
+    /// Samples `first..first + len` at `rate` into `out`, halves on two
+    /// cores down to [`SAMPLE_CHUNK`].
+    fn fill(&self, first: usize, len: usize, rate: f64, out: SampleColumns<'_>, w: Widths) {
+        if len > SAMPLE_CHUNK {
+            let half = len.div_ceil(2 * SAMPLE_CHUNK) * SAMPLE_CHUNK;
+            let (a, b) = out.split_at(half, w);
+            rayon::join(
+                || self.fill(first, half, rate, a, w),
+                || self.fill(first + half, len - half, rate, b, w),
+            );
+            return;
+        }
+        let d = self.duration();
+        let mut one = self.new_sample();
+        let mut out = out;
+        // the plan's check evaluated the full chain at these times already
+        let checked = self.checked.as_ref().filter(|c| c.rate == rate);
+        let parts = Parts {
+            pose: checked.is_none(),
+            ..Parts::ALL
+        };
+        for i in 0..len {
+            let t = (first + i) as f64 / rate;
+            self.sample_parts(t.min(d), &mut one, parts);
+            if let Some(c) = checked {
+                one.set_pose(&c.poses[first + i]);
+            }
+            one.t = t;
+            out.write(i, &one, w);
+        }
     }
 }
 
@@ -301,130 +408,29 @@ pub(crate) fn sample_count(duration: f64, rate: f64) -> Result<usize> {
     Ok(last as usize + 1)
 }
 
-/// A motion sampled at a rate, column by column; per-sample vectors are
-/// flat row-major (`samples x width`).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct MotionSamples {
-    /// N, the number of segments (active angles: 2N per sample).
-    pub segments: usize,
-    /// N k, the number of cables per sample.
-    pub cables: usize,
-    /// Times (s).
-    pub t: Vec<f64>,
-    /// Phases.
-    pub phase: Vec<Phase>,
-    /// The phase's path parameter.
-    pub s: Vec<f64>,
-    /// Active angles (rad), `samples x 2N`.
-    pub theta: Vec<f64>,
-    /// Their speeds (rad/s), `samples x 2N`.
-    pub theta_dot: Vec<f64>,
-    /// Their accelerations (rad/s^2), `samples x 2N`.
-    pub theta_ddot: Vec<f64>,
-    /// End positions, full chain (m).
-    pub position: Vec<[f64; 3]>,
-    /// End z-axes, full chain.
-    pub direction: Vec<[f64; 3]>,
-    /// Position deviations from the path (m; NaN on the approach).
-    pub pos_deviation: Vec<f64>,
-    /// Direction deviations from the path (rad; NaN on the approach).
-    pub dir_deviation: Vec<f64>,
-    /// Cable lengths (m), `samples x N k`.
-    pub cable_lengths: Vec<f64>,
-    /// Cable speeds (m/s), `samples x N k`.
-    pub cable_speeds: Vec<f64>,
-    /// Motor angles (rad), `samples x N k`.
-    pub motor_angles: Vec<f64>,
-    /// Motor speeds (rad/s), `samples x N k`.
-    pub motor_speeds: Vec<f64>,
-    /// Motor accelerations (rad/s^2), `samples x N k`.
-    pub motor_accelerations: Vec<f64>,
-    /// Clearance of the closest link-obstacle pair (m; empty without
-    /// obstacles).
-    pub clearance: Vec<f64>,
-}
-
-impl MotionSamples {
-    fn with_capacity(m: &Motion, n: usize) -> Self {
-        let (dof, nc) = (m.arm().dof(), m.cables.cable_count());
-        let v = |w: usize| Vec::with_capacity(n * w);
-        MotionSamples {
-            segments: m.arm().segment_count(),
-            cables: nc,
-            t: v(1),
-            phase: Vec::with_capacity(n),
-            s: v(1),
-            theta: v(dof),
-            theta_dot: v(dof),
-            theta_ddot: v(dof),
-            position: Vec::with_capacity(n),
-            direction: Vec::with_capacity(n),
-            pos_deviation: v(1),
-            dir_deviation: v(1),
-            cable_lengths: v(nc),
-            cable_speeds: v(nc),
-            motor_angles: v(nc),
-            motor_speeds: v(nc),
-            motor_accelerations: v(nc),
-            clearance: if m.obstacles.is_some() {
-                v(1)
-            } else {
-                Vec::new()
-            },
+impl SampleColumns<'_> {
+    /// Writes `x` as row `i`.
+    pub(crate) fn write(&mut self, i: usize, x: &MotionSample, w: Widths) {
+        let row = |c: &mut [f64], width: usize, v: &[f64]| {
+            c[i * width..(i + 1) * width].copy_from_slice(v);
+        };
+        self.t[i] = x.t;
+        self.phase[i] = x.phase;
+        self.s[i] = x.s[0];
+        row(self.theta, w.dof, x.theta.as_flattened());
+        row(self.theta_dot, w.dof, x.theta_dot.as_flattened());
+        row(self.theta_ddot, w.dof, x.theta_ddot.as_flattened());
+        row(self.position, 3, x.position.as_slice());
+        row(self.direction, 3, x.direction.as_slice());
+        self.pos_deviation[i] = x.pos_deviation;
+        self.dir_deviation[i] = x.dir_deviation;
+        row(self.cable_lengths, w.cables, &x.cable_lengths);
+        row(self.cable_speeds, w.cables, &x.cable_speeds);
+        row(self.motor_angles, w.cables, &x.motor_angles);
+        row(self.motor_speeds, w.cables, &x.motor_speeds);
+        row(self.motor_accelerations, w.cables, &x.motor_accelerations);
+        if w.clearance == 1 {
+            self.clearance[i] = x.clearance.map_or(f64::NAN, |c| c.distance);
         }
-    }
-
-    fn push(&mut self, x: &MotionSample) {
-        self.t.push(x.t);
-        self.phase.push(x.phase);
-        self.s.push(x.s[0]);
-        self.theta.extend_from_slice(x.theta.as_flattened());
-        self.theta_dot.extend_from_slice(x.theta_dot.as_flattened());
-        self.theta_ddot
-            .extend_from_slice(x.theta_ddot.as_flattened());
-        self.position.push(x.position.into());
-        self.direction.push(x.direction.into());
-        self.pos_deviation.push(x.pos_deviation);
-        self.dir_deviation.push(x.dir_deviation);
-        self.cable_lengths.extend_from_slice(&x.cable_lengths);
-        self.cable_speeds.extend_from_slice(&x.cable_speeds);
-        self.motor_angles.extend_from_slice(&x.motor_angles);
-        self.motor_speeds.extend_from_slice(&x.motor_speeds);
-        self.motor_accelerations
-            .extend_from_slice(&x.motor_accelerations);
-        if let Some(c) = x.clearance {
-            self.clearance.push(c.distance);
-        }
-    }
-
-    /// Appends the samples of `other` (of the same motion).
-    fn append(&mut self, other: &MotionSamples) {
-        self.t.extend_from_slice(&other.t);
-        self.phase.extend_from_slice(&other.phase);
-        self.s.extend_from_slice(&other.s);
-        self.theta.extend_from_slice(&other.theta);
-        self.theta_dot.extend_from_slice(&other.theta_dot);
-        self.theta_ddot.extend_from_slice(&other.theta_ddot);
-        self.position.extend_from_slice(&other.position);
-        self.direction.extend_from_slice(&other.direction);
-        self.pos_deviation.extend_from_slice(&other.pos_deviation);
-        self.dir_deviation.extend_from_slice(&other.dir_deviation);
-        self.cable_lengths.extend_from_slice(&other.cable_lengths);
-        self.cable_speeds.extend_from_slice(&other.cable_speeds);
-        self.motor_angles.extend_from_slice(&other.motor_angles);
-        self.motor_speeds.extend_from_slice(&other.motor_speeds);
-        self.motor_accelerations
-            .extend_from_slice(&other.motor_accelerations);
-        self.clearance.extend_from_slice(&other.clearance);
-    }
-
-    /// The number of samples.
-    pub fn len(&self) -> usize {
-        self.t.len()
-    }
-
-    /// Whether there is no sample.
-    pub fn is_empty(&self) -> bool {
-        self.t.is_empty()
     }
 }

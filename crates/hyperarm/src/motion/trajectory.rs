@@ -46,6 +46,14 @@ pub(crate) struct ObstacleCheck {
     pub(crate) avoidance: Avoidance,
 }
 
+/// The end poses the plan's check evaluated on the full chain at every
+/// sample of its rate, in order ([`super::sample::MotionSample::pose`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CheckedPoses {
+    pub(crate) rate: f64,
+    pub(crate) poses: Vec<[f64; 8]>,
+}
+
 /// A motion from the start pose through every node of a task path: sample
 /// it at any time ([`Motion::sample`]) or at a control rate
 /// ([`Motion::samples`]). Immutable.
@@ -57,6 +65,8 @@ pub struct Motion {
     pub(crate) path_phase: PhasePlan,
     pub(crate) obstacles: Option<ObstacleCheck>,
     pub(crate) report: MotionReport,
+    /// The poses of the check, when it covered every sample of its rate.
+    pub(crate) checked: Option<CheckedPoses>,
 }
 
 impl Motion {

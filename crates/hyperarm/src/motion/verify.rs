@@ -6,10 +6,11 @@
 
 use super::limits::Quantity;
 use super::report::{At, LimitExcess, Phase};
-use super::sample::{MotionSample, Parts, Sampler};
+use super::sample::{MotionSample, Parts, Sampler, SAMPLE_CHUNK};
 use super::trajectory::PhasePlan;
 use crate::arm::Arm;
 use crate::redundancy::obstacles::Clearance;
+use rayon::prelude::*;
 
 /// What to check against.
 #[derive(Debug, Clone, Copy)]
@@ -44,18 +45,80 @@ pub(crate) struct PhaseCheck {
     /// Per interval of the time law: the largest speed and acceleration
     /// ratio of its samples.
     pub(crate) law_ratios: Vec<[f64; 2]>,
+    /// The end pose and deviations of every sample, in order, when the
+    /// path was checked ([`MotionSample::pose`]).
+    pub(crate) poses: Vec<[f64; 8]>,
+}
+
+/// A part of a check: the check of some samples and the worst sample of
+/// every quantity beyond a limit (speed then acceleration per quantity).
+struct Part {
+    check: PhaseCheck,
+    worst: Vec<Option<LimitExcess>>,
+}
+
+impl Part {
+    fn new(intervals: usize, quantities: usize) -> Self {
+        Part {
+            check: PhaseCheck {
+                law_ratios: vec![[0.0; 2]; intervals],
+                ..Default::default()
+            },
+            worst: vec![None; 2 * quantities],
+        }
+    }
+
+    /// Adds the part of the samples that follow (the result is that of
+    /// one pass over both).
+    fn merge(&mut self, b: Part) {
+        let (a, c) = (&mut self.check, b.check);
+        a.samples += c.samples;
+        if c.pos.0 > a.pos.0 {
+            a.pos = c.pos;
+        }
+        if c.dir.0 > a.dir.0 {
+            a.dir = c.dir;
+        }
+        if c.limit_excess.0 > a.limit_excess.0 {
+            a.limit_excess = c.limit_excess;
+        }
+        if let Some(x) = c.clearance {
+            if a.clearance.is_none_or(|(y, _)| x.0.distance < y.distance) {
+                a.clearance = Some(x);
+            }
+        }
+        a.clearance_violations += c.clearance_violations;
+        a.bad_intervals.extend(c.bad_intervals);
+        a.speed_ratio = a.speed_ratio.max(c.speed_ratio);
+        a.accel_ratio = a.accel_ratio.max(c.accel_ratio);
+        for (x, y) in a.law_ratios.iter_mut().zip(c.law_ratios) {
+            *x = [x[0].max(y[0]), x[1].max(y[1])];
+        }
+        a.poses.extend(c.poses);
+        for (x, y) in self.worst.iter_mut().zip(b.worst) {
+            let Some(y) = y else { continue };
+            let samples = x.map_or(0, |w| w.samples) + y.samples;
+            if x.is_none_or(|w| y.ratio > w.ratio) {
+                *x = Some(y);
+            }
+            if let Some(w) = x.as_mut() {
+                w.samples = samples;
+            }
+        }
+    }
 }
 
 /// Checks phase `phase` planned as `plan` at the motion's sample `times`
-/// (s, within the phase), the limits of `quantities`, with `sample` as the
-/// buffer; the path too (deviation, eq. 28, clearance) when `tol.path`.
+/// (s, within the phase), the limits of `quantities`; the path too
+/// (deviation, eq. 28, clearance, and the poses kept) when `tol.path`. The
+/// samples are checked in chunks of [`SAMPLE_CHUNK`] on every core, and the
+/// parts merged in order: the result of one pass.
 pub(crate) fn check_phase(
     sampler: &Sampler<'_>,
     (phase, plan): (Phase, &PhasePlan),
     times: &[f64],
     quantities: &[Quantity],
     tol: Tolerances,
-    sample: &mut MotionSample,
 ) -> PhaseCheck {
     let parts = Parts {
         pose: tol.path,
@@ -63,37 +126,66 @@ pub(crate) fn check_phase(
         clearance: tol.path && sampler.obstacles.is_some(),
     };
     let intervals = plan.law.knot_times().len().saturating_sub(1);
-    let mut c = PhaseCheck {
-        law_ratios: vec![[0.0; 2]; intervals],
-        ..Default::default()
-    };
-    let mut worst: Vec<Option<LimitExcess>> = vec![None; 2 * quantities.len()];
-    for &t in times {
-        sampler.sample_phase(phase, plan, t, sample, parts);
-        c.samples += 1;
-        let at = At {
-            t,
-            phase,
-            s: sample.s[0],
-        };
-        if tol.path && path_check(&mut c, sampler, sample, (tol, at)) {
-            let knot = plan.spline.interval(sample.s[0]);
-            if c.bad_intervals.last() != Some(&knot) {
-                c.bad_intervals.push(knot);
+    let chunks: Vec<Part> = times
+        .par_chunks(SAMPLE_CHUNK)
+        .map(|chunk| {
+            let mut part = Part::new(intervals, quantities.len());
+            let mut sample = sampler.new_sample();
+            for &t in chunk {
+                sampler.sample_phase(phase, plan, t, &mut sample, parts);
+                check_sample(
+                    &mut part,
+                    sampler,
+                    (phase, plan),
+                    (quantities, &sample),
+                    tol,
+                );
             }
-        }
-        let law = law_interval(plan, t);
-        rate_ratios(&mut c, &mut worst, (quantities, sample), at, law);
+            part
+        })
+        .collect();
+    let mut all = Part::new(intervals, quantities.len());
+    for part in chunks {
+        all.merge(part);
     }
+    let mut c = all.check;
     if c.limit_excess.0 <= tol.limit {
         c.limit_excess.1 = None;
     }
     c.bad_intervals.sort_unstable();
     c.bad_intervals.dedup();
-    c.excesses = worst.into_iter().flatten().collect();
+    c.excesses = all.worst.into_iter().flatten().collect();
     c.excesses
         .sort_by(|a, b| b.ratio.total_cmp(&a.ratio).then(a.index.cmp(&b.index)));
     c
+}
+
+/// The check of one sample into `part`.
+fn check_sample(
+    part: &mut Part,
+    sampler: &Sampler<'_>,
+    (phase, plan): (Phase, &PhasePlan),
+    (quantities, sample): (&[Quantity], &MotionSample),
+    tol: Tolerances,
+) {
+    let c = &mut part.check;
+    c.samples += 1;
+    let at = At {
+        t: sample.t,
+        phase,
+        s: sample.s[0],
+    };
+    if tol.path {
+        c.poses.push(sample.pose());
+        if path_check(c, sampler, sample, (tol, at)) {
+            let knot = plan.spline.interval(sample.s[0]);
+            if c.bad_intervals.last() != Some(&knot) {
+                c.bad_intervals.push(knot);
+            }
+        }
+    }
+    let law = law_interval(plan, sample.t);
+    rate_ratios(c, &mut part.worst, (quantities, sample), at, law);
 }
 
 /// The path part of a sample's check (deviation, eq. 28, clearance) into

@@ -128,11 +128,23 @@ fn one_sample_equals_the_row_of_the_sampled_stream() {
     let s = m.samples(1000.0).unwrap();
     let mut x = m.new_sample();
     let nc = m.cables().cable_count();
-    for k in [0, 137, s.len() / 2, s.len() - 2] {
-        m.sample(s.t[k], &mut x).unwrap();
+    // the stream's poses come from the plan's check at its own rate (1
+    // kHz); a sample evaluates the full chain again
+    let approach = s.phase.iter().filter(|p| **p == Phase::Approach).count();
+    let last = s.len() - 1;
+    for k in [0, 137, approach - 1, approach, s.len() / 2, last - 1, last] {
+        m.sample(s.t[k].min(m.duration()), &mut x).unwrap();
         assert_eq!(x.theta.as_flattened(), &s.theta[k * 10..(k + 1) * 10]);
         assert_eq!(&x.cable_speeds[..], &s.cable_speeds[k * nc..(k + 1) * nc]);
         assert_eq!(x.phase, s.phase[k]);
+        assert_eq!(<[f64; 3]>::from(x.position), s.position[k], "sample {k}");
+        assert_eq!(<[f64; 3]>::from(x.direction), s.direction[k], "sample {k}");
+        let dev = [x.pos_deviation, x.dir_deviation];
+        let row = [s.pos_deviation[k], s.dir_deviation[k]];
+        assert!(
+            dev.iter().zip(row).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "sample {k}"
+        );
     }
 }
 
@@ -152,4 +164,19 @@ fn the_axis_trajectory_expands_eq_1() {
         &ax.positions[k * ax.axes..(k + 1) * ax.axes],
         &arm.expand(&theta).unwrap()[..]
     );
+}
+
+#[test]
+fn the_plan_and_its_samples_are_the_same_on_one_thread() {
+    let (_, m) = paper_motion();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let (_, serial) = one.install(|| super::plan(&Default::default()));
+    // as text: the approach's deviations are NaN, which no NaN equals
+    assert_eq!(format!("{serial:?}"), format!("{m:?}"));
+    let s = m.samples(1000.0).unwrap();
+    let s1 = one.install(|| serial.samples(1000.0).unwrap());
+    assert_eq!(format!("{s1:?}"), format!("{s:?}"));
 }
