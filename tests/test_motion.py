@@ -57,6 +57,14 @@ def test_starts_at_the_straight_arm_and_stays_on_the_arc(motion):
     assert m.report["ok"]
 
 
+def test_arrays_are_evaluated_together_on_first_use(paper):
+    m = paper.motion(rate=1000.0)
+    assert "samples" not in m.__dict__  # planned and checked, not yet sampled
+    theta = m.theta
+    assert m.samples["theta"] is theta and m.cable_lengths is m.samples["cable_lengths"]
+    assert len(m.t) == m.report["samples"] == m.axes["positions"].shape[0]
+
+
 def test_moves_through_the_nodes_without_stopping(motion):
     times = np.asarray(motion.report["node_times"])[1:-1]
     idx = np.searchsorted(motion.t, times)
