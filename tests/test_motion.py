@@ -286,6 +286,11 @@ def test_track_command_writes_the_motion(tmp_path):
         (["--max-joint-speed", "-1"], "--max-joint-speed must be finite and > 0 rad/s, got -1"),
         (["--max-motor-accel", "0"], "--max-motor-accel must be finite and > 0 rad/s^2, got 0"),
         (["--timing", "optimal"], "--max-joint-accel must be set"),
+        (["--approach-time", "-1"], "--approach-time must be finite and > 0 s, got -1"),
+        (
+            ["--max-joint-speed", "0.001", "--fail-on-limit"],
+            "--node-time must be >= 0.95",
+        ),
     ],
 )
 def test_track_command_names_a_bad_limit_on_one_line(tmp_path, capsys, flags, needle):
@@ -297,6 +302,24 @@ def test_track_command_names_a_bad_limit_on_one_line(tmp_path, capsys, flags, ne
     errors = [ln for ln in err.splitlines() if ln.startswith("hyperarm:")]
     assert code != 0 and needle in err and len(errors) == 1, err
     assert not (out / "samples.csv").exists()
+
+
+def test_track_command_sets_the_approach_time_and_names_limits_as_typed(tmp_path, capsys):
+    from hyperarm.cli import main
+
+    out = tmp_path / "out"
+    flags = ["track", "--rate", "100", "--approach-time", "3", "--no-plots", "--quiet"]
+    assert main([*flags, "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["motion"]["approach_duration"] == 3.0
+    code = main([*flags, "--max-joint-speed", "0.001", "--fail-on-limit", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code != 0 and "beyond --max-joint-speed = 0.001 rad/s" in err, err
+    task = tmp_path / "task.toml"
+    task.write_text("[output]\nrate = 100\nmax_joint_speed = 0.001\nfail_on_limit = true\n")
+    code = main(["track", "--config", str(task), "--out", str(tmp_path / "t"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code != 0 and "beyond output.max_joint_speed" in err, err
 
 
 def test_obstacles_are_checked_at_every_sample():

@@ -119,6 +119,8 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "max_cable_speed": _LIST_OR_NUM,
         "max_motor_speed": _LIST_OR_NUM,
         "max_motor_accel": _LIST_OR_NUM,
+        "approach_time": _NUM,
+        "fail_on_limit": bool,
         "animate": bool,
         "html": bool,
     },

@@ -37,7 +37,11 @@ def _add_samples(result, rate: float, profile: str) -> None:
 
 #: The output keys of the motion of the smooth profile (a flag each:
 #: ``max_joint_speed`` is ``--max-joint-speed``).
-MOTION_KEYS = tuple(f"max_{f.replace('-', '_')}" for f in MOTION_FLAGS) + ("timing",)
+MOTION_KEYS = tuple(f"max_{f.replace('-', '_')}" for f in MOTION_FLAGS) + (
+    "timing",
+    "approach_time",
+    "fail_on_limit",
+)
 
 
 def _motion_options(out: dict) -> dict:
@@ -76,21 +80,33 @@ def _check_motion(task, arm, nodes: int, options: dict) -> None:
 
 def _motion_error(task, e: HyperarmError, given: dict) -> HyperarmError:
     """``e``, an error of the motion's options, naming the flag or the
-    task-file key that set the option."""
+    task-file key that set the option (the time per node's too, for a
+    limit that ``fail_on_limit`` refuses), and the other motion options it
+    mentions as typed."""
     renamed = task.renamed("output", e, {k: k for k in (*given, "rate")})
-    if renamed is not None:
-        return renamed
     msg = str(e).splitlines()[0] if str(e) else ""
     cli = task.source == "command line"
+    if renamed is None and msg.startswith("node_time"):
+        typed = "solver.node_time" in task.flags or not cli
+        first = task.where("solver.node_time") if typed else "--node-time"
+        renamed = ConfigError(first + msg[len("node_time") :])
+    if renamed is not None:
+        return ConfigError(_as_typed(task, str(renamed)))
     for k in MOTION_KEYS:  # an option the user did not set (a missing limit)
         if msg.startswith(k):
-            rest = msg[len(k) :]
-            for other in MOTION_KEYS:  # the alternatives it names, as typed too
-                typed = f"--{other.replace('_', '-')}" if cli else f"output.{other}"
-                rest = re.sub(rf"\b{other}\b", typed, rest)
             first = f"--{k.replace('_', '-')}" if cli else task.where(f"output.{k}")
-            return ConfigError(first + rest)
+            return ConfigError(first + _as_typed(task, msg[len(k) :]))
     return e
+
+
+def _as_typed(task, text: str) -> str:
+    """``text`` with the motion options it names as the user types them:
+    their flags on the command line, their keys in a task file."""
+    cli = task.source == "command line"
+    for other in MOTION_KEYS:
+        typed = f"--{other.replace('_', '-')}" if cli else f"output.{other}"
+        text = re.sub(rf"(?<![-.]){other}\b", typed, text)
+    return text
 
 
 def _add_motion(result, task, rate: float) -> None:

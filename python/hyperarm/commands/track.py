@@ -221,6 +221,20 @@ def _add_output_options(p) -> None:
         help="smooth profile: --node-time per node (default) or as fast as the limits allow",
     )
     o.add_argument(
+        "--approach-time",
+        type=float,
+        metavar="S",
+        help="smooth profile, fixed timing: the time from the start pose to node 0 (s; "
+        "default: whole node times within the joint limits and "
+        f"{_core.DEFAULT_APPROACH_SPEED:g} rad/s, docs/motion.md)",
+    )
+    o.add_argument(
+        "--fail-on-limit",
+        action="store_true",
+        help="smooth profile, fixed timing: refuse a motion that breaks a --max-* limit, "
+        "naming the time per node that would keep it (default: report it)",
+    )
+    o.add_argument(
         "--all-axes",
         action="store_true",
         help="trajectory.json with every axis of the full chain, not only the active joints",
@@ -347,6 +361,10 @@ def _apply_output_options(args, out: dict, flags: dict) -> None:
     the flag of each key set."""
     pairs = [("out", "dir"), ("rate", "rate"), ("profile", "profile"), ("timing", "timing")]
     pairs += [(f"max_{f.replace('-', '_')}",) * 2 for f in MOTION_FLAGS]
+    pairs += [("approach_time", "approach_time")]
+    if args.fail_on_limit:
+        out["fail_on_limit"] = True
+        flags["output.fail_on_limit"] = "--fail-on-limit"
     for cli, key in pairs:
         v = getattr(args, cli)
         if v is not None:
