@@ -11,7 +11,7 @@ use crate::numpy_io::{new_arrays, output, read_single, vec3};
 use crate::paths::points;
 use crate::redundancy::redundancy_from_py;
 use hyperarm::motion::{
-    Bound as Limit, Interpolation, LimitExcess, Motion, MotionLimits, MotionOptions, Phase,
+    Bound as Limit, Column, Interpolation, LimitExcess, Motion, MotionLimits, MotionOptions, Phase,
     Planner, SampleColumns, TaskPath, Timing, TimingKind,
 };
 use hyperarm::paths::{Arc, DirectionRule};
@@ -312,69 +312,20 @@ impl PyMotion {
 fn samples_dict<'py>(py: Python<'py>, m: &Motion, rate: f64) -> PyResult<Bound<'py, PyDict>> {
     let len = m.sample_count(rate).py_err(py)?;
     let (n, k) = (m.arm().segment_count(), m.cables().cables_per_segment());
-    let (rows, cables) = ([len, n, 2], [len, n, k]);
-    let names = [
-        "t",
-        "s",
-        "theta",
-        "theta_dot",
-        "theta_ddot",
-        "position",
-        "direction",
-        "pos_deviation",
-        "dir_deviation",
-        "cable_lengths",
-        "cable_speeds",
-        "motor_angles",
-        "motor_speeds",
-        "motor_accelerations",
-    ];
-    let shapes: [&[usize]; 14] = [
-        &[len],
-        &[len],
-        &rows,
-        &rows,
-        &rows,
-        &[len, 3],
-        &[len, 3],
-        &[len],
-        &[len],
-        &cables,
-        &cables,
-        &cables,
-        &cables,
-        &cables,
-    ];
+    let shapes = Column::ALL.map(|c| c.shape(len, n, k));
     let mut phase = vec![Phase::Approach; len];
     let mut clearance = vec![0.0; if m.has_obstacles() { len } else { 0 }];
-    let arrays = new_arrays(py, shapes, |c| {
-        let [t, s, theta, theta_dot, theta_ddot, position, direction, pos_deviation, dir_deviation, cable_lengths, cable_speeds, motor_angles, motor_speeds, motor_accelerations] =
-            c;
-        m.samples_into(
-            rate,
-            SampleColumns {
-                t,
-                phase: &mut phase,
-                s,
-                theta,
-                theta_dot,
-                theta_ddot,
-                position,
-                direction,
-                pos_deviation,
-                dir_deviation,
-                cable_lengths,
-                cable_speeds,
-                motor_angles,
-                motor_speeds,
-                motor_accelerations,
-                clearance: &mut clearance,
-            },
-        )
+    let arrays = new_arrays(py, shapes.each_ref().map(Vec::as_slice), |numbers| {
+        let columns = SampleColumns {
+            numbers,
+            phase: &mut phase,
+            clearance: &mut clearance,
+        };
+        m.samples_into(rate, columns)
     })?;
     let out = PyDict::new(py);
-    for (name, a) in names.into_iter().zip(arrays) {
-        out.set_item(name, a)?;
+    for (c, a) in Column::ALL.into_iter().zip(arrays) {
+        out.set_item(c.name(), a)?;
     }
     let codes: Vec<f64> = phase.iter().map(|p| f64::from(p.code())).collect();
     out.set_item("phase", output(py, &codes, &[len])?)?;

@@ -52,21 +52,23 @@ impl MotionSamples {
     /// Its columns, to be written by [`Motion::samples_into`].
     pub fn columns(&mut self) -> SampleColumns<'_> {
         SampleColumns {
-            t: &mut self.t,
+            numbers: [
+                &mut self.t,
+                &mut self.s,
+                &mut self.theta,
+                &mut self.theta_dot,
+                &mut self.theta_ddot,
+                self.position.as_flattened_mut(),
+                self.direction.as_flattened_mut(),
+                &mut self.pos_deviation,
+                &mut self.dir_deviation,
+                &mut self.cable_lengths,
+                &mut self.cable_speeds,
+                &mut self.motor_angles,
+                &mut self.motor_speeds,
+                &mut self.motor_accelerations,
+            ],
             phase: &mut self.phase,
-            s: &mut self.s,
-            theta: &mut self.theta,
-            theta_dot: &mut self.theta_dot,
-            theta_ddot: &mut self.theta_ddot,
-            position: self.position.as_flattened_mut(),
-            direction: self.direction.as_flattened_mut(),
-            pos_deviation: &mut self.pos_deviation,
-            dir_deviation: &mut self.dir_deviation,
-            cable_lengths: &mut self.cable_lengths,
-            cable_speeds: &mut self.cable_speeds,
-            motor_angles: &mut self.motor_angles,
-            motor_speeds: &mut self.motor_speeds,
-            motor_accelerations: &mut self.motor_accelerations,
             clearance: &mut self.clearance,
         }
     }
@@ -93,24 +95,105 @@ pub(crate) struct Widths {
     pub(crate) clearance: usize,
 }
 
-/// What a column holds per sample.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Width {
-    One,
-    Dof,
-    Three,
-    Cables,
-    Clearance,
+/// A column of numbers of the samples, in the order of
+/// [`SampleColumns::numbers`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    /// Times (s).
+    T,
+    /// The phase's path parameter.
+    S,
+    /// Active angles (rad), 2N per sample.
+    Theta,
+    /// Their speeds (rad/s).
+    ThetaDot,
+    /// Their accelerations (rad/s^2).
+    ThetaDdot,
+    /// End positions, full chain (m), 3 per sample.
+    Position,
+    /// End z-axes, full chain, 3 per sample.
+    Direction,
+    /// Position deviations from the path (m; NaN on the approach).
+    PosDeviation,
+    /// Direction deviations from the path (rad; NaN on the approach).
+    DirDeviation,
+    /// Cable lengths (m), N k per sample.
+    CableLengths,
+    /// Cable speeds (m/s).
+    CableSpeeds,
+    /// Motor angles (rad).
+    MotorAngles,
+    /// Motor speeds (rad/s).
+    MotorSpeeds,
+    /// Motor accelerations (rad/s^2).
+    MotorAccelerations,
 }
 
-impl Widths {
-    pub(crate) fn of(&self, w: Width) -> usize {
-        match w {
-            Width::One => 1,
-            Width::Dof => self.dof,
-            Width::Three => 3,
-            Width::Cables => self.cables,
-            Width::Clearance => self.clearance,
+/// The number of [`Column`]s.
+pub const COLUMNS: usize = 14;
+
+impl Column {
+    /// Every column, in order.
+    pub const ALL: [Column; COLUMNS] = [
+        Column::T,
+        Column::S,
+        Column::Theta,
+        Column::ThetaDot,
+        Column::ThetaDdot,
+        Column::Position,
+        Column::Direction,
+        Column::PosDeviation,
+        Column::DirDeviation,
+        Column::CableLengths,
+        Column::CableSpeeds,
+        Column::MotorAngles,
+        Column::MotorSpeeds,
+        Column::MotorAccelerations,
+    ];
+
+    /// Its name (that of its field in [`MotionSamples`]).
+    pub fn name(self) -> &'static str {
+        [
+            "t",
+            "s",
+            "theta",
+            "theta_dot",
+            "theta_ddot",
+            "position",
+            "direction",
+            "pos_deviation",
+            "dir_deviation",
+            "cable_lengths",
+            "cable_speeds",
+            "motor_angles",
+            "motor_speeds",
+            "motor_accelerations",
+        ][self as usize]
+    }
+
+    /// The shape of the column for `len` samples of an arm of `segments`
+    /// segments with `k` cables each: `(len)`, `(len, N, 2)`, `(len, 3)` or
+    /// `(len, N, k)`.
+    pub fn shape(self, len: usize, segments: usize, k: usize) -> Vec<usize> {
+        use Column::*;
+        match self {
+            T | S | PosDeviation | DirDeviation => vec![len],
+            Theta | ThetaDot | ThetaDdot => vec![len, segments, 2],
+            Position | Direction => vec![len, 3],
+            CableLengths | CableSpeeds | MotorAngles | MotorSpeeds | MotorAccelerations => {
+                vec![len, segments, k]
+            }
+        }
+    }
+
+    /// Its numbers per sample.
+    pub(crate) fn width(self, w: Widths) -> usize {
+        use Column::*;
+        match self {
+            T | S | PosDeviation | DirDeviation => 1,
+            Theta | ThetaDot | ThetaDdot => w.dof,
+            Position | Direction => 3,
+            CableLengths | CableSpeeds | MotorAngles | MotorSpeeds | MotorAccelerations => w.cables,
         }
     }
 }
@@ -119,37 +202,12 @@ impl Widths {
 /// writes, samples first, row-major (the layout of [`MotionSamples`]).
 #[derive(Debug)]
 pub struct SampleColumns<'a> {
-    /// Times (s).
-    pub t: &'a mut [f64],
-    /// Phases.
+    /// The columns of numbers, in the order of [`Column::ALL`].
+    pub numbers: [&'a mut [f64]; COLUMNS],
+    /// The phases.
     pub phase: &'a mut [Phase],
-    /// The phase's path parameter.
-    pub s: &'a mut [f64],
-    /// Active angles (rad), 2N per sample.
-    pub theta: &'a mut [f64],
-    /// Their speeds (rad/s).
-    pub theta_dot: &'a mut [f64],
-    /// Their accelerations (rad/s^2).
-    pub theta_ddot: &'a mut [f64],
-    /// End positions, full chain (m), 3 per sample.
-    pub position: &'a mut [f64],
-    /// End z-axes, full chain, 3 per sample.
-    pub direction: &'a mut [f64],
-    /// Position deviations from the path (m; NaN on the approach).
-    pub pos_deviation: &'a mut [f64],
-    /// Direction deviations from the path (rad; NaN on the approach).
-    pub dir_deviation: &'a mut [f64],
-    /// Cable lengths (m), N k per sample.
-    pub cable_lengths: &'a mut [f64],
-    /// Cable speeds (m/s).
-    pub cable_speeds: &'a mut [f64],
-    /// Motor angles (rad).
-    pub motor_angles: &'a mut [f64],
-    /// Motor speeds (rad/s).
-    pub motor_speeds: &'a mut [f64],
-    /// Motor accelerations (rad/s^2).
-    pub motor_accelerations: &'a mut [f64],
-    /// Clearance of the closest link-obstacle pair (m); empty without obstacles.
+    /// Clearance of the closest link-obstacle pair (m); empty without
+    /// obstacles.
     pub clearance: &'a mut [f64],
 }
 
@@ -158,88 +216,41 @@ fn cut<T>(s: &mut [T], at: usize, w: usize) -> (&mut [T], &mut [T]) {
     s.split_at_mut((at * w).min(s.len()))
 }
 
-impl SampleColumns<'_> {
-    /// Every column's name, length and width kind.
-    pub(crate) fn lengths(&self) -> [(&'static str, usize, Width); 16] {
-        use Width::*;
-        [
-            ("t", self.t.len(), One),
-            ("phase", self.phase.len(), One),
-            ("s", self.s.len(), One),
-            ("theta", self.theta.len(), Dof),
-            ("theta_dot", self.theta_dot.len(), Dof),
-            ("theta_ddot", self.theta_ddot.len(), Dof),
-            ("position", self.position.len(), Three),
-            ("direction", self.direction.len(), Three),
-            ("pos_deviation", self.pos_deviation.len(), One),
-            ("dir_deviation", self.dir_deviation.len(), One),
-            ("cable_lengths", self.cable_lengths.len(), Cables),
-            ("cable_speeds", self.cable_speeds.len(), Cables),
-            ("motor_angles", self.motor_angles.len(), Cables),
-            ("motor_speeds", self.motor_speeds.len(), Cables),
-            (
-                "motor_accelerations",
-                self.motor_accelerations.len(),
-                Cables,
-            ),
-            ("clearance", self.clearance.len(), Clearance),
-        ]
+impl<'a> SampleColumns<'a> {
+    /// Every column's name, length and width.
+    pub(crate) fn lengths(
+        &self,
+        w: Widths,
+    ) -> impl Iterator<Item = (&'static str, usize, usize)> + '_ {
+        let numbers = Column::ALL
+            .iter()
+            .zip(&self.numbers)
+            .map(move |(c, v)| (c.name(), v.len(), c.width(w)));
+        numbers.chain([
+            ("phase", self.phase.len(), 1),
+            ("clearance", self.clearance.len(), w.clearance),
+        ])
     }
 
     /// The first `at` samples and the rest.
     pub(crate) fn split_at(self, at: usize, w: Widths) -> (Self, Self) {
-        let (t, t2) = cut(self.t, at, 1);
+        let mut first: [&'a mut [f64]; COLUMNS] = Default::default();
+        let mut rest: [&'a mut [f64]; COLUMNS] = Default::default();
+        let parts = self.numbers.into_iter().zip(Column::ALL);
+        for ((v, c), (a, b)) in parts.zip(first.iter_mut().zip(rest.iter_mut())) {
+            (*a, *b) = cut(v, at, c.width(w));
+        }
         let (phase, phase2) = cut(self.phase, at, 1);
-        let (s, s2) = cut(self.s, at, 1);
-        let (theta, theta2) = cut(self.theta, at, w.dof);
-        let (theta_dot, theta_dot2) = cut(self.theta_dot, at, w.dof);
-        let (theta_ddot, theta_ddot2) = cut(self.theta_ddot, at, w.dof);
-        let (position, position2) = cut(self.position, at, 3);
-        let (direction, direction2) = cut(self.direction, at, 3);
-        let (pos_deviation, pos_deviation2) = cut(self.pos_deviation, at, 1);
-        let (dir_deviation, dir_deviation2) = cut(self.dir_deviation, at, 1);
-        let (cable_lengths, cable_lengths2) = cut(self.cable_lengths, at, w.cables);
-        let (cable_speeds, cable_speeds2) = cut(self.cable_speeds, at, w.cables);
-        let (motor_angles, motor_angles2) = cut(self.motor_angles, at, w.cables);
-        let (motor_speeds, motor_speeds2) = cut(self.motor_speeds, at, w.cables);
-        let (motor_accelerations, motor_accelerations2) =
-            cut(self.motor_accelerations, at, w.cables);
         let (clearance, clearance2) = cut(self.clearance, at, w.clearance);
         (
             SampleColumns {
-                t,
+                numbers: first,
                 phase,
-                s,
-                theta,
-                theta_dot,
-                theta_ddot,
-                position,
-                direction,
-                pos_deviation,
-                dir_deviation,
-                cable_lengths,
-                cable_speeds,
-                motor_angles,
-                motor_speeds,
-                motor_accelerations,
                 clearance,
             },
             SampleColumns {
-                t: t2,
+                numbers: rest,
                 phase: phase2,
-                s: s2,
-                theta: theta2,
-                theta_dot: theta_dot2,
-                theta_ddot: theta_ddot2,
-                position: position2,
-                direction: direction2,
-                pos_deviation: pos_deviation2,
-                dir_deviation: dir_deviation2,
-                cable_lengths: cable_lengths2,
-                cable_speeds: cable_speeds2,
-                motor_angles: motor_angles2,
-                motor_speeds: motor_speeds2,
-                motor_accelerations: motor_accelerations2,
                 clearance: clearance2,
             },
         )

@@ -62,7 +62,7 @@ mod verify;
 
 pub use axes::AxisTrajectory;
 pub use blend::{BLEND_FRACTION, REST_STRETCH};
-pub use columns::{MotionSamples, SampleColumns};
+pub use columns::{Column, MotionSamples, SampleColumns, COLUMNS};
 pub use fixed::{DEFAULT_APPROACH_SPEED, QUINTIC_PEAK, QUINTIC_PEAK_ACCEL};
 pub use limits::{Bound, LimitKind, MotionLimits};
 pub use optimal::{LIMIT_MARGIN, MAX_REPAIRS, MAX_SLOWDOWNS, REPAIR_MARGIN, SLOWDOWN_MARGIN};

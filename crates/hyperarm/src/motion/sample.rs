@@ -9,7 +9,7 @@
 //! speed and acceleration ([`crate::CableModel::cable_motion_into`]) and its
 //! motor's angle, speed and acceleration (divided by the drum radius).
 
-use super::columns::{MotionSamples, SampleColumns, Widths};
+use super::columns::{Column, MotionSamples, SampleColumns, Widths};
 use super::path::TaskPath;
 use super::report::Phase;
 use super::trajectory::{Motion, ObstacleCheck, PhasePlan};
@@ -236,8 +236,8 @@ impl Motion {
     pub fn samples_into(&self, rate: f64, out: SampleColumns<'_>) -> Result<()> {
         let len = self.sample_count(rate)?;
         let widths = self.column_widths();
-        for (name, have, width) in out.lengths() {
-            let want = len * widths.of(width);
+        for (name, have, width) in out.lengths(widths) {
+            let want = len * width;
             if have != want {
                 return Err(Error::shape(
                     name,
@@ -411,24 +411,28 @@ pub(crate) fn sample_count(duration: f64, rate: f64) -> Result<usize> {
 impl SampleColumns<'_> {
     /// Writes `x` as row `i`.
     pub(crate) fn write(&mut self, i: usize, x: &MotionSample, w: Widths) {
-        let row = |c: &mut [f64], width: usize, v: &[f64]| {
-            c[i * width..(i + 1) * width].copy_from_slice(v);
-        };
-        self.t[i] = x.t;
+        let p = x.pose();
+        for (c, col) in Column::ALL.into_iter().zip(self.numbers.iter_mut()) {
+            let v: &[f64] = match c {
+                Column::T => &[x.t],
+                Column::S => &x.s[..1],
+                Column::Theta => x.theta.as_flattened(),
+                Column::ThetaDot => x.theta_dot.as_flattened(),
+                Column::ThetaDdot => x.theta_ddot.as_flattened(),
+                Column::Position => &p[..3],
+                Column::Direction => &p[3..6],
+                Column::PosDeviation => &p[6..7],
+                Column::DirDeviation => &p[7..],
+                Column::CableLengths => &x.cable_lengths,
+                Column::CableSpeeds => &x.cable_speeds,
+                Column::MotorAngles => &x.motor_angles,
+                Column::MotorSpeeds => &x.motor_speeds,
+                Column::MotorAccelerations => &x.motor_accelerations,
+            };
+            let width = c.width(w);
+            col[i * width..(i + 1) * width].copy_from_slice(v);
+        }
         self.phase[i] = x.phase;
-        self.s[i] = x.s[0];
-        row(self.theta, w.dof, x.theta.as_flattened());
-        row(self.theta_dot, w.dof, x.theta_dot.as_flattened());
-        row(self.theta_ddot, w.dof, x.theta_ddot.as_flattened());
-        row(self.position, 3, x.position.as_slice());
-        row(self.direction, 3, x.direction.as_slice());
-        self.pos_deviation[i] = x.pos_deviation;
-        self.dir_deviation[i] = x.dir_deviation;
-        row(self.cable_lengths, w.cables, &x.cable_lengths);
-        row(self.cable_speeds, w.cables, &x.cable_speeds);
-        row(self.motor_angles, w.cables, &x.motor_angles);
-        row(self.motor_speeds, w.cables, &x.motor_speeds);
-        row(self.motor_accelerations, w.cables, &x.motor_accelerations);
         if w.clearance == 1 {
             self.clearance[i] = x.clearance.map_or(f64::NAN, |c| c.distance);
         }
