@@ -7,11 +7,11 @@
 //! layout of Fig. 2), then the link `Trans(z, L_i)`. Eq. 1 gives every joint of
 //! a segment the angles of its first, active joint.
 
-use super::pose::{add_end_moments, add_lane_end_moments, store_lane_columns, Pose};
+use super::pose::{add_end_moments, Pose};
 use crate::arm::model::{equal_run, Arm, Segment};
 use crate::error::{check_vector, Result};
 use crate::frame::{Cols, Frame};
-use crate::math::simd::{simd_kernel, strided, turn_x, turn_y, Lanes, PassLanes, Vec3, MAX_LANES};
+use crate::math::simd::{simd_kernel, turn_x, turn_y, Lanes, PassLanes, Vec3, MAX_LANES};
 use crate::math::trig::{hypot1, sin_cos};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -410,51 +410,6 @@ impl Arm {
             }
         }
     }
-
-    /// [`Arm::joint_jacobian_into`] of many configurations: `theta` holds `k`
-    /// configurations of N active pairs one after the other, `cols` gets
-    /// their 2N columns each (`k * 2N` columns). Eight configurations at a
-    /// time in AVX-512 lanes, or four in AVX2 lanes, where the CPU has them;
-    /// each lane gives the single call's numbers bit for bit.
-    pub fn joint_jacobian_many(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) -> Result<()> {
-        let k = self.batch_columns(cols.len())?;
-        self.check_batch("theta", theta.as_flattened(), k)?;
-        self.joint_jacobian_many_unchecked(theta, cols);
-        Ok(())
-    }
-
-    simd_kernel! {
-        /// [`Arm::joint_jacobian_many`] without the checks (`theta.len() * 2 ==
-        /// cols.len()` is still required: configurations beyond it are left out).
-        pub fn joint_jacobian_many_unchecked(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) = joint_jacobian_many_lanes;
-    }
-
-    /// [`Arm::joint_jacobian_many_unchecked`] `V::LANES` configurations at a
-    /// time, the last `k mod V::LANES` by the single call.
-    #[inline(always)]
-    fn joint_jacobian_many_lanes<V: Lanes>(&self, theta: &[[f64; 2]], cols: &mut [[f64; 6]]) {
-        let (n, dof) = (self.segment_count(), self.dof());
-        let mut blocks = cols.chunks_exact_mut(dof * V::LANES);
-        let mut ts = theta.chunks_exact(n * V::LANES);
-        for (c, tb) in (&mut blocks).zip(&mut ts) {
-            // a configuration's N pairs are its 2N = dof values
-            let tb = tb.as_flattened();
-            let mut f = Pose::splat(self.base());
-            for (i, seg) in self.segments().iter().enumerate() {
-                let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
-                let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
-                let (l, m) = (V::splat(seg.link_length), seg.subsegments);
-                let local = local_segment(l, m, [s1, c1, s2, c2]);
-                let pair = place_segment(&mut f, &local, m % 2 == 1);
-                store_lane_columns(c, dof, i, &pair);
-            }
-            add_lane_end_moments(c, dof, f.p);
-        }
-        let rest = ts.remainder().chunks_exact(n);
-        for (c, ti) in blocks.into_remainder().chunks_exact_mut(dof).zip(rest) {
-            self.fk_joint_jacobian_into(ti, c);
-        }
-    }
 }
 
 /// `(sin alpha, cos beta', sin beta')` of a segment from `(wx, wy) =
@@ -709,6 +664,9 @@ fn place_segment<W: Vec3>(f: &mut Pose<W>, s: &LocalSegment<W::S>, odd: bool) ->
     }
     cols
 }
+
+mod many;
+pub(crate) use many::ChainEnd;
 
 #[cfg(test)]
 mod tests;

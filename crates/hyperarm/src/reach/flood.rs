@@ -24,10 +24,13 @@
 
 use super::directions::DirectionBins;
 use crate::arm::model::Arm;
+use crate::arm::real::ChainEnd;
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU8, Ordering};
+use std::sync::Mutex;
 
 /// The grid of a build: the cube of side `2 reach + h` centred on the base
 /// (the base at a voxel centre); or the grid of its dexterity cells (side
@@ -113,15 +116,64 @@ struct Layer {
     theta: Vec<[f64; 2]>,
 }
 
-/// The buffers of one thread's expansions.
-struct Worker {
-    /// The Jacobian of the voxel expanded.
-    cols0: Vec<[f64; 6]>,
-    /// The Jacobian of the try's angles.
-    cols: Vec<[f64; 6]>,
+/// The tries of a chunk of a layer: each one's target voxel and the angles
+/// that step toward it (`N` pairs each).
+#[derive(Default)]
+struct Tries {
+    targets: Vec<usize>,
     theta: Vec<[f64; 2]>,
+}
+
+impl Tries {
+    fn clear(&mut self) {
+        self.targets.clear();
+        self.theta.clear();
+    }
+}
+
+/// The buffers of one thread's expansions, reused chunk after chunk.
+struct Worker {
+    bounds: JointBox,
+    /// The voxels of the chunk with an owned empty neighbour: their angles,
+    /// and how many tries go out of each.
+    from: Vec<[f64; 2]>,
+    fanout: Vec<usize>,
+    /// The Jacobians (2N columns each) and end points of `from`, or of the
+    /// tries stepped again.
+    cols: Vec<[f64; 6]>,
+    ends: Vec<[f64; 3]>,
+    tries: Tries,
+    again: Tries,
+    checks: Vec<ChainEnd>,
     dq: Vec<f64>,
     free: Vec<bool>,
+}
+
+impl Worker {
+    fn new(arm: &Arm) -> Self {
+        let dof = arm.dof();
+        Worker {
+            bounds: JointBox::of(arm),
+            from: Vec::new(),
+            fanout: Vec::new(),
+            cols: Vec::new(),
+            ends: Vec::new(),
+            tries: Tries::default(),
+            again: Tries::default(),
+            checks: Vec::new(),
+            dq: vec![0.0; dof],
+            free: vec![true; dof],
+        }
+    }
+
+    /// Room for the columns and end points of `k` configurations (the
+    /// buffers grow, never shrink).
+    fn room(&mut self, k: usize, dof: usize) {
+        if self.cols.len() < k * dof {
+            self.cols.resize(k * dof, [0.0; 6]);
+            self.ends.resize(k, [0.0; 3]);
+        }
+    }
 }
 
 impl Flood<'_> {
@@ -148,6 +200,10 @@ impl Flood<'_> {
         }
         let (mut filled, mut layers) = (layer.voxels.len(), 0);
         let mut layer = vec![layer];
+        // one worker per thread of the pool, each locked by its thread alone
+        let workers: Vec<Mutex<Worker>> = (0..rayon::current_num_threads())
+            .map(|_| Mutex::new(Worker::new(self.arm)))
+            .collect();
         while !layer.is_empty() {
             if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted {
@@ -155,7 +211,7 @@ impl Flood<'_> {
                     nodes: layers + 1,
                 });
             }
-            let next = self.expand(&layer);
+            let next = self.expand(&layer, &workers);
             for (parts, st) in [(&layer, FILLED), (&next, LAYER)] {
                 parts.par_iter().for_each(|p| {
                     for &v in &p.voxels {
@@ -172,8 +228,7 @@ impl Flood<'_> {
 
     /// The next layer, in parts: every empty neighbour of `layer` it
     /// owns, tried.
-    fn expand(&self, layer: &[Layer]) -> Vec<Layer> {
-        let n = self.arm.segment_count();
+    fn expand(&self, layer: &[Layer], workers: &[Mutex<Worker>]) -> Vec<Layer> {
         layer
             .par_iter()
             .flat_map(|part| {
@@ -182,70 +237,119 @@ impl Flood<'_> {
                     .map(move |c| (part, c * CHUNK..((c + 1) * CHUNK).min(part.voxels.len())))
             })
             .map(|(part, range)| {
-                let mut w = Worker::new(self.arm);
+                let i = rayon::current_thread_index().unwrap_or(0) % workers.len();
+                let mut w = workers[i].lock().unwrap_or_else(|e| e.into_inner());
                 let mut out = Layer::default();
-                for i in range {
-                    let th = &part.theta[i * n..(i + 1) * n];
-                    self.expand_voxel(&mut w, part.voxels[i], th, &mut out);
-                }
+                self.expand_chunk(&mut w, part, range, &mut out);
                 out
             })
             .filter(|p| !p.voxels.is_empty())
             .collect()
     }
 
-    /// Tries the empty neighbours of `v` (reached by `theta`) that `v`
-    /// owns.
-    fn expand_voxel(&self, w: &mut Worker, v: usize, theta: &[[f64; 2]], out: &mut Layer) {
-        let mut p = None;
+    /// Tries the owned empty neighbours of the voxels `range` of `part`:
+    /// a first step from each voxel's angles by its Jacobian, then up to
+    /// [`STEPS`] checks, each failed one stepped again by the Jacobian of
+    /// its angles; the ends and Jacobians `V::LANES` configurations at a
+    /// time (each lane the single call's numbers, so the same map on every
+    /// width).
+    fn expand_chunk(&self, w: &mut Worker, part: &Layer, range: Range<usize>, out: &mut Layer) {
+        let n = self.arm.segment_count();
+        let dof = self.arm.dof();
+        w.from.clear();
+        w.fanout.clear();
+        w.tries.clear();
+        for i in range {
+            let before = w.tries.targets.len();
+            self.owned_empty_neighbours(part.voxels[i], &mut w.tries.targets);
+            let fan = w.tries.targets.len() - before;
+            if fan > 0 {
+                w.from.extend_from_slice(&part.theta[i * n..(i + 1) * n]);
+                w.fanout.push(fan);
+            }
+        }
+        let k = w.fanout.len();
+        w.room(k, dof);
+        let (cols, ends) = (&mut w.cols[..k * dof], &mut w.ends[..k]);
+        self.arm.fk_joint_jacobian_many(&w.from, cols, ends);
+        let mut t = 0;
+        for (s, &fan) in w.fanout.iter().enumerate() {
+            let cols = &w.cols[s * dof..(s + 1) * dof];
+            let inverse = normal_inverse(cols, None);
+            for &target in &w.tries.targets[t..t + fan] {
+                let e = Vector3::from(self.grid.centre(target)) - Vector3::from(w.ends[s]);
+                let at = w.tries.theta.len();
+                w.tries.theta.extend_from_slice(&w.from[s * n..(s + 1) * n]);
+                let th = &mut w.tries.theta[at..];
+                step(&w.bounds, cols, inverse, th, &e, &mut w.dq, &mut w.free);
+            }
+            t += fan;
+        }
+        out.voxels.reserve(w.tries.targets.len());
+        out.theta.reserve(w.tries.theta.len());
+        for s in 0..STEPS {
+            self.check_tries(w, out, s + 1 < STEPS);
+            if w.again.targets.is_empty() {
+                break;
+            }
+            self.step_again(w);
+            std::mem::swap(&mut w.tries, &mut w.again);
+        }
+    }
+
+    /// Pushes the empty neighbours of `v` (of the layer expanded) that `v`
+    /// owns onto `out`.
+    fn owned_empty_neighbours(&self, v: usize, out: &mut Vec<usize>) {
         let n = self.grid.n;
         let x = [v % n, (v / n) % n, v / (n * n)];
         for (nb, y) in self.neighbours(v, x).into_iter().flatten() {
-            if self.state[nb].load(Ordering::Relaxed) != EMPTY || !self.owns(v, nb, y) {
-                continue;
-            }
-            // the end and Jacobian of `theta`, once; every try starts there
-            let p0 = *p.get_or_insert_with(|| {
-                let f = self.arm.fk_joint_jacobian_into(theta, &mut w.cols0);
-                f.translation
-            });
-            w.cols.copy_from_slice(&w.cols0);
-            if self.try_voxel(w, theta, p0, nb) {
-                self.state[nb].store(NEXT, Ordering::Relaxed);
-                out.voxels.push(nb);
-                out.theta.extend_from_slice(&w.theta);
+            if self.state[nb].load(Ordering::Relaxed) == EMPTY && self.owns(v, nb, y) {
+                out.push(nb);
             }
         }
     }
 
-    /// Up to [`STEPS`] steps from `theta` (end `p`, its Jacobian in
-    /// `w.cols`) toward the centre of `target`; true, with the angles in
-    /// `w.theta`, when the end of the full chain lands in it.
-    fn try_voxel(
-        &self,
-        w: &mut Worker,
-        theta: &[[f64; 2]],
-        p: Vector3<f64>,
-        target: usize,
-    ) -> bool {
-        let c = Vector3::from(self.grid.centre(target));
-        let mut p = p;
-        w.theta.copy_from_slice(theta);
-        for s in 0..STEPS {
-            w.step(self.arm, &(c - p));
-            let f = self.arm.fk_joints_unchecked(&w.theta);
-            if self.grid.index(f.translation.into()) == Some(target) {
-                self.mark(target, &f.rotation.column(2).into_owned());
-                return true;
-            }
-            if s + 1 < STEPS {
-                p = self
-                    .arm
-                    .fk_joint_jacobian_into(&w.theta, &mut w.cols)
-                    .translation;
+    /// The end of the full chain ([`Arm::fk_joints_unchecked`]) of every
+    /// try: one that lands in its target fills it (into `out`); the others
+    /// go to `w.again` when `retry`.
+    fn check_tries(&self, w: &mut Worker, out: &mut Layer, retry: bool) {
+        let n = self.arm.segment_count();
+        let k = w.tries.targets.len();
+        if w.checks.len() < k {
+            w.checks.resize(k, ChainEnd::default());
+        }
+        self.arm
+            .fk_joints_ends_many(&w.tries.theta, &mut w.checks[..k]);
+        w.again.clear();
+        for (i, (&target, end)) in w.tries.targets.iter().zip(&w.checks).enumerate() {
+            let th = &w.tries.theta[i * n..(i + 1) * n];
+            if self.grid.index(end.p) == Some(target) {
+                self.mark(target, &end.z.into());
+                self.state[target].store(NEXT, Ordering::Relaxed);
+                out.voxels.push(target);
+                out.theta.extend_from_slice(th);
+            } else if retry {
+                w.again.targets.push(target);
+                w.again.theta.extend_from_slice(th);
             }
         }
-        false
+    }
+
+    /// One more step of every try of `w.again`, from its angles by their
+    /// own Jacobian.
+    fn step_again(&self, w: &mut Worker) {
+        let (n, dof) = (self.arm.segment_count(), self.arm.dof());
+        let k = w.again.targets.len();
+        w.room(k, dof);
+        let (cols, ends) = (&mut w.cols[..k * dof], &mut w.ends[..k]);
+        self.arm.fk_joint_jacobian_many(&w.again.theta, cols, ends);
+        for (i, &target) in w.again.targets.iter().enumerate() {
+            let cols = &w.cols[i * dof..(i + 1) * dof];
+            let e = Vector3::from(self.grid.centre(target)) - Vector3::from(w.ends[i]);
+            let th = &mut w.again.theta[i * n..(i + 1) * n];
+            let inverse = normal_inverse(cols, None);
+            step(&w.bounds, cols, inverse, th, &e, &mut w.dq, &mut w.free);
+        }
     }
 
     /// Adds the bin of the end axis `a` to the mask of the cell of voxel `v`.
@@ -289,61 +393,84 @@ impl Flood<'_> {
     }
 }
 
-impl Worker {
-    fn new(arm: &Arm) -> Self {
-        let dof = arm.dof();
-        Worker {
-            cols0: vec![[0.0; 6]; dof],
-            cols: vec![[0.0; 6]; dof],
-            theta: vec![[0.0; 2]; arm.segment_count()],
-            dq: vec![0.0; dof],
-            free: vec![true; dof],
+/// `(J J^T + lambda I)^-1` of the position rows `J` of the columns
+/// `cols` (those `free` marks, or all), `lambda` [`DAMPING`] times the
+/// trace; `None` when singular.
+fn normal_inverse(cols: &[[f64; 6]], free: Option<&[bool]>) -> Option<Matrix3<f64>> {
+    // J J^T is symmetric: its six entries, each summed column by column
+    let mut a = [0.0; 6];
+    for (i, c) in cols.iter().enumerate() {
+        if free.is_none_or(|f| f[i]) {
+            a[0] += c[0] * c[0];
+            a[1] += c[0] * c[1];
+            a[2] += c[0] * c[2];
+            a[3] += c[1] * c[1];
+            a[4] += c[1] * c[2];
+            a[5] += c[2] * c[2];
         }
     }
+    let d = (DAMPING * (a[0] + a[3] + a[5])).max(f64::MIN_POSITIVE);
+    #[rustfmt::skip]
+    let m = Matrix3::new(
+        a[0] + d, a[1], a[2],
+        a[1], a[3] + d, a[4],
+        a[2], a[4], a[5] + d,
+    );
+    m.try_inverse()
+}
 
-    /// One damped least-squares step of `self.theta` toward moving the end
-    /// by `e` (m), by the position rows of `self.cols`, within the joint box:
-    /// a coordinate at a bound the step drives outwards is held and the
-    /// step solved again.
-    fn step(&mut self, arm: &Arm, e: &Vector3<f64>) {
-        self.free.fill(true);
-        for pass in 0..2 {
-            let mut a = Matrix3::zeros();
-            for (c, _) in self.cols.iter().zip(&self.free).filter(|(_, f)| **f) {
-                let j = Vector3::new(c[0], c[1], c[2]);
-                a += j * j.transpose();
-            }
-            a += Matrix3::identity() * (DAMPING * a.trace()).max(f64::MIN_POSITIVE);
-            let y = a.try_inverse().map_or_else(Vector3::zeros, |m| m * e);
-            for ((d, c), f) in self.dq.iter_mut().zip(&self.cols).zip(&self.free) {
-                *d = if *f {
-                    c[0] * y[0] + c[1] * y[1] + c[2] * y[2]
-                } else {
-                    0.0
-                };
-            }
-            let mut held = false;
-            for (i, seg) in arm.segments().iter().enumerate() {
-                for k in 0..2 {
-                    let (t, d) = (self.theta[i][k], self.dq[2 * i + k]);
-                    let out = (t >= seg.limits.upper[k] && d > 0.0)
-                        || (t <= seg.limits.lower[k] && d < 0.0);
-                    if out && self.free[2 * i + k] && pass == 0 {
-                        self.free[2 * i + k] = false;
-                        held = true;
-                    }
-                }
-            }
-            if !held {
-                break;
-            }
+/// The joint box of eq. 28 as `2N` lower and upper bounds (rad), in the
+/// order of the Jacobian's columns.
+struct JointBox {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl JointBox {
+    fn of(arm: &Arm) -> Self {
+        let s = arm.segments();
+        JointBox {
+            lower: s.iter().flat_map(|s| s.limits.lower).collect(),
+            upper: s.iter().flat_map(|s| s.limits.upper).collect(),
         }
-        for (i, seg) in arm.segments().iter().enumerate() {
-            let t = [
-                self.theta[i][0] + self.dq[2 * i],
-                self.theta[i][1] + self.dq[2 * i + 1],
-            ];
-            self.theta[i] = seg.limits.clamp(t);
+    }
+}
+
+/// One damped least-squares step of `theta` toward moving the end by `e`
+/// (m), `dtheta = J^T (J J^T + lambda I)^-1 e` by the position rows `J` of
+/// `cols` (`inverse` their [`normal_inverse`]), within the joint box `b`:
+/// a coordinate at a bound the step drives outwards is held and the step
+/// solved again without it. `dq` and `free` are buffers of `2N`.
+fn step(
+    b: &JointBox,
+    cols: &[[f64; 6]],
+    inverse: Option<Matrix3<f64>>,
+    theta: &mut [[f64; 2]],
+    e: &Vector3<f64>,
+    dq: &mut [f64],
+    free: &mut [bool],
+) {
+    let theta = theta.as_flattened_mut();
+    let y = inverse.map_or_else(Vector3::zeros, |m| m * e);
+    let mut held = false;
+    for (i, (c, d)) in cols.iter().zip(dq.iter_mut()).enumerate() {
+        *d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2];
+        let t = theta[i];
+        let out = (t >= b.upper[i] && *d > 0.0) || (t <= b.lower[i] && *d < 0.0);
+        free[i] = !out;
+        held |= out;
+    }
+    if held {
+        let y = normal_inverse(cols, Some(free)).map_or_else(Vector3::zeros, |m| m * e);
+        for ((c, d), f) in cols.iter().zip(dq.iter_mut()).zip(&*free) {
+            *d = if *f {
+                c[0] * y[0] + c[1] * y[1] + c[2] * y[2]
+            } else {
+                0.0
+            };
         }
+    }
+    for (i, (t, d)) in theta.iter_mut().zip(&*dq).enumerate() {
+        *t = (*t + d).clamp(b.lower[i], b.upper[i]);
     }
 }
