@@ -26,6 +26,7 @@ use super::directions::DirectionBins;
 use crate::arm::model::Arm;
 use crate::arm::real::ChainEnd;
 use crate::error::{Error, Result};
+use crate::math::simd::widest_lanes;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -64,10 +65,21 @@ impl Grid {
         [i % self.n, (i / self.n) % self.n, i / (self.n * self.n)]
     }
 
-    /// The centre of voxel `i` (m).
-    pub(crate) fn centre(&self, i: usize) -> [f64; 3] {
-        let v = self.coords(i);
+    /// The centre of the voxel at indices `v` along x, y, z (m).
+    #[inline(always)]
+    fn centre_at(&self, v: [usize; 3]) -> [f64; 3] {
         std::array::from_fn(|k| self.origin[k] + (v[k] as f64 + 0.5) * self.h)
+    }
+
+    /// Whether `p` lies in the voxel at indices `v`: [`Grid::index`] of `p`
+    /// is that voxel's.
+    #[inline(always)]
+    fn holds(&self, p: [f64; 3], v: [usize; 3]) -> bool {
+        let inv = 1.0 / self.h;
+        (0..3).all(|k| {
+            let u = (p[k] - self.origin[k]) * inv;
+            u >= 0.0 && u < self.n as f64 && u as usize == v[k]
+        })
     }
 
     /// The index, in this grid of cells of `k` voxels a side, of the cell of
@@ -120,8 +132,15 @@ struct Layer {
 /// that step toward it (`N` pairs each).
 #[derive(Default)]
 struct Tries {
-    targets: Vec<usize>,
+    targets: Vec<Target>,
     theta: Vec<[f64; 2]>,
+}
+
+/// A voxel tried: its index and its indices along x, y, z.
+#[derive(Clone, Copy)]
+struct Target {
+    v: usize,
+    x: [usize; 3],
 }
 
 impl Tries {
@@ -134,6 +153,8 @@ impl Tries {
 /// The buffers of one thread's expansions, reused chunk after chunk.
 struct Worker {
     bounds: JointBox,
+    /// The lanes of the kernels ([`widest_lanes`]).
+    lanes: usize,
     /// The voxels of the chunk with an owned empty neighbour: their angles,
     /// and how many tries go out of each.
     from: Vec<[f64; 2]>,
@@ -145,15 +166,18 @@ struct Worker {
     tries: Tries,
     again: Tries,
     checks: Vec<ChainEnd>,
+    /// The dexterity cell's index along an axis of each voxel index.
+    cell: Vec<usize>,
     dq: Vec<f64>,
     free: Vec<bool>,
 }
 
 impl Worker {
-    fn new(arm: &Arm) -> Self {
+    fn new(arm: &Arm, grid: &Grid, k: usize) -> Self {
         let dof = arm.dof();
         Worker {
             bounds: JointBox::of(arm),
+            lanes: widest_lanes(),
             from: Vec::new(),
             fanout: Vec::new(),
             cols: Vec::new(),
@@ -161,6 +185,7 @@ impl Worker {
             tries: Tries::default(),
             again: Tries::default(),
             checks: Vec::new(),
+            cell: (0..grid.n).map(|i| i / k).collect(),
             dq: vec![0.0; dof],
             free: vec![true; dof],
         }
@@ -202,7 +227,7 @@ impl Flood<'_> {
         let mut layer = vec![layer];
         // one worker per thread of the pool, each locked by its thread alone
         let workers: Vec<Mutex<Worker>> = (0..rayon::current_num_threads())
-            .map(|_| Mutex::new(Worker::new(self.arm)))
+            .map(|_| Mutex::new(Worker::new(self.arm, self.grid, self.k)))
             .collect();
         while !layer.is_empty() {
             if stop.load(Ordering::Relaxed) {
@@ -268,7 +293,7 @@ impl Flood<'_> {
                 w.fanout.push(fan);
             }
         }
-        let k = w.fanout.len();
+        let k = pad(&mut w.from, n, w.lanes);
         w.room(k, dof);
         let (cols, ends) = (&mut w.cols[..k * dof], &mut w.ends[..k]);
         self.arm.fk_joint_jacobian_many(&w.from, cols, ends);
@@ -276,8 +301,8 @@ impl Flood<'_> {
         for (s, &fan) in w.fanout.iter().enumerate() {
             let cols = &w.cols[s * dof..(s + 1) * dof];
             let inverse = normal_inverse(cols, None);
-            for &target in &w.tries.targets[t..t + fan] {
-                let e = Vector3::from(self.grid.centre(target)) - Vector3::from(w.ends[s]);
+            for target in &w.tries.targets[t..t + fan] {
+                let e = Vector3::from(self.grid.centre_at(target.x)) - Vector3::from(w.ends[s]);
                 let at = w.tries.theta.len();
                 w.tries.theta.extend_from_slice(&w.from[s * n..(s + 1) * n]);
                 let th = &mut w.tries.theta[at..];
@@ -299,12 +324,25 @@ impl Flood<'_> {
 
     /// Pushes the empty neighbours of `v` (of the layer expanded) that `v`
     /// owns onto `out`.
-    fn owned_empty_neighbours(&self, v: usize, out: &mut Vec<usize>) {
+    fn owned_empty_neighbours(&self, v: usize, out: &mut Vec<Target>) {
         let n = self.grid.n;
         let x = [v % n, (v / n) % n, v / (n * n)];
-        for (nb, y) in self.neighbours(v, x).into_iter().flatten() {
-            if self.state[nb].load(Ordering::Relaxed) == EMPTY && self.owns(v, nb, y) {
-                out.push(nb);
+        let stride = [1, n, n * n];
+        for k in 0..3 {
+            for up in [false, true] {
+                let (inside, nb) = if up {
+                    (x[k] + 1 < n, v + stride[k])
+                } else {
+                    (x[k] > 0, v.wrapping_sub(stride[k]))
+                };
+                if !inside || self.state[nb].load(Ordering::Relaxed) != EMPTY {
+                    continue;
+                }
+                let mut y = x;
+                y[k] = if up { y[k] + 1 } else { y[k] - 1 };
+                if self.owns(v, nb, y) {
+                    out.push(Target { v: nb, x: y });
+                }
             }
         }
     }
@@ -314,19 +352,21 @@ impl Flood<'_> {
     /// go to `w.again` when `retry`.
     fn check_tries(&self, w: &mut Worker, out: &mut Layer, retry: bool) {
         let n = self.arm.segment_count();
-        let k = w.tries.targets.len();
+        let k = pad(&mut w.tries.theta, n, w.lanes);
         if w.checks.len() < k {
             w.checks.resize(k, ChainEnd::default());
         }
         self.arm
             .fk_joints_ends_many(&w.tries.theta, &mut w.checks[..k]);
+        w.tries.theta.truncate(w.tries.targets.len() * n);
         w.again.clear();
         for (i, (&target, end)) in w.tries.targets.iter().zip(&w.checks).enumerate() {
             let th = &w.tries.theta[i * n..(i + 1) * n];
-            if self.grid.index(end.p) == Some(target) {
-                self.mark(target, &end.z.into());
-                self.state[target].store(NEXT, Ordering::Relaxed);
-                out.voxels.push(target);
+            if self.grid.holds(end.p, target.x) {
+                let [x, y, z] = target.x.map(|x| w.cell[x]);
+                self.mark_cell((z * self.cells.n + y) * self.cells.n + x, &end.z.into());
+                self.state[target.v].store(NEXT, Ordering::Relaxed);
+                out.voxels.push(target.v);
                 out.theta.extend_from_slice(th);
             } else if retry {
                 w.again.targets.push(target);
@@ -339,13 +379,14 @@ impl Flood<'_> {
     /// own Jacobian.
     fn step_again(&self, w: &mut Worker) {
         let (n, dof) = (self.arm.segment_count(), self.arm.dof());
-        let k = w.again.targets.len();
+        let k = pad(&mut w.again.theta, n, w.lanes);
         w.room(k, dof);
         let (cols, ends) = (&mut w.cols[..k * dof], &mut w.ends[..k]);
         self.arm.fk_joint_jacobian_many(&w.again.theta, cols, ends);
-        for (i, &target) in w.again.targets.iter().enumerate() {
+        w.again.theta.truncate(w.again.targets.len() * n);
+        for (i, target) in w.again.targets.iter().enumerate() {
             let cols = &w.cols[i * dof..(i + 1) * dof];
-            let e = Vector3::from(self.grid.centre(target)) - Vector3::from(w.ends[i]);
+            let e = Vector3::from(self.grid.centre_at(target.x)) - Vector3::from(w.ends[i]);
             let th = &mut w.again.theta[i * n..(i + 1) * n];
             let inverse = normal_inverse(cols, None);
             step(&w.bounds, cols, inverse, th, &e, &mut w.dq, &mut w.free);
@@ -354,7 +395,11 @@ impl Flood<'_> {
 
     /// Adds the bin of the end axis `a` to the mask of the cell of voxel `v`.
     fn mark(&self, v: usize, a: &Vector3<f64>) {
-        let c = self.cells.cell_of(self.grid, v, self.k);
+        self.mark_cell(self.cells.cell_of(self.grid, v, self.k), a);
+    }
+
+    /// Adds the bin of the end axis `a` to the mask of dexterity cell `c`.
+    fn mark_cell(&self, c: usize, a: &Vector3<f64>) {
         let bit = 1u32 << self.bins.bin(&(*a).into());
         if self.masks[c].load(Ordering::Relaxed) & bit == 0 {
             self.masks[c].fetch_or(bit, Ordering::Relaxed);
@@ -364,33 +409,24 @@ impl Flood<'_> {
     /// Whether `v`, of the layer being expanded, is the neighbour of the
     /// empty voxel `nb` (at `x`) with the lowest index in that layer.
     fn owns(&self, v: usize, nb: usize, x: [usize; 3]) -> bool {
-        self.neighbours(nb, x)
-            .into_iter()
-            .flatten()
-            .all(|(m, _)| m >= v || self.state[m].load(Ordering::Relaxed) != LAYER)
-    }
-
-    /// The six face neighbours inside the grid of voxel `v` at `x` (its
-    /// indices along x, y, z), with theirs.
-    #[inline(always)]
-    fn neighbours(&self, v: usize, x: [usize; 3]) -> [Option<(usize, [usize; 3])>; 6] {
         let n = self.grid.n;
         let stride = [1, n, n * n];
-        let mut out = [None; 6];
-        for k in 0..3 {
-            if x[k] > 0 {
-                let mut y = x;
-                y[k] -= 1;
-                out[2 * k] = Some((v - stride[k], y));
-            }
-            if x[k] + 1 < n {
-                let mut y = x;
-                y[k] += 1;
-                out[2 * k + 1] = Some((v + stride[k], y));
-            }
-        }
-        out
+        let layer = |m: usize| m < v && self.state[m].load(Ordering::Relaxed) == LAYER;
+        (0..3)
+            .all(|k| !(x[k] > 0 && layer(nb - stride[k]) || x[k] + 1 < n && layer(nb + stride[k])))
     }
+}
+
+/// Repeats the last of the configurations of `theta` (`n` pairs each) up
+/// to a multiple of `lanes` of them, so that a lane kernel runs whole
+/// passes; returns how many there are now.
+fn pad(theta: &mut Vec<[f64; 2]>, n: usize, lanes: usize) -> usize {
+    let k = theta.len() / n.max(1);
+    let last = theta.len().saturating_sub(n);
+    for _ in k..k.next_multiple_of(lanes) {
+        theta.extend_from_within(last..last + n);
+    }
+    k.next_multiple_of(lanes)
 }
 
 /// `(J J^T + lambda I)^-1` of the position rows `J` of the columns
@@ -399,15 +435,21 @@ impl Flood<'_> {
 fn normal_inverse(cols: &[[f64; 6]], free: Option<&[bool]>) -> Option<Matrix3<f64>> {
     // J J^T is symmetric: its six entries, each summed column by column
     let mut a = [0.0; 6];
-    for (i, c) in cols.iter().enumerate() {
-        if free.is_none_or(|f| f[i]) {
-            a[0] += c[0] * c[0];
-            a[1] += c[0] * c[1];
-            a[2] += c[0] * c[2];
-            a[3] += c[1] * c[1];
-            a[4] += c[1] * c[2];
-            a[5] += c[2] * c[2];
-        }
+    let mut add = |c: &[f64; 6]| {
+        a[0] += c[0] * c[0];
+        a[1] += c[0] * c[1];
+        a[2] += c[0] * c[2];
+        a[3] += c[1] * c[1];
+        a[4] += c[1] * c[2];
+        a[5] += c[2] * c[2];
+    };
+    match free {
+        None => cols.iter().for_each(add),
+        Some(f) => cols
+            .iter()
+            .zip(f)
+            .filter(|(_, f)| **f)
+            .for_each(|(c, _)| add(c)),
     }
     let d = (DAMPING * (a[0] + a[3] + a[5])).max(f64::MIN_POSITIVE);
     #[rustfmt::skip]
@@ -451,26 +493,31 @@ fn step(
     free: &mut [bool],
 ) {
     let theta = theta.as_flattened_mut();
+    let dof = cols.len();
+    let (theta, dq, free) = (&mut theta[..dof], &mut dq[..dof], &mut free[..dof]);
+    let (lower, upper) = (&b.lower[..dof], &b.upper[..dof]);
     let y = inverse.map_or_else(Vector3::zeros, |m| m * e);
     let mut held = false;
-    for (i, (c, d)) in cols.iter().zip(dq.iter_mut()).enumerate() {
-        *d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2];
-        let t = theta[i];
-        let out = (t >= b.upper[i] && *d > 0.0) || (t <= b.lower[i] && *d < 0.0);
+    for i in 0..dof {
+        let c = &cols[i];
+        let d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2];
+        dq[i] = d;
+        let out = (theta[i] >= upper[i] && d > 0.0) || (theta[i] <= lower[i] && d < 0.0);
         free[i] = !out;
         held |= out;
     }
     if held {
         let y = normal_inverse(cols, Some(free)).map_or_else(Vector3::zeros, |m| m * e);
-        for ((c, d), f) in cols.iter().zip(dq.iter_mut()).zip(&*free) {
-            *d = if *f {
+        for i in 0..dof {
+            let c = &cols[i];
+            dq[i] = if free[i] {
                 c[0] * y[0] + c[1] * y[1] + c[2] * y[2]
             } else {
                 0.0
             };
         }
     }
-    for (i, (t, d)) in theta.iter_mut().zip(&*dq).enumerate() {
-        *t = (*t + d).clamp(b.lower[i], b.upper[i]);
+    for i in 0..dof {
+        theta[i] = (theta[i] + dq[i]).clamp(lower[i], upper[i]);
     }
 }

@@ -125,15 +125,18 @@ impl Arm {
                 let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
                 let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
                 let l = V::splat(seg.link_length);
-                for j in 0..seg.subsegments {
-                    // eq. 1: the axes of odd joints come in the other order
-                    if j % 2 == 0 {
-                        turn_y(&mut r, s1, c1);
-                        turn_x(&mut r, s2, c2);
-                    } else {
-                        turn_x(&mut r, s2, c2);
-                        turn_y(&mut r, s1, c1);
-                    }
+                // eq. 1: the axes of odd joints come in the other order
+                for _ in 0..seg.subsegments / 2 {
+                    turn_y(&mut r, s1, c1);
+                    turn_x(&mut r, s2, c2);
+                    p = p.add(r[2].scale(l));
+                    turn_x(&mut r, s2, c2);
+                    turn_y(&mut r, s1, c1);
+                    p = p.add(r[2].scale(l));
+                }
+                if seg.subsegments % 2 == 1 {
+                    turn_y(&mut r, s1, c1);
+                    turn_x(&mut r, s2, c2);
                     p = p.add(r[2].scale(l));
                 }
             }

@@ -238,3 +238,92 @@ fn fast_paths_match_the_long_way() {
         }
     }
 }
+
+#[test]
+fn every_width_gives_the_full_chain_ends_bit_for_bit() {
+    crate::math::simd::for_each_width!(chain_ends_lanes);
+}
+
+/// [`Arm::fk_joints_ends_lanes`] in `V` lanes (whole and partial passes,
+/// even and odd joint counts, a turned and moved base), and the public
+/// entry point, against [`Arm::fk_joints_unchecked`] one configuration at
+/// a time.
+fn chain_ends_lanes<V: Lanes>() {
+    let mut next = crate::math::simd::test_numbers(0x51a7_e0d5_c4a1_9b23);
+    for (segments, n) in [(1, 1), (2, 3), (5, 6), (7, 4)] {
+        let a = arm(segments, n);
+        let k = 2 * MAX_LANES + 3;
+        let theta: Vec<[f64; 2]> = (0..k * segments)
+            .map(|i| [next() * [2.0, 0.01, 1e-9][i % 3], next()])
+            .collect();
+        let (mut lanes, mut widest) = (vec![ChainEnd::default(); k], vec![ChainEnd::default(); k]);
+        a.fk_joints_ends_lanes::<V>(&theta, &mut lanes);
+        a.fk_joints_ends_many(&theta, &mut widest);
+        for (j, th) in theta.chunks_exact(segments).enumerate() {
+            let f = a.fk_joints_unchecked(th);
+            let want = ChainEnd {
+                p: f.translation.into(),
+                z: f.rotation.column(2).into_owned().into(),
+            };
+            let bits = |e: &ChainEnd| {
+                e.p.iter()
+                    .chain(&e.z)
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&lanes[j]), bits(&want), "lanes, {segments} x {n}, {j}");
+            assert_eq!(
+                bits(&widest[j]),
+                bits(&want),
+                "widest, {segments} x {n}, {j}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_width_gives_the_joint_walk_ends_bit_for_bit() {
+    crate::math::simd::for_each_width!(joint_walk_ends_lanes);
+}
+
+/// [`Arm::fk_joint_jacobian_many_lanes`] in `V` lanes: the end points are
+/// the single call's translation, the columns its columns.
+fn joint_walk_ends_lanes<V: Lanes>() {
+    let mut next = crate::math::simd::test_numbers(0x0c3e_77a1_9d2f_4b85);
+    for (segments, n) in [(1, 2), (5, 6), (6, 3)] {
+        let a = arm(segments, n);
+        let (k, dof) = (2 * MAX_LANES + 1, a.dof());
+        let theta: Vec<[f64; 2]> = (0..k * segments).map(|_| [next(), next()]).collect();
+        let (mut cols, mut ends) = (vec![[0.0; 6]; k * dof], vec![[0.0; 3]; k]);
+        a.fk_joint_jacobian_many_lanes::<V>(&theta, &mut cols, &mut ends);
+        let mut widest = vec![[0.0; 3]; k];
+        a.fk_joint_jacobian_many(&theta, &mut vec![[0.0; 6]; k * dof], &mut widest);
+        let mut one = vec![[0.0; 6]; dof];
+        for (j, th) in theta.chunks_exact(segments).enumerate() {
+            let f = a.fk_joint_jacobian_into(th, &mut one);
+            let p: [f64; 3] = f.translation.into();
+            assert_eq!(
+                ends[j].map(f64::to_bits),
+                p.map(f64::to_bits),
+                "{segments} x {n}, {j}"
+            );
+            assert_eq!(
+                widest[j].map(f64::to_bits),
+                p.map(f64::to_bits),
+                "{segments} x {n}, {j}"
+            );
+            let c = &cols[j * dof..(j + 1) * dof];
+            assert_eq!(
+                c.as_flattened()
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>(),
+                one.as_flattened()
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>(),
+                "columns, {segments} x {n}, {j}"
+            );
+        }
+    }
+}

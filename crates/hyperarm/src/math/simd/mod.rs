@@ -57,6 +57,23 @@ pub(crate) fn simd() -> Simd {
     }
 }
 
+/// The lanes of the widest kernels this CPU runs ([`simd_kernel!`]): 8,
+/// 4 or 1. A batch of a multiple of it runs in whole passes.
+pub(crate) fn widest_lanes() -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match simd() {
+            Simd::Avx512 => 8,
+            Simd::Avx2 => 4,
+            Simd::None => 1,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        1
+    }
+}
+
 /// `fn name(&self, args) -> R` (`-> R` optional) on [`Arm`](crate::Arm)
 /// running `self.generic::<V>(args)` with the widest lanes `V` this CPU
 /// has: `F64x8` in a function compiled for AVX-512F, else `F64x4` in one
