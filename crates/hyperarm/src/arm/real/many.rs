@@ -3,7 +3,7 @@
 //! workspace flood checks its steps with. Each lane gives the single call's
 //! numbers bit for bit, so a result does not depend on the lane width.
 
-use super::{local_segment, place_segment};
+use super::segment::{local_segment, place_segment};
 use crate::arm::model::Arm;
 use crate::arm::pose::{add_lane_end_moments, store_lane_columns, Pose};
 use crate::error::Result;
