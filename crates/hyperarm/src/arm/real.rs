@@ -415,7 +415,7 @@ impl Arm {
 
 mod many;
 mod segment;
-pub(crate) use many::ChainEnd;
+pub(crate) use many::{ChainEnd, LaneColumn};
 
 #[cfg(test)]
 mod tests;

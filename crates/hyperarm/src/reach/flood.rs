@@ -32,9 +32,9 @@
 
 use super::directions::DirectionBins;
 use crate::arm::model::Arm;
-use crate::arm::real::ChainEnd;
+use crate::arm::real::{ChainEnd, LaneColumn};
 use crate::error::{Error, Result};
-use crate::math::simd::widest_lanes;
+use crate::math::simd::{widest_lanes, MAX_LANES};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -167,10 +167,12 @@ struct Worker {
     /// and how many tries go out of each.
     from: Vec<[f64; 2]>,
     fanout: Vec<usize>,
-    /// The Jacobians (2N columns each) and end points of `from`, or of the
-    /// tries stepped again.
-    cols: Vec<[f64; 6]>,
+    /// The Jacobians (the position rows of 2N columns each), their `J J^T`
+    /// and the end points of `from`, or of the tries stepped again.
+    cols: Vec<[f64; 3]>,
+    gram: Vec<[f64; 6]>,
     ends: Vec<[f64; 3]>,
+    scratch: Vec<LaneColumn>,
     tries: Tries,
     again: Tries,
     checks: Vec<ChainEnd>,
@@ -189,7 +191,9 @@ impl Worker {
             from: Vec::new(),
             fanout: Vec::new(),
             cols: Vec::new(),
+            gram: Vec::new(),
             ends: Vec::new(),
+            scratch: vec![[[0.0; MAX_LANES]; 6]; dof],
             tries: Tries::default(),
             again: Tries::default(),
             checks: Vec::new(),
@@ -203,7 +207,8 @@ impl Worker {
     /// buffers grow, never shrink).
     fn room(&mut self, k: usize, dof: usize) {
         if self.cols.len() < k * dof {
-            self.cols.resize(k * dof, [0.0; 6]);
+            self.cols.resize(k * dof, [0.0; 3]);
+            self.gram.resize(k, [0.0; 6]);
             self.ends.resize(k, [0.0; 3]);
         }
     }
@@ -303,12 +308,13 @@ impl Flood<'_> {
         }
         let k = pad(&mut w.from, n, w.lanes);
         w.room(k, dof);
-        let (cols, ends) = (&mut w.cols[..k * dof], &mut w.ends[..k]);
-        self.arm.fk_joint_jacobian_many(&w.from, cols, ends);
+        let (cols, gram, ends) = (&mut w.cols[..k * dof], &mut w.gram[..k], &mut w.ends[..k]);
+        self.arm
+            .fk_position_jacobian_many(&w.from, &mut w.scratch, cols, gram, ends);
         let mut t = 0;
         for (s, &fan) in w.fanout.iter().enumerate() {
             let cols = &w.cols[s * dof..(s + 1) * dof];
-            let inverse = normal_inverse(cols, None);
+            let inverse = damped_inverse(w.gram[s]);
             for target in &w.tries.targets[t..t + fan] {
                 let e = Vector3::from(self.grid.centre_at(target.x)) - Vector3::from(w.ends[s]);
                 let at = w.tries.theta.len();
@@ -389,14 +395,15 @@ impl Flood<'_> {
         let (n, dof) = (self.arm.segment_count(), self.arm.dof());
         let k = pad(&mut w.again.theta, n, w.lanes);
         w.room(k, dof);
-        let (cols, ends) = (&mut w.cols[..k * dof], &mut w.ends[..k]);
-        self.arm.fk_joint_jacobian_many(&w.again.theta, cols, ends);
+        let (cols, gram, ends) = (&mut w.cols[..k * dof], &mut w.gram[..k], &mut w.ends[..k]);
+        self.arm
+            .fk_position_jacobian_many(&w.again.theta, &mut w.scratch, cols, gram, ends);
         w.again.theta.truncate(w.again.targets.len() * n);
         for (i, target) in w.again.targets.iter().enumerate() {
             let cols = &w.cols[i * dof..(i + 1) * dof];
             let e = Vector3::from(self.grid.centre_at(target.x)) - Vector3::from(w.ends[i]);
             let th = &mut w.again.theta[i * n..(i + 1) * n];
-            let inverse = normal_inverse(cols, None);
+            let inverse = damped_inverse(w.gram[i]);
             step(&w.bounds, cols, inverse, th, &e, &mut w.dq, &mut w.free);
         }
     }
@@ -437,28 +444,27 @@ fn pad(theta: &mut Vec<[f64; 2]>, n: usize, lanes: usize) -> usize {
     k.next_multiple_of(lanes)
 }
 
-/// `(J J^T + lambda I)^-1` of the position rows `J` of the columns
-/// `cols` (those `free` marks, or all), `lambda` [`DAMPING`] times the
-/// trace; `None` when singular.
-fn normal_inverse(cols: &[[f64; 6]], free: Option<&[bool]>) -> Option<Matrix3<f64>> {
+/// `(J J^T + lambda I)^-1` of the position rows `J` of the columns `cols`
+/// that `free` marks, `lambda` [`DAMPING`] times the trace; `None` when
+/// singular.
+fn normal_inverse(cols: &[[f64; 3]], free: &[bool]) -> Option<Matrix3<f64>> {
     // J J^T is symmetric: its six entries, each summed column by column
     let mut a = [0.0; 6];
-    let mut add = |c: &[f64; 6]| {
+    for (c, _) in cols.iter().zip(free).filter(|(_, f)| **f) {
         a[0] += c[0] * c[0];
         a[1] += c[0] * c[1];
         a[2] += c[0] * c[2];
         a[3] += c[1] * c[1];
         a[4] += c[1] * c[2];
         a[5] += c[2] * c[2];
-    };
-    match free {
-        None => cols.iter().for_each(add),
-        Some(f) => cols
-            .iter()
-            .zip(f)
-            .filter(|(_, f)| **f)
-            .for_each(|(c, _)| add(c)),
     }
+    damped_inverse(a)
+}
+
+/// `(A + lambda I)^-1` of the symmetric `A = J J^T` of entries `a` (`xx,
+/// xy, xz, yy, yz, zz`), `lambda` [`DAMPING`] times its trace; `None` when
+/// singular.
+fn damped_inverse(a: [f64; 6]) -> Option<Matrix3<f64>> {
     let d = (DAMPING * (a[0] + a[3] + a[5])).max(f64::MIN_POSITIVE);
     #[rustfmt::skip]
     let m = Matrix3::new(
@@ -493,7 +499,7 @@ impl JointBox {
 /// solved again without it. `dq` and `free` are buffers of `2N`.
 fn step(
     b: &JointBox,
-    cols: &[[f64; 6]],
+    cols: &[[f64; 3]],
     inverse: Option<Matrix3<f64>>,
     theta: &mut [[f64; 2]],
     e: &Vector3<f64>,
@@ -515,7 +521,7 @@ fn step(
         held |= out;
     }
     if held {
-        let y = normal_inverse(cols, Some(free)).map_or_else(Vector3::zeros, |m| m * e);
+        let y = normal_inverse(cols, free).map_or_else(Vector3::zeros, |m| m * e);
         for i in 0..dof {
             let c = &cols[i];
             dq[i] = if free[i] {

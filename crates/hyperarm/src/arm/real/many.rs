@@ -45,21 +45,10 @@ impl Arm {
         self.fk_joint_jacobian_many_lanes::<V>(theta, cols, &mut []);
     }
 
-    simd_kernel! {
-        /// [`Arm::fk_joint_jacobian_into`] of many configurations (as
-        /// [`Arm::joint_jacobian_many_unchecked`]): the 2N columns of each
-        /// into `cols` and its end point into `ends` (as many as `ends`
-        /// holds; the single call's translation, bit for bit).
-        pub(crate) fn fk_joint_jacobian_many(
-            &self,
-            theta: &[[f64; 2]],
-            cols: &mut [[f64; 6]],
-            ends: &mut [[f64; 3]],
-        ) = fk_joint_jacobian_many_lanes;
-    }
-
-    /// [`Arm::fk_joint_jacobian_many`] `V::LANES` configurations at a time,
-    /// the last `k mod V::LANES` by the single call.
+    /// [`Arm::joint_jacobian_many_unchecked`] `V::LANES` configurations at
+    /// a time, the last `k mod V::LANES` by the single call, and each one's
+    /// end point (the single call's translation) into `ends` (as many as it
+    /// holds).
     #[inline(always)]
     pub(super) fn fk_joint_jacobian_many_lanes<V: Lanes>(
         &self,
@@ -97,6 +86,81 @@ impl Arm {
             let f = self.fk_joint_jacobian_into(ti, c);
             if let Some(e) = ends.get_mut(first + k) {
                 *e = f.translation.into();
+            }
+        }
+    }
+
+    simd_kernel! {
+        /// The end points and the position rows of the Jacobians of the
+        /// configurations of `theta` (N active pairs each), as many as fill
+        /// whole passes of the widest lanes (`widest_lanes`): configuration
+        /// k's end point into `ends[k]` and its 2N position rows into
+        /// `rows[k * 2N..]` (the [`Arm::fk_joint_jacobian_into`] translation
+        /// and first three rows, bit for bit), and the six sums of `J J^T`
+        /// (`xx, xy, xz, yy, yz, zz`, column by column, from zero) into
+        /// `gram[k]`. `scratch` holds 2N lane columns.
+        pub(crate) fn fk_position_jacobian_many(
+            &self,
+            theta: &[[f64; 2]],
+            scratch: &mut [LaneColumn],
+            rows: &mut [[f64; 3]],
+            gram: &mut [[f64; 6]],
+            ends: &mut [[f64; 3]],
+        ) = fk_position_jacobian_lanes;
+    }
+
+    /// [`Arm::fk_position_jacobian_many`] in `V` lanes: the segment walk of
+    /// [`Arm::joint_jacobian_many_unchecked`] into `scratch`, then per
+    /// column its end moment, its position rows and their products.
+    #[inline(always)]
+    pub(super) fn fk_position_jacobian_lanes<V: Lanes>(
+        &self,
+        theta: &[[f64; 2]],
+        scratch: &mut [LaneColumn],
+        rows: &mut [[f64; 3]],
+        gram: &mut [[f64; 6]],
+        ends: &mut [[f64; 3]],
+    ) {
+        let (n, dof) = (self.segment_count(), self.dof());
+        let scratch = &mut scratch[..dof];
+        let blocks = rows.chunks_exact_mut(dof * V::LANES);
+        let passes = blocks.zip(theta.chunks_exact(n * V::LANES)).zip(
+            gram.chunks_exact_mut(V::LANES)
+                .zip(ends.chunks_exact_mut(V::LANES)),
+        );
+        for ((r, tb), (g, e)) in passes {
+            let tb = tb.as_flattened();
+            let mut f = Pose::<[V; 3]>::splat(self.base());
+            for (i, seg) in self.segments().iter().enumerate() {
+                let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
+                let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
+                let (l, m) = (V::splat(seg.link_length), seg.subsegments);
+                let local = local_segment(l, m, [s1, c1, s2, c2]);
+                let pair = place_segment(&mut f, &local, m % 2 == 1);
+                for (col, out) in pair.iter().zip(&mut scratch[2 * i..2 * i + 2]) {
+                    for (x, o) in col.iter().zip(out.iter_mut()) {
+                        x.store(o);
+                    }
+                }
+            }
+            let mut a = [V::splat(0.0); 6];
+            for (c, col) in scratch.iter().enumerate() {
+                let [l0, l1, l2, w0, w1, w2] = std::array::from_fn(|k| loaded::<V>(&col[k]));
+                // the column's w x p_E term ([`add_end_moments`])
+                let [v0, v1, v2] = [w0, w1, w2].cross(f.p);
+                let j = [l0 + v0, l1 + v1, l2 + v2];
+                for (s, (x, y)) in a.iter_mut().zip(GRAM_PAIRS) {
+                    *s = *s + j[x] * j[y];
+                }
+                store_lane_points(j, r.iter_mut().skip(c).step_by(dof));
+            }
+            store_lane_points(f.p, e.iter_mut());
+            let mut v = [[0.0; MAX_LANES]; 6];
+            for (v, x) in v.iter_mut().zip(a) {
+                x.store(v);
+            }
+            for (j, g) in g.iter_mut().enumerate() {
+                *g = std::array::from_fn(|k| v[k][j]);
             }
         }
     }
@@ -151,6 +215,19 @@ impl Arm {
             };
         }
     }
+}
+
+/// The six rows of a Jacobian column in SIMD lanes, value by value.
+pub(crate) type LaneColumn = [[f64; MAX_LANES]; 6];
+
+/// The index pairs of the six entries of the symmetric `J J^T`.
+const GRAM_PAIRS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+
+/// The first `V::LANES` values of `a` as lanes (a function, not a closure,
+/// in the lane kernels).
+#[inline(always)]
+fn loaded<V: Lanes>(a: &[f64; MAX_LANES]) -> V {
+    V::from_fn(|j| a[j])
 }
 
 /// The lanes of the points `p` into `out`, lane j into the j-th.

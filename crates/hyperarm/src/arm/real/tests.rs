@@ -286,8 +286,10 @@ fn every_width_gives_the_joint_walk_ends_bit_for_bit() {
     crate::math::simd::for_each_width!(joint_walk_ends_lanes);
 }
 
-/// [`Arm::fk_joint_jacobian_many_lanes`] in `V` lanes: the end points are
-/// the single call's translation, the columns its columns.
+/// [`Arm::fk_joint_jacobian_many_lanes`] and
+/// [`Arm::fk_position_jacobian_lanes`] in `V` lanes: the end points are the
+/// single call's translation, the columns (or their position rows) its
+/// columns, the products of the rows their sums from zero.
 fn joint_walk_ends_lanes<V: Lanes>() {
     let mut next = crate::math::simd::test_numbers(0x0c3e_77a1_9d2f_4b85);
     for (segments, n) in [(1, 2), (5, 6), (6, 3)] {
@@ -296,34 +298,42 @@ fn joint_walk_ends_lanes<V: Lanes>() {
         let theta: Vec<[f64; 2]> = (0..k * segments).map(|_| [next(), next()]).collect();
         let (mut cols, mut ends) = (vec![[0.0; 6]; k * dof], vec![[0.0; 3]; k]);
         a.fk_joint_jacobian_many_lanes::<V>(&theta, &mut cols, &mut ends);
-        let mut widest = vec![[0.0; 3]; k];
-        a.fk_joint_jacobian_many(&theta, &mut vec![[0.0; 6]; k * dof], &mut widest);
+        // whole passes only
+        let w = k / V::LANES * V::LANES;
+        let mut scratch = vec![[[0.0; MAX_LANES]; 6]; dof];
+        let (mut rows, mut gram, mut pos) = (
+            vec![[0.0; 3]; w * dof],
+            vec![[0.0; 6]; w],
+            vec![[0.0; 3]; w],
+        );
+        a.fk_position_jacobian_lanes::<V>(&theta, &mut scratch, &mut rows, &mut gram, &mut pos);
         let mut one = vec![[0.0; 6]; dof];
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         for (j, th) in theta.chunks_exact(segments).enumerate() {
             let f = a.fk_joint_jacobian_into(th, &mut one);
             let p: [f64; 3] = f.translation.into();
-            assert_eq!(
-                ends[j].map(f64::to_bits),
-                p.map(f64::to_bits),
-                "{segments} x {n}, {j}"
-            );
-            assert_eq!(
-                widest[j].map(f64::to_bits),
-                p.map(f64::to_bits),
-                "{segments} x {n}, {j}"
-            );
+            assert_eq!(bits(&ends[j]), bits(&p), "{segments} x {n}, {j}");
             let c = &cols[j * dof..(j + 1) * dof];
             assert_eq!(
-                c.as_flattened()
-                    .iter()
-                    .map(|v| v.to_bits())
-                    .collect::<Vec<_>>(),
-                one.as_flattened()
-                    .iter()
-                    .map(|v| v.to_bits())
-                    .collect::<Vec<_>>(),
-                "columns, {segments} x {n}, {j}"
+                bits(c.as_flattened()),
+                bits(one.as_flattened()),
+                "{segments} x {n}, {j}"
             );
+            if j >= w {
+                continue;
+            }
+            assert_eq!(bits(&pos[j]), bits(&p), "{segments} x {n}, {j}");
+            let mut g = [0.0; 6];
+            for (c, r) in one.iter().zip(&rows[j * dof..(j + 1) * dof]) {
+                assert_eq!(bits(r), bits(&c[..3]), "rows, {segments} x {n}, {j}");
+                for (s, (x, y)) in
+                    g.iter_mut()
+                        .zip([(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)])
+                {
+                    *s += c[x] * c[y];
+                }
+            }
+            assert_eq!(bits(&gram[j]), bits(&g), "J J^T, {segments} x {n}, {j}");
         }
     }
 }
