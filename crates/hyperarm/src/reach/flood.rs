@@ -23,12 +23,13 @@
 //! again from its neighbours of later layers.
 //!
 //! The tries of a chunk of a layer go together, a configuration per SIMD
-//! lane: the Jacobians and end points of the chunk's voxels that own an
-//! empty neighbour, the full-chain checks of the steps, and the Jacobians
-//! of the tries stepped again ([`Arm::fk_joint_jacobian_many`],
-//! [`Arm::fk_joints_ends_many`]); a voxel's normal matrix is inverted once
-//! for all its tries. A lane gives the single call's numbers bit for bit,
-//! so the map is that of one try at a time, on every lane width.
+//! lane: the end points, position Jacobians and `J J^T` of the chunk's
+//! voxels that own an empty neighbour, the full-chain checks of the steps,
+//! and the Jacobians of the tries stepped again
+//! ([`Arm::fk_position_jacobian_many`], [`Arm::fk_joints_ends_many`]); a
+//! voxel's damped `(J J^T + lambda I)^-1` is inverted once for all its
+//! tries. A lane gives the single call's numbers bit for bit, so the map is
+//! that of one try at a time, on every lane width.
 
 use super::directions::DirectionBins;
 use crate::arm::model::Arm;
