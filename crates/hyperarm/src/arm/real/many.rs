@@ -1,7 +1,8 @@
 //! The real arm's walks of many configurations at once, one per SIMD lane:
-//! the batch Jacobian, and the end points of the full chain (eqs. 1-2) the
-//! workspace flood checks its steps with. Each lane gives the single call's
-//! numbers bit for bit, so a result does not depend on the lane width.
+//! the batch Jacobian, the end points and position Jacobians the workspace
+//! flood steps with, and the end points of the full chain (eqs. 1-2) it
+//! checks its steps with. Each lane gives the single call's numbers bit for
+//! bit, so a result does not depend on the lane width.
 
 use super::segment::{local_segment, place_segment};
 use crate::arm::model::Arm;
