@@ -289,8 +289,8 @@ impl Flood<'_> {
     /// Tries the owned empty neighbours of the voxels `range` of `part`:
     /// a first step from each voxel's angles by its Jacobian, then up to
     /// [`STEPS`] checks, each failed one stepped again by the Jacobian of
-    /// its angles; the ends and Jacobians `V::LANES` configurations at a
-    /// time (each lane the single call's numbers, so the same map on every
+    /// its angles; the ends and Jacobians a configuration per SIMD lane
+    /// (each lane the single call's numbers, so the same map on every
     /// width).
     fn expand_chunk(&self, w: &mut Worker, part: &Layer, range: Range<usize>, out: &mut Layer) {
         let n = self.arm.segment_count();
