@@ -517,7 +517,8 @@ fn step(
         let c = &cols[i];
         let d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2];
         dq[i] = d;
-        let out = (theta[i] >= upper[i] && d > 0.0) || (theta[i] <= lower[i] && d < 0.0);
+        // without branches: whether a bound is hit is data, not a pattern
+        let out = (theta[i] >= upper[i]) & (d > 0.0) | (theta[i] <= lower[i]) & (d < 0.0);
         free[i] = !out;
         held |= out;
     }
