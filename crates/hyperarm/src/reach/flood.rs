@@ -21,13 +21,26 @@
 //! index, so the voxels filled and the angles kept do not depend on the
 //! order nor on the number of threads; one a layer could not fill is tried
 //! again from its neighbours of later layers.
+//!
+//! The tries of a chunk of a layer go together, a configuration per SIMD
+//! lane: the end points, position Jacobians and `J J^T` of the chunk's
+//! voxels that own an empty neighbour, the full-chain checks of the steps,
+//! and the Jacobians of the tries stepped again
+//! ([`Arm::fk_position_jacobian_many`], [`Arm::fk_joints_ends_many`]); a
+//! voxel's damped `(J J^T + lambda I)^-1` is inverted once for all its
+//! tries. A lane gives the single call's numbers bit for bit, so the map is
+//! that of one try at a time, on every lane width.
 
 use super::directions::DirectionBins;
 use crate::arm::model::Arm;
+use crate::arm::real::{ChainEnd, LaneColumn};
 use crate::error::{Error, Result};
+use crate::math::simd::{widest_lanes, MAX_LANES};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU8, Ordering};
+use std::sync::Mutex;
 
 /// The grid of a build: the cube of side `2 reach + h` centred on the base
 /// (the base at a voxel centre); or the grid of its dexterity cells (side
@@ -61,10 +74,21 @@ impl Grid {
         [i % self.n, (i / self.n) % self.n, i / (self.n * self.n)]
     }
 
-    /// The centre of voxel `i` (m).
-    pub(crate) fn centre(&self, i: usize) -> [f64; 3] {
-        let v = self.coords(i);
+    /// The centre of the voxel at indices `v` along x, y, z (m).
+    #[inline(always)]
+    fn centre_at(&self, v: [usize; 3]) -> [f64; 3] {
         std::array::from_fn(|k| self.origin[k] + (v[k] as f64 + 0.5) * self.h)
+    }
+
+    /// Whether `p` lies in the voxel at indices `v`: [`Grid::index`] of `p`
+    /// is that voxel's.
+    #[inline(always)]
+    fn holds(&self, p: [f64; 3], v: [usize; 3]) -> bool {
+        let inv = 1.0 / self.h;
+        (0..3).all(|k| {
+            let u = (p[k] - self.origin[k]) * inv;
+            u >= 0.0 && u < self.n as f64 && u as usize == v[k]
+        })
     }
 
     /// The index, in this grid of cells of `k` voxels a side, of the cell of
@@ -113,15 +137,82 @@ struct Layer {
     theta: Vec<[f64; 2]>,
 }
 
-/// The buffers of one thread's expansions.
-struct Worker {
-    /// The Jacobian of the voxel expanded.
-    cols0: Vec<[f64; 6]>,
-    /// The Jacobian of the try's angles.
-    cols: Vec<[f64; 6]>,
+/// The tries of a chunk of a layer: each one's target voxel and the angles
+/// that step toward it (`N` pairs each).
+#[derive(Default)]
+struct Tries {
+    targets: Vec<Target>,
     theta: Vec<[f64; 2]>,
+}
+
+/// A voxel tried: its index and its indices along x, y, z.
+#[derive(Clone, Copy)]
+struct Target {
+    v: usize,
+    x: [usize; 3],
+}
+
+impl Tries {
+    fn clear(&mut self) {
+        self.targets.clear();
+        self.theta.clear();
+    }
+}
+
+/// The buffers of one thread's expansions, reused chunk after chunk.
+struct Worker {
+    bounds: JointBox,
+    /// The lanes of the kernels ([`widest_lanes`]).
+    lanes: usize,
+    /// The voxels of the chunk with an owned empty neighbour: their angles,
+    /// and how many tries go out of each.
+    from: Vec<[f64; 2]>,
+    fanout: Vec<usize>,
+    /// The Jacobians (the position rows of 2N columns each), their `J J^T`
+    /// and the end points of `from`, or of the tries stepped again.
+    cols: Vec<[f64; 3]>,
+    gram: Vec<[f64; 6]>,
+    ends: Vec<[f64; 3]>,
+    scratch: Vec<LaneColumn>,
+    tries: Tries,
+    again: Tries,
+    checks: Vec<ChainEnd>,
+    /// The dexterity cell's index along an axis of each voxel index.
+    cell: Vec<usize>,
     dq: Vec<f64>,
     free: Vec<bool>,
+}
+
+impl Worker {
+    fn new(arm: &Arm, grid: &Grid, k: usize) -> Self {
+        let dof = arm.dof();
+        Worker {
+            bounds: JointBox::of(arm),
+            lanes: widest_lanes(),
+            from: Vec::new(),
+            fanout: Vec::new(),
+            cols: Vec::new(),
+            gram: Vec::new(),
+            ends: Vec::new(),
+            scratch: vec![[[0.0; MAX_LANES]; 6]; dof],
+            tries: Tries::default(),
+            again: Tries::default(),
+            checks: Vec::new(),
+            cell: (0..grid.n).map(|i| i / k).collect(),
+            dq: vec![0.0; dof],
+            free: vec![true; dof],
+        }
+    }
+
+    /// Room for the columns and end points of `k` configurations (the
+    /// buffers grow, never shrink).
+    fn room(&mut self, k: usize, dof: usize) {
+        if self.cols.len() < k * dof {
+            self.cols.resize(k * dof, [0.0; 3]);
+            self.gram.resize(k, [0.0; 6]);
+            self.ends.resize(k, [0.0; 3]);
+        }
+    }
 }
 
 impl Flood<'_> {
@@ -148,6 +239,10 @@ impl Flood<'_> {
         }
         let (mut filled, mut layers) = (layer.voxels.len(), 0);
         let mut layer = vec![layer];
+        // one worker per thread of the pool, each locked by its thread alone
+        let workers: Vec<Mutex<Worker>> = (0..rayon::current_num_threads())
+            .map(|_| Mutex::new(Worker::new(self.arm, self.grid, self.k)))
+            .collect();
         while !layer.is_empty() {
             if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted {
@@ -155,7 +250,7 @@ impl Flood<'_> {
                     nodes: layers + 1,
                 });
             }
-            let next = self.expand(&layer);
+            let next = self.expand(&layer, &workers);
             for (parts, st) in [(&layer, FILLED), (&next, LAYER)] {
                 parts.par_iter().for_each(|p| {
                     for &v in &p.voxels {
@@ -172,8 +267,7 @@ impl Flood<'_> {
 
     /// The next layer, in parts: every empty neighbour of `layer` it
     /// owns, tried.
-    fn expand(&self, layer: &[Layer]) -> Vec<Layer> {
-        let n = self.arm.segment_count();
+    fn expand(&self, layer: &[Layer], workers: &[Mutex<Worker>]) -> Vec<Layer> {
         layer
             .par_iter()
             .flat_map(|part| {
@@ -182,75 +276,146 @@ impl Flood<'_> {
                     .map(move |c| (part, c * CHUNK..((c + 1) * CHUNK).min(part.voxels.len())))
             })
             .map(|(part, range)| {
-                let mut w = Worker::new(self.arm);
+                let i = rayon::current_thread_index().unwrap_or(0) % workers.len();
+                let mut w = workers[i].lock().unwrap_or_else(|e| e.into_inner());
                 let mut out = Layer::default();
-                for i in range {
-                    let th = &part.theta[i * n..(i + 1) * n];
-                    self.expand_voxel(&mut w, part.voxels[i], th, &mut out);
-                }
+                self.expand_chunk(&mut w, part, range, &mut out);
                 out
             })
             .filter(|p| !p.voxels.is_empty())
             .collect()
     }
 
-    /// Tries the empty neighbours of `v` (reached by `theta`) that `v`
-    /// owns.
-    fn expand_voxel(&self, w: &mut Worker, v: usize, theta: &[[f64; 2]], out: &mut Layer) {
-        let mut p = None;
+    /// Tries the owned empty neighbours of the voxels `range` of `part`:
+    /// a first step from each voxel's angles by its Jacobian, then up to
+    /// [`STEPS`] checks, each failed one stepped again by the Jacobian of
+    /// its angles; the ends and Jacobians a configuration per SIMD lane
+    /// (each lane the single call's numbers, so the same map on every
+    /// width).
+    fn expand_chunk(&self, w: &mut Worker, part: &Layer, range: Range<usize>, out: &mut Layer) {
+        let n = self.arm.segment_count();
+        let dof = self.arm.dof();
+        w.from.clear();
+        w.fanout.clear();
+        w.tries.clear();
+        for i in range {
+            let before = w.tries.targets.len();
+            self.owned_empty_neighbours(part.voxels[i], &mut w.tries.targets);
+            let fan = w.tries.targets.len() - before;
+            if fan > 0 {
+                w.from.extend_from_slice(&part.theta[i * n..(i + 1) * n]);
+                w.fanout.push(fan);
+            }
+        }
+        let k = pad(&mut w.from, n, w.lanes);
+        w.room(k, dof);
+        let (cols, gram, ends) = (&mut w.cols[..k * dof], &mut w.gram[..k], &mut w.ends[..k]);
+        self.arm
+            .fk_position_jacobian_many(&w.from, &mut w.scratch, cols, gram, ends);
+        let mut t = 0;
+        for (s, &fan) in w.fanout.iter().enumerate() {
+            let cols = &w.cols[s * dof..(s + 1) * dof];
+            let inverse = damped_inverse(w.gram[s]);
+            for target in &w.tries.targets[t..t + fan] {
+                let e = Vector3::from(self.grid.centre_at(target.x)) - Vector3::from(w.ends[s]);
+                let at = w.tries.theta.len();
+                w.tries.theta.extend_from_slice(&w.from[s * n..(s + 1) * n]);
+                let th = &mut w.tries.theta[at..];
+                step(&w.bounds, cols, inverse, th, &e, &mut w.dq, &mut w.free);
+            }
+            t += fan;
+        }
+        out.voxels.reserve(w.tries.targets.len());
+        out.theta.reserve(w.tries.theta.len());
+        for s in 0..STEPS {
+            self.check_tries(w, out, s + 1 < STEPS);
+            if w.again.targets.is_empty() {
+                break;
+            }
+            self.step_again(w);
+            std::mem::swap(&mut w.tries, &mut w.again);
+        }
+    }
+
+    /// Pushes the empty neighbours of `v` (of the layer expanded) that `v`
+    /// owns onto `out`.
+    fn owned_empty_neighbours(&self, v: usize, out: &mut Vec<Target>) {
         let n = self.grid.n;
         let x = [v % n, (v / n) % n, v / (n * n)];
-        for (nb, y) in self.neighbours(v, x).into_iter().flatten() {
-            if self.state[nb].load(Ordering::Relaxed) != EMPTY || !self.owns(v, nb, y) {
-                continue;
-            }
-            // the end and Jacobian of `theta`, once; every try starts there
-            let p0 = *p.get_or_insert_with(|| {
-                let f = self.arm.fk_joint_jacobian_into(theta, &mut w.cols0);
-                f.translation
-            });
-            w.cols.copy_from_slice(&w.cols0);
-            if self.try_voxel(w, theta, p0, nb) {
-                self.state[nb].store(NEXT, Ordering::Relaxed);
-                out.voxels.push(nb);
-                out.theta.extend_from_slice(&w.theta);
+        let stride = [1, n, n * n];
+        for k in 0..3 {
+            for up in [false, true] {
+                let (inside, nb) = if up {
+                    (x[k] + 1 < n, v + stride[k])
+                } else {
+                    (x[k] > 0, v.wrapping_sub(stride[k]))
+                };
+                if !inside || self.state[nb].load(Ordering::Relaxed) != EMPTY {
+                    continue;
+                }
+                let mut y = x;
+                y[k] = if up { y[k] + 1 } else { y[k] - 1 };
+                if self.owns(v, nb, y) {
+                    out.push(Target { v: nb, x: y });
+                }
             }
         }
     }
 
-    /// Up to [`STEPS`] steps from `theta` (end `p`, its Jacobian in
-    /// `w.cols`) toward the centre of `target`; true, with the angles in
-    /// `w.theta`, when the end of the full chain lands in it.
-    fn try_voxel(
-        &self,
-        w: &mut Worker,
-        theta: &[[f64; 2]],
-        p: Vector3<f64>,
-        target: usize,
-    ) -> bool {
-        let c = Vector3::from(self.grid.centre(target));
-        let mut p = p;
-        w.theta.copy_from_slice(theta);
-        for s in 0..STEPS {
-            w.step(self.arm, &(c - p));
-            let f = self.arm.fk_joints_unchecked(&w.theta);
-            if self.grid.index(f.translation.into()) == Some(target) {
-                self.mark(target, &f.rotation.column(2).into_owned());
-                return true;
-            }
-            if s + 1 < STEPS {
-                p = self
-                    .arm
-                    .fk_joint_jacobian_into(&w.theta, &mut w.cols)
-                    .translation;
+    /// The end of the full chain ([`Arm::fk_joints_unchecked`]) of every
+    /// try: one that lands in its target fills it (into `out`); the others
+    /// go to `w.again` when `retry`.
+    fn check_tries(&self, w: &mut Worker, out: &mut Layer, retry: bool) {
+        let n = self.arm.segment_count();
+        let k = pad(&mut w.tries.theta, n, w.lanes);
+        if w.checks.len() < k {
+            w.checks.resize(k, ChainEnd::default());
+        }
+        self.arm
+            .fk_joints_ends_many(&w.tries.theta, &mut w.checks[..k]);
+        w.tries.theta.truncate(w.tries.targets.len() * n);
+        w.again.clear();
+        for (i, (&target, end)) in w.tries.targets.iter().zip(&w.checks).enumerate() {
+            let th = &w.tries.theta[i * n..(i + 1) * n];
+            if self.grid.holds(end.p, target.x) {
+                let [x, y, z] = target.x.map(|x| w.cell[x]);
+                self.mark_cell((z * self.cells.n + y) * self.cells.n + x, &end.z.into());
+                self.state[target.v].store(NEXT, Ordering::Relaxed);
+                out.voxels.push(target.v);
+                out.theta.extend_from_slice(th);
+            } else if retry {
+                w.again.targets.push(target);
+                w.again.theta.extend_from_slice(th);
             }
         }
-        false
+    }
+
+    /// One more step of every try of `w.again`, from its angles by their
+    /// own Jacobian.
+    fn step_again(&self, w: &mut Worker) {
+        let (n, dof) = (self.arm.segment_count(), self.arm.dof());
+        let k = pad(&mut w.again.theta, n, w.lanes);
+        w.room(k, dof);
+        let (cols, gram, ends) = (&mut w.cols[..k * dof], &mut w.gram[..k], &mut w.ends[..k]);
+        self.arm
+            .fk_position_jacobian_many(&w.again.theta, &mut w.scratch, cols, gram, ends);
+        w.again.theta.truncate(w.again.targets.len() * n);
+        for (i, target) in w.again.targets.iter().enumerate() {
+            let cols = &w.cols[i * dof..(i + 1) * dof];
+            let e = Vector3::from(self.grid.centre_at(target.x)) - Vector3::from(w.ends[i]);
+            let th = &mut w.again.theta[i * n..(i + 1) * n];
+            let inverse = damped_inverse(w.gram[i]);
+            step(&w.bounds, cols, inverse, th, &e, &mut w.dq, &mut w.free);
+        }
     }
 
     /// Adds the bin of the end axis `a` to the mask of the cell of voxel `v`.
     fn mark(&self, v: usize, a: &Vector3<f64>) {
-        let c = self.cells.cell_of(self.grid, v, self.k);
+        self.mark_cell(self.cells.cell_of(self.grid, v, self.k), a);
+    }
+
+    /// Adds the bin of the end axis `a` to the mask of dexterity cell `c`.
+    fn mark_cell(&self, c: usize, a: &Vector3<f64>) {
         let bit = 1u32 << self.bins.bin(&(*a).into());
         if self.masks[c].load(Ordering::Relaxed) & bit == 0 {
             self.masks[c].fetch_or(bit, Ordering::Relaxed);
@@ -260,90 +425,115 @@ impl Flood<'_> {
     /// Whether `v`, of the layer being expanded, is the neighbour of the
     /// empty voxel `nb` (at `x`) with the lowest index in that layer.
     fn owns(&self, v: usize, nb: usize, x: [usize; 3]) -> bool {
-        self.neighbours(nb, x)
-            .into_iter()
-            .flatten()
-            .all(|(m, _)| m >= v || self.state[m].load(Ordering::Relaxed) != LAYER)
-    }
-
-    /// The six face neighbours inside the grid of voxel `v` at `x` (its
-    /// indices along x, y, z), with theirs.
-    #[inline(always)]
-    fn neighbours(&self, v: usize, x: [usize; 3]) -> [Option<(usize, [usize; 3])>; 6] {
         let n = self.grid.n;
         let stride = [1, n, n * n];
-        let mut out = [None; 6];
-        for k in 0..3 {
-            if x[k] > 0 {
-                let mut y = x;
-                y[k] -= 1;
-                out[2 * k] = Some((v - stride[k], y));
-            }
-            if x[k] + 1 < n {
-                let mut y = x;
-                y[k] += 1;
-                out[2 * k + 1] = Some((v + stride[k], y));
-            }
-        }
-        out
+        let layer = |m: usize| m < v && self.state[m].load(Ordering::Relaxed) == LAYER;
+        (0..3)
+            .all(|k| !(x[k] > 0 && layer(nb - stride[k]) || x[k] + 1 < n && layer(nb + stride[k])))
     }
 }
 
-impl Worker {
-    fn new(arm: &Arm) -> Self {
-        let dof = arm.dof();
-        Worker {
-            cols0: vec![[0.0; 6]; dof],
-            cols: vec![[0.0; 6]; dof],
-            theta: vec![[0.0; 2]; arm.segment_count()],
-            dq: vec![0.0; dof],
-            free: vec![true; dof],
+/// Repeats the last of the configurations of `theta` (`n` pairs each) up
+/// to a multiple of `lanes` of them, so that a lane kernel runs whole
+/// passes; returns how many there are now.
+fn pad(theta: &mut Vec<[f64; 2]>, n: usize, lanes: usize) -> usize {
+    let k = theta.len() / n.max(1);
+    let last = theta.len().saturating_sub(n);
+    for _ in k..k.next_multiple_of(lanes) {
+        theta.extend_from_within(last..last + n);
+    }
+    k.next_multiple_of(lanes)
+}
+
+/// `(J J^T + lambda I)^-1` of the position rows `J` of the columns `cols`
+/// that `free` marks, `lambda` [`DAMPING`] times the trace; `None` when
+/// singular.
+fn normal_inverse(cols: &[[f64; 3]], free: &[bool]) -> Option<Matrix3<f64>> {
+    // J J^T is symmetric: its six entries, each summed column by column
+    let mut a = [0.0; 6];
+    for (c, _) in cols.iter().zip(free).filter(|(_, f)| **f) {
+        a[0] += c[0] * c[0];
+        a[1] += c[0] * c[1];
+        a[2] += c[0] * c[2];
+        a[3] += c[1] * c[1];
+        a[4] += c[1] * c[2];
+        a[5] += c[2] * c[2];
+    }
+    damped_inverse(a)
+}
+
+/// `(A + lambda I)^-1` of the symmetric `A = J J^T` of entries `a` (`xx,
+/// xy, xz, yy, yz, zz`), `lambda` [`DAMPING`] times its trace; `None` when
+/// singular.
+fn damped_inverse(a: [f64; 6]) -> Option<Matrix3<f64>> {
+    let d = (DAMPING * (a[0] + a[3] + a[5])).max(f64::MIN_POSITIVE);
+    #[rustfmt::skip]
+    let m = Matrix3::new(
+        a[0] + d, a[1], a[2],
+        a[1], a[3] + d, a[4],
+        a[2], a[4], a[5] + d,
+    );
+    m.try_inverse()
+}
+
+/// The joint box of eq. 28 as `2N` lower and upper bounds (rad), in the
+/// order of the Jacobian's columns.
+struct JointBox {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl JointBox {
+    fn of(arm: &Arm) -> Self {
+        let s = arm.segments();
+        JointBox {
+            lower: s.iter().flat_map(|s| s.limits.lower).collect(),
+            upper: s.iter().flat_map(|s| s.limits.upper).collect(),
         }
     }
+}
 
-    /// One damped least-squares step of `self.theta` toward moving the end
-    /// by `e` (m), by the position rows of `self.cols`, within the joint box:
-    /// a coordinate at a bound the step drives outwards is held and the
-    /// step solved again.
-    fn step(&mut self, arm: &Arm, e: &Vector3<f64>) {
-        self.free.fill(true);
-        for pass in 0..2 {
-            let mut a = Matrix3::zeros();
-            for (c, _) in self.cols.iter().zip(&self.free).filter(|(_, f)| **f) {
-                let j = Vector3::new(c[0], c[1], c[2]);
-                a += j * j.transpose();
-            }
-            a += Matrix3::identity() * (DAMPING * a.trace()).max(f64::MIN_POSITIVE);
-            let y = a.try_inverse().map_or_else(Vector3::zeros, |m| m * e);
-            for ((d, c), f) in self.dq.iter_mut().zip(&self.cols).zip(&self.free) {
-                *d = if *f {
-                    c[0] * y[0] + c[1] * y[1] + c[2] * y[2]
-                } else {
-                    0.0
-                };
-            }
-            let mut held = false;
-            for (i, seg) in arm.segments().iter().enumerate() {
-                for k in 0..2 {
-                    let (t, d) = (self.theta[i][k], self.dq[2 * i + k]);
-                    let out = (t >= seg.limits.upper[k] && d > 0.0)
-                        || (t <= seg.limits.lower[k] && d < 0.0);
-                    if out && self.free[2 * i + k] && pass == 0 {
-                        self.free[2 * i + k] = false;
-                        held = true;
-                    }
-                }
-            }
-            if !held {
-                break;
-            }
+/// One damped least-squares step of `theta` toward moving the end by `e`
+/// (m), `dtheta = J^T (J J^T + lambda I)^-1 e` by the position rows `J` of
+/// `cols` (`inverse` their [`normal_inverse`]), within the joint box `b`:
+/// a coordinate at a bound the step drives outwards is held and the step
+/// solved again without it. `dq` and `free` are buffers of `2N`.
+fn step(
+    b: &JointBox,
+    cols: &[[f64; 3]],
+    inverse: Option<Matrix3<f64>>,
+    theta: &mut [[f64; 2]],
+    e: &Vector3<f64>,
+    dq: &mut [f64],
+    free: &mut [bool],
+) {
+    let theta = theta.as_flattened_mut();
+    let dof = cols.len();
+    let (theta, dq, free) = (&mut theta[..dof], &mut dq[..dof], &mut free[..dof]);
+    let (lower, upper) = (&b.lower[..dof], &b.upper[..dof]);
+    let y = inverse.map_or_else(Vector3::zeros, |m| m * e);
+    let mut held = false;
+    for i in 0..dof {
+        let c = &cols[i];
+        let d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2];
+        dq[i] = d;
+        // without branches: whether a bound is hit is data, not a pattern
+        let out = (theta[i] >= upper[i]) & (d > 0.0) | (theta[i] <= lower[i]) & (d < 0.0);
+        free[i] = !out;
+        held |= out;
+    }
+    if held {
+        let y = normal_inverse(cols, free).map_or_else(Vector3::zeros, |m| m * e);
+        for i in 0..dof {
+            let c = &cols[i];
+            dq[i] = if free[i] {
+                c[0] * y[0] + c[1] * y[1] + c[2] * y[2]
+            } else {
+                0.0
+            };
         }
-        for (i, seg) in arm.segments().iter().enumerate() {
-            let t = [
-                self.theta[i][0] + self.dq[2 * i],
-                self.theta[i][1] + self.dq[2 * i + 1],
-            ];
-            self.theta[i] = seg.limits.clamp(t);
-        }
+    }
+    for i in 0..dof {
+        theta[i] = (theta[i] + dq[i]).clamp(lower[i], upper[i]);
     }
 }
