@@ -4,6 +4,7 @@
 use super::routing::CableRouting;
 use crate::arm::Arm;
 use crate::error::{check_finite, Error, Result};
+use crate::math::simd::MAX_LANES;
 
 /// Everything a cable drive needs at one configuration; every vector is flat,
 /// row-major `(N, k)`.
@@ -121,7 +122,8 @@ fn piece(r: &M3, kind: Kind, hole: [f64; 2], h1: f64, h2: f64) -> (f64, [f64; 2]
 
 /// The hole monomials `x^2, x y, y^2, x, y` of every cable, (N, k)
 /// row-major, one column each (so a loop over the cables runs in SIMD
-/// lanes).
+/// lanes), each followed by [`MAX_LANES`] zeros (so a last, partial group
+/// of lanes is read whole).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct HoleMonomials {
     pub(crate) xx: Vec<f64>,
@@ -133,7 +135,10 @@ pub(crate) struct HoleMonomials {
 
 impl HoleMonomials {
     pub(crate) fn new(holes: &[[f64; 2]]) -> Self {
-        let col = |f: fn(&[f64; 2]) -> f64| holes.iter().map(f).collect();
+        let col = |f: fn(&[f64; 2]) -> f64| {
+            let pad = std::iter::repeat_n(0.0, MAX_LANES);
+            holes.iter().map(f).chain(pad).collect()
+        };
         HoleMonomials {
             xx: col(|h| h[0] * h[0]),
             xy: col(|h| h[0] * h[1]),

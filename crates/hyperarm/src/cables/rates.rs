@@ -182,9 +182,9 @@ fn piece<V: Lanes>(q: &[Poly; 3], m: &[V; 5]) -> [V; 3] {
     [len, d1, (half * at(&q[2], m) - d1 * d1) * inv]
 }
 
-/// The cables a segment's pieces are added to, and their monomials (the
-/// same range of cables in each): lengths, speeds, accelerations, then
-/// `x^2, x y, y^2, x, y`.
+/// The cables a segment's pieces are added to: their lengths, speeds and
+/// accelerations, then their monomials `x^2, x y, y^2, x, y` from the same
+/// first cable on (with at least [`MAX_LANES`] more after the last).
 type Cables<'a> = ([&'a mut [f64]; 3], [&'a [f64]; 5]);
 
 /// Adds to every cable of `c` `w[0]` pieces of the polynomials `q[0]`
@@ -195,18 +195,19 @@ fn add_pieces<V: Lanes>(q: [&[Poly; 3]; 2], w: [f64; 2], c: Cables<'_>) {
     let ([l, ld, ldd], [xx, xy, yy, x, y]) = c;
     let n = l.len();
     let (ld, ldd) = (&mut ld[..n], &mut ldd[..n]);
-    let (xx, xy, yy, x, y) = (&xx[..n], &xy[..n], &yy[..n], &x[..n], &y[..n]);
     let (w0, w1) = (V::splat(w[0]), V::splat(w[1]));
     let mut buf = [[0.0; MAX_LANES]; 3];
     let mut first = 0;
     while first < n {
         let lanes = V::LANES.min(n - first);
+        // a last, partial group reads the next cables' monomials (or the
+        // padding) in its spare lanes, whose results are not used
         let m = [
-            load::<V>(xx, first, lanes),
-            load::<V>(xy, first, lanes),
-            load::<V>(yy, first, lanes),
-            load::<V>(x, first, lanes),
-            load::<V>(y, first, lanes),
+            strided::<V>(&xx[first..], 1, 0),
+            strided::<V>(&xy[first..], 1, 0),
+            strided::<V>(&yy[first..], 1, 0),
+            strided::<V>(&x[first..], 1, 0),
+            strided::<V>(&y[first..], 1, 0),
         ];
         let [a, b, c] = piece(q[0], &m);
         let mut p = [w0 * a, w0 * b, w0 * c];
@@ -224,19 +225,6 @@ fn add_pieces<V: Lanes>(q: [&[Poly; 3]; 2], w: [f64; 2], c: Cables<'_>) {
         }
         first += V::LANES;
     }
-}
-
-/// `v[first..first + lanes]` in lanes, the lanes after them 0.
-#[inline(always)]
-fn load<V: Lanes>(v: &[f64], first: usize, lanes: usize) -> V {
-    if lanes == V::LANES {
-        return strided::<V>(&v[first..first + lanes], 1, 0);
-    }
-    let mut a = [0.0; MAX_LANES];
-    for (a, x) in a.iter_mut().zip(&v[first..first + lanes]) {
-        *a = *x;
-    }
-    strided::<V>(&a, 1, 0)
 }
 
 fused_fn! {
@@ -339,7 +327,7 @@ impl CableModel {
                             &mut speeds[r.clone()],
                             &mut accelerations[r.clone()],
                         ],
-                        holes.map(|h| &h[r.clone()]),
+                        holes.map(|h| &h[r.start..]),
                     );
                     add_pieces::<V>(q, w, cables);
                 }
