@@ -5,7 +5,7 @@
 //! bit, so a result does not depend on the lane width.
 
 use super::segment::{local_segment, place_segment};
-use crate::arm::model::Arm;
+use crate::arm::model::{Arm, Segment};
 use crate::arm::pose::{add_lane_end_moments, store_lane_columns, Pose};
 use crate::error::Result;
 use crate::math::simd::{simd_kernel, strided, turn_x, turn_y, Lanes, Vec3, MAX_LANES};
@@ -66,11 +66,7 @@ impl Arm {
             let tb = tb.as_flattened();
             let mut f = Pose::splat(self.base());
             for (i, seg) in self.segments().iter().enumerate() {
-                let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
-                let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
-                let (l, m) = (V::splat(seg.link_length), seg.subsegments);
-                let local = local_segment(l, m, [s1, c1, s2, c2]);
-                let pair = place_segment(&mut f, &local, m % 2 == 1);
+                let pair = walk_segment::<V>(&mut f, tb, dof, i, seg);
                 store_lane_columns(c, dof, i, &pair);
             }
             add_lane_end_moments(c, dof, f.p);
@@ -133,11 +129,7 @@ impl Arm {
             let tb = tb.as_flattened();
             let mut f = Pose::<[V; 3]>::splat(self.base());
             for (i, seg) in self.segments().iter().enumerate() {
-                let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
-                let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
-                let (l, m) = (V::splat(seg.link_length), seg.subsegments);
-                let local = local_segment(l, m, [s1, c1, s2, c2]);
-                let pair = place_segment(&mut f, &local, m % 2 == 1);
+                let pair = walk_segment::<V>(&mut f, tb, dof, i, seg);
                 for (col, out) in pair.iter().zip(&mut scratch[2 * i..2 * i + 2]) {
                     for (x, o) in col.iter().zip(out.iter_mut()) {
                         x.store(o);
@@ -216,6 +208,24 @@ impl Arm {
             };
         }
     }
+}
+
+/// Segment `i` of the joint walk of the configurations of `tb` (`dof`
+/// values each, one per lane): `f` moved to its end, and the two columns
+/// of its active angles ([`place_segment`]).
+#[inline(always)]
+fn walk_segment<V: Lanes>(
+    f: &mut Pose<[V; 3]>,
+    tb: &[f64],
+    dof: usize,
+    i: usize,
+    seg: &Segment,
+) -> [[V; 6]; 2] {
+    let (s1, c1) = strided::<V>(tb, dof, 2 * i).sin_cos();
+    let (s2, c2) = strided::<V>(tb, dof, 2 * i + 1).sin_cos();
+    let (l, m) = (V::splat(seg.link_length), seg.subsegments);
+    let local = local_segment(l, m, [s1, c1, s2, c2]);
+    place_segment(f, &local, m % 2 == 1)
 }
 
 /// The six rows of a Jacobian column in SIMD lanes, value by value.
