@@ -161,7 +161,14 @@ impl Arm {
     pub fn expand(&self, theta: &[[f64; 2]]) -> Result<Vec<f64>> {
         self.check_theta(theta)?;
         let mut out = Vec::with_capacity(self.axis_count());
-        for (seg, t) in self.segments().iter().zip(theta) {
+        self.expand_onto(theta.as_flattened(), &mut out);
+        Ok(out)
+    }
+
+    /// [`Arm::expand`] of the 2N active angles `theta` (flat), appended to
+    /// `out`; no checks.
+    pub(crate) fn expand_onto(&self, theta: &[f64], out: &mut Vec<f64>) {
+        for (seg, t) in self.segments().iter().zip(theta.chunks_exact(2)) {
             for j in 0..seg.subsegments {
                 if j % 2 == 0 {
                     out.extend_from_slice(&[t[0], t[1]]);
@@ -170,7 +177,6 @@ impl Arm {
                 }
             }
         }
-        Ok(out)
     }
 
     fn check_angles(&self, angles: &[f64]) -> Result<()> {

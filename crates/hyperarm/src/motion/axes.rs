@@ -52,17 +52,7 @@ impl MotionSamples {
         ] {
             dst.reserve(self.len() * out.axes);
             for row in src.chunks_exact(dof) {
-                for (seg, t) in arm.segments().iter().zip(row.chunks_exact(2)) {
-                    for j in 0..seg.subsegments {
-                        // eq. 1: odd joints [theta_1, theta_2], even swapped
-                        let pair = if j % 2 == 0 {
-                            [t[0], t[1]]
-                        } else {
-                            [t[1], t[0]]
-                        };
-                        dst.extend_from_slice(&pair);
-                    }
-                }
+                arm.expand_onto(row, dst);
             }
         }
         Ok(out)
