@@ -30,8 +30,16 @@
 //! voxel's damped `(J J^T + lambda I)^-1` is inverted once for all its
 //! tries. A lane gives the single call's numbers bit for bit, so the map is
 //! that of one try at a time, on every lane width.
+//!
+//! The flood fills only the voxels canonical under the arm's mirrors
+//! (`mirrors`: a quarter of the grid when the joint box is symmetric and
+//! the base upright); a seed whose end is not canonical is mirrored first.
+//! Every voxel filled marks its mirror images' cells with the mirrored end
+//! axis, and the images are filled at the end: the mirrored configuration
+//! reaches them.
 
 use super::directions::DirectionBins;
+use super::mirrors::Mirrors;
 use crate::arm::model::Arm;
 use crate::arm::real::{ChainEnd, LaneColumn};
 use crate::error::{Error, Result};
@@ -42,9 +50,9 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU8, Ordering};
 use std::sync::Mutex;
 
-/// The grid of a build: the cube of side `2 reach + h` centred on the base
-/// (the base at a voxel centre); or the grid of its dexterity cells (side
-/// `k h`, the same low corner).
+/// The grid of a build: the cube of `2 m + 1` voxels a side centred on the
+/// base (the base at the centre of voxel `m`, `m h >= reach`); or the grid
+/// of its dexterity cells (side `k h`, the same low corner).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Grid {
     pub(crate) h: f64,
@@ -53,6 +61,22 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
+    /// The voxels a side of the grid of an arm of `reach` (m) at `h` (m).
+    pub(crate) fn side(reach: f64, h: f64) -> f64 {
+        2.0 * (reach / h).ceil() + 1.0
+    }
+
+    /// The grid of an arm of `reach` (m) with its base at `base` (m), `h`
+    /// (m) a side.
+    pub(crate) fn about(base: [f64; 3], reach: f64, h: f64) -> Grid {
+        let n = Grid::side(reach, h);
+        Grid {
+            h,
+            origin: base.map(|b| b - 0.5 * n * h),
+            n: n as usize,
+        }
+    }
+
     /// The flat index of the voxel of `p`, when inside.
     #[inline(always)]
     pub(crate) fn index(&self, p: [f64; 3]) -> Option<usize> {
@@ -70,7 +94,7 @@ impl Grid {
 
     /// The indices along x, y, z of voxel `i`.
     #[inline(always)]
-    fn coords(&self, i: usize) -> [usize; 3] {
+    pub(crate) fn coords(&self, i: usize) -> [usize; 3] {
         [i % self.n, (i / self.n) % self.n, i / (self.n * self.n)]
     }
 
@@ -92,10 +116,9 @@ impl Grid {
     }
 
     /// The index, in this grid of cells of `k` voxels a side, of the cell of
-    /// voxel `v` of `fine`.
+    /// the voxel at indices `x` of the fine grid.
     #[inline(always)]
-    pub(crate) fn cell_of(&self, fine: &Grid, v: usize, k: usize) -> usize {
-        let x = fine.coords(v);
+    pub(crate) fn cell_at(&self, x: [usize; 3], k: usize) -> usize {
         (x[2] / k * self.n + x[1] / k) * self.n + x[0] / k
     }
 }
@@ -127,6 +150,9 @@ pub(crate) struct Flood<'a> {
     pub(crate) masks: &'a [AtomicU32],
     /// One state per voxel of `grid`.
     pub(crate) state: &'a [AtomicU8],
+    /// The mirrors of the arm on `grid`: the flood fills the canonical
+    /// voxels ([`Mirrors::is_canonical`]) and the mirrors give the others.
+    pub(crate) mirrors: &'a Mirrors,
 }
 
 /// One layer (or a part of one): the voxels and the angles that reach
@@ -226,15 +252,15 @@ impl Flood<'_> {
         let n = self.arm.segment_count();
         let mut layer = Layer::default();
         for th in seeds.chunks_exact(n) {
-            let f = self.arm.fk_joints_unchecked(th);
-            let Some(v) = self.grid.index(f.translation.into()) else {
+            let Some((v, th, axis)) = self.canonical_seed(th) else {
                 continue;
             };
             if self.state[v].load(Ordering::Relaxed) == EMPTY {
                 self.state[v].store(LAYER, Ordering::Relaxed);
-                self.mark(v, &f.rotation.column(2).into_owned());
+                let x = self.grid.coords(v);
+                self.mark(x, axis, |c| self.cells.cell_at(c, self.k));
                 layer.voxels.push(v);
-                layer.theta.extend_from_slice(th);
+                layer.theta.extend_from_slice(&th);
             }
         }
         let (mut filled, mut layers) = (layer.voxels.len(), 0);
@@ -262,7 +288,50 @@ impl Flood<'_> {
             layers += 1;
             layer = next;
         }
+        self.reflect_states();
         Ok(filled)
+    }
+
+    /// The voxel of the end of seed `theta`, that seed's angles and its end
+    /// axis, the seed mirrored when its end is not canonical; `None` when
+    /// the end is outside the grid or its mirror image not canonical.
+    fn canonical_seed(&self, theta: &[[f64; 2]]) -> Option<(usize, Vec<[f64; 2]>, [f64; 3])> {
+        let mut th = theta.to_vec();
+        let mut f = self.arm.fk_joints_unchecked(&th);
+        let mut v = self.grid.index(f.translation.into())?;
+        if let Some(m) = self.mirrors.to_canonical(self.grid.coords(v)) {
+            m.reflect_theta(&mut th);
+            f = self.arm.fk_joints_unchecked(&th);
+            v = self.grid.index(f.translation.into())?;
+        }
+        let axis = f.rotation.column(2).into_owned().into();
+        self.mirrors
+            .is_canonical(self.grid.coords(v))
+            .then_some((v, th, axis))
+    }
+
+    /// Fills the mirror images of every voxel the flood filled: the mirror
+    /// image of its configuration reaches each. (A voxel this pass filled
+    /// and reads again has the same images.)
+    fn reflect_states(&self) {
+        if self.mirrors.all().is_empty() {
+            return;
+        }
+        let n = self.grid.n;
+        (0..n).into_par_iter().for_each(|z| {
+            for y in 0..n {
+                let row = (z * n + y) * n;
+                for x in 0..n {
+                    if self.state[row + x].load(Ordering::Relaxed) == EMPTY {
+                        continue;
+                    }
+                    for m in self.mirrors.all() {
+                        let [a, b, c] = self.mirrors.image(m, [x, y, z]);
+                        self.state[(c * n + b) * n + a].store(FILLED, Ordering::Relaxed);
+                    }
+                }
+            }
+        });
     }
 
     /// The next layer, in parts: every empty neighbour of `layer` it
@@ -355,7 +424,7 @@ impl Flood<'_> {
                 }
                 let mut y = x;
                 y[k] = if up { y[k] + 1 } else { y[k] - 1 };
-                if self.owns(v, nb, y) {
+                if self.mirrors.is_canonical(y) && self.owns(v, nb, y) {
                     out.push(Target { v: nb, x: y });
                 }
             }
@@ -378,8 +447,11 @@ impl Flood<'_> {
         for (i, (&target, end)) in w.tries.targets.iter().zip(&w.checks).enumerate() {
             let th = &w.tries.theta[i * n..(i + 1) * n];
             if self.grid.holds(end.p, target.x) {
-                let [x, y, z] = target.x.map(|x| w.cell[x]);
-                self.mark_cell((z * self.cells.n + y) * self.cells.n + x, &end.z.into());
+                let cn = self.cells.n;
+                self.mark(target.x, end.z, |x| {
+                    let [x, y, z] = x.map(|x| w.cell[x]);
+                    (z * cn + y) * cn + x
+                });
                 self.state[target.v].store(NEXT, Ordering::Relaxed);
                 out.voxels.push(target.v);
                 out.theta.extend_from_slice(th);
@@ -409,14 +481,19 @@ impl Flood<'_> {
         }
     }
 
-    /// Adds the bin of the end axis `a` to the mask of the cell of voxel `v`.
-    fn mark(&self, v: usize, a: &Vector3<f64>) {
-        self.mark_cell(self.cells.cell_of(self.grid, v, self.k), a);
+    /// Adds the bin of the end axis `a` of the voxel at `x` to the mask of
+    /// its dexterity cell (`cell`: the cell of a voxel's indices), and the
+    /// mirror images of both to their cells'.
+    fn mark(&self, x: [usize; 3], a: [f64; 3], cell: impl Fn([usize; 3]) -> usize) {
+        self.mark_cell(cell(x), a);
+        for m in self.mirrors.all() {
+            self.mark_cell(cell(self.mirrors.image(m, x)), m.reflect_direction(a));
+        }
     }
 
     /// Adds the bin of the end axis `a` to the mask of dexterity cell `c`.
-    fn mark_cell(&self, c: usize, a: &Vector3<f64>) {
-        let bit = 1u32 << self.bins.bin(&(*a).into());
+    fn mark_cell(&self, c: usize, a: [f64; 3]) {
+        let bit = 1u32 << self.bins.bin(&a);
         if self.masks[c].load(Ordering::Relaxed) & bit == 0 {
             self.masks[c].fetch_or(bit, Ordering::Relaxed);
         }

@@ -36,6 +36,7 @@ mod directions;
 mod file;
 mod flood;
 mod local;
+mod mirrors;
 pub mod options;
 pub mod result;
 mod sampling;

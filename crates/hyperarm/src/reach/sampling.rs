@@ -25,6 +25,7 @@
 
 use super::directions::{DirectionBins, MAX_DIRECTION_BINS};
 use super::flood::{Flood, Grid, EMPTY};
+use super::mirrors::Mirrors;
 use super::workspace::{arm_key, Workspace};
 use crate::arm::model::Arm;
 use crate::error::{short, Error, Result};
@@ -119,7 +120,7 @@ pub fn dexterity_cell(reach: f64, resolution: f64, samples: u64) -> usize {
 /// voxel states and counts, the cell masks, and the flood's layers (a voxel
 /// index and `N` angle pairs per entry).
 fn build_bytes(reach: f64, segments: usize, resolution: f64, samples: u64) -> f64 {
-    let n = ((2.0 * reach + resolution) / resolution).ceil();
+    let n = Grid::side(reach, resolution);
     let m = (n / dexterity_cell(reach, resolution, samples) as f64).ceil();
     let entry = (8 + 16 * segments) as f64;
     n.powi(3) * BYTES_PER_VOXEL
@@ -153,11 +154,23 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
     let budget = options.max_memory as f64;
     if bytes.is_nan() || bytes > budget {
         // the finest resolution within the budget: from the voxels alone,
-        // then coarser by 1 % until the cells fit too
+        // then coarser by 1 % until the cells and layers fit too, up to the
+        // coarsest grid (3 voxels a side, h = reach)
         let m = (budget / BYTES_PER_VOXEL).cbrt().floor();
         let mut finest = 2.0 * reach / (m - 1.0).max(1.0);
-        while build_bytes(reach, segments, finest, samples) > budget {
-            finest *= 1.01;
+        while finest < reach && build_bytes(reach, segments, finest, samples) > budget {
+            finest = (finest * 1.01).min(reach);
+        }
+        let needed = build_bytes(reach, segments, finest, samples);
+        if needed > budget {
+            return Err(Error::invalid(
+                "max_memory",
+                options.max_memory,
+                format!(
+                    ">= {needed:.3e} bytes: the coarsest map of an arm of reach {reach} m \
+                     (h = {finest} m) needs that much"
+                ),
+            ));
         }
         return Err(Error::invalid(
             "resolution",
@@ -169,13 +182,11 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
             ),
         ));
     }
-    let n = ((2.0 * reach + resolution) / resolution).ceil();
-    let origin = std::array::from_fn(|k| arm.base().translation[k] - reach - 0.5 * resolution);
-    Ok(Grid {
-        h: resolution,
-        origin,
-        n: n as usize,
-    })
+    Ok(Grid::about(
+        arm.base().translation.into(),
+        reach,
+        resolution,
+    ))
 }
 
 /// `samples` rounded up to whole batches.
@@ -268,13 +279,16 @@ impl Workspace {
     /// (the method at the `flood` module), their dexterity from
     /// `options.samples` configurations uniform in the joint box of eq. 28
     /// (the method at the `sampling` module), on all cores. The same inputs
-    /// give the same map, whatever the number of threads.
+    /// give the same map, whatever the number of threads. The flood fills
+    /// one part of the grid when the arm's mirrors map the rest onto it
+    /// (the `mirrors` module).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] before any work: `resolution` not finite
     /// and > 0, or so fine that the build would need more than
     /// `options.max_memory` bytes (the message gives the finest resolution
-    /// within it); `direction_bins` not in 1..=32; `samples` 0.
+    /// within it); `max_memory` too small for the coarsest map of the arm;
+    /// `direction_bins` not in 1..=32; `samples` 0.
     pub fn build(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Workspace> {
         Workspace::build_until(arm, resolution, options, &AtomicBool::new(false))
     }
@@ -291,53 +305,66 @@ impl Workspace {
         options: &WorkspaceOptions,
         stop: &AtomicBool,
     ) -> Result<Workspace> {
-        let grid = grid(arm, resolution, options)?;
-        let parts = split(arm)?;
-        let bins = DirectionBins::new(options.direction_bins);
-        let samples = rounded_samples(options.samples);
-        let k = dexterity_cell(arm.reach(), resolution, samples);
-        let cells = Grid {
-            h: k as f64 * resolution,
-            origin: grid.origin,
-            n: grid.n.div_ceil(k),
-        };
-        let masks: Vec<AtomicU32> = (0..cells.n.pow(3))
-            .into_par_iter()
-            .map(|_| AtomicU32::new(0))
-            .collect();
-        let batches = samples / (PROXIMAL * DISTAL) as u64;
-        let done = AtomicU64::new(0);
-        (0..batches).into_par_iter().for_each(|b| {
-            if stop.load(Ordering::Relaxed) {
-                return;
-            }
-            let mut rng = batch_rng(options.seed, b);
-            batch(&parts, arm.base(), &cells, &bins, &mut rng, &masks);
-            done.fetch_add(1, Ordering::Relaxed);
-        });
-        let done = done.into_inner();
-        if done < batches {
-            return Err(Error::Interrupted {
-                nodes_done: usize::try_from(done).unwrap_or(usize::MAX),
-                nodes: usize::try_from(batches).unwrap_or(usize::MAX),
-            });
-        }
-        let state: Vec<AtomicU8> = (0..grid.n.pow(3))
-            .into_par_iter()
-            .map(|_| AtomicU8::new(EMPTY))
-            .collect();
-        let flood = Flood {
-            arm,
-            grid: &grid,
-            cells: &cells,
-            k,
-            bins: &bins,
-            masks: &masks,
-            state: &state,
-        };
-        flood.run(&flood_seeds(arm, options.seed), stop)?;
-        Ok(crop(arm, &flood, samples))
+        build(arm, resolution, options, stop, Mirrors::of)
     }
+}
+
+/// [`Workspace::build_until`], the flood filling the voxels canonical under
+/// `mirrors` of the arm and its grid.
+fn build(
+    arm: &Arm,
+    resolution: f64,
+    options: &WorkspaceOptions,
+    stop: &AtomicBool,
+    mirrors: fn(&Arm, &Grid) -> Mirrors,
+) -> Result<Workspace> {
+    let grid = grid(arm, resolution, options)?;
+    let parts = split(arm)?;
+    let bins = DirectionBins::new(options.direction_bins);
+    let samples = rounded_samples(options.samples);
+    let k = dexterity_cell(arm.reach(), resolution, samples);
+    let cells = Grid {
+        h: k as f64 * resolution,
+        origin: grid.origin,
+        n: grid.n.div_ceil(k),
+    };
+    let masks: Vec<AtomicU32> = (0..cells.n.pow(3))
+        .into_par_iter()
+        .map(|_| AtomicU32::new(0))
+        .collect();
+    let batches = samples / (PROXIMAL * DISTAL) as u64;
+    let done = AtomicU64::new(0);
+    (0..batches).into_par_iter().for_each(|b| {
+        if stop.load(Ordering::Relaxed) {
+            return;
+        }
+        let mut rng = batch_rng(options.seed, b);
+        batch(&parts, arm.base(), &cells, &bins, &mut rng, &masks);
+        done.fetch_add(1, Ordering::Relaxed);
+    });
+    let done = done.into_inner();
+    if done < batches {
+        return Err(Error::Interrupted {
+            nodes_done: usize::try_from(done).unwrap_or(usize::MAX),
+            nodes: usize::try_from(batches).unwrap_or(usize::MAX),
+        });
+    }
+    let state: Vec<AtomicU8> = (0..grid.n.pow(3))
+        .into_par_iter()
+        .map(|_| AtomicU8::new(EMPTY))
+        .collect();
+    let flood = Flood {
+        arm,
+        grid: &grid,
+        cells: &cells,
+        k,
+        bins: &bins,
+        masks: &masks,
+        state: &state,
+        mirrors: &mirrors(arm, &grid),
+    };
+    flood.run(&flood_seeds(arm, options.seed), stop)?;
+    Ok(crop(arm, &flood, samples))
 }
 
 /// The seeds of the flood: the centre of the joint box, then
@@ -366,13 +393,18 @@ fn crop(arm: &Arm, flood: &Flood<'_>, samples: u64) -> Workspace {
         .into_par_iter()
         .map(|z| {
             let (mut lo, mut hi) = ([usize::MAX; 3], [0usize; 3]);
-            for i in z * n * n..(z + 1) * n * n {
-                if reached(i) {
-                    let v = [i % n, (i / n) % n, z];
-                    for k in 0..3 {
-                        lo[k] = lo[k].min(v[k]);
-                        hi[k] = hi[k].max(v[k]);
-                    }
+            for y in 0..n {
+                let row = (z * n + y) * n;
+                let Some(first) = (0..n).find(|&x| reached(row + x)) else {
+                    continue;
+                };
+                let last = (first..n)
+                    .rev()
+                    .find(|&x| reached(row + x))
+                    .unwrap_or(first);
+                for (k, l, h) in [(0, first, last), (1, y, y), (2, z, z)] {
+                    lo[k] = lo[k].min(l);
+                    hi[k] = hi[k].max(h);
                 }
             }
             (lo, hi)
@@ -393,16 +425,20 @@ fn crop(arm: &Arm, flood: &Flood<'_>, samples: u64) -> Workspace {
     };
     let mut cells = vec![0u8; dims[0] * dims[1] * dims[2]];
     if !cells.is_empty() {
+        let (k, cn) = (flood.k, flood.cells.n);
+        let cell_x: Vec<usize> = (lo[0]..lo[0] + dims[0]).map(|x| x / k).collect();
         cells
             .par_chunks_mut(dims[0] * dims[1])
             .enumerate()
             .for_each(|(z, slab)| {
                 for (j, row) in slab.chunks_exact_mut(dims[0]).enumerate() {
-                    let at = ((lo[2] + z) * n + lo[1] + j) * n + lo[0];
+                    let (y, z) = (lo[1] + j, lo[2] + z);
+                    let at = (z * n + y) * n + lo[0];
+                    let cell_row = (z / k * cn + y / k) * cn;
                     for (x, c) in row.iter_mut().enumerate() {
                         if reached(at + x) {
-                            let m = flood.cells.cell_of(grid, at + x, flood.k);
-                            *c = flood.masks[m].load(Ordering::Relaxed).count_ones() as u8;
+                            let m = &flood.masks[cell_row + cell_x[x]];
+                            *c = m.load(Ordering::Relaxed).count_ones() as u8;
                         }
                     }
                 }
@@ -418,5 +454,53 @@ fn crop(arm: &Arm, flood: &Flood<'_>, samples: u64) -> Workspace {
         arm: arm_key(arm),
         cells,
         reached,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arm::model::{JointLimits, Segment};
+    use nalgebra::Vector3;
+
+    #[test]
+    fn the_mirrored_flood_holds_what_the_whole_flood_holds() {
+        let s = Segment {
+            subsegments: 3,
+            link_length: 0.1,
+            limits: JointLimits::symmetric(15f64.to_radians()),
+        };
+        let arm = Arm::uniform(3, s).expect("arm");
+        let o = WorkspaceOptions {
+            samples: 1 << 16,
+            ..WorkspaceOptions::default()
+        };
+        let stop = AtomicBool::new(false);
+        let h = 0.02;
+        let mirrored = build(&arm, h, &o, &stop, Mirrors::of).expect("map");
+        let whole = build(&arm, h, &o, &stop, Mirrors::none).expect("map");
+        assert_eq!(mirrored.origin, whole.origin);
+        assert_eq!(mirrored.dims, whole.dims);
+        let (a, b) = (mirrored.reached_voxels(), whole.reached_voxels());
+        // the two differ only at the boundary, where which neighbour a
+        // voxel is tried from decides whether a step lands in it
+        let only = |x: &Workspace, y: &Workspace| {
+            let c = x.cells.iter().zip(&y.cells);
+            c.filter(|(x, y)| **x > 0 && **y == 0).count()
+        };
+        let (more, fewer) = (only(&mirrored, &whole), only(&whole, &mirrored));
+        eprintln!("{a} {b}: {more} held by the mirrored map only, {fewer} by the whole only");
+        assert!(
+            a > 10_000 && (more + fewer) * 50 <= b,
+            "{a} {b}: {more} {fewer}"
+        );
+        // the mirrored map is symmetric about the base's x = 0 and y = 0
+        let (centres, _) = mirrored.reached_centres();
+        for c in centres.iter().step_by(37) {
+            for m in [[-1.0, 1.0, 1.0], [1.0, -1.0, 1.0], [-1.0, -1.0, 1.0]] {
+                let p = Vector3::from(std::array::from_fn(|k| m[k] * c[k]));
+                assert!(mirrored.contains(&p), "{c:?}");
+            }
+        }
     }
 }

@@ -3,9 +3,9 @@
 //! map, and its file round-trips and refuses damage.
 
 use crate::common::{random_theta, uniform_arm, Rng};
-use hyperarm::nalgebra::Vector3;
+use hyperarm::nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use hyperarm::reach::{ik_many, IkOptions, IkTarget, Workspace, WorkspaceOptions};
-use hyperarm::Arm;
+use hyperarm::{Arm, Frame, JointLimits, Segment};
 
 fn build(arm: &Arm, h: f64, samples: u64) -> Workspace {
     let o = WorkspaceOptions {
@@ -37,6 +37,47 @@ fn the_map_holds_the_ends_of_random_configurations() {
 }
 
 #[test]
+fn arms_with_fewer_mirror_symmetries_are_mapped_whole() {
+    // one box axis lopsided (the flood mirrors across one plane), a base
+    // turned a quarter about x (that plane is another world axis's), and a
+    // base turned 30 deg about an oblique axis (no mirror maps the grid)
+    let s = Segment {
+        subsegments: 4,
+        link_length: 0.1,
+        limits: JointLimits {
+            lower: [-0.26, -0.1],
+            upper: [0.26, 0.35],
+        },
+    };
+    let quarter = Frame::new(
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0),
+        Vector3::new(0.2, 0.1, -0.3),
+    );
+    let oblique = Frame::new(
+        *Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(1.0, 2.0, 3.0)), 0.52)
+            .matrix(),
+        Vector3::zeros(),
+    );
+    let mut rng = Rng(0x3a_0002);
+    for base in [Frame::identity(), quarter, oblique] {
+        let arm = Arm::uniform(3, s).unwrap().with_base(base).unwrap();
+        let w = build(&arm, 0.02, 1 << 18);
+        let n = 2000;
+        let held = (0..n)
+            .filter(|_| {
+                let th: Vec<[f64; 2]> = (0..3)
+                    .map(|_| {
+                        std::array::from_fn(|k| rng.uniform(s.limits.lower[k], s.limits.upper[k]))
+                    })
+                    .collect();
+                w.contains(&arm.fk_joints(&th).unwrap().translation)
+            })
+            .count();
+        assert!(held as f64 >= 0.995 * n as f64, "{held} of {n}");
+    }
+}
+
+#[test]
 fn every_voxel_held_is_reachable() {
     // the centres of held voxels are within a voxel's half-diagonal of a
     // point the solver reaches
@@ -55,7 +96,11 @@ fn every_voxel_held_is_reachable() {
             }
             let s = slice.origin[0] + i as f64 * h;
             let t = slice.origin[1] + j as f64 * h;
+            // the slice's point lies somewhere in a held voxel: its centre
             let p = centre + radial * s + axis * t;
+            let o = Vector3::from(w.origin());
+            let p = o + ((p - o) / h).map(|u| (u.floor() + 0.5) * h);
+            assert!(w.contains(&p));
             let r = arm
                 .ik(&IkTarget::position_only(p).unwrap(), &IkOptions::default())
                 .unwrap();
@@ -218,7 +263,7 @@ fn a_resolution_needing_too_much_memory_is_refused_before_work() {
         (
             0.01,
             WorkspaceOptions {
-                max_memory: 1000,
+                max_memory: 100_000_000,
                 ..WorkspaceOptions::default()
             },
         ),
@@ -226,6 +271,13 @@ fn a_resolution_needing_too_much_memory_is_refused_before_work() {
         let e = Workspace::build(&arm, h, &o).unwrap_err().to_string();
         assert!(e.contains("resolution") && e.contains("max_memory"), "{e}");
     }
+    // a budget no grid fits: the bound is on max_memory
+    let o = WorkspaceOptions {
+        max_memory: 1000,
+        ..WorkspaceOptions::default()
+    };
+    let e = Workspace::build(&arm, 0.01, &o).unwrap_err().to_string();
+    assert!(e.starts_with("max_memory must be >= "), "{e}");
     for h in [0.0, -0.1, f64::NAN] {
         let e = Workspace::build(&arm, h, &WorkspaceOptions::default()).unwrap_err();
         assert!(e.to_string().contains("resolution"), "{e}");
