@@ -123,6 +123,7 @@ def test_failure_reasons():
         (lambda a: ha.workspace(a, resolution=1e-5), InvalidParameterError, "resolution"),
         (lambda a: ha.workspace(a, resolution=-1.0), InvalidParameterError, "resolution"),
         (lambda a: ha.workspace(a, samples=0), InvalidParameterError, "samples"),
+        (lambda a: ha.workspace(a, max_memory=1000), InvalidParameterError, "^max_memory"),
         (lambda a: ha.workspace(a, direction_bins=40), InvalidParameterError, "direction_bins"),
     ],
 )
@@ -244,12 +245,26 @@ def test_ik_benchmark_rows():
     u = bench_ik.unreachable_rows(arm)
     for kind, row in u.items():
         assert row["wrong_ok"] == 0 and row["right_reason"] == row["targets"], kind
+    ws = bench_ik.workspace_rows([(0.2, 1), (0.1, 2)])
+    assert [r["resolution"] for r in ws] == [0.2, 0.1]
+    assert all(r["seconds"] > 0 for r in ws) and ws[0]["voxels"] < ws[1]["voxels"]
     text = bench_ik.format_report(
         {
             "targets": 20,
             "pinocchio_targets": 2,
-            "arms": {"paper": {"hyperarm": rows}},
+            "arms": {
+                "paper": {
+                    "hyperarm": rows,
+                    "pinocchio": pin,
+                    "speedup_median": 2,
+                    "speedup_mean": 3,
+                }
+            },
             "unreachable": u,
+            "workspace": ws,
         }
     )
-    assert "paper" in text and "wrongly ok" in text
+    assert (
+        "paper" in text and "wrongly ok" in text and "median 2x, mean (time per solve) 3x" in text
+    )
+    assert "10 cm / 20 cm" in text and f"{ws[1]['voxels']:,} voxels" in text

@@ -12,6 +12,10 @@ configuration, clamped to the limits, restarted from random configurations
 until solved or out of restarts. Two kinds of unreachable targets (beyond
 the reach; a reachable position with a sideways direction at the tip) are
 counted as wrong when they come back ``ok``.
+
+The workspace map of the paper arm is timed at two resolutions (2 and 1 cm;
+5 and 3 cm quick): the wall time of a build (the median of ``repeats``),
+its voxels, and the ratio of the two times beside that of their voxels.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import numpy as np
 
 from .arm import Arm
 from .reach import ik_many
+from .workspace import workspace
 
 #: Pinocchio loop: iterations per attempt, attempts, damping, tolerances.
 PIN_ITERATIONS = 200
@@ -141,6 +146,28 @@ def unreachable_rows(arm: Arm) -> dict[str, Any]:
     }
 
 
+#: The workspace builds timed: (resolution in m, repeats), coarse first.
+WORKSPACE_BUILDS = [(0.02, 3), (0.01, 1)]
+WORKSPACE_BUILDS_QUICK = [(0.05, 3), (0.03, 3)]
+
+
+def workspace_rows(builds: list[tuple[float, int]]) -> list[dict[str, float]]:
+    """The paper arm's workspace map built at each resolution: the median wall
+    time (s) of its repeats and the voxels reached."""
+    arm = Arm.paper()
+    rows = []
+    for h, repeats in builds:
+        times = []
+        for _ in range(repeats):
+            t = time.perf_counter()
+            w = workspace(arm, h)
+            times.append(time.perf_counter() - t)
+        rows.append(
+            {"resolution": h, "seconds": float(np.median(times)), "voxels": w.reached_voxels}
+        )
+    return rows
+
+
 def run(quick: bool = False, pinocchio: bool = True) -> dict[str, Any]:
     """The benchmark: per arm, hyperarm's and (when importable) Pinocchio's
     rows, and the unreachable targets of the paper arm."""
@@ -155,8 +182,10 @@ def run(quick: bool = False, pinocchio: bool = True) -> dict[str, Any]:
             if pin_row is not None:
                 row["pinocchio"] = pin_row
                 row["speedup_median"] = pin_row["median_us"] / row["hyperarm"]["median_us"]
+                row["speedup_mean"] = pin_row["mean_us"] / row["hyperarm"]["mean_us"]
         out["arms"][name] = row
     out["unreachable"] = unreachable_rows(Arm.paper())
+    out["workspace"] = workspace_rows(WORKSPACE_BUILDS_QUICK if quick else WORKSPACE_BUILDS)
     return out
 
 
@@ -177,11 +206,28 @@ def format_report(result: dict[str, Any]) -> str:
                 )
         if "speedup_median" in row:
             lines.append(
-                f"  {'':<13} median ratio Pinocchio / hyperarm: {row['speedup_median']:.0f}x"
+                f"  {'':<13} ratio Pinocchio / hyperarm: median {row['speedup_median']:.0f}x, "
+                f"mean (time per solve) {row['speedup_mean']:.0f}x"
             )
     for kind, u in result["unreachable"].items():
         lines.append(
             f"  unreachable ({kind}): {u['targets']} targets, {u['wrong_ok']} wrongly ok, "
             f"{u['right_reason']} with the right reason"
         )
+    rows = result.get("workspace", [])
+    if rows:
+        lines.append("workspace map of the paper arm (wall time, all cores):")
+        for r in rows:
+            per = r["seconds"] / max(r["voxels"], 1) * 1e9
+            lines.append(
+                f"  {100 * r['resolution']:g} cm: {r['seconds']:.2f} s, {r['voxels']:,} voxels "
+                f"({per:.0f} ns per voxel)"
+            )
+        if len(rows) == 2 and rows[0]["seconds"] > 0:
+            a, b = rows
+            lines.append(
+                f"  {100 * b['resolution']:g} cm / {100 * a['resolution']:g} cm: "
+                f"{b['seconds'] / a['seconds']:.1f}x the time for "
+                f"{b['voxels'] / max(a['voxels'], 1):.1f}x the voxels"
+            )
     return "\n".join(lines)

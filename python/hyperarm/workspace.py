@@ -159,7 +159,8 @@ def workspace(
     reached do not depend on it); ``direction_bins`` in 1..=32;
     ``seed`` of the generators (the same map every run for the same inputs);
     ``max_memory`` (bytes) the build may take. A ``resolution`` that would
-    need more is refused before any work with the finest one that fits.
+    need more is refused before any work with the finest one that fits (and
+    a ``max_memory`` too small for the coarsest map, with what it needs).
     """
     return Workspace(
         _core.Workspace.build(arm, resolution, samples, direction_bins, seed, max_memory)

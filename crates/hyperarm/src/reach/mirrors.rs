@@ -15,7 +15,6 @@
 //! (`R_base M R_base^T` diagonal): then it maps voxel centres, which sit at
 //! whole voxels from the base, onto voxel centres.
 
-use super::flood::Grid;
 use crate::arm::model::Arm;
 use nalgebra::{Matrix3, Vector3};
 
@@ -59,9 +58,9 @@ pub(crate) struct Mirrors {
 }
 
 impl Mirrors {
-    /// The mirrors of `arm` that map `grid`, whose centre voxel holds the
-    /// base, onto itself.
-    pub(crate) fn of(arm: &Arm, grid: &Grid) -> Mirrors {
+    /// The mirrors of `arm` that map its grid of `n` voxels a side (`n`
+    /// odd, the base at the centre of the middle voxel) onto itself.
+    pub(crate) fn of(arm: &Arm, n: usize) -> Mirrors {
         let r = arm.base().rotation;
         let symmetric = |k: usize| {
             arm.segments()
@@ -96,16 +95,16 @@ impl Mirrors {
             })
             .collect();
         Mirrors {
-            centre: [grid.n / 2; 3],
+            centre: [n / 2; 3],
             all,
         }
     }
 
     /// No mirror: the flood fills the whole grid (for any `_arm`).
     #[cfg(test)]
-    pub(crate) fn none(_arm: &Arm, grid: &Grid) -> Mirrors {
+    pub(crate) fn none(_arm: &Arm, n: usize) -> Mirrors {
         Mirrors {
-            centre: [grid.n / 2; 3],
+            centre: [n / 2; 3],
             all: Vec::new(),
         }
     }
@@ -181,13 +180,8 @@ mod tests {
     use crate::arm::model::{JointLimits, Segment};
     use crate::frame::Frame;
 
-    fn grid() -> Grid {
-        Grid {
-            h: 0.1,
-            origin: [-0.65; 3],
-            n: 13,
-        }
-    }
+    /// The voxels a side of the grids of the tests.
+    const N: usize = 13;
 
     fn arm(limits: JointLimits, base: Frame) -> Arm {
         let s = Segment {
@@ -207,7 +201,7 @@ mod tests {
         let limits = JointLimits::symmetric(0.4);
         for base in [Frame::identity(), turned] {
             let arm = arm(limits, base);
-            let mirrors = Mirrors::of(&arm, &grid());
+            let mirrors = Mirrors::of(&arm, N);
             assert_eq!(mirrors.all().len(), 3);
             let theta = [[0.31, -0.12], [-0.25, 0.38], [0.05, 0.2]];
             let f = arm.fk_joints_unchecked(&theta);
@@ -231,7 +225,7 @@ mod tests {
             lower: [-0.4, -0.2],
             upper: [0.4, 0.3],
         };
-        let m = Mirrors::of(&arm(lopsided, Frame::identity()), &grid());
+        let m = Mirrors::of(&arm(lopsided, Frame::identity()), N);
         assert_eq!(
             m.all(),
             &[Mirror {
@@ -245,7 +239,7 @@ mod tests {
             Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
             Vector3::zeros(),
         );
-        let m = Mirrors::of(&arm(JointLimits::symmetric(0.4), spun), &grid());
+        let m = Mirrors::of(&arm(JointLimits::symmetric(0.4), spun), N);
         assert_eq!(
             m.all(),
             &[Mirror {
@@ -257,13 +251,12 @@ mod tests {
 
     #[test]
     fn every_voxel_has_one_canonical_image() {
-        let g = grid();
         let arm = arm(JointLimits::symmetric(0.4), Frame::identity());
-        for mirrors in [Mirrors::of(&arm, &g), Mirrors::none(&arm, &g)] {
+        for mirrors in [Mirrors::of(&arm, N), Mirrors::none(&arm, N)] {
             let mut canonical = 0;
-            for z in 0..g.n {
-                for y in 0..g.n {
-                    for x in 0..g.n {
+            for z in 0..N {
+                for y in 0..N {
+                    for x in 0..N {
                         let v = [x, y, z];
                         canonical += usize::from(mirrors.is_canonical(v));
                         let to = mirrors.to_canonical(v);

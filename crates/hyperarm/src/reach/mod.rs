@@ -11,9 +11,10 @@
 //!   spread over the joint box, the nearest first), the box-constrained
 //!   Levenberg-Marquardt of one attempt, and the seeds;
 //! - `diagnosis`: why a failed target is out of reach;
-//! - [`workspace`], `sampling`, `directions`, `file`: the workspace voxel
-//!   map with its dexterity, how it is built, the direction bins, and its
-//!   file format.
+//! - [`workspace`], `sampling`, `flood`, `mirrors`, `directions`, `file`:
+//!   the workspace voxel map with its dexterity, how it is built (the
+//!   samples, the flood fill, the mirror symmetries it uses), the direction
+//!   bins, and its file format.
 //!
 //! Every answer is measured on the real arm's full chain before it counts.
 //! `docs/reach.md` has the method, the failure reasons and the figures.

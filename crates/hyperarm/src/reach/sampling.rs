@@ -65,7 +65,8 @@ pub struct WorkspaceOptions {
     /// Seed of the generators (default a fixed one: the same map every run).
     pub seed: u64,
     /// The most memory the build may take (bytes, default 2 GiB): 2 bytes
-    /// per voxel of the cube of side `2 reach` about the base, 4 per
+    /// per voxel of the cube of `2 ceil(reach / h) + 1` voxels a side about
+    /// the base, 4 per
     /// dexterity cell, and the flood's layers (`20 n^2` entries of `8 + 16
     /// N` bytes for `n` voxels a side).
     pub max_memory: u64,
@@ -167,8 +168,8 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
                 "max_memory",
                 options.max_memory,
                 format!(
-                    ">= {needed:.3e} bytes: the coarsest map of an arm of reach {reach} m \
-                     (h = {finest} m) needs that much"
+                    ">= {needed:.3e} bytes: the coarsest map of an arm of reach {reach:.6} m \
+                     (h = {finest:.6} m) needs that much"
                 ),
             ));
         }
@@ -176,7 +177,7 @@ fn grid(arm: &Arm, resolution: f64, options: &WorkspaceOptions) -> Result<Grid> 
             "resolution",
             short(resolution),
             format!(
-                ">= {finest:.4e} m: at this resolution the map of an arm of reach {reach} m \
+                ">= {finest:.4e} m: at this resolution the map of an arm of reach {reach:.6} m \
                  needs {bytes:.3e} bytes, more than max_memory = {} bytes",
                 options.max_memory
             ),
@@ -316,7 +317,7 @@ fn build(
     resolution: f64,
     options: &WorkspaceOptions,
     stop: &AtomicBool,
-    mirrors: fn(&Arm, &Grid) -> Mirrors,
+    mirrors: fn(&Arm, usize) -> Mirrors,
 ) -> Result<Workspace> {
     let grid = grid(arm, resolution, options)?;
     let parts = split(arm)?;
@@ -361,7 +362,7 @@ fn build(
         bins: &bins,
         masks: &masks,
         state: &state,
-        mirrors: &mirrors(arm, &grid),
+        mirrors: &mirrors(arm, grid.n),
     };
     flood.run(&flood_seeds(arm, options.seed), stop)?;
     Ok(crop(arm, &flood, samples))
