@@ -461,15 +461,14 @@ fn crop(arm: &Arm, flood: &Flood<'_>, samples: u64) -> Workspace {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::arm::model::{JointLimits, Segment};
+    use crate::arm::model::Segment;
     use nalgebra::Vector3;
 
     #[test]
     fn the_mirrored_flood_holds_what_the_whole_flood_holds() {
         let s = Segment {
             subsegments: 3,
-            link_length: 0.1,
-            limits: JointLimits::symmetric(15f64.to_radians()),
+            ..Segment::paper()
         };
         let arm = Arm::uniform(3, s).expect("arm");
         let o = WorkspaceOptions {
