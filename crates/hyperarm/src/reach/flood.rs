@@ -243,12 +243,12 @@ impl Worker {
 
 impl Flood<'_> {
     /// Fills from the configurations `seeds` (`N` pairs each, within the
-    /// limits) until no layer adds a voxel; returns the voxels filled.
+    /// limits) until no layer adds a voxel, then fills the mirror images.
     ///
     /// # Errors
     /// [`Error::Interrupted`] once `stop` is raised (read between layers),
     /// with the layers done.
-    pub(crate) fn run(&self, seeds: &[[f64; 2]], stop: &AtomicBool) -> Result<usize> {
+    pub(crate) fn run(&self, seeds: &[[f64; 2]], stop: &AtomicBool) -> Result<()> {
         let n = self.arm.segment_count();
         let mut layer = Layer::default();
         for th in seeds.chunks_exact(n) {
@@ -263,7 +263,7 @@ impl Flood<'_> {
                 layer.theta.extend_from_slice(&th);
             }
         }
-        let (mut filled, mut layers) = (layer.voxels.len(), 0);
+        let mut layers = 0;
         let mut layer = vec![layer];
         // one worker per thread of the pool, each locked by its thread alone
         let workers: Vec<Mutex<Worker>> = (0..rayon::current_num_threads())
@@ -284,12 +284,11 @@ impl Flood<'_> {
                     }
                 });
             }
-            filled += next.iter().map(|p| p.voxels.len()).sum::<usize>();
             layers += 1;
             layer = next;
         }
         self.reflect_states();
-        Ok(filled)
+        Ok(())
     }
 
     /// The voxel of the end of seed `theta`, that seed's angles and its end
